@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.16)
+project(uvms_coop LANGUAGES C CXX VERSION 0.1.0)
+
+# Release by default: the plant and controllers are meant to run faster than real time.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Warnings on for our code; the build must stay warning-free.
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+option(UVMS_WERROR "Treat warnings as errors" ON)
+if(UVMS_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+# ---- dependencies, found the ordinary way --------------------------------------------
+find_package(PkgConfig REQUIRED)
+# Debian's LCM 1.3.1 ships no CMake package: pkg-config it is (needs libglib2.0-dev).
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
+find_program(LCM_GEN lcm-gen REQUIRED)
+find_package(Java COMPONENTS Development)
+find_file(LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)
+# Debian's python3 (with python3-matplotlib, python3-yaml) for docs checks and plots.
+find_program(UVMS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+
+enable_testing()
+
+# ---- the project -----------------------------------------------------------------------
+add_subdirectory(lcmtypes)      # uvms_lcmtypes (C++ headers), uvms_types.jar
+add_subdirectory(common)        # uvms_common: Eigen-only math and kinematics
+add_subdirectory(common/bus)    # uvms_bus: message conversion, lockstep protocol, URL checks
+foreach(dir plant_sim vehicle_ctrl tools)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+add_subdirectory(test)

@@ -1,0 +1,182 @@
+#pragma once
+/// The lockstep protocol of DESIGN section 4, with no knowledge of physics or control law.
+///
+/// Plant side (LockstepServer): wait for every controller's hello (a <V>_CMD with tick -1),
+/// then for each tick k: publish the sensors due at k (a callback), publish SIM_TICK k, wait
+/// until a <V>_CMD with tick k has arrived from every vehicle. A tick whose answers are late is
+/// re-published (sensors included) after `retransmit_timeout_s` of wall-clock time; a vehicle
+/// silent for `lost_limit_s` is declared lost with a SIM_EVENT. The last tick carries the end
+/// flag. In real-time mode the server does not wait: it hands over the newest command of each
+/// vehicle and reports its age.
+///
+/// Controller side (LockstepClient): subscribes to SIM_TICK and its own <V>_NAV, <V>_FT,
+/// <V>_JOINTS only; on each new tick calls the step function once with the newest sensor
+/// messages, publishes the command with the tick echoed; answers a re-published tick with the
+/// command it already computed (the step function runs exactly once per tick).
+///
+/// Wall-clock time is used only for the protocol's timeouts, never for control.
+#include <chrono>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "uvms/actuator_cmd_t.hpp"
+#include "uvms/event_t.hpp"
+#include "uvms/joint_state_t.hpp"
+#include "uvms/nav_t.hpp"
+#include "uvms/tick_t.hpp"
+#include "uvms/wrench_t.hpp"
+
+namespace uvms::bus {
+
+/// What the plant does with a controller that has been silent for longer than lost_limit_s.
+enum class LostPolicy {
+  kAbort,     ///< end the run (RunTick returns kLost)
+  kFailsafe,  ///< stop waiting for it and hand a zero command to the plant from then on
+};
+
+struct LockstepServerConfig {
+  std::vector<std::string> vehicles;   ///< vehicle names; channels <V>_CMD are listened to
+  double dt = 0.1;                     ///< control period [s]
+  bool lockstep = true;                ///< false: real-time mode (no waiting)
+  double retransmit_timeout_s = 0.05;  ///< wall time before a tick is re-published [s]
+  double lost_limit_s = 2.0;           ///< wall time of silence after which a vehicle is lost [s]
+  double hello_timeout_s = 20.0;       ///< wall time to wait for every hello [s]
+  LostPolicy lost_policy = LostPolicy::kAbort;
+  std::string source = "uvms_plant";   ///< `source` of the SIM_EVENTs this server publishes
+};
+
+/// Result of one tick.
+struct TickResult {
+  enum class Status { kOk, kLost };
+  Status status = Status::kOk;
+  /// Newest command of each vehicle that answered; in lockstep all of them carry tick k.
+  std::map<std::string, actuator_cmd_t> commands;
+  /// Vehicles whose command is missing (lost in lockstep; none received yet in real time).
+  std::vector<std::string> missing;
+  /// Real time: age of each vehicle's newest command, t_k - t(cmd) [s].
+  std::map<std::string, double> command_age_s;
+  int republications = 0;  ///< how often tick k was re-published
+};
+
+class LockstepServer {
+ public:
+  /// `lcm` must outlive the server. Subscribes to <V>_CMD of every configured vehicle.
+  /// @throws std::invalid_argument if a vehicle name is not a valid channel prefix or repeats.
+  LockstepServer(lcm::LCM* lcm, LockstepServerConfig config);
+  ~LockstepServer();
+  LockstepServer(const LockstepServer&) = delete;
+  LockstepServer& operator=(const LockstepServer&) = delete;
+
+  /// Waits until every vehicle has said hello. Returns the names of the vehicles that did not
+  /// (empty on success) and publishes a SIM_EVENT for them.
+  std::vector<std::string> WaitForHellos();
+
+  /// Publishes sensors (via `publish_sensors`, called again on each re-publication) and
+  /// SIM_TICK k at simulation time `utime`, then gathers the commands for tick k.
+  /// With `end` set the tick is the last one: it is published three times, nothing is awaited.
+  TickResult RunTick(int64_t k, int64_t utime, bool end,
+                     const std::function<void()>& publish_sensors);
+
+  /// Handles incoming messages for `seconds` of wall time (real-time pacing between ticks).
+  void Pump(double seconds);
+
+  /// Publishes a SIM_EVENT.
+  void PublishEvent(int64_t utime, int8_t severity, const std::string& code,
+                    const std::string& vehicle, const std::string& text);
+
+  /// Test hook: return true to drop (not publish) a publication. `attempt` is 0 for the first
+  /// publication of a tick. Only SIM_TICK publications go through the filter.
+  std::function<bool(int64_t tick, int attempt)> drop_tick_filter;
+
+  /// Vehicles declared lost so far (failsafe policy keeps running without them).
+  const std::vector<std::string>& lost() const { return lost_; }
+  /// Number of datagrams received with a tick other than the awaited one (stale duplicates).
+  int stale_commands() const { return stale_commands_; }
+
+ private:
+  void OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
+                 const actuator_cmd_t* msg);
+  void PublishTick(int64_t k, int64_t utime, bool end, int attempt);
+
+  lcm::LCM* lcm_;
+  LockstepServerConfig config_;
+  std::vector<lcm::Subscription*> subs_;
+  std::map<std::string, std::string> vehicle_of_channel_;
+  std::map<std::string, bool> hello_;
+  std::map<std::string, actuator_cmd_t> newest_;
+  std::vector<std::string> lost_;
+  int64_t awaited_tick_ = -1;
+  int stale_commands_ = 0;
+};
+
+/// The newest sensor messages of one vehicle at the time a tick arrives.
+struct SensorSnapshot {
+  std::optional<nav_t> nav;
+  std::optional<wrench_t> ft;
+  std::optional<joint_state_t> joints;
+};
+
+/// Step function of a controller: computes the command for `tick` (its tick and utime fields
+/// are filled in by the client). It must take time from `tick.utime`, never from a clock.
+using StepFunction = std::function<actuator_cmd_t(const tick_t& tick, const SensorSnapshot&)>;
+
+class LockstepClient {
+ public:
+  /// Subscribes to SIM_TICK and the vehicle's own sensor channels; `lcm` must outlive it.
+  /// @throws std::invalid_argument if `vehicle` is not a valid channel prefix.
+  LockstepClient(lcm::LCM* lcm, std::string vehicle, StepFunction step);
+  ~LockstepClient();
+  LockstepClient(const LockstepClient&) = delete;
+  LockstepClient& operator=(const LockstepClient&) = delete;
+
+  /// The channels this client listens to (a follower hears nothing else).
+  std::vector<std::string> SubscribedChannels() const;
+
+  /// Publishes the hello (<V>_CMD with tick -1).
+  void SendHello();
+
+  /// Blocking loop for a controller process: says hello every 0.2 s until the first tick,
+  /// then serves ticks until the end flag. Returns 0 after the end tick, 4 when no tick has
+  /// arrived for `idle_timeout_s` of wall time (the plant is gone).
+  int Run(double idle_timeout_s);
+
+  bool finished() const { return finished_; }
+  int64_t last_tick() const { return last_tick_; }
+  int steps() const { return steps_; }
+  int republished_commands() const { return republished_; }
+
+  /// Test hook: return true to drop (not publish) the command for `tick`, `attempt` 0 first.
+  std::function<bool(int64_t tick, int attempt)> drop_command_filter;
+  /// Test hook: once false, the client stops answering (a silent controller).
+  std::function<bool(int64_t tick)> answer_filter;
+
+ private:
+  void OnTick(const lcm::ReceiveBuffer*, const std::string&, const tick_t* msg);
+  void OnNav(const lcm::ReceiveBuffer*, const std::string&, const nav_t* msg);
+  void OnFt(const lcm::ReceiveBuffer*, const std::string&, const wrench_t* msg);
+  void OnJoints(const lcm::ReceiveBuffer*, const std::string&, const joint_state_t* msg);
+  void Publish(int64_t tick, int attempt);
+
+  lcm::LCM* lcm_;
+  std::string vehicle_;
+  std::string cmd_channel_;
+  StepFunction step_;
+  std::vector<lcm::Subscription*> subs_;
+  std::vector<std::string> channels_;
+  SensorSnapshot sensors_;
+  actuator_cmd_t last_cmd_{};
+  int64_t last_tick_ = -1;
+  int last_attempt_ = 0;
+  int steps_ = 0;
+  int republished_ = 0;
+  bool got_tick_ = false;
+  bool finished_ = false;
+  std::chrono::steady_clock::time_point last_tick_wall_{};
+};
+
+}  // namespace uvms::bus

@@ -1,0 +1,216 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+#include "uvms/bus/channels.h"
+#include "uvms/bus/lockstep.h"
+
+namespace uvms::bus {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// handleTimeout takes whole milliseconds; wait at least 1 ms so the loop never spins.
+int ToWaitMs(double seconds) {
+  return std::max(1, static_cast<int>(std::ceil(seconds * 1e3)));
+}
+
+}  // namespace
+
+LockstepServer::LockstepServer(lcm::LCM* lcm, LockstepServerConfig config)
+    : lcm_(lcm), config_(std::move(config)) {
+  if (lcm_ == nullptr) throw std::invalid_argument("LockstepServer: lcm is null");
+  if (!(config_.dt > 0.0)) {
+    throw std::invalid_argument("LockstepServer: dt must be > 0 s, got " +
+                                std::to_string(config_.dt));
+  }
+  for (const auto& v : config_.vehicles) {
+    if (!IsValidVehicleName(v)) {
+      throw std::invalid_argument("LockstepServer: vehicle name '" + v +
+                                  "' is not a valid channel prefix ([A-Za-z][A-Za-z0-9_]*)");
+    }
+    if (hello_.count(v) != 0) {
+      throw std::invalid_argument("LockstepServer: vehicle name '" + v + "' appears twice");
+    }
+    hello_[v] = false;
+    const std::string channel = CmdChannel(v);
+    vehicle_of_channel_[channel] = v;
+    subs_.push_back(lcm_->subscribe(channel, &LockstepServer::OnCommand, this));
+  }
+}
+
+LockstepServer::~LockstepServer() {
+  for (auto* s : subs_) lcm_->unsubscribe(s);
+}
+
+void LockstepServer::OnCommand(const lcm::ReceiveBuffer*, const std::string& channel,
+                               const actuator_cmd_t* msg) {
+  const auto it = vehicle_of_channel_.find(channel);
+  if (it == vehicle_of_channel_.end()) return;
+  const std::string& v = it->second;
+  if (msg->tick < 0) {
+    hello_[v] = true;
+    return;
+  }
+  if (config_.lockstep) {
+    if (msg->tick == awaited_tick_) {
+      newest_[v] = *msg;
+    } else {
+      ++stale_commands_;
+    }
+  } else {
+    const auto n = newest_.find(v);
+    if (n == newest_.end() || msg->tick >= n->second.tick) newest_[v] = *msg;
+  }
+}
+
+std::vector<std::string> LockstepServer::WaitForHellos() {
+  const auto t0 = Clock::now();
+  auto missing = [this] {
+    std::vector<std::string> m;
+    for (const auto& [v, ok] : hello_) {
+      if (!ok) m.push_back(v);
+    }
+    return m;
+  };
+  while (!missing().empty() && SecondsSince(t0) < config_.hello_timeout_s) {
+    lcm_->handleTimeout(20);
+  }
+  std::vector<std::string> m = missing();
+  for (const auto& v : m) {
+    PublishEvent(0, event_t::SEVERITY_FATAL, "NO_HELLO", v,
+                 "controller of " + v + " did not say hello (" + CmdChannel(v) +
+                     " with tick -1) within " + std::to_string(config_.hello_timeout_s) +
+                     " s: start uvms_ctrl --vehicle " + v + " on the same LCM URL");
+  }
+  return m;
+}
+
+void LockstepServer::PublishTick(int64_t k, int64_t utime, bool end, int attempt) {
+  if (drop_tick_filter && drop_tick_filter(k, attempt)) return;
+  tick_t tick{};
+  tick.utime = utime;
+  tick.tick = k;
+  tick.dt = config_.dt;
+  tick.end = end;
+  tick.attempt = attempt;
+  tick.lockstep = config_.lockstep;
+  lcm_->publish(kTickChannel, &tick);
+}
+
+void LockstepServer::Pump(double seconds) {
+  const auto t0 = Clock::now();
+  double left = seconds;
+  while (left > 0.0) {
+    lcm_->handleTimeout(ToWaitMs(left));
+    left = seconds - SecondsSince(t0);
+  }
+}
+
+TickResult LockstepServer::RunTick(int64_t k, int64_t utime, bool end,
+                                   const std::function<void()>& publish_sensors) {
+  TickResult result;
+  awaited_tick_ = k;
+  if (config_.lockstep) {
+    for (auto it = newest_.begin(); it != newest_.end();) {
+      it = it->second.tick == k ? std::next(it) : newest_.erase(it);
+    }
+  }
+  if (publish_sensors) publish_sensors();
+  PublishTick(k, utime, end, 0);
+  if (end) {
+    // Nothing answers the end tick; repeat it so that one lost datagram does not strand a
+    // controller.
+    for (int attempt = 1; attempt <= 2; ++attempt) {
+      lcm_->handleTimeout(10);
+      PublishTick(k, utime, end, attempt);
+    }
+    return result;
+  }
+
+  if (!config_.lockstep) {
+    while (lcm_->handleTimeout(0) > 0) {
+    }
+    for (const auto& v : config_.vehicles) {
+      const auto it = newest_.find(v);
+      if (it == newest_.end()) {
+        result.missing.push_back(v);
+      } else {
+        result.commands[v] = it->second;
+        result.command_age_s[v] = static_cast<double>(utime - it->second.utime) * 1e-6;
+      }
+    }
+    return result;
+  }
+
+  const auto first_pub = Clock::now();
+  auto last_pub = first_pub;
+  for (;;) {
+    std::vector<std::string> pending;
+    for (const auto& v : config_.vehicles) {
+      if (std::find(lost_.begin(), lost_.end(), v) != lost_.end()) continue;
+      if (newest_.count(v) == 0) pending.push_back(v);
+    }
+    if (pending.empty()) break;
+
+    const double since_first = SecondsSince(first_pub);
+    if (since_first >= config_.lost_limit_s) {
+      for (const auto& v : pending) {
+        lost_.push_back(v);
+        PublishEvent(utime, event_t::SEVERITY_ERROR, "VEHICLE_LOST", v,
+                     "controller of " + v + " did not answer tick " + std::to_string(k) +
+                         " within " + std::to_string(config_.lost_limit_s) + " s (" +
+                         std::to_string(result.republications) + " re-publications); " +
+                         (config_.lost_policy == LostPolicy::kAbort
+                              ? "aborting the run"
+                              : "failsafe: its actuators are zeroed from now on"));
+      }
+      if (config_.lost_policy == LostPolicy::kAbort) {
+        result.status = TickResult::Status::kLost;
+        result.missing = pending;
+        break;
+      }
+      continue;
+    }
+    const double to_retransmit = config_.retransmit_timeout_s - SecondsSince(last_pub);
+    if (to_retransmit <= 0.0) {
+      ++result.republications;
+      if (publish_sensors) publish_sensors();
+      PublishTick(k, utime, end, result.republications);
+      last_pub = Clock::now();
+      continue;
+    }
+    lcm_->handleTimeout(
+        ToWaitMs(std::min(to_retransmit, config_.lost_limit_s - since_first)));
+  }
+  for (const auto& v : config_.vehicles) {
+    const auto it = newest_.find(v);
+    if (it != newest_.end()) {
+      result.commands[v] = it->second;
+      result.command_age_s[v] = 0.0;
+    } else if (result.status == TickResult::Status::kOk) {
+      result.missing.push_back(v);  // lost earlier under the failsafe policy
+    }
+  }
+  return result;
+}
+
+void LockstepServer::PublishEvent(int64_t utime, int8_t severity, const std::string& code,
+                                  const std::string& vehicle, const std::string& text) {
+  event_t ev{};
+  ev.utime = utime;
+  ev.severity = severity;
+  ev.source = config_.source;
+  ev.code = code;
+  ev.vehicle = vehicle;
+  ev.text = text;
+  lcm_->publish(kEventChannel, &ev);
+}
+
+}  // namespace uvms::bus

@@ -1,0 +1,51 @@
+# The bus types (package uvms), generated at build time into the build tree, never into the
+# source tree: C++ headers (target uvms_lcmtypes) and a jar for lcm-spy (uvms_types.jar).
+file(GLOB UVMS_LCM_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
+set(UVMS_LCM_FILES ${UVMS_LCM_FILES} PARENT_SCOPE)
+
+set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/include)
+set(hpp_files)
+set(java_files)
+foreach(lcm_file ${UVMS_LCM_FILES})
+  get_filename_component(type_name ${lcm_file} NAME_WE)
+  list(APPEND hpp_files ${gen_dir}/uvms/${type_name}.hpp)
+  list(APPEND java_files ${CMAKE_CURRENT_BINARY_DIR}/java/uvms/${type_name}.java)
+endforeach()
+
+add_custom_command(
+  OUTPUT ${hpp_files}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
+  COMMAND ${LCM_GEN} --cpp --cpp-std c++11 --cpp-hpath ${gen_dir} ${UVMS_LCM_FILES}
+  DEPENDS ${UVMS_LCM_FILES}
+  COMMENT "lcm-gen: C++ headers for package uvms"
+  VERBATIM)
+add_custom_target(uvms_lcmtypes_gen DEPENDS ${hpp_files})
+
+add_library(uvms_lcmtypes INTERFACE)
+add_dependencies(uvms_lcmtypes uvms_lcmtypes_gen)
+target_include_directories(uvms_lcmtypes SYSTEM INTERFACE ${gen_dir})
+target_link_libraries(uvms_lcmtypes INTERFACE PkgConfig::LCM)
+# GCC 12 at -O3 reports a false -Warray-bounds inside LCM 1.3.1's inlined
+# __int64_t_encode_array (lcm_coretypes.h) for generated types; silence only that family.
+target_compile_options(uvms_lcmtypes INTERFACE -Wno-array-bounds -Wno-stringop-overflow)
+
+# Java classes and the jar that lets lcm-spy decode our messages (tools/lcm_spy.sh).
+if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)
+  set(UVMS_TYPES_JAR ${CMAKE_CURRENT_BINARY_DIR}/uvms_types.jar)
+  add_custom_command(
+    OUTPUT ${UVMS_TYPES_JAR}
+    COMMAND ${CMAKE_COMMAND} -E remove_directory ${CMAKE_CURRENT_BINARY_DIR}/java
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/java
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/classes
+    COMMAND ${LCM_GEN} --java --jpath ${CMAKE_CURRENT_BINARY_DIR}/java ${UVMS_LCM_FILES}
+    COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -source 8 -target 8 -Xlint:-options
+            -cp ${LCM_JAR} -d ${CMAKE_CURRENT_BINARY_DIR}/classes ${java_files}
+    COMMAND ${Java_JAR_EXECUTABLE} cf ${UVMS_TYPES_JAR} -C ${CMAKE_CURRENT_BINARY_DIR}/classes .
+    DEPENDS ${UVMS_LCM_FILES}
+    COMMENT "lcm-gen + javac: uvms_types.jar for lcm-spy"
+    VERBATIM)
+  add_custom_target(uvms_types_jar ALL DEPENDS ${UVMS_TYPES_JAR})
+else()
+  message(WARNING "javac, jar or /usr/share/java/lcm.jar not found: uvms_types.jar (lcm-spy) "
+                  "will not be built. Run scripts/install_deps.sh.")
+endif()

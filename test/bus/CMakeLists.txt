@@ -1,0 +1,28 @@
+include(GoogleTest)
+foreach(t test_lockstep test_lcm_open)
+  add_executable(${t} ${t}.cc)
+  target_link_libraries(${t} PRIVATE uvms_bus GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${t} TEST_PREFIX "bus." PROPERTIES LABELS bus TIMEOUT 60)
+endforeach()
+
+# docs/ICD.md and the .lcm files must agree (field names, types, dimensions, comments).
+add_test(NAME bus.icd_matches_lcmtypes
+         COMMAND ${UVMS_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/icd.py --check
+                 --icd ${PROJECT_SOURCE_DIR}/docs/ICD.md ${UVMS_LCM_FILES})
+set_tests_properties(bus.icd_matches_lcmtypes PROPERTIES LABELS bus)
+# The checker must be able to fail: a deliberately altered copy of ICD.md must be refused.
+add_test(NAME bus.icd_check_detects_drift
+         COMMAND ${UVMS_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/icd.py --self-test
+                 --icd ${PROJECT_SOURCE_DIR}/docs/ICD.md ${UVMS_LCM_FILES})
+set_tests_properties(bus.icd_check_detects_drift PROPERTIES LABELS bus)
+
+# lcm-gen accepts every .lcm file on its own (C, C++, Java, Python back ends).
+add_test(NAME bus.lcm_gen_accepts_every_type
+         COMMAND ${CMAKE_COMMAND} -DLCM_GEN=${LCM_GEN} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/lcmgen_check
+                 "-DFILES=${UVMS_LCM_FILES}" -P ${CMAKE_CURRENT_SOURCE_DIR}/lcm_gen_check.cmake)
+set_tests_properties(bus.lcm_gen_accepts_every_type PROPERTIES LABELS bus)
+
+# tools/lcm_spy.sh finds java, lcm.jar and the project's types jar.
+add_test(NAME bus.lcm_spy_finds_jar
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/lcm_spy.sh --check --build-dir ${PROJECT_BINARY_DIR})
+set_tests_properties(bus.lcm_spy_finds_jar PROPERTIES LABELS bus)

@@ -1,0 +1,333 @@
+// The lockstep protocol over memq:// in one process and over UDP multicast between two
+// processes on loopback: every tick reaches the step function exactly once and in order; with
+// the first publication of some ticks (and commands) dropped on purpose the run completes
+// identically; a silent controller is declared lost within the limit, with a SIM_EVENT.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "uvms/bus/channels.h"
+#include "uvms/bus/lcm_open.h"
+#include "uvms/bus/lockstep.h"
+
+namespace uvms::bus {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr int64_t kDtUs = 100000;  // 0.1 s control period
+
+// Sensors due at tick k: a nav message whose x position encodes k and the vehicle index.
+void PublishSensors(lcm::LCM* lcm, const std::vector<std::string>& vehicles, int64_t k) {
+  for (size_t i = 0; i < vehicles.size(); ++i) {
+    nav_t nav{};
+    nav.utime = k * kDtUs;
+    nav.position[0] = static_cast<double>(k) + 0.25 * static_cast<double>(i);
+    lcm->publish(NavChannel(vehicles[i]), &nav);
+  }
+}
+
+// A deterministic "control law": thrust[0] = k, thrust[1] = newest nav x, thrust[2] = number of
+// steps taken so far (tests the exactly-once and in-order properties from the command alone).
+struct Recorder {
+  std::vector<int64_t> ticks;
+  actuator_cmd_t Step(const tick_t& tick, const SensorSnapshot& s) {
+    ticks.push_back(tick.tick);
+    actuator_cmd_t cmd{};
+    cmd.num_thrusters = 3;
+    cmd.thrust = {static_cast<double>(tick.tick), s.nav ? s.nav->position[0] : -1.0,
+                  static_cast<double>(ticks.size())};
+    cmd.num_joints = 0;
+    return cmd;
+  }
+};
+
+struct EventLog {
+  std::vector<event_t> events;
+  void Handle(const lcm::ReceiveBuffer*, const std::string&, const event_t* e) {
+    events.push_back(*e);
+  }
+};
+
+using Run = std::vector<std::vector<double>>;  // per tick, per vehicle: thrust values
+
+struct MemqRun {
+  Run commands;
+  std::vector<std::vector<int64_t>> stepped;  // per vehicle: ticks seen by the step function
+  int republications = 0;
+  int client_republished = 0;
+};
+
+MemqRun RunMemq(int ticks, const std::set<int64_t>& drop_ticks,
+                const std::set<int64_t>& drop_cmds_of_b) {
+  lcm::LCM lcm("memq://");
+  EXPECT_TRUE(lcm.good());
+  const std::vector<std::string> vehicles = {"UVMS0", "UVMS1"};
+  LockstepServerConfig cfg;
+  cfg.vehicles = vehicles;
+  cfg.retransmit_timeout_s = 0.02;
+  cfg.lost_limit_s = 2.0;
+  LockstepServer server(&lcm, cfg);
+  server.drop_tick_filter = [&](int64_t k, int attempt) {
+    return attempt == 0 && drop_ticks.count(k) != 0;
+  };
+  std::vector<Recorder> rec(2);
+  LockstepClient a(&lcm, "UVMS0", [&](const tick_t& t, const SensorSnapshot& s) {
+    return rec[0].Step(t, s);
+  });
+  LockstepClient b(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+    return rec[1].Step(t, s);
+  });
+  b.drop_command_filter = [&](int64_t k, int attempt) {
+    return attempt == 0 && drop_cmds_of_b.count(k) != 0;
+  };
+  a.SendHello();
+  b.SendHello();
+  EXPECT_TRUE(server.WaitForHellos().empty());
+  MemqRun out;
+  for (int64_t k = 0; k < ticks; ++k) {
+    const TickResult r =
+        server.RunTick(k, k * kDtUs, false, [&] { PublishSensors(&lcm, vehicles, k); });
+    EXPECT_EQ(r.status, TickResult::Status::kOk) << "tick " << k;
+    out.republications += r.republications;
+    std::vector<double> row;
+    for (const auto& v : vehicles) {
+      const auto& c = r.commands.at(v);
+      EXPECT_EQ(c.tick, k);
+      EXPECT_EQ(c.utime, k * kDtUs);
+      row.insert(row.end(), c.thrust.begin(), c.thrust.end());
+    }
+    out.commands.push_back(row);
+  }
+  server.RunTick(ticks, ticks * kDtUs, true, nullptr);
+  lcm.handleTimeout(10);
+  EXPECT_TRUE(a.finished());
+  EXPECT_TRUE(b.finished());
+  out.stepped = {rec[0].ticks, rec[1].ticks};
+  out.client_republished = b.republished_commands();
+  return out;
+}
+
+void ExpectEveryTickOnceInOrder(const std::vector<int64_t>& stepped, int ticks) {
+  ASSERT_EQ(static_cast<int>(stepped.size()), ticks);
+  for (int k = 0; k < ticks; ++k) EXPECT_EQ(stepped[k], k) << "step call " << k;
+}
+
+TEST(LockstepMemq, EveryTickReachesTheStepFunctionOnceInOrder) {
+  const int ticks = 60;
+  const MemqRun run = RunMemq(ticks, {}, {});
+  for (const auto& s : run.stepped) ExpectEveryTickOnceInOrder(s, ticks);
+  EXPECT_EQ(run.republications, 0);
+  for (int k = 0; k < ticks; ++k) {
+    // Vehicle 0: [k, nav x = k, steps = k+1]; vehicle 1: [k, k + 0.25, k+1].
+    EXPECT_EQ(run.commands[k][0], k);
+    EXPECT_EQ(run.commands[k][1], k);  // the sensors of tick k arrived before tick k
+    EXPECT_EQ(run.commands[k][2], k + 1);
+    EXPECT_EQ(run.commands[k][4], k + 0.25);
+  }
+}
+
+TEST(LockstepMemq, DroppedTicksAndCommandsCompleteIdentically) {
+  const int ticks = 60;
+  const MemqRun clean = RunMemq(ticks, {}, {});
+  const MemqRun lossy = RunMemq(ticks, {0, 3, 7, 20, 59}, {5, 11, 20});
+  EXPECT_EQ(lossy.commands, clean.commands);
+  for (const auto& s : lossy.stepped) ExpectEveryTickOnceInOrder(s, ticks);
+  // 5 dropped ticks + 3 dropped commands, each costing exactly one re-publication.
+  EXPECT_EQ(lossy.republications, 8);
+  // Vehicle 1 answered the re-published ticks 5 and 11 (and 20) with its cached command.
+  EXPECT_GE(lossy.client_republished, 3);
+}
+
+TEST(LockstepMemq, SilentControllerIsDeclaredLostWithinTheLimit) {
+  for (LostPolicy policy : {LostPolicy::kAbort, LostPolicy::kFailsafe}) {
+    lcm::LCM lcm("memq://");
+    EventLog log;
+    lcm.subscribe(kEventChannel, &EventLog::Handle, &log);
+    LockstepServerConfig cfg;
+    cfg.vehicles = {"UVMS0", "UVMS1"};
+    cfg.retransmit_timeout_s = 0.02;
+    cfg.lost_limit_s = 0.3;
+    cfg.lost_policy = policy;
+    LockstepServer server(&lcm, cfg);
+    Recorder ra, rb;
+    LockstepClient a(&lcm, "UVMS0", [&](const tick_t& t, const SensorSnapshot& s) {
+      return ra.Step(t, s);
+    });
+    LockstepClient b(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+      return rb.Step(t, s);
+    });
+    b.answer_filter = [](int64_t k) { return k < 5; };  // silent from tick 5 on
+    a.SendHello();
+    b.SendHello();
+    ASSERT_TRUE(server.WaitForHellos().empty());
+    for (int64_t k = 0; k < 10; ++k) {
+      const auto t0 = Clock::now();
+      const TickResult r = server.RunTick(k, k * kDtUs, false, nullptr);
+      const double took = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (k < 5) {
+        ASSERT_EQ(r.status, TickResult::Status::kOk);
+        EXPECT_LT(took, 0.1);
+        continue;
+      }
+      if (k == 5) {
+        EXPECT_GE(took, 0.3);
+        EXPECT_LT(took, 0.3 + 0.2) << "lost detection overshoots the limit";
+        ASSERT_EQ(r.missing, std::vector<std::string>{"UVMS1"});
+      }
+      if (policy == LostPolicy::kAbort) {
+        EXPECT_EQ(r.status, TickResult::Status::kLost);
+        break;
+      }
+      // Failsafe: the run goes on without waiting for the lost vehicle.
+      EXPECT_EQ(r.status, TickResult::Status::kOk);
+      EXPECT_EQ(r.commands.count("UVMS0"), 1u);
+      EXPECT_EQ(r.missing, std::vector<std::string>{"UVMS1"});
+      if (k > 5) {
+        EXPECT_LT(took, 0.1);
+      }
+    }
+    lcm.handleTimeout(5);
+    ASSERT_EQ(log.events.size(), 1u);
+    EXPECT_EQ(log.events[0].code, "VEHICLE_LOST");
+    EXPECT_EQ(log.events[0].vehicle, "UVMS1");
+    EXPECT_EQ(log.events[0].severity, event_t::SEVERITY_ERROR);
+    EXPECT_EQ(log.events[0].utime, 5 * kDtUs);
+    EXPECT_EQ(ra.ticks.size(), policy == LostPolicy::kAbort ? 6u : 10u);
+  }
+}
+
+// ---- two processes over UDP multicast on loopback -----------------------------------------
+
+// Child process: one controller; exits with Run()'s code, or 10 + the number of ordering
+// violations seen by its step function.
+[[noreturn]] void ChildController(const std::string& url, const std::string& vehicle,
+                                  int silent_from, const std::set<int64_t>& drop_cmds) {
+  auto lcm = OpenLcm(url);
+  int64_t expected = 0;
+  int violations = 0;
+  int count = 0;
+  LockstepClient client(lcm.get(), vehicle, [&](const tick_t& t, const SensorSnapshot& s) {
+    if (t.tick != expected) ++violations;
+    expected = t.tick + 1;
+    ++count;
+    actuator_cmd_t cmd{};
+    cmd.num_thrusters = 3;
+    cmd.thrust = {static_cast<double>(t.tick), s.nav ? s.nav->position[0] : -1.0,
+                  static_cast<double>(count)};
+    return cmd;
+  });
+  if (silent_from >= 0) client.answer_filter = [=](int64_t k) { return k < silent_from; };
+  client.drop_command_filter = [&](int64_t k, int attempt) {
+    return attempt == 0 && drop_cmds.count(k) != 0;
+  };
+  const int rc = client.Run(10.0);
+  ::_exit(rc != 0 ? rc : (violations > 0 ? 10 + violations : 0));
+}
+
+int WaitChild(pid_t pid) {
+  int status = 0;
+  for (int i = 0; i < 200; ++i) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    ::usleep(50000);
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  return -1;
+}
+
+TEST(LockstepUdp, TwoProcessesWithDropsCompleteInOrder) {
+  const std::string url = "udpm://239.255.76.67:17701?ttl=0";
+  const int ticks = 100;
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) ChildController(url, "UVMS1", -1, {4, 50});
+
+  auto lcm = OpenLcm(url);
+  LockstepServerConfig cfg;
+  cfg.vehicles = {"UVMS1"};
+  cfg.retransmit_timeout_s = 0.03;
+  cfg.lost_limit_s = 5.0;
+  cfg.hello_timeout_s = 10.0;
+  LockstepServer server(lcm.get(), cfg);
+  const std::set<int64_t> drops = {0, 9, 10, 33, 99};
+  server.drop_tick_filter = [&](int64_t k, int attempt) {
+    return attempt == 0 && drops.count(k) != 0;
+  };
+  ASSERT_TRUE(server.WaitForHellos().empty());
+  int republications = 0;
+  for (int64_t k = 0; k < ticks; ++k) {
+    const TickResult r =
+        server.RunTick(k, k * kDtUs, false, [&] { PublishSensors(lcm.get(), {"UVMS1"}, k); });
+    ASSERT_EQ(r.status, TickResult::Status::kOk) << "tick " << k;
+    republications += r.republications;
+    const auto& c = r.commands.at("UVMS1");
+    ASSERT_EQ(c.tick, k);
+    ASSERT_EQ(c.num_thrusters, 3);
+    EXPECT_EQ(c.thrust[0], k);
+    EXPECT_EQ(c.thrust[1], k);      // sensors of tick k were seen at tick k
+    EXPECT_EQ(c.thrust[2], k + 1);  // exactly one step per tick so far
+  }
+  EXPECT_GE(republications, 7);  // 5 dropped ticks + 2 dropped commands
+  server.RunTick(ticks, ticks * kDtUs, true, nullptr);
+  EXPECT_EQ(WaitChild(pid), 0) << "controller exit code (10+n: n ordering violations)";
+}
+
+TEST(LockstepUdp, SilentControllerProcessIsDeclaredLost) {
+  const std::string url = "udpm://239.255.76.67:17702?ttl=0";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) ChildController(url, "UVMS3", 10, {});
+
+  auto lcm = OpenLcm(url);
+  EventLog log;
+  lcm->subscribe(kEventChannel, &EventLog::Handle, &log);
+  LockstepServerConfig cfg;
+  cfg.vehicles = {"UVMS3"};
+  cfg.retransmit_timeout_s = 0.05;
+  cfg.lost_limit_s = 0.5;
+  LockstepServer server(lcm.get(), cfg);
+  ASSERT_TRUE(server.WaitForHellos().empty());
+  int64_t lost_at = -1;
+  double took = 0.0;
+  for (int64_t k = 0; k < 20 && lost_at < 0; ++k) {
+    const auto t0 = Clock::now();
+    const TickResult r = server.RunTick(k, k * kDtUs, false, nullptr);
+    took = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (r.status == TickResult::Status::kLost) lost_at = k;
+  }
+  EXPECT_EQ(lost_at, 10);
+  EXPECT_GE(took, 0.5);
+  EXPECT_LT(took, 0.5 + 0.3);
+  lcm->handleTimeout(100);
+  ASSERT_FALSE(log.events.empty());
+  EXPECT_EQ(log.events.back().code, "VEHICLE_LOST");
+  EXPECT_EQ(log.events.back().vehicle, "UVMS3");
+  server.RunTick(lost_at + 1, (lost_at + 1) * kDtUs, true, nullptr);
+  EXPECT_EQ(WaitChild(pid), 0) << "a silent controller still exits 0 on the end tick";
+}
+
+TEST(LockstepClientApi, SubscribesOnlyToTickAndItsOwnChannels) {
+  lcm::LCM lcm("memq://");
+  LockstepClient c(&lcm, "UVMS2", [](const tick_t&, const SensorSnapshot&) {
+    return actuator_cmd_t{};
+  });
+  EXPECT_EQ(c.SubscribedChannels(),
+            (std::vector<std::string>{"SIM_TICK", "UVMS2_NAV", "UVMS2_FT", "UVMS2_JOINTS"}));
+  EXPECT_THROW(LockstepClient(&lcm, "2bad", [](const tick_t&, const SensorSnapshot&) {
+                 return actuator_cmd_t{};
+               }),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace uvms::bus
