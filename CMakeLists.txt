@@ -28,6 +28,14 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
 find_program(LCM_GEN lcm-gen REQUIRED)
+find_package(yaml-cpp REQUIRED)
+# Bullet in double precision (Debian's bullet-float64.pc defines BT_USE_DOUBLE_PRECISION);
+# uvms_bullet adds the define explicitly to every target that sees Bullet.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+add_library(uvms_bullet INTERFACE)
+target_link_libraries(uvms_bullet INTERFACE PkgConfig::BULLET)
+target_compile_definitions(uvms_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
+find_package(octomap REQUIRED)
 find_package(Java COMPONENTS Development)
 find_file(LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)
 # Debian's python3 (with python3-matplotlib, python3-yaml) for docs checks and plots.
@@ -39,6 +47,7 @@ enable_testing()
 add_subdirectory(lcmtypes)      # uvms_lcmtypes (C++ headers), uvms_types.jar
 add_subdirectory(common)        # uvms_common: Eigen-only math and kinematics
 add_subdirectory(common/bus)    # uvms_bus: message conversion, lockstep protocol, URL checks
+add_subdirectory(common/config) # uvms_config: YAML scenarios with includes and precise errors
 foreach(dir plant_sim vehicle_ctrl tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

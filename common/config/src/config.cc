@@ -1,0 +1,391 @@
+#include "uvms/config/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace uvms::config {
+
+struct Value {
+  enum class Type { kNull, kScalar, kMap, kSequence };
+  Type type = Type::kNull;
+  std::string scalar;
+  std::vector<std::pair<std::string, std::shared_ptr<Value>>> map;  // in file order
+  std::vector<std::shared_ptr<Value>> seq;
+  std::string file;
+  int line = 0;
+
+  std::shared_ptr<Value> Find(const std::string& key) const {
+    for (const auto& [k, v] : map) {
+      if (k == key) return v;
+    }
+    return nullptr;
+  }
+};
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Where(const std::string& file, int line) {
+  return line > 0 ? file + ":" + std::to_string(line) : file;
+}
+
+std::shared_ptr<Value> Convert(const YAML::Node& n, const std::string& file) {
+  auto v = std::make_shared<Value>();
+  v->file = file;
+  v->line = n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar:
+      v->type = Value::Type::kScalar;
+      v->scalar = n.Scalar();
+      break;
+    case YAML::NodeType::Sequence:
+      v->type = Value::Type::kSequence;
+      for (const auto& e : n) v->seq.push_back(Convert(e, file));
+      break;
+    case YAML::NodeType::Map:
+      v->type = Value::Type::kMap;
+      for (const auto& kv : n) {
+        const std::string key = kv.first.as<std::string>();
+        if (v->Find(key)) {
+          throw ConfigError(Where(file, kv.first.Mark().line + 1) + ": key '" + key +
+                            "' appears twice in one map; keep one");
+        }
+        v->map.emplace_back(key, Convert(kv.second, file));
+      }
+      break;
+    default:
+      v->type = Value::Type::kNull;
+  }
+  return v;
+}
+
+// Deep merge: maps key by key, anything else replaced by `top`.
+std::shared_ptr<Value> Merge(const std::shared_ptr<Value>& base, const std::shared_ptr<Value>& top) {
+  if (!base) return top;
+  if (base->type != Value::Type::kMap || top->type != Value::Type::kMap) return top;
+  auto out = std::make_shared<Value>(*base);
+  out->file = top->file;
+  out->line = top->line;
+  for (const auto& [k, v] : top->map) {
+    bool found = false;
+    for (auto& [bk, bv] : out->map) {
+      if (bk == k) {
+        bv = Merge(bv, v);
+        found = true;
+        break;
+      }
+    }
+    if (!found) out->map.emplace_back(k, v);
+  }
+  return out;
+}
+
+std::shared_ptr<Value> ParseText(const std::string& text, const std::string& origin) {
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(Where(origin, e.mark.line + 1) + ": not valid YAML (column " +
+                      std::to_string(e.mark.column + 1) + "): " + e.msg +
+                      "; fix the syntax at that line");
+  }
+  if (!doc.IsDefined() || doc.IsNull()) {
+    throw ConfigError(origin + ": the file is empty; expected a YAML map of settings");
+  }
+  if (!doc.IsMap()) {
+    throw ConfigError(origin + ": expected a YAML map of settings at the top level");
+  }
+  return Convert(doc, origin);
+}
+
+std::shared_ptr<Value> LoadWithIncludes(const std::string& path, std::set<std::string>& stack) {
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(path, ec);
+  const std::string key = ec ? path : canonical.string();
+  if (stack.count(key) != 0) {
+    throw ConfigError(path + ": include cycle: this file includes itself (directly or not)");
+  }
+  if (!fs::exists(path)) {
+    throw ConfigError(path + ": no such file; give the path of a scenario YAML file "
+                      "(e.g. config/scenarios/paper_4uvms.yaml)");
+  }
+  if (fs::is_directory(path)) {
+    throw ConfigError(path + ": is a directory; expected a YAML file");
+  }
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot be read (permissions?)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  auto top = ParseText(ss.str(), path);
+
+  std::shared_ptr<Value> merged;
+  if (auto inc = top->Find("include")) {
+    stack.insert(key);
+    std::vector<std::shared_ptr<Value>> items;
+    if (inc->type == Value::Type::kScalar) {
+      items.push_back(inc);
+    } else if (inc->type == Value::Type::kSequence) {
+      items = inc->seq;
+    } else {
+      throw ConfigError(Where(path, inc->line) +
+                        ": key 'include': expected a file name or a list of file names");
+    }
+    for (const auto& item : items) {
+      if (item->type != Value::Type::kScalar) {
+        throw ConfigError(Where(path, item->line) + ": key 'include': expected a file name");
+      }
+      const fs::path inc_path = fs::path(path).parent_path() / item->scalar;
+      try {
+        merged = Merge(merged, LoadWithIncludes(inc_path.string(), stack));
+      } catch (const ConfigError& e) {
+        throw ConfigError(std::string(e.what()) + " (included from " + Where(path, item->line) +
+                          ")");
+      }
+    }
+    stack.erase(key);
+    auto& m = top->map;
+    for (auto it = m.begin(); it != m.end(); ++it) {
+      if (it->first == "include") {
+        m.erase(it);
+        break;
+      }
+    }
+  }
+  return Merge(merged, top);
+}
+
+bool ParseDouble(const std::string& s, double* out) {
+  if (s.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  const double d = std::strtod(s.c_str(), &end);
+  if (errno != 0 || end == s.c_str() || *end != '\0') {
+    if (s == ".inf" || s == "+.inf") { *out = INFINITY; return true; }
+    if (s == "-.inf") { *out = -INFINITY; return true; }
+    return false;
+  }
+  *out = d;
+  return true;
+}
+
+void EmitYaml(const Value& v, YAML::Emitter& out) {
+  switch (v.type) {
+    case Value::Type::kScalar: out << v.scalar; break;
+    case Value::Type::kNull: out << YAML::Null; break;
+    case Value::Type::kSequence: {
+      bool flow = true;
+      for (const auto& e : v.seq) flow = flow && e->type == Value::Type::kScalar;
+      if (flow) out << YAML::Flow;
+      out << YAML::BeginSeq;
+      for (const auto& e : v.seq) EmitYaml(*e, out);
+      out << YAML::EndSeq;
+      break;
+    }
+    case Value::Type::kMap:
+      out << YAML::BeginMap;
+      for (const auto& [k, e] : v.map) {
+        out << YAML::Key << k << YAML::Value;
+        EmitYaml(*e, out);
+      }
+      out << YAML::EndMap;
+      break;
+  }
+}
+
+}  // namespace
+
+Node::Node(std::shared_ptr<const Value> v, std::string path, std::shared_ptr<const Value> root)
+    : value_(std::move(v)), path_(std::move(path)), root_(std::move(root)) {}
+
+Node Node::LoadFile(const std::string& path) {
+  std::set<std::string> stack;
+  auto root = LoadWithIncludes(path, stack);
+  return Node(root, "", root);
+}
+
+Node Node::LoadString(const std::string& yaml, const std::string& origin) {
+  auto root = ParseText(yaml, origin);
+  return Node(root, "", root);
+}
+
+bool Node::IsMap() const { return value_->type == Value::Type::kMap; }
+bool Node::IsSequence() const { return value_->type == Value::Type::kSequence; }
+bool Node::IsScalar() const { return value_->type == Value::Type::kScalar; }
+bool Node::IsNull() const { return value_->type == Value::Type::kNull; }
+std::string Node::file() const { return value_->file; }
+int Node::line() const { return value_->line; }
+
+bool Node::Has(const std::string& key) const {
+  const auto dot = key.find('.');
+  if (!IsMap()) return false;
+  auto child = value_->Find(key.substr(0, dot));
+  if (!child) return false;
+  if (dot == std::string::npos) return true;
+  return Node(child, "", root_).Has(key.substr(dot + 1));
+}
+
+Node Node::operator[](const std::string& key) const {
+  const auto dot = key.find('.');
+  const std::string head = key.substr(0, dot);
+  const std::string child_path = path_.empty() ? head : path_ + "." + head;
+  if (!IsMap()) Fail("a map with key '" + head + "'");
+  auto child = value_->Find(head);
+  if (!child) {
+    throw ConfigError(Where(value_->file, value_->line) + ": key '" + child_path +
+                      "' is missing; add it" +
+                      (path_.empty() ? std::string(" at the top level")
+                                     : " under '" + path_ + "'"));
+  }
+  Node n(child, child_path, root_);
+  return dot == std::string::npos ? n : n[key.substr(dot + 1)];
+}
+
+Node Node::operator[](size_t i) const {
+  if (!IsSequence()) Fail("a list");
+  if (i >= value_->seq.size()) {
+    Fail("a list with at least " + std::to_string(i + 1) + " elements");
+  }
+  return Node(value_->seq[i], path_ + "[" + std::to_string(i) + "]", root_);
+}
+
+size_t Node::size() const {
+  if (IsSequence()) return value_->seq.size();
+  if (IsMap()) return value_->map.size();
+  return 0;
+}
+
+std::vector<std::string> Node::Keys() const {
+  std::vector<std::string> k;
+  if (IsMap()) {
+    for (const auto& [key, v] : value_->map) k.push_back(key);
+  }
+  return k;
+}
+
+std::string Node::Describe() const {
+  switch (value_->type) {
+    case Value::Type::kScalar: return "'" + value_->scalar + "'";
+    case Value::Type::kNull: return "nothing (null)";
+    case Value::Type::kSequence: return "a list of " + std::to_string(value_->seq.size());
+    case Value::Type::kMap: return "a map";
+  }
+  return "?";
+}
+
+void Node::Fail(const std::string& expected) const {
+  throw ConfigError(Where(value_->file, value_->line) + ": key '" + path_ + "': expected " +
+                    expected + ", got " + Describe());
+}
+
+double Node::AsDouble() const {
+  double d = 0.0;
+  if (!IsScalar() || !ParseDouble(value_->scalar, &d) || std::isnan(d)) Fail("a number");
+  return d;
+}
+
+int64_t Node::AsInt() const {
+  if (!IsScalar()) Fail("an integer");
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(value_->scalar.c_str(), &end, 10);
+  if (errno != 0 || value_->scalar.empty() || *end != '\0') Fail("an integer");
+  return v;
+}
+
+bool Node::AsBool() const {
+  if (IsScalar()) {
+    const std::string& s = value_->scalar;
+    if (s == "true" || s == "True" || s == "yes" || s == "on") return true;
+    if (s == "false" || s == "False" || s == "no" || s == "off") return false;
+  }
+  Fail("true or false");
+}
+
+std::string Node::AsString() const {
+  if (!IsScalar()) Fail("a string");
+  return value_->scalar;
+}
+
+std::vector<double> Node::AsDoubles(int n) const {
+  if (!IsSequence()) Fail(n >= 0 ? "a list of " + std::to_string(n) + " numbers" : "a list of numbers");
+  if (n >= 0 && static_cast<int>(value_->seq.size()) != n) {
+    Fail("a list of " + std::to_string(n) + " numbers");
+  }
+  std::vector<double> out;
+  for (size_t i = 0; i < value_->seq.size(); ++i) out.push_back((*this)[i].AsDouble());
+  return out;
+}
+
+Eigen::Vector3d Node::AsVector3() const {
+  const auto v = AsDoubles(3);
+  for (size_t i = 0; i < 3; ++i) {
+    if (!std::isfinite(v[i])) (*this)[i].Fail("a finite number");
+  }
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+double Node::AsPositive(const std::string& what) const {
+  const double d = AsDouble();
+  if (!(d > 0.0) || !std::isfinite(d)) Fail("a finite number > 0" + (what.empty() ? "" : " " + what));
+  return d;
+}
+
+double Node::AsNonNegative(const std::string& what) const {
+  const double d = AsDouble();
+  if (!(d >= 0.0) || !std::isfinite(d)) Fail("a finite number >= 0" + (what.empty() ? "" : " " + what));
+  return d;
+}
+
+double Node::AsInRange(double lo, double hi, const std::string& what) const {
+  const double d = AsDouble();
+  if (!(d >= lo && d <= hi)) {
+    std::ostringstream os;
+    os << "a number in [" << lo << ", " << hi << "]" << (what.empty() ? "" : " " + what);
+    Fail(os.str());
+  }
+  return d;
+}
+
+double Node::GetDouble(const std::string& key, double fallback) const {
+  return Has(key) ? (*this)[key].AsDouble() : fallback;
+}
+int64_t Node::GetInt(const std::string& key, int64_t fallback) const {
+  return Has(key) ? (*this)[key].AsInt() : fallback;
+}
+bool Node::GetBool(const std::string& key, bool fallback) const {
+  return Has(key) ? (*this)[key].AsBool() : fallback;
+}
+std::string Node::GetString(const std::string& key, const std::string& fallback) const {
+  return Has(key) ? (*this)[key].AsString() : fallback;
+}
+
+void Node::CheckKeys(const std::vector<std::string>& allowed) const {
+  if (!IsMap()) Fail("a map");
+  for (const auto& [k, v] : value_->map) {
+    bool ok = false;
+    for (const auto& a : allowed) ok = ok || a == k;
+    if (!ok) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      const std::string full = path_.empty() ? k : path_ + "." + k;
+      throw ConfigError(Where(v->file, v->line) + ": key '" + full +
+                        "' is not known here; expected one of: " + list);
+    }
+  }
+}
+
+std::string Node::Dump() const {
+  YAML::Emitter out;
+  EmitYaml(*value_, out);
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace uvms::config

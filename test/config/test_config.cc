@@ -1,0 +1,107 @@
+// The config loader: includes merge deeply, and every error names the file, line and key.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "uvms/config/config.h"
+
+namespace uvms::config {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ConfigFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("uvms_config_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "params");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Write(const std::string& rel, const std::string& text) {
+    const fs::path p = dir_ / rel;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::string ErrorOf(const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+TEST_F(ConfigFiles, IncludesMergeDeeplyAndTheIncludingFileWins) {
+  Write("params/vehicle.yaml", "vehicle:\n  mass_kg: 13.5\n  volume_m3: 0.0134\n");
+  const std::string top = Write("scenario.yaml",
+                                "include: [params/vehicle.yaml]\nvehicle:\n  mass_kg: 14.0\n"
+                                "seed: 7\n");
+  const Node n = Node::LoadFile(top);
+  EXPECT_EQ(n["vehicle.mass_kg"].AsDouble(), 14.0);
+  EXPECT_EQ(n["vehicle.volume_m3"].AsDouble(), 0.0134);
+  EXPECT_EQ(n["seed"].AsInt(), 7);
+  EXPECT_FALSE(n.Has("include"));
+  // The included value remembers its own file and line.
+  EXPECT_NE(n["vehicle.volume_m3"].file().find("params/vehicle.yaml"), std::string::npos);
+  EXPECT_EQ(n["vehicle.volume_m3"].line(), 3);
+}
+
+TEST_F(ConfigFiles, MissingEmptyAndUnparsableFilesAreNamed) {
+  EXPECT_NE(ErrorOf([&] { Node::LoadFile((dir_ / "nope.yaml").string()); }).find("no such file"),
+            std::string::npos);
+  const std::string empty = Write("empty.yaml", "");
+  EXPECT_NE(ErrorOf([&] { Node::LoadFile(empty); }).find("empty.yaml: the file is empty"),
+            std::string::npos);
+  const std::string bad = Write("bad.yaml", "a: 1\nb: [1, 2\nc: 3\n");
+  const std::string e = ErrorOf([&] { Node::LoadFile(bad); });
+  EXPECT_NE(e.find("bad.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("not valid YAML"), std::string::npos) << e;
+  const std::string cyc = Write("cycle.yaml", "include: cycle.yaml\na: 1\n");
+  EXPECT_NE(ErrorOf([&] { Node::LoadFile(cyc); }).find("include cycle"), std::string::npos);
+  const std::string inc = Write("inc.yaml", "include: [missing.yaml]\n");
+  const std::string ei = ErrorOf([&] { Node::LoadFile(inc); });
+  EXPECT_NE(ei.find("missing.yaml: no such file"), std::string::npos) << ei;
+  EXPECT_NE(ei.find("included from"), std::string::npos) << ei;
+}
+
+TEST_F(ConfigFiles, WrongTypesAndMissingKeysNameFileLineAndKey) {
+  const std::string f = Write("s.yaml", "sim:\n  step_s: fast\n  mass: -2\nlist: [1, 2]\n");
+  const Node n = Node::LoadFile(f);
+  std::string e = ErrorOf([&] { n["sim.step_s"].AsDouble(); });
+  EXPECT_NE(e.find("s.yaml:2: key 'sim.step_s': expected a number, got 'fast'"), std::string::npos)
+      << e;
+  e = ErrorOf([&] { n["sim.mass"].AsPositive("[kg]"); });
+  EXPECT_NE(e.find("key 'sim.mass': expected a finite number > 0 [kg], got '-2'"),
+            std::string::npos)
+      << e;
+  e = ErrorOf([&] { n["sim.period"]; });
+  EXPECT_NE(e.find("key 'sim.period' is missing"), std::string::npos) << e;
+  e = ErrorOf([&] { n["list"].AsVector3(); });
+  EXPECT_NE(e.find("key 'list': expected a list of 3 numbers, got a list of 2"), std::string::npos)
+      << e;
+  e = ErrorOf([&] { n["sim"].CheckKeys({"step_s"}); });
+  EXPECT_NE(e.find("key 'sim.mass' is not known here; expected one of: step_s"),
+            std::string::npos)
+      << e;
+}
+
+TEST(ConfigString, DefaultsSequencesAndDump) {
+  const Node n = Node::LoadString("a: 1\nv: [{name: x}, {name: y}]\nflag: yes\n");
+  EXPECT_EQ(n.GetDouble("missing", 2.5), 2.5);
+  EXPECT_TRUE(n["flag"].AsBool());
+  ASSERT_EQ(n["v"].size(), 2u);
+  EXPECT_EQ(n["v"][1]["name"].AsString(), "y");
+  EXPECT_EQ(n["v"][1].path(), "v[1]");
+  const Node again = Node::LoadString(n.Dump());
+  EXPECT_EQ(again["v"][0]["name"].AsString(), "x");
+  EXPECT_EQ(again["a"].AsInt(), 1);
+}
+
+}  // namespace
+}  // namespace uvms::config
