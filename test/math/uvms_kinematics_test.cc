@@ -1,0 +1,249 @@
+#include "uvms/common/uvms_kinematics.h"
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "test_utilities/eigen_compare.h"
+#include "uvms/common/rotation.h"
+
+namespace uvms {
+namespace math {
+namespace {
+
+using test::CompareMatrices;
+using test::MatrixCompareType;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+constexpr int kSamples = 50;
+constexpr double kH = 1e-5;      // central differences, see euler_jacobian_test.cc
+constexpr double kFdTol = 1e-6;  // relative
+
+Eigen::Vector3d RandomVector(std::mt19937* gen, double scale) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  return Eigen::Vector3d(u(*gen), u(*gen), u(*gen));
+}
+
+Vector10d RandomConfiguration(std::mt19937* gen) {
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  std::uniform_real_distribution<double> pitch(-60 * kDeg, 60 * kDeg);
+  Vector10d q;
+  q << RandomVector(gen, 20.0), angle(*gen), pitch(*gen), angle(*gen), angle(*gen),
+      angle(*gen), angle(*gen), angle(*gen);
+  return q;
+}
+
+Vector10d RandomVelocity(std::mt19937* gen) {
+  Vector10d zeta;
+  zeta << RandomVector(gen, 1.0), RandomVector(gen, 1.0), RandomVector(gen, 1.0),
+      RandomVector(gen, 1.0)(0);
+  return zeta;
+}
+
+// An arbitrary arm (random DH, mount and tool frames) to exercise the general formulas.
+ArmParams RandomArm(std::mt19937* gen) {
+  std::uniform_real_distribution<double> len(-0.3, 0.3);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  ArmParams p;
+  for (DhRow& r : p.dh) r = DhRow{len(*gen), angle(*gen), len(*gen), angle(*gen)};
+  p.X_BM.linear() = ExpSO3(RandomVector(gen, 2.0));
+  p.X_BM.translation() = RandomVector(gen, 0.5);
+  p.X_4E.linear() = ExpSO3(RandomVector(gen, 2.0));
+  p.X_4E.translation() = RandomVector(gen, 0.2);
+  return p;
+}
+
+// q(t) for the motion with generalized velocity zeta, to first order in t (enough for
+// central differences): p += R v t, R = R Exp(w t), q_m += qdot t.
+Vector10d Advance(const Vector10d& q, const Vector10d& zeta, double t) {
+  const Eigen::Matrix3d R = RotationFromRpy(q.segment<3>(3));
+  Vector10d out;
+  out.head<3>() = q.head<3>() + R * zeta.head<3>() * t;
+  out.segment<3>(3) = RpyFromRotation(R * ExpSO3(zeta.segment<3>(3) * t));
+  out.tail<4>() = q.tail<4>() + zeta.tail<4>() * t;
+  return out;
+}
+
+TEST(UvmsKinematicsTest, DhTransformIsRzTzTxRx) {
+  std::mt19937 gen(41);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int i = 0; i < kSamples; ++i) {
+    const DhRow row{u(gen), u(gen), u(gen), u(gen)};
+    const double q = u(gen);
+    const Eigen::Isometry3d expected(
+        Eigen::AngleAxisd(q + row.theta_offset, Eigen::Vector3d::UnitZ()) *
+        Eigen::Translation3d(0, 0, row.d) * Eigen::Translation3d(row.a, 0, 0) *
+        Eigen::AngleAxisd(row.alpha, Eigen::Vector3d::UnitX()));
+    EXPECT_TRUE(CompareMatrices(DhTransform(row, q).matrix(), expected.matrix(), 1e-15));
+  }
+}
+
+TEST(UvmsKinematicsTest, PlanarArmHandComputed) {
+  // A planar 4R arm (alpha = d = 0) mounted at the body origin: links 0.4, 0.3, 0.2, 0.1 m.
+  ArmParams p;
+  p.dh = {DhRow{0.4, 0, 0, 0}, DhRow{0.3, 0, 0, 0}, DhRow{0.2, 0, 0, 0}, DhRow{0.1, 0, 0, 0}};
+  Vector10d q = Vector10d::Zero();
+  q.head<3>() << 1, 2, 3;
+  EXPECT_TRUE(CompareMatrices(ForwardKinematics(p, q).translation(), Eigen::Vector3d(2, 2, 3),
+                              1e-15));
+  // Joint 1 +90 deg, joint 2 -90 deg: links 2..4 back along body x: EE at (0.6, 0.4, 0) in B.
+  // Vehicle yawed 90 deg: body x -> world y (east), body y -> world -x: EE at p + (-0.4, 0.6, 0).
+  q.segment<3>(3) << 0, 0, kPi / 2;
+  q.tail<4>() << kPi / 2, -kPi / 2, 0, 0;
+  const Eigen::Isometry3d X_WE = ForwardKinematics(p, q);
+  EXPECT_TRUE(CompareMatrices(X_WE.translation(), Eigen::Vector3d(0.6, 2.6, 3), 1e-15));
+  EXPECT_TRUE(CompareMatrices(X_WE.linear(), RotationFromRpy(Eigen::Vector3d(0, 0, kPi / 2)),
+                              1e-15));
+  // Its Jacobian: joint 4 moves the EE by z x r = e_z(world) x (0.1 along world y) = -0.1 x.
+  const Matrix6x10d J = GeometricJacobian(p, q);
+  EXPECT_TRUE(CompareMatrices(J.col(9), (Vector6d() << -0.1, 0, 0, 0, 0, 1).finished(), 1e-15));
+}
+
+TEST(UvmsKinematicsTest, ReachAlpha5DefaultGeometry) {
+  const ArmParams p = ReachAlpha5Default();
+  EXPECT_NO_THROW(ValidateArmParams(p));
+  EXPECT_TRUE(CompareMatrices(p.X_BM.translation(), Eigen::Vector3d(0.25, 0, 0.10), 0.0));
+  // Joint 1 axis (base z) forward, base x down.
+  EXPECT_TRUE(CompareMatrices(p.X_BM.linear().col(2), Eigen::Vector3d::UnitX(), 0.0));
+  EXPECT_TRUE(CompareMatrices(p.X_BM.linear().col(0), Eigen::Vector3d::UnitZ(), 0.0));
+  EXPECT_NEAR(p.dh[1].a, 0.15071, 0.0);
+  EXPECT_NEAR(p.dh[3].d, -0.180, 0.0);
+  // The documented working pose: 0.37 m forward of and 0.10 m below the mount.
+  Vector10d q = Vector10d::Zero();
+  q.tail<4>() << 0, 2.5, 1.5, 0;
+  const UvmsFrames f = ForwardKinematicsAllFrames(p, q);
+  const Eigen::Vector3d p_ME_B = f.X_WE.translation() - f.X_Wk[0].translation();
+  EXPECT_NEAR(p_ME_B.x(), 0.37, 0.01);
+  EXPECT_NEAR(p_ME_B.y(), 0.0, 1e-12);
+  EXPECT_NEAR(p_ME_B.z(), 0.10, 0.01);
+  // Reach never exceeds the sum of the DH lengths (0.417 m), and is about 0.4 m.
+  std::mt19937 gen(42);
+  double max_reach = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    Vector10d qs = RandomConfiguration(&gen);
+    const UvmsFrames fs = ForwardKinematicsAllFrames(p, qs);
+    max_reach = std::max(max_reach, (fs.X_WE.translation() - fs.X_Wk[0].translation()).norm());
+  }
+  EXPECT_LE(max_reach, 0.020 + 0.15071 + 0.020 + 0.180 + 0.0462);
+  EXPECT_GT(max_reach, 0.37);
+}
+
+TEST(UvmsKinematicsTest, AllFramesAreTheDhChain) {
+  std::mt19937 gen(43);
+  for (int i = 0; i < kSamples; ++i) {
+    const ArmParams p = (i % 2 == 0) ? ReachAlpha5Default() : RandomArm(&gen);
+    const Vector10d q = RandomConfiguration(&gen);
+    const UvmsFrames f = ForwardKinematicsAllFrames(p, q);
+    EXPECT_TRUE(CompareMatrices(f.X_WB.translation(), q.head<3>(), 0.0));
+    EXPECT_TRUE(CompareMatrices(f.X_WB.linear(), RotationFromRpy(q.segment<3>(3)), 0.0));
+    EXPECT_TRUE(CompareMatrices(f.X_Wk[0].matrix(), (f.X_WB * p.X_BM).matrix(), 1e-14));
+    Eigen::Isometry3d X = f.X_Wk[0];
+    for (int k = 1; k <= kNumArmJoints; ++k) {
+      X = X * DhTransform(p.dh[k - 1], q(5 + k));
+      EXPECT_TRUE(CompareMatrices(f.X_Wk[k].matrix(), X.matrix(), 1e-13)) << "frame " << k;
+    }
+    EXPECT_TRUE(CompareMatrices(f.X_WE.matrix(), (X * p.X_4E).matrix(), 1e-13));
+    EXPECT_TRUE(CompareMatrices(ForwardKinematics(p, q).matrix(), f.X_WE.matrix(), 0.0));
+  }
+}
+
+TEST(UvmsKinematicsTest, GeometricJacobianMatchesFiniteDifferences) {
+  std::mt19937 gen(44);
+  for (int i = 0; i < kSamples; ++i) {
+    const ArmParams p = (i % 2 == 0) ? ReachAlpha5Default() : RandomArm(&gen);
+    const Vector10d q = RandomConfiguration(&gen);
+    const Vector10d zeta = RandomVelocity(&gen);
+    const Eigen::Isometry3d Xp = ForwardKinematics(p, Advance(q, zeta, kH));
+    const Eigen::Isometry3d Xm = ForwardKinematics(p, Advance(q, zeta, -kH));
+    Vector6d V_fd;
+    V_fd << (Xp.translation() - Xm.translation()) / (2 * kH),
+        LogSO3(Xp.linear() * Xm.linear().transpose()) / (2 * kH);
+    EXPECT_TRUE(CompareMatrices(GeometricJacobian(p, q) * zeta, V_fd, kFdTol,
+                                MatrixCompareType::relative))
+        << "q = " << q.transpose() << "\nzeta = " << zeta.transpose();
+  }
+}
+
+TEST(UvmsKinematicsTest, GeometricJacobianColumnsMatchFiniteDifferences) {
+  // Column by column (unit zeta), so a wrong column cannot hide behind the others.
+  std::mt19937 gen(45);
+  const ArmParams p = ReachAlpha5Default();
+  const Vector10d q = RandomConfiguration(&gen);
+  const Matrix6x10d J = GeometricJacobian(p, q);
+  Matrix6x10d J_fd;
+  for (int j = 0; j < kUvmsDofs; ++j) {
+    const Vector10d e = Vector10d::Unit(j);
+    const Eigen::Isometry3d Xp = ForwardKinematics(p, Advance(q, e, kH));
+    const Eigen::Isometry3d Xm = ForwardKinematics(p, Advance(q, e, -kH));
+    J_fd.col(j) << (Xp.translation() - Xm.translation()) / (2 * kH),
+        LogSO3(Xp.linear() * Xm.linear().transpose()) / (2 * kH);
+  }
+  EXPECT_TRUE(CompareMatrices(J, J_fd, kFdTol, MatrixCompareType::relative));
+}
+
+TEST(UvmsKinematicsTest, GeometricJacobianDotMatchesFiniteDifferences) {
+  std::mt19937 gen(46);
+  for (int i = 0; i < kSamples; ++i) {
+    const ArmParams p = (i % 2 == 0) ? ReachAlpha5Default() : RandomArm(&gen);
+    const Vector10d q = RandomConfiguration(&gen);
+    const Vector10d zeta = RandomVelocity(&gen);
+    const Matrix6x10d Jd_fd = (GeometricJacobian(p, Advance(q, zeta, kH)) -
+                               GeometricJacobian(p, Advance(q, zeta, -kH))) /
+                              (2 * kH);
+    const Matrix6x10d Jd = GeometricJacobianDot(p, q, zeta);
+    EXPECT_TRUE(CompareMatrices(Jd, Jd_fd, kFdTol, MatrixCompareType::relative))
+        << "q = " << q.transpose() << "\nzeta = " << zeta.transpose();
+    // Not trivially zero.
+    EXPECT_GT(Jd.norm(), 1e-3);
+  }
+}
+
+TEST(UvmsKinematicsTest, VehicleKinematicsJacobianMatchesFiniteDifferences) {
+  std::mt19937 gen(47);
+  for (int i = 0; i < kSamples; ++i) {
+    const Vector10d q = RandomConfiguration(&gen);
+    Vector10d zeta = RandomVelocity(&gen);
+    zeta.tail<4>().setZero();
+    const Vector10d qp = Advance(q, zeta, kH), qm = Advance(q, zeta, -kH);
+    Vector6d eta_dot_fd;
+    eta_dot_fd << (qp.head<3>() - qm.head<3>()) / (2 * kH),
+        WrapRpy(qp.segment<3>(3) - qm.segment<3>(3)) / (2 * kH);
+    EXPECT_TRUE(CompareMatrices(VehicleKinematicsJacobian(q.segment<3>(3)) * zeta.head<6>(),
+                                eta_dot_fd, kFdTol, MatrixCompareType::relative));
+  }
+}
+
+TEST(UvmsKinematicsTest, ErrorsNameTheProblem) {
+  const ArmParams p = ReachAlpha5Default();
+  Vector10d q = Vector10d::Zero();
+  q(4) = 90 * kDeg;  // vehicle pitched vertical: geometric Jacobians still fine
+  EXPECT_NO_THROW(GeometricJacobian(p, q));
+  EXPECT_NO_THROW(GeometricJacobianDot(p, q, Vector10d::Ones()));
+  try {
+    VehicleKinematicsJacobian(q.segment<3>(3));
+    ADD_FAILURE() << "VehicleKinematicsJacobian accepted pitch = 90 deg";
+  } catch (const std::domain_error& e) {
+    EXPECT_NE(std::string(e.what()).find("pitch"), std::string::npos) << e.what();
+  }
+  q(7) = std::nan("");
+  try {
+    ForwardKinematics(p, q);
+    ADD_FAILURE() << "ForwardKinematics accepted NaN";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("q_m[1]"), std::string::npos) << e.what();
+  }
+  Vector10d zeta = Vector10d::Zero();
+  zeta(3) = INFINITY;
+  EXPECT_THROW(GeometricJacobianDot(p, Vector10d::Zero(), zeta), std::invalid_argument);
+  ArmParams bad = p;
+  bad.X_BM.linear() *= 1.01;
+  EXPECT_THROW(ValidateArmParams(bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace math
+}  // namespace uvms
