@@ -7,6 +7,7 @@ add_library(uvms_common STATIC
   src/grasp.cc
   src/orientation_error.cc
   src/uvms_kinematics.cc
+  src/placement.cc
 )
 target_include_directories(uvms_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(uvms_common PUBLIC Eigen3::Eigen)
