@@ -34,7 +34,7 @@ class CurrentModel {
 
 /// Parameters of SinusoidalCurrent: per axis i (N, E, D),
 ///   v_i(t) = amplitude_i sin(pi t / half_period_i + phase_i).
-/// The defaults are the paper's current (seed/000, Sec. V):
+/// The defaults are the paper's current (seed/000, Sec. IV):
 ///   v_cx = 0.3 sin(pi t / 15), v_cy = 0.3 cos(pi t / 15), v_cz = 0   [m/s].
 struct SinusoidalCurrentParams {
   /// Amplitude per axis of W [m/s].

@@ -1,0 +1,326 @@
+#include "cmd_script.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "uvms/bus/channels.h"
+
+namespace uvms::tools {
+namespace {
+
+constexpr int kColumns = 2 + kScriptThrusters + kScriptJoints;
+// Byte-order mark that some spreadsheets put at the start of a UTF-8 CSV.
+constexpr const char* kUtf8Bom = "\xEF\xBB\xBF";
+// Largest t accepted [s]: keeps t * 1e6 well inside int64 (about 31 years of simulation).
+constexpr double kMaxTime_s = 1e9;
+
+std::vector<std::string> ColumnNames() {
+  std::vector<std::string> names = {"t", "vehicle"};
+  for (int j = 0; j < kScriptThrusters; ++j) names.push_back("thrust_" + std::to_string(j));
+  for (int j = 0; j < kScriptJoints; ++j) names.push_back("tau_" + std::to_string(j));
+  return names;
+}
+
+std::string Join(const std::vector<std::string>& items, const char* sep) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) out += (i ? sep : "") + items[i];
+  return out;
+}
+
+std::string Trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return "";
+  const auto last = s.find_last_not_of(" \t\r");
+  return s.substr(first, last - first + 1);
+}
+
+std::vector<std::string> SplitFields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) fields.push_back(Trim(field));
+  if (!line.empty() && line.back() == ',') fields.push_back("");  // trailing empty field
+  return fields;
+}
+
+// Parses a whole field as a finite decimal number (locale independent).
+bool ParseNumber(const std::string& text, double* value) {
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  if (begin == end) return false;
+  const auto [ptr, ec] = std::from_chars(begin, end, *value);
+  return ec == std::errc() && ptr == end && std::isfinite(*value);
+}
+
+void CheckVehicleList(const std::vector<std::string>& vehicles, const char* who) {
+  if (vehicles.empty()) {
+    throw std::invalid_argument(std::string(who) + ": the vehicle list is empty");
+  }
+  std::set<std::string> seen;
+  for (const auto& v : vehicles) {
+    if (!bus::IsValidVehicleName(v)) {
+      throw std::invalid_argument(std::string(who) + ": vehicle name '" + v +
+                                  "' is not a valid channel prefix ([A-Za-z][A-Za-z0-9_]*)");
+    }
+    if (!seen.insert(v).second) {
+      throw std::invalid_argument(std::string(who) + ": vehicle '" + v + "' is listed twice");
+    }
+  }
+}
+
+std::string ErrnoText() { return std::error_code(errno, std::generic_category()).message(); }
+
+}  // namespace
+
+std::string CsvHeader() { return Join(ColumnNames(), ","); }
+
+actuator_cmd_t ZeroCommand(int64_t tick, int64_t utime_us) {
+  actuator_cmd_t cmd{};
+  cmd.utime = utime_us;
+  cmd.tick = tick;
+  cmd.num_thrusters = kScriptThrusters;
+  cmd.thrust.assign(kScriptThrusters, 0.0);
+  cmd.num_joints = kScriptJoints;
+  cmd.joint_torque.assign(kScriptJoints, 0.0);
+  return cmd;
+}
+
+// ---- CSV ----------------------------------------------------------------------------------
+
+CsvCommandScript CsvCommandScript::Load(const std::string& path,
+                                        const std::vector<std::string>& vehicles) {
+  errno = 0;
+  std::ifstream in(path);
+  if (!in) {
+    throw CmdScriptError(path + ": cannot open the CSV script (" + ErrnoText() +
+                         "); give an existing file with --csv FILE");
+  }
+  return Parse(in, path, vehicles);
+}
+
+CsvCommandScript CsvCommandScript::Parse(std::istream& in, const std::string& source_name,
+                                         const std::vector<std::string>& vehicles) {
+  CheckVehicleList(vehicles, "CsvCommandScript");
+  const std::vector<std::string> names = ColumnNames();
+  const std::string expected_header = "expected the header " + CsvHeader();
+  CsvCommandScript script;
+  script.vehicles_ = vehicles;
+  for (const auto& v : vehicles) script.rows_[v];
+
+  auto fail = [&](int line, const std::string& what) {
+    throw CmdScriptError(source_name + ":" + std::to_string(line) + ": " + what);
+  };
+
+  bool have_header = false;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line_no == 1 && line.rfind(kUtf8Bom, 0) == 0) line.erase(0, 3);  // spreadsheet export
+    const std::string trimmed = Trim(line);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    const std::vector<std::string> fields = SplitFields(trimmed);
+
+    if (!have_header) {
+      if (fields.size() != names.size()) {
+        fail(line_no, "the header has " + std::to_string(fields.size()) + " columns; " +
+                          expected_header + " (" + std::to_string(names.size()) + " columns)");
+      }
+      for (size_t c = 0; c < names.size(); ++c) {
+        if (fields[c] != names[c]) {
+          fail(line_no, "header column " + std::to_string(c + 1) + " is '" + fields[c] +
+                            "', expected '" + names[c] + "'; " + expected_header);
+        }
+      }
+      have_header = true;
+      continue;
+    }
+
+    if (fields.size() != names.size()) {
+      fail(line_no, std::to_string(fields.size()) + " fields, expected " +
+                        std::to_string(kColumns) + " (" + CsvHeader() + ")");
+    }
+    double t = 0.0;
+    if (!ParseNumber(fields[0], &t)) {
+      fail(line_no, "column 1 (t): '" + fields[0] +
+                        "' is not a number; expected the simulation time in s (finite, >= 0)");
+    }
+    if (t < 0.0 || t > kMaxTime_s) {
+      fail(line_no, "column 1 (t): " + fields[0] + " s is out of range; expected 0 <= t <= 1e9 s");
+    }
+    const std::string& vehicle = fields[1];
+    const auto rows_it = script.rows_.find(vehicle);
+    if (rows_it == script.rows_.end()) {
+      fail(line_no, "column 2 (vehicle): '" + vehicle + "' is not one of the vehicles played (" +
+                        Join(vehicles, ", ") + "); add it to --vehicles or remove its rows");
+    }
+    Row row;
+    row.line = line_no;
+    row.utime_us = std::llround(t * 1e6);
+    row.cmd = ZeroCommand(0, 0);
+    for (int c = 2; c < kColumns; ++c) {
+      double value = 0.0;
+      if (!ParseNumber(fields[static_cast<size_t>(c)], &value)) {
+        const bool thrust = c < 2 + kScriptThrusters;
+        fail(line_no, "column " + std::to_string(c + 1) + " (" + names[static_cast<size_t>(c)] +
+                          "): '" + fields[static_cast<size_t>(c)] +
+                          "' is not a number; expected a finite " +
+                          (thrust ? "thrust setpoint in N" : "joint torque setpoint in N m"));
+      }
+      if (c < 2 + kScriptThrusters) {
+        row.cmd.thrust[static_cast<size_t>(c - 2)] = value;
+      } else {
+        row.cmd.joint_torque[static_cast<size_t>(c - 2 - kScriptThrusters)] = value;
+      }
+    }
+    std::vector<Row>& rows = rows_it->second;
+    if (!rows.empty() && row.utime_us <= rows.back().utime_us) {
+      std::ostringstream what;
+      what.precision(12);
+      what << "column 1 (t): t = " << fields[0] << " s for " << vehicle
+           << " is not after its previous row (" << source_name << ":" << rows.back().line
+           << ", t = " << static_cast<double>(rows.back().utime_us) * 1e-6
+           << " s); the rows of each vehicle must be sorted by strictly increasing t";
+      fail(line_no, what.str());
+    }
+    rows.push_back(std::move(row));
+  }
+  if (in.bad()) {
+    throw CmdScriptError(source_name + ": read error after line " + std::to_string(line_no));
+  }
+  if (!have_header) {
+    throw CmdScriptError(source_name + ": no header line (the file is empty or only comments); " +
+                         expected_header);
+  }
+  for (const auto& v : vehicles) {
+    if (script.rows_.at(v).empty()) {
+      throw CmdScriptError(source_name + ": no rows for vehicle " + v + " (read " +
+                           std::to_string(line_no) +
+                           " lines); every vehicle of --vehicles needs at least one row");
+    }
+  }
+  return script;
+}
+
+const std::vector<CsvCommandScript::Row>& CsvCommandScript::rows(
+    const std::string& vehicle) const {
+  const auto it = rows_.find(vehicle);
+  if (it == rows_.end()) {
+    throw std::out_of_range("CsvCommandScript: unknown vehicle '" + vehicle + "'");
+  }
+  return it->second;
+}
+
+ScriptedCommand CsvCommandScript::CommandFor(const std::string& vehicle, int64_t tick,
+                                             int64_t utime_us) const {
+  const std::vector<Row>& r = rows(vehicle);
+  // Last row with utime_us <= the tick's time: zero-order hold.
+  const auto after = std::upper_bound(
+      r.begin(), r.end(), utime_us, [](int64_t t, const Row& row) { return t < row.utime_us; });
+  ScriptedCommand out;
+  if (after == r.begin()) {
+    out.cmd = ZeroCommand(tick, utime_us);
+    out.missing = true;
+    return out;
+  }
+  out.cmd = std::prev(after)->cmd;
+  out.cmd.tick = tick;
+  out.cmd.utime = utime_us;
+  return out;
+}
+
+// ---- LCM log --------------------------------------------------------------------------------
+
+LoggedCommands LoggedCommands::Load(const std::string& path,
+                                    const std::vector<std::string>& vehicles) {
+  CheckVehicleList(vehicles, "LoggedCommands");
+  {
+    // lcm::LogFile reports no cause; check that the file opens to say why it does not.
+    errno = 0;
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) {
+      throw CmdScriptError(path + ": cannot open the LCM log (" + ErrnoText() +
+                           "); give an existing lcm-logger file with --log FILE");
+    }
+  }
+  lcm::LogFile log(path, "r");
+  if (!log.good()) {
+    throw CmdScriptError(path + ": cannot open as an LCM log; give a file written by lcm-logger");
+  }
+  LoggedCommands out;
+  out.vehicles_ = vehicles;
+  std::map<std::string, std::string> vehicle_of_channel;
+  for (const auto& v : vehicles) {
+    out.commands_[v];
+    vehicle_of_channel[bus::CmdChannel(v)] = v;
+  }
+  std::set<std::string> cmd_channels_seen;
+  int64_t events = 0;
+  for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
+    ++events;
+    const std::string& channel = ev->channel;
+    if (channel.size() > 4 && channel.compare(channel.size() - 4, 4, "_CMD") == 0) {
+      cmd_channels_seen.insert(channel);
+    }
+    const auto it = vehicle_of_channel.find(channel);
+    if (it == vehicle_of_channel.end()) continue;
+    actuator_cmd_t cmd;
+    if (cmd.decode(ev->data, 0, ev->datalen) < 0) {
+      throw CmdScriptError(path + ": event " + std::to_string(ev->eventnum) + " on " + channel +
+                           " (" + std::to_string(ev->datalen) +
+                           " bytes) does not decode as uvms.actuator_cmd_t; was the log "
+                           "recorded with another version of lcmtypes/actuator_cmd_t.lcm?");
+    }
+    if (cmd.tick < 0) continue;  // hello
+    out.commands_[it->second].emplace(cmd.tick, std::move(cmd));  // keeps the first per tick
+  }
+  for (const auto& v : vehicles) {
+    if (out.commands_.at(v).empty()) {
+      const std::vector<std::string> seen(cmd_channels_seen.begin(), cmd_channels_seen.end());
+      throw CmdScriptError(path + ": no " + bus::CmdChannel(v) + " command (tick >= 0) among " +
+                           std::to_string(events) + " events; the log has " +
+                           (seen.empty() ? std::string("no *_CMD channel")
+                                         : "the channels " + Join(seen, ", ")) +
+                           "; check --vehicles");
+    }
+  }
+  return out;
+}
+
+const std::map<int64_t, actuator_cmd_t>& LoggedCommands::commands(
+    const std::string& vehicle) const {
+  const auto it = commands_.find(vehicle);
+  if (it == commands_.end()) {
+    throw std::out_of_range("LoggedCommands: unknown vehicle '" + vehicle + "'");
+  }
+  return it->second;
+}
+
+ScriptedCommand LoggedCommands::CommandFor(const std::string& vehicle, int64_t tick,
+                                           int64_t utime_us) const {
+  const std::map<int64_t, actuator_cmd_t>& c = commands(vehicle);
+  ScriptedCommand out;
+  const auto after = c.upper_bound(tick);
+  if (after == c.begin()) {
+    out.cmd = ZeroCommand(tick, utime_us);
+    out.missing = true;
+    return out;
+  }
+  const auto found = std::prev(after);
+  out.cmd = found->second;
+  out.missing = found->first != tick;
+  out.cmd.tick = tick;
+  out.cmd.utime = utime_us;
+  return out;
+}
+
+}  // namespace uvms::tools

@@ -1,0 +1,137 @@
+#pragma once
+/// @file
+/// Scripted actuator commands for `uvms_cmd_player`: a CSV script (zero-order hold in
+/// simulation time) or the `<V>_CMD` messages of a recorded LCM log (replayed by tick number).
+/// Pure data and parsing: no network, no clock. The player answers each SIM_TICK with
+/// CommandFor(vehicle, tick, utime) of one of these sources.
+///
+/// CSV script format (also in `uvms_cmd_player --help`):
+///   - The first line that is neither blank nor a comment is the header, exactly
+///     `t,vehicle,thrust_0,thrust_1,...,thrust_7,tau_0,tau_1,tau_2,tau_3` (14 columns).
+///   - Every further line is one row with 14 fields: t = simulation time [s] (finite, >= 0),
+///     the vehicle name, 8 thruster setpoints [N], 4 joint torque setpoints [N m]. Numbers are
+///     decimal (`1`, `-2.5`, `3e-1`; no inf/nan). Spaces and tabs around a field are ignored.
+///   - Lines starting with `#` and blank lines are ignored anywhere; CRLF line ends and a
+///     leading UTF-8 byte-order mark are fine.
+///   - Every vehicle of the player's list needs at least one row; rows of other vehicles are
+///     refused. The rows of one vehicle must have strictly increasing t (vehicles may
+///     interleave).
+///   - Lookup: a row applies from its t on (zero-order hold): a tick at time t_k gets the last
+///     row of its vehicle with t <= t_k. Before a vehicle's first row its command is zero.
+///     Times are compared in whole microseconds: t is rounded to the nearest microsecond, the
+///     resolution of `utime`.
+
+#include <cstdint>
+#include <istream>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "uvms/actuator_cmd_t.hpp"
+
+namespace uvms::tools {
+
+/// Thruster setpoints per CSV row (BlueROV2 Heavy) [-].
+inline constexpr int kScriptThrusters = 8;
+/// Joint torque setpoints per CSV row (Alpha 5 class arm) [-].
+inline constexpr int kScriptJoints = 4;
+
+/// The exact CSV header line.
+std::string CsvHeader();
+
+/// Any problem with a script or log file. what() names the file (and line, column or log
+/// event), says what is wrong and what is expected.
+class CmdScriptError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One answer of a command source.
+struct ScriptedCommand {
+  /// The command to publish; its `tick` and `utime` are the queried ones.
+  actuator_cmd_t cmd{};
+  /// True when the script has no entry for this tick: CSV, the tick is before the vehicle's
+  /// first row (cmd is zero); log, no command of that tick was recorded (cmd is the recorded
+  /// command of the closest earlier tick, or zero if there is none).
+  bool missing = false;
+};
+
+/// Where the commands come from.
+class CommandSource {
+ public:
+  virtual ~CommandSource() = default;
+
+  /// The command of `vehicle` for tick `tick` at simulation time `utime_us` [us].
+  /// A pure function of its arguments (the same query gives the same answer in any order).
+  /// @throws std::out_of_range if `vehicle` is not one of vehicles().
+  virtual ScriptedCommand CommandFor(const std::string& vehicle, int64_t tick,
+                                     int64_t utime_us) const = 0;
+
+  /// The vehicles this source has commands for, in the order given at load time.
+  virtual const std::vector<std::string>& vehicles() const = 0;
+};
+
+/// A CSV script (format in the file comment), looked up by simulation time.
+class CsvCommandScript final : public CommandSource {
+ public:
+  /// One row: the command applies from `utime_us` on.
+  struct Row {
+    int64_t utime_us = 0;  ///< t of the row rounded to microseconds [us]
+    int line = 0;          ///< line number in the file (1-based) [-]
+    actuator_cmd_t cmd{};  ///< 8 thrusts [N], 4 joint torques [N m]; tick/utime unset
+  };
+
+  /// Reads and checks the file `path`.
+  /// @param vehicles the vehicles to play; each needs rows, rows of others are refused.
+  /// @throws CmdScriptError "<path>:<line>: ..." for a bad header, a wrong column count, a
+  ///         field that is not a number (naming the column), an unknown vehicle, unsorted t;
+  ///         "<path>: ..." for a missing/unreadable file, no header or a vehicle without rows.
+  static CsvCommandScript Load(const std::string& path, const std::vector<std::string>& vehicles);
+
+  /// As Load, reading from `in`; `source_name` stands for the path in messages.
+  static CsvCommandScript Parse(std::istream& in, const std::string& source_name,
+                                const std::vector<std::string>& vehicles);
+
+  ScriptedCommand CommandFor(const std::string& vehicle, int64_t tick,
+                             int64_t utime_us) const override;
+  const std::vector<std::string>& vehicles() const override { return vehicles_; }
+
+  /// The rows of `vehicle`, sorted by time. @throws std::out_of_range for an unknown vehicle.
+  const std::vector<Row>& rows(const std::string& vehicle) const;
+
+ private:
+  std::vector<std::string> vehicles_;
+  std::map<std::string, std::vector<Row>> rows_;
+};
+
+/// The `<V>_CMD` messages of a recorded LCM log (lcm-logger's format), looked up by tick.
+class LoggedCommands final : public CommandSource {
+ public:
+  /// Reads `<V>_CMD` of every vehicle in `vehicles` from the log file `path` with
+  /// lcm::LogFile (no network). Hellos (tick < 0) are skipped; when a tick was recorded more
+  /// than once (a command re-sent after a re-published tick) the first one is kept. Other
+  /// channels and other vehicles are ignored.
+  /// @throws CmdScriptError naming the file for a missing/unreadable log, a `<V>_CMD` event
+  ///         that does not decode as uvms.actuator_cmd_t (with its event number), or a vehicle
+  ///         without any recorded command (listing the `*_CMD` channels the log has).
+  static LoggedCommands Load(const std::string& path, const std::vector<std::string>& vehicles);
+
+  /// Exact match on tick; else the recorded command of the closest earlier tick (held), with
+  /// `missing` set; zero with `missing` set before the first recorded tick.
+  ScriptedCommand CommandFor(const std::string& vehicle, int64_t tick,
+                             int64_t utime_us) const override;
+  const std::vector<std::string>& vehicles() const override { return vehicles_; }
+
+  /// The recorded commands of `vehicle` by tick. @throws std::out_of_range if unknown.
+  const std::map<int64_t, actuator_cmd_t>& commands(const std::string& vehicle) const;
+
+ private:
+  std::vector<std::string> vehicles_;
+  std::map<std::string, std::map<int64_t, actuator_cmd_t>> commands_;
+};
+
+/// A zero command: 8 thrusts and 4 joint torques, all 0, with `tick` and `utime` set.
+actuator_cmd_t ZeroCommand(int64_t tick, int64_t utime_us);
+
+}  // namespace uvms::tools
