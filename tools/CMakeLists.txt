@@ -8,3 +8,21 @@ target_include_directories(uvms_cmd_script PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(uvms_cmd_script PUBLIC uvms_bus uvms_lcmtypes PkgConfig::LCM)
 add_executable(uvms_cmd_player uvms_cmd_player.cc)
 target_link_libraries(uvms_cmd_player PRIVATE uvms_cmd_script uvms_bus)
+
+# uvms_log2csv: an LCM log -> one CSV per channel (build/tools/uvms_log2csv LOG OUTDIR). The
+# per-type writers are generated from the .lcm files by gen_csv_writers.py into the build tree,
+# so a field added to a .lcm file appears in the CSV without touching C++.
+if(NOT UVMS_LCM_FILES)  # set by lcmtypes/ with PARENT_SCOPE; glob again if it is not visible
+  file(GLOB UVMS_LCM_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lcmtypes/*.lcm)
+endif()
+set(UVMS_CSV_WRITERS_H ${CMAKE_CURRENT_BINARY_DIR}/generated/uvms/tools/csv_writers.h)
+add_custom_command(
+  OUTPUT ${UVMS_CSV_WRITERS_H}
+  COMMAND ${UVMS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/gen_csv_writers.py
+          --out ${UVMS_CSV_WRITERS_H} ${UVMS_LCM_FILES}
+  DEPENDS ${UVMS_LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/gen_csv_writers.py
+  COMMENT "gen_csv_writers.py: CSV writers for the uvms types"
+  VERBATIM)
+add_executable(uvms_log2csv uvms_log2csv.cc ${UVMS_CSV_WRITERS_H})
+target_include_directories(uvms_log2csv PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(uvms_log2csv PRIVATE uvms_lcmtypes PkgConfig::LCM)

@@ -13,3 +13,21 @@ target_compile_definitions(test_cmd_player PRIVATE
                            UVMS_CMD_PLAYER_PATH="$<TARGET_FILE:uvms_cmd_player>")
 add_dependencies(test_cmd_player uvms_cmd_player)
 gtest_discover_tests(test_cmd_player TEST_PREFIX "tools." PROPERTIES LABELS tools TIMEOUT 60)
+
+# uvms_log2csv end to end: the real binary on small logs written with lcm::LogFile (no network).
+add_executable(test_log2csv test_log2csv.cc)
+target_link_libraries(test_log2csv PRIVATE uvms_lcmtypes PkgConfig::LCM GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_log2csv PRIVATE UVMS_LOG2CSV_PATH="$<TARGET_FILE:uvms_log2csv>")
+add_dependencies(test_log2csv uvms_log2csv)
+gtest_discover_tests(test_log2csv TEST_PREFIX "tools." PROPERTIES LABELS tools TIMEOUT 60)
+
+# uvms_summary.py and uvms_plots.py (Debian python3 + numpy + PyYAML + matplotlib): config
+# include semantics, rotation helpers, FK against the C++ value, the figures of a tiny
+# synthetic run; the plots of a synthetic run.
+add_test(NAME tools.uvms_summary_self_test
+         COMMAND ${UVMS_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/uvms_summary.py --self-test)
+add_test(NAME tools.uvms_plots_self_test
+         COMMAND ${UVMS_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/uvms_plots.py --self-test)
+set_tests_properties(tools.uvms_summary_self_test tools.uvms_plots_self_test PROPERTIES
+                     LABELS tools TIMEOUT 120
+                     ENVIRONMENT "MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/mplconfig")

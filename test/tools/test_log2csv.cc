@@ -1,0 +1,471 @@
+// The real uvms_log2csv binary on small logs written here with lcm::LogFile (no network):
+// one CSV per known channel with headers from the field names (arrays flattened, 2-D arrays
+// name_i_j), values that round-trip to 1e-15, CSV-quoted strings, unknown channels skipped
+// with a note, a missing log (exit 2, path named), a truncated last event (warning, the rest
+// written), a variable-length array that changes size (exit 1, channel and event named).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include "uvms/event_t.hpp"
+#include "uvms/tick_t.hpp"
+#include "uvms/truth_t.hpp"
+#include "uvms/wrench_t.hpp"
+
+#ifndef UVMS_LOG2CSV_PATH
+#error "UVMS_LOG2CSV_PATH (the uvms_log2csv binary) must be defined by CMake"
+#endif
+
+namespace uvms::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+// $UVMS_LOG2CSV overrides the binary built with the tests.
+std::string BinaryPath() {
+  const char* env = std::getenv("UVMS_LOG2CSV");
+  return env != nullptr && *env != '\0' ? env : UVMS_LOG2CSV_PATH;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+// A fresh scratch directory per test, removed at its end unless the test failed.
+std::string ScratchDir(const std::string& tag) {
+  const fs::path dir = fs::path(::testing::TempDir()) /
+                       ("uvms_log2csv_" + std::to_string(::getpid()) + "_" + tag);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+struct RunResult {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+RunResult RunTool(const std::string& log, const std::string& outdir, const std::string& scratch) {
+  const std::string o = scratch + "/tool.stdout", e = scratch + "/tool.stderr";
+  const std::string cmd = Quote(BinaryPath()) + " " + Quote(log) + " " + Quote(outdir) + " >" +
+                          Quote(o) + " 2>" + Quote(e);
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = ReadFile(o);
+  r.err = ReadFile(e);
+  return r;
+}
+
+// RFC 4180 reader: rows of cells; quoted cells may hold commas, quotes ("") and newlines.
+struct Cell {
+  std::string text;
+  bool quoted = false;
+};
+using Table = std::vector<std::vector<Cell>>;
+
+Table ParseCsv(const std::string& s) {
+  Table rows;
+  std::vector<Cell> row;
+  Cell cell;
+  size_t i = 0;
+  bool at_cell_start = true;
+  while (i < s.size()) {
+    const char c = s[i];
+    if (at_cell_start && c == '"') {
+      cell.quoted = true;
+      ++i;
+      while (i < s.size()) {
+        if (s[i] == '"') {
+          if (i + 1 < s.size() && s[i + 1] == '"') {
+            cell.text += '"';
+            i += 2;
+            continue;
+          }
+          ++i;
+          break;
+        }
+        cell.text += s[i++];
+      }
+      at_cell_start = false;
+      continue;
+    }
+    if (c == ',') {
+      row.push_back(cell);
+      cell = Cell();
+      at_cell_start = true;
+    } else if (c == '\n') {
+      row.push_back(cell);
+      rows.push_back(row);
+      row.clear();
+      cell = Cell();
+      at_cell_start = true;
+    } else {
+      cell.text += c;
+      at_cell_start = false;
+    }
+    ++i;
+  }
+  if (!at_cell_start || !row.empty()) {
+    row.push_back(cell);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// A CSV file as a header and rows of cells by column name.
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, Cell>> rows;
+};
+
+Csv LoadCsv(const std::string& path) {
+  Csv csv;
+  const Table t = ParseCsv(ReadFile(path));
+  if (t.empty()) return csv;
+  for (const auto& c : t[0]) csv.header.push_back(c.text);
+  for (size_t r = 1; r < t.size(); ++r) {
+    EXPECT_EQ(t[r].size(), csv.header.size()) << path << " row " << r;
+    std::map<std::string, Cell> m;
+    for (size_t k = 0; k < t[r].size() && k < csv.header.size(); ++k) m[csv.header[k]] = t[r][k];
+    csv.rows.push_back(m);
+  }
+  return csv;
+}
+
+double Num(const std::map<std::string, Cell>& row, const std::string& col) {
+  const auto it = row.find(col);
+  if (it == row.end()) {
+    ADD_FAILURE() << "no column '" << col << "'";
+    return NAN;
+  }
+  EXPECT_FALSE(it->second.quoted) << col << " is a number, must not be quoted";
+  char* end = nullptr;
+  const double v = std::strtod(it->second.text.c_str(), &end);
+  EXPECT_EQ(*end, '\0') << col << " = '" << it->second.text << "' is not a number";
+  return v;
+}
+
+std::string Str(const std::map<std::string, Cell>& row, const std::string& col) {
+  const auto it = row.find(col);
+  if (it == row.end()) {
+    ADD_FAILURE() << "no column '" << col << "'";
+    return "";
+  }
+  EXPECT_TRUE(it->second.quoted) << col << " is a string, must be quoted";
+  return it->second.text;
+}
+
+void ExpectClose(double actual, double expected, const std::string& what) {
+  EXPECT_LE(std::abs(actual - expected), 1e-15 * std::abs(expected))
+      << what << ": " << actual << " vs " << expected;
+}
+
+template <typename T>
+void Write(lcm::LogFile* log, const std::string& channel, const T& msg, int64_t eventnum) {
+  std::vector<uint8_t> buf(static_cast<size_t>(msg.getEncodedSize()));
+  ASSERT_EQ(msg.encode(buf.data(), 0, static_cast<int>(buf.size())), static_cast<int>(buf.size()));
+  lcm::LogEvent ev;
+  ev.eventnum = eventnum;
+  ev.timestamp = 1700000000000000 + eventnum;
+  ev.channel = channel;
+  ev.datalen = static_cast<int32_t>(buf.size());
+  ev.data = buf.data();
+  ASSERT_EQ(log->writeEvent(&ev), 0);
+}
+
+void WriteRaw(lcm::LogFile* log, const std::string& channel, std::vector<uint8_t> bytes,
+              int64_t eventnum) {
+  lcm::LogEvent ev;
+  ev.eventnum = eventnum;
+  ev.timestamp = 1700000000000000 + eventnum;
+  ev.channel = channel;
+  ev.datalen = static_cast<int32_t>(bytes.size());
+  ev.data = bytes.data();
+  ASSERT_EQ(log->writeEvent(&ev), 0);
+}
+
+uvms::tick_t Tick(int64_t k) {
+  uvms::tick_t t{};
+  t.utime = k * 100000;
+  t.tick = k;
+  t.dt = 0.1;
+  t.end = k == 2 ? 1 : 0;
+  t.attempt = static_cast<int32_t>(k % 2);
+  t.lockstep = 1;
+  return t;
+}
+
+// Values that need all 17 digits (1/3, pi * 1e5, ...) so that a short format would fail.
+double V(int k, int i, int j) {
+  return (1.0 / 3.0 + k) * std::pow(10.0, i - 2) * M_PI + 0.1 * j - 7e-13;
+}
+
+uvms::truth_t Truth(int k, int n) {
+  uvms::truth_t m{};
+  m.utime = 33333 * k;
+  m.tick = k;
+  m.has_object = 1;
+  for (int i = 0; i < 3; ++i) {
+    m.object_position[i] = V(k, i, 0);
+    m.object_rpy[i] = V(k, i, 1) * 1e-3;
+    m.object_velocity[i] = -V(k, i, 2);
+    m.object_angular_velocity[i] = 1e-300 * (i + 1);
+    m.current_velocity[i] = 0.3 * std::sin(0.1 * k + i);
+  }
+  m.num_vehicles = n;
+  m.num_joints = 4;
+  m.num_thrusters = 8;
+  for (int v = 0; v < n; ++v) {
+    m.vehicle_name.push_back("UVMS" + std::to_string(v));
+    m.vehicle_position.push_back({V(k, v, 3), V(k, v, 4), 10.0 + V(k, v, 5)});
+    m.vehicle_rpy.push_back({0.01 * v, -0.02 * v, 1.5 + v});
+    m.vehicle_velocity.push_back({0.1, 0.2, 0.3});
+    m.joint_position.push_back({0.0, 2.5, 1.5, -0.1 * v});
+    std::vector<double> thrust;
+    for (int j = 0; j < 8; ++j) thrust.push_back(-40.0 + 11.1 * j + v);
+    m.thrust.push_back(thrust);
+    m.vehicle_clearance.push_back(1.25 + v);
+  }
+  m.min_clearance = 0.5;
+  m.object_clearance = 2.0 / 3.0;
+  m.collision_count = k;
+  m.max_grasp_error = 1.2345678901234567e-4;
+  m.rejected_cmd_count = 0;
+  return m;
+}
+
+uvms::event_t Event(int64_t utime, const std::string& text) {
+  uvms::event_t e{};
+  e.utime = utime;
+  e.severity = uvms::event_t::SEVERITY_WARNING;
+  e.source = "uvms_plant";
+  e.code = "CMD_REJECTED";
+  e.vehicle = "UVMS1";
+  e.text = text;
+  return e;
+}
+
+TEST(Log2Csv, ConvertsEveryUvmsChannelAndSkipsUnknownOnes) {
+  const std::string dir = ScratchDir("convert");
+  const std::string log_path = dir + "/run.lcm", out = dir + "/csv";
+  const std::string tricky = "thrust 3 of \"UVMS1\" is NaN, command rejected";
+  const std::string multiline = "line one\nline two, with \"quotes\"";
+  {
+    lcm::LogFile log(log_path, "w");
+    ASSERT_TRUE(log.good());
+    int64_t n = 0;
+    Write(&log, "SIM_TICK", Tick(0), n++);
+    Write(&log, "SIM_TRUTH", Truth(0, 2), n++);
+    WriteRaw(&log, "SOMEONE_ELSES", {1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, n++);  // unknown fingerprint
+    Write(&log, "SIM_EVENT", Event(50000, tricky), n++);
+    Write(&log, "SIM_TICK", Tick(1), n++);
+    Write(&log, "SIM_TRUTH", Truth(1, 2), n++);
+    Write(&log, "SIM_EVENT", Event(150000, multiline), n++);
+    WriteRaw(&log, "SOMEONE_ELSES", {9, 9, 9, 9, 9, 9, 9, 9}, n++);
+    WriteRaw(&log, "TINY", {1, 2}, n++);  // shorter than a fingerprint
+    Write(&log, "SIM_TICK", Tick(2), n++);
+  }
+  const RunResult r = RunTool(log_path, out, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("SOMEONE_ELSES"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("TINY"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("error"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out + "/SOMEONE_ELSES.csv"));
+  EXPECT_FALSE(fs::exists(out + "/TINY.csv"));
+
+  // SIM_TICK: header from the fields, booleans as 0/1.
+  const Csv tick = LoadCsv(out + "/SIM_TICK.csv");
+  EXPECT_EQ(tick.header,
+            (std::vector<std::string>{"utime", "tick", "dt", "end", "attempt", "lockstep"}));
+  ASSERT_EQ(tick.rows.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    const auto& row = tick.rows[static_cast<size_t>(k)];
+    EXPECT_EQ(Num(row, "utime"), k * 100000.0);
+    EXPECT_EQ(Num(row, "tick"), k);
+    EXPECT_EQ(Num(row, "dt"), 0.1);
+    EXPECT_EQ(Num(row, "end"), k == 2 ? 1 : 0);
+    EXPECT_EQ(Num(row, "attempt"), k % 2);
+    EXPECT_EQ(row.at("lockstep").text, "1");
+  }
+
+  // SIM_TRUTH: arrays flattened, 2-D arrays name_i_j, values to 1e-15 relative.
+  const Csv truth = LoadCsv(out + "/SIM_TRUTH.csv");
+  ASSERT_EQ(truth.rows.size(), 2u);
+  const std::vector<std::string> expected_first = {
+      "utime", "tick", "has_object", "object_position_0", "object_position_1", "object_position_2",
+      "object_rpy_0"};
+  ASSERT_GE(truth.header.size(), expected_first.size());
+  EXPECT_EQ(std::vector<std::string>(truth.header.begin(), truth.header.begin() + 7),
+            expected_first);
+  const int n = 2;
+  // scalars and fixed arrays, names, 3 x [n][3], [n][4], num_thrusters, [n][8], current (3),
+  // min_clearance, [n] clearances, the last 4 scalars
+  const size_t columns = 3 + 12 + 2 + n + 9 * n + 4 * n + 1 + 8 * n + 3 + 1 + n + 4;
+  EXPECT_EQ(truth.header.size(), columns);
+  for (const char* col : {"vehicle_name_0", "vehicle_name_1", "vehicle_position_1_2",
+                          "vehicle_rpy_0_0", "joint_position_1_3", "thrust_1_7",
+                          "vehicle_clearance_1", "current_velocity_2", "rejected_cmd_count"}) {
+    EXPECT_NE(std::find(truth.header.begin(), truth.header.end(), col), truth.header.end()) << col;
+  }
+  EXPECT_EQ(std::find(truth.header.begin(), truth.header.end(), "vehicle_position_2_0"),
+            truth.header.end());
+  for (int k = 0; k < 2; ++k) {
+    const auto& row = truth.rows[static_cast<size_t>(k)];
+    const uvms::truth_t m = Truth(k, n);
+    EXPECT_EQ(Num(row, "utime"), static_cast<double>(m.utime));
+    for (int i = 0; i < 3; ++i) {
+      const std::string s = std::to_string(i);
+      ExpectClose(Num(row, "object_position_" + s), m.object_position[i], "object_position_" + s);
+      ExpectClose(Num(row, "object_rpy_" + s), m.object_rpy[i], "object_rpy_" + s);
+      ExpectClose(Num(row, "object_velocity_" + s), m.object_velocity[i], "object_velocity_" + s);
+      ExpectClose(Num(row, "object_angular_velocity_" + s), m.object_angular_velocity[i],
+                  "object_angular_velocity_" + s);
+    }
+    for (int v = 0; v < n; ++v) {
+      const std::string sv = std::to_string(v);
+      const auto vu = static_cast<size_t>(v);
+      EXPECT_EQ(Str(row, "vehicle_name_" + sv), "UVMS" + sv);
+      for (int j = 0; j < 3; ++j) {
+        const std::string c = "vehicle_position_" + sv + "_" + std::to_string(j);
+        ExpectClose(Num(row, c), m.vehicle_position[vu][static_cast<size_t>(j)], c);
+      }
+      for (int j = 0; j < 8; ++j) {
+        const std::string c = "thrust_" + sv + "_" + std::to_string(j);
+        ExpectClose(Num(row, c), m.thrust[static_cast<size_t>(v)][static_cast<size_t>(j)], c);
+      }
+      ExpectClose(Num(row, "joint_position_" + sv + "_3"), m.joint_position[vu][3],
+                  "joint_position_" + sv + "_3");
+      ExpectClose(Num(row, "vehicle_clearance_" + sv), m.vehicle_clearance[static_cast<size_t>(v)],
+                  "vehicle_clearance_" + sv);
+    }
+    ExpectClose(Num(row, "object_clearance"), m.object_clearance, "object_clearance");
+    ExpectClose(Num(row, "max_grasp_error"), m.max_grasp_error, "max_grasp_error");
+    EXPECT_EQ(Num(row, "collision_count"), k);
+  }
+
+  // SIM_EVENT: strings quoted; a comma, quotes and a newline survive.
+  const Csv ev = LoadCsv(out + "/SIM_EVENT.csv");
+  EXPECT_EQ(ev.header, (std::vector<std::string>{"utime", "severity", "source", "code", "vehicle",
+                                                 "text"}));
+  ASSERT_EQ(ev.rows.size(), 2u);
+  EXPECT_EQ(Str(ev.rows[0], "text"), tricky);
+  EXPECT_EQ(Str(ev.rows[1], "text"), multiline);
+  EXPECT_EQ(Str(ev.rows[0], "code"), "CMD_REJECTED");
+  EXPECT_EQ(Num(ev.rows[0], "severity"), 1);  // int8_t as a number, not a character
+  EXPECT_EQ(Num(ev.rows[1], "utime"), 150000);
+  // The raw text doubles the quotes.
+  EXPECT_NE(ReadFile(out + "/SIM_EVENT.csv")
+                .find("\"thrust 3 of \"\"UVMS1\"\" is NaN, command rejected\""),
+            std::string::npos);
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
+}
+
+TEST(Log2Csv, MissingLogExits2NamingThePath) {
+  const std::string dir = ScratchDir("missing");
+  const std::string log_path = dir + "/no_such_run.lcm";
+  const RunResult r = RunTool(log_path, dir + "/csv", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(log_path), std::string::npos) << r.err;
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
+}
+
+TEST(Log2Csv, WrongArgumentCountExits2WithUsage) {
+  const std::string dir = ScratchDir("usage");
+  const std::string cmd =
+      Quote(BinaryPath()) + " only_one_argument >/dev/null 2>" + Quote(dir + "/err");
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_NE(ReadFile(dir + "/err").find("usage"), std::string::npos);
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
+}
+
+TEST(Log2Csv, TruncatedLastEventIsReportedAndTheRestWritten) {
+  const std::string dir = ScratchDir("truncated");
+  const std::string log_path = dir + "/run.lcm", out = dir + "/csv";
+  {
+    lcm::LogFile log(log_path, "w");
+    ASSERT_TRUE(log.good());
+    for (int k = 0; k < 5; ++k) Write(&log, "SIM_TICK", Tick(k), k);
+  }
+  fs::resize_file(log_path, fs::file_size(log_path) - 7);  // cut into the last event
+  const RunResult r = RunTool(log_path, out, dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
+  const Csv tick = LoadCsv(out + "/SIM_TICK.csv");
+  ASSERT_EQ(tick.rows.size(), 4u);
+  EXPECT_EQ(Num(tick.rows[3], "tick"), 3);
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
+}
+
+TEST(Log2Csv, ArraySizeChangeIsAnErrorNamingChannelAndEvent) {
+  const std::string dir = ScratchDir("resize");
+  const std::string log_path = dir + "/run.lcm", out = dir + "/csv";
+  {
+    lcm::LogFile log(log_path, "w");
+    ASSERT_TRUE(log.good());
+    Write(&log, "SIM_TRUTH", Truth(0, 2), 0);
+    Write(&log, "SIM_TICK", Tick(0), 1);
+    Write(&log, "SIM_TRUTH", Truth(1, 3), 2);  // a third vehicle appears: not in the header
+    Write(&log, "SIM_TRUTH", Truth(2, 2), 3);
+  }
+  const RunResult r = RunTool(log_path, out, dir);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("'SIM_TRUTH', event #2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("num_vehicles"), std::string::npos) << r.err;
+  const Csv truth = LoadCsv(out + "/SIM_TRUTH.csv");
+  ASSERT_EQ(truth.rows.size(), 2u);  // events 0 and 3; event 2 left out
+  EXPECT_EQ(Num(truth.rows[0], "tick"), 0);
+  EXPECT_EQ(Num(truth.rows[1], "tick"), 2);
+  EXPECT_EQ(LoadCsv(out + "/SIM_TICK.csv").rows.size(), 1u);
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
+}
+
+TEST(Log2Csv, EveryWrenchFieldIsAColumn) {
+  const std::string dir = ScratchDir("wrench");
+  const std::string log_path = dir + "/run.lcm", out = dir + "/csv";
+  uvms::wrench_t w{};
+  w.utime = 7;
+  for (int i = 0; i < 3; ++i) {
+    w.force[i] = -1.0 / (i + 3);
+    w.torque[i] = 1e-17 * (i + 1);
+  }
+  {
+    lcm::LogFile log(log_path, "w");
+    Write(&log, "UVMS2_FT", w, 0);
+  }
+  const RunResult r = RunTool(log_path, out, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Csv ft = LoadCsv(out + "/UVMS2_FT.csv");
+  EXPECT_EQ(ft.header, (std::vector<std::string>{"utime", "force_0", "force_1", "force_2",
+                                                 "torque_0", "torque_1", "torque_2"}));
+  ASSERT_EQ(ft.rows.size(), 1u);
+  for (int i = 0; i < 3; ++i) {
+    ExpectClose(Num(ft.rows[0], "force_" + std::to_string(i)), w.force[i], "force");
+    ExpectClose(Num(ft.rows[0], "torque_" + std::to_string(i)), w.torque[i], "torque");
+  }
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
+}
+
+}  // namespace
+}  // namespace uvms::tools

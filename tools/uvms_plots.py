@@ -1,0 +1,393 @@
+#!/usr/bin/python3
+"""Plots of a run, as PNGs in DIR/plots/, from DIR/csv/*.csv (uvms_log2csv) and DIR/summary.json.
+
+  uvms_plots.py --run DIR [--config CONFIG]
+  uvms_plots.py --self-test
+
+  trajectory_top.png    object and vehicle paths seen from above (x north, y east; NED), the
+                        obstacles, the team covering ball at a few instants, start and goal
+                        (cf. the paper's Fig. 2)
+  trajectory_side.png   the same seen from the side (x north, depth z down)
+  tracking_errors.png   the leader's object pose error per axis vs time (cf. Fig. 3)
+  estimation_errors.png each follower's estimation error e_ij inside +-rho_ij(t), one subplot
+                        per axis (cf. Fig. 4)
+  thrust.png            thrust of every thruster of every vehicle (SIM_TRUTH, after lag and
+                        saturation)
+  ft.png                |F| and |tau| of every vehicle's wrist F/T sensor (<V>_FT)
+
+Obstacles, goal and team radius come from DIR/summary.json (uvms_summary.py), else from
+--config (computed the same way), else the paths are drawn without them. Needs SIM_TRUTH.csv
+(exit 1 without it); a plot whose CSVs are missing is skipped with a note on stderr. Uses
+Debian's python3-matplotlib (Agg backend, no display needed).
+"""
+import argparse
+import glob
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.ticker  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+import uvms_summary  # noqa: E402  (CSV reader, config loading, team radius)
+
+AXES = [("x", "m"), ("y", "m"), ("z", "m"), ("roll", "rad"), ("pitch", "rad"), ("yaw", "rad")]
+DPI = 120
+
+
+def note(msg):
+    print(f"uvms_plots: note: {msg}", file=sys.stderr)
+
+
+def load(csv_dir, channel):
+    path = os.path.join(csv_dir, channel + ".csv")
+    if not os.path.isfile(path):
+        return None
+    cols, n = uvms_summary.read_csv(path)
+    return cols if n > 0 else None
+
+
+def seconds(cols):
+    return cols["utime"] * 1e-6
+
+
+def scene(run_dir, config):
+    """(obstacles [{center, radius}], goal position or None, team radius [m] or None)."""
+    path = os.path.join(run_dir, "summary.json")
+    if os.path.isfile(path):
+        with open(path, encoding="utf-8") as f:
+            s = json.load(f)
+        goal = s.get("goal", {}).get("position")
+        return s.get("obstacles", []), goal, s.get("team_radius_m")
+    if config:
+        cfg = uvms_summary.load_config(config)
+        vs = uvms_summary.vehicles_of(cfg)
+        leader = [v for v in vs if v[1] == "leader"][0][2]
+        mission = leader.get("mission") or {}
+        goal = mission.get("goal_position_m")
+        return uvms_summary.obstacles_of(cfg), goal, uvms_summary.team_radius(cfg, leader)[0]
+    note(f"no {path} and no --config: paths drawn without obstacles, goal and team ball")
+    return [], None, None
+
+
+def savefig(fig, out_dir, name):
+    path = os.path.join(out_dir, name)
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    print(f"uvms_plots: wrote {path}")
+
+
+def vehicle_tracks(truth):
+    n = int(truth["num_vehicles"][0])
+    out = []
+    for i in range(n):
+        name = truth[f"vehicle_name_{i}"][0]
+        p = np.stack([truth[f"vehicle_position_{i}_{j}"] for j in range(3)], axis=1)
+        out.append((name, p))
+    return out
+
+
+def plot_trajectory(truth, obstacles, goal, R, out_dir, view):
+    """view 'top': (x, y) seen from above; 'side': (x, z) seen from starboard, depth down."""
+    a, b = (0, 1) if view == "top" else (0, 2)
+    p_O = np.stack([truth[f"object_position_{j}"] for j in range(3)], axis=1)
+    t = seconds(truth)
+    fig, ax = plt.subplots(figsize=(12.5, 6.5))
+    for k, ob in enumerate(obstacles):
+        c = ob["center"]
+        ax.add_patch(Circle((c[a], c[b]), ob["radius"], facecolor="0.55", edgecolor="0.2",
+                            alpha=0.8, zorder=1, label="obstacle" if k == 0 else None))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (name, p) in enumerate(vehicle_tracks(truth)):
+        ax.plot(p[:, a], p[:, b], lw=0.9, color=colors[(k + 1) % len(colors)], alpha=0.8,
+                label=f"{name} hull", zorder=2)
+    ax.plot(p_O[:, a], p_O[:, b], lw=2.2, color="k", label="object CoM", zorder=3)
+    if R:
+        # A few instants evenly spaced along the path (not in time: the team slows at the goal).
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p_O, axis=0), axis=1))])
+        if arc[-1] > 0:
+            marks = np.searchsorted(arc, np.linspace(0.0, arc[-1], 6))
+            instants = np.unique(marks.clip(0, len(t) - 1))
+        else:
+            instants = np.array([0])
+        for k, i in enumerate(instants):
+            ax.add_patch(Circle((p_O[i, a], p_O[i, b]), R, fill=False, ls="--", lw=1.0,
+                                edgecolor="tab:blue", zorder=2,
+                                label=f"team covering ball, R = {R:.2f} m" if k == 0 else None))
+            ax.annotate(f"t = {t[i]:.0f} s", (p_O[i, a], p_O[i, b] + R), ha="center", va="top",
+                        fontsize=8, color="tab:blue")
+    ax.plot(p_O[0, a], p_O[0, b], "o", ms=9, color="tab:green", label="start", zorder=4)
+    if goal is not None:
+        ax.plot(goal[a], goal[b], "*", ms=16, color="tab:red", label="goal", zorder=4)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    ax.set_xlabel("x (north) [m]")
+    if view == "top":
+        ax.set_ylabel("y (east) [m]")
+        ax.invert_yaxis()  # seen from above with z (down) into the page: east points down
+        ax.set_title("Trajectories seen from above (NED: x north, y east, z down into the page; "
+                     "cf. paper Fig. 2)")
+    else:
+        ax.set_ylabel("z (depth) [m]")
+        ax.invert_yaxis()  # depth grows downwards
+        ax.set_title("Trajectories seen from the side (from the east, y out of the page; "
+                     "depth down)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, framealpha=0.9)
+    fig.tight_layout()
+    savefig(fig, out_dir, f"trajectory_{view}.png")
+
+
+def ctrl_tables(csv_dir):
+    """{vehicle: ctrl columns} for every <V>_CTRL.csv."""
+    out = {}
+    for path in sorted(glob.glob(os.path.join(csv_dir, "*_CTRL.csv"))):
+        name = os.path.basename(path)[: -len("_CTRL.csv")]
+        cols = load(csv_dir, name + "_CTRL")
+        if cols is not None:
+            out[name] = cols
+    return out
+
+
+def plot_tracking(ctrls, out_dir):
+    leaders = [(v, c) for v, c in ctrls.items() if np.any(c["role"] == uvms_summary.ROLE_LEADER)]
+    if not leaders:
+        note("no leader <V>_CTRL.csv (role 0): tracking_errors.png skipped")
+        return
+    name, c = leaders[0]
+    lead = c["role"] == uvms_summary.ROLE_LEADER
+    t = seconds(c)[lead]
+    fig, axs = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True)
+    for j in range(6):
+        ax = axs[0 if j < 3 else 1]
+        ax.plot(t, c[f"pose_error_{j}"][lead], lw=1.2, label=f"{AXES[j][0]}")
+    axs[0].set_ylabel("position error [m]")
+    axs[1].set_ylabel("orientation error [rad]")
+    axs[1].set_xlabel("time [s]")
+    axs[0].set_title(f"Leader {name}: object pose tracking error "
+                     r"$\tilde e_O = x_O - x_O^d$ (cf. paper Fig. 3)")
+    for ax in axs:
+        ax.grid(True, alpha=0.3)
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.legend(loc="upper right", fontsize=8, ncol=3)
+    fig.tight_layout()
+    savefig(fig, out_dir, "tracking_errors.png")
+
+
+def plot_estimation(ctrls, out_dir):
+    followers = [(v, c) for v, c in ctrls.items()
+                 if np.any(c["role"] == uvms_summary.ROLE_FOLLOWER)]
+    if not followers:
+        note("no follower <V>_CTRL.csv (role 1): estimation_errors.png skipped")
+        return
+    fig, axs = plt.subplots(3, 2, figsize=(12, 8.5), sharex=True)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for j in range(6):
+        ax = axs[j % 3, j // 3]
+        steady = 0.0
+        for k, (name, c) in enumerate(followers):
+            f = c["role"] == uvms_summary.ROLE_FOLLOWER
+            t = seconds(c)[f]
+            e, rho = c[f"estimation_error_{j}"][f], c[f"rho_{j}"][f]
+            ax.plot(t, rho, lw=0.9, ls="--", color="0.35",
+                    label=r"$\pm\rho_{ij}(t)$" if k == 0 else None)
+            ax.plot(t, -rho, lw=0.9, ls="--", color="0.35")
+            ax.plot(t, e, lw=1.0, color=colors[(k + 1) % len(colors)], label=f"{name}")
+            if len(rho):
+                steady = max(steady, float(np.abs(rho[-1])))
+        # The funnel shrinks from rho_0 (metres) to rho_inf (centimetres) within seconds: a
+        # symmetric log scale, linear inside a few rho_inf, shows both the start and the band.
+        if steady > 0:
+            lin = 2.0 * steady
+            ax.set_yscale("symlog", linthresh=lin, linscale=2.0)
+            top = max(float(np.nanmax(np.abs(ln.get_ydata()))) for ln in ax.get_lines())
+            decades = [m * 10.0 ** p for p in range(-3, 4) for m in (1.0, 3.0)]
+            ticks = [steady] + [d for d in decades if 3.0 * lin <= d <= 1.2 * top]
+            ax.set_yticks(sorted([-x for x in ticks] + [0.0] + ticks))
+            ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+            ax.yaxis.set_minor_locator(matplotlib.ticker.NullLocator())
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.grid(True, alpha=0.3)
+        ax.set_ylabel(f"$e_{{i{j + 1}}}$, {AXES[j][0]} [{AXES[j][1]}]")
+        if j % 3 == 2:
+            ax.set_xlabel("time [s]")
+    axs[0, 0].legend(loc="upper right", fontsize=7, ncol=2)
+    fig.suptitle(r"Followers' estimation errors $e_i = x_O - \hat x_O^{d_i}$ inside "
+                 r"$\pm\rho_i(t)$ (cf. paper Fig. 4; symmetric log scale, linear near 0)")
+    fig.tight_layout()
+    savefig(fig, out_dir, "estimation_errors.png")
+
+
+def plot_thrust(truth, out_dir):
+    n = int(truth["num_vehicles"][0])
+    m = int(truth["num_thrusters"][0])
+    if n == 0 or m == 0:
+        note("SIM_TRUTH has no thrusters: thrust.png skipped")
+        return
+    t = seconds(truth)
+    fig, axs = plt.subplots(n, 1, figsize=(11.5, 2.2 * n + 1), sharex=True, squeeze=False)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i in range(n):
+        ax = axs[i, 0]
+        T = np.stack([truth[f"thrust_{i}_{j}"] for j in range(m)])
+        for j in range(m):
+            ax.plot(t, T[j], lw=0.7, alpha=0.75, color=colors[j % len(colors)], label=f"T{j}")
+        rms = np.sqrt(np.mean(T ** 2, axis=0))
+        ax.plot(t, rms, lw=1.8, color="k", label="rms over thrusters")
+        ax.set_ylabel(f"{truth[f'vehicle_name_{i}'][0]}\nthrust [N]")
+        ax.grid(True, alpha=0.3)
+        ax.set_title(f"{truth[f'vehicle_name_{i}'][0]}: rms over thrusters and time "
+                     f"{float(np.sqrt(np.mean(T ** 2))):.1f} N, "
+                     f"peak |T| {float(np.max(np.abs(T))):.1f} N",
+                     fontsize=9, loc="right")
+    axs[0, 0].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    axs[-1, 0].set_xlabel("time [s]")
+    fig.suptitle("Thruster effort per vehicle (SIM_TRUTH: actual thrust after lag and saturation)")
+    fig.tight_layout()
+    savefig(fig, out_dir, "thrust.png")
+
+
+def plot_ft(csv_dir, vehicles, out_dir):
+    fig, axs = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True)
+    drawn = 0
+    for name in vehicles:
+        c = load(csv_dir, name + "_FT")
+        if c is None:
+            note(f"no {name}_FT.csv: {name} missing from ft.png")
+            continue
+        t = seconds(c)
+        F = np.linalg.norm(np.stack([c[f"force_{j}"] for j in range(3)], axis=1), axis=1)
+        tau = np.linalg.norm(np.stack([c[f"torque_{j}"] for j in range(3)], axis=1), axis=1)
+        axs[0].plot(t, F, lw=0.9, label=name)
+        axs[1].plot(t, tau, lw=0.9, label=name)
+        drawn += 1
+    if drawn == 0:
+        plt.close(fig)
+        note("no <V>_FT.csv: ft.png skipped")
+        return
+    axs[0].set_ylabel("|F| [N]")
+    axs[1].set_ylabel(r"|$\tau$| [N m]")
+    axs[1].set_xlabel("time [s]")
+    axs[0].set_title("Wrist force/torque sensor readings (object on end effector, sensor frame)")
+    for ax in axs:
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper right", fontsize=8, ncol=len(vehicles))
+    fig.tight_layout()
+    savefig(fig, out_dir, "ft.png")
+
+
+PLOTS = ["trajectory_top.png", "trajectory_side.png", "tracking_errors.png",
+         "estimation_errors.png", "thrust.png", "ft.png"]
+
+
+def write_csv(path, columns):
+    """A CSV in uvms_log2csv's format from {name: list of numbers or of str}."""
+    names = list(columns)
+    n = len(columns[names[0]])
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(",".join(names) + "\n")
+        for r in range(n):
+            cells = []
+            for k in names:
+                v = columns[k][r]
+                cells.append('"' + v.replace('"', '""') + '"' if isinstance(v, str)
+                             else repr(float(v)))
+            f.write(",".join(cells) + "\n")
+
+
+def self_test():
+    """Builds a small synthetic run (2 vehicles) and checks that every plot is made."""
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        csv_dir = os.path.join(tmp, "csv")
+        os.makedirs(csv_dir)
+        t = np.arange(0.0, 20.0, 0.1)
+        truth = {"utime": t * 1e6, "num_vehicles": [2] * len(t), "num_thrusters": [8] * len(t)}
+        for j in range(3):
+            truth[f"object_position_{j}"] = [0.5 * x if j == 0 else 0.0 for x in t]
+        for i in range(2):
+            truth[f"vehicle_name_{i}"] = [f"V{i}"] * len(t)
+            for j in range(3):
+                offset = (2 * i - 1) if j == 0 else 0.0
+                truth[f"vehicle_position_{i}_{j}"] = t * 0.5 + offset
+            for j in range(8):
+                truth[f"thrust_{i}_{j}"] = 10 * np.sin(t + j)
+        write_csv(os.path.join(csv_dir, "SIM_TRUTH.csv"), truth)
+        for i in range(2):
+            c = {"utime": t * 1e6, "role": [i] * len(t)}
+            for j in range(6):
+                rho = 0.97 * np.exp(-t) + 0.03
+                c[f"pose_error_{j}"] = 0.1 * np.exp(-t / 3) * np.cos(t + j)
+                c[f"estimation_error_{j}"] = i * 0.5 * rho * np.sin(t + j)
+                c[f"rho_{j}"] = i * rho
+            write_csv(os.path.join(csv_dir, f"V{i}_CTRL.csv"), c)
+            ft = {"utime": t * 1e6}
+            for j in range(3):
+                ft[f"force_{j}"] = np.cos(t + j)
+                ft[f"torque_{j}"] = 0.1 * np.sin(t + j)
+            write_csv(os.path.join(csv_dir, f"V{i}_FT.csv"), ft)
+        with open(os.path.join(tmp, "summary.json"), "w") as f:
+            json.dump({"obstacles": [{"center": [5.0, 2.0, 0.0], "radius": 1.0}],
+                       "goal": {"position": [10.0, 0.0, 0.0]}, "team_radius_m": 1.5}, f)
+        code = run(tmp, None)
+        missing = [p for p in PLOTS if not os.path.isfile(os.path.join(tmp, "plots", p)) or
+                   os.path.getsize(os.path.join(tmp, "plots", p)) < 10000]
+        if code != 0 or missing:
+            print(f"uvms_plots self-test: FAILED: exit code {code}, missing or empty: {missing}",
+                  file=sys.stderr)
+            return 1
+        print(f"uvms_plots self-test: ok: {len(PLOTS)} plots made")
+    return 0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--run", help="run directory (with csv/)")
+    ap.add_argument("--config", help="scenario YAML, used only when DIR/summary.json is missing")
+    ap.add_argument("--self-test", action="store_true", help="plot a synthetic run and exit")
+    a = ap.parse_args()
+    if a.self_test:
+        return self_test()
+    if not a.run:
+        print("uvms_plots: error: --run DIR is required (see --help)", file=sys.stderr)
+        return 2
+    return run(a.run, a.config)
+
+
+def run(run_dir, config):
+    csv_dir = os.path.join(run_dir, "csv")
+    truth = load(csv_dir, "SIM_TRUTH")
+    if truth is None:
+        print(f"uvms_plots: error: {os.path.join(csv_dir, 'SIM_TRUTH.csv')} missing or empty; "
+              "run `uvms_log2csv RUN/run.lcm RUN/csv` first", file=sys.stderr)
+        return 1
+    try:
+        obstacles, goal, R = scene(run_dir, config)
+    except uvms_summary.ConfigProblem as e:
+        print(f"uvms_plots: error: {e}", file=sys.stderr)
+        return 2
+    out_dir = os.path.join(run_dir, "plots")
+    os.makedirs(out_dir, exist_ok=True)
+    plot_trajectory(truth, obstacles, goal, R, out_dir, "top")
+    plot_trajectory(truth, obstacles, goal, R, out_dir, "side")
+    ctrls = ctrl_tables(csv_dir)
+    if not ctrls:
+        note("no <V>_CTRL.csv: tracking_errors.png and estimation_errors.png skipped")
+    else:
+        plot_tracking(ctrls, out_dir)
+        plot_estimation(ctrls, out_dir)
+    plot_thrust(truth, out_dir)
+    vehicles = [truth[f"vehicle_name_{i}"][0] for i in range(int(truth["num_vehicles"][0]))]
+    plot_ft(csv_dir, vehicles, out_dir)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

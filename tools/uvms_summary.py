@@ -1,0 +1,542 @@
+#!/usr/bin/python3
+"""Writes DIR/summary.json, the figures of a run a user reads first, from DIR/csv/*.csv.
+
+  uvms_summary.py --run DIR --config CONFIG --lcm-url URL --wall-time S
+  uvms_summary.py --self-test
+
+DIR/csv/ is what `uvms_log2csv DIR/run.lcm DIR/csv` wrote (one CSV per channel); CONFIG the
+scenario the run used (its `include:` files are merged as common/config does: included files
+first, in order, the including file on top, maps merged key by key, anything else replaced).
+Needs SIM_TRUTH.csv and every follower's <V>_CTRL.csv; SIM_TICK.csv and SIM_EVENT.csv are used
+when present. Exit codes: 0 written, 1 a CSV it needs is missing or empty, 2 bad arguments or
+config.
+
+Keys of summary.json (SI units, angles in rad):
+  reached_goal                    final position error < 0.05 m and orientation error < 0.05 rad
+  final_object_position_error_m   |p_WO(t_end) - p_goal|
+  final_object_orientation_error_rad  angle of R_final^T R_goal (rpy ZYX)
+  min_obstacle_clearance_m        {team_ball: min over t and spheres of |p_WO - c| - r - R
+                                   (null without spheres), per_body: {object, <V>...}: min over
+                                   t of SIM_TRUTH's object_clearance / vehicle_clearance}
+  collisions                      last collision_count
+  rejected_commands               last rejected_cmd_count
+  max_estimation_error_ratio      max over followers, axes, t of |estimation_error_j| / rho_j
+                                  (null without followers); per vehicle in
+                                  estimation_error_ratio_per_vehicle
+  max_grasp_constraint_error_m    max over t of max_grasp_error
+  sim_time_s, wall_time_s, real_time_factor (sim / wall)
+  vehicles, obstacles [{center, radius}] (world.spheres), goal {position, rpy} (leader's
+  mission), team_radius_m (+ team_radius_source: "mission" or "computed"), lcm_url,
+  events {code: count} (SIM_EVENT.csv; {} without it), plus scenario, config, goal_tolerance,
+  final_object_position, final_object_rpy, truth_samples.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import re
+import sys
+
+import numpy as np
+import yaml
+
+POSITION_TOLERANCE_M = 0.05
+ORIENTATION_TOLERANCE_RAD = 0.05
+ROLE_LEADER = 0  # ctrl_status_t.ROLE_LEADER
+ROLE_FOLLOWER = 1  # ctrl_status_t.ROLE_FOLLOWER
+
+
+class SummaryError(Exception):
+    """A problem with the run's data (exit 1)."""
+
+
+class ConfigProblem(Exception):
+    """A problem with the config or the arguments (exit 2)."""
+
+
+# ---- config: the same include semantics as common/config/src/config.cc ----------------------
+
+def deep_merge(base, top):
+    """Maps merged key by key (recursively), anything else replaced by `top`."""
+    if base is None:
+        return top
+    if not isinstance(base, dict) or not isinstance(top, dict):
+        return top
+    out = dict(base)
+    for k, v in top.items():
+        out[k] = deep_merge(out[k], v) if k in out else v
+    return out
+
+
+def load_config(path, _stack=None):
+    stack = set() if _stack is None else _stack
+    key = os.path.realpath(path)
+    if key in stack:
+        raise ConfigProblem(f"{path}: include cycle: this file includes itself (directly or not)")
+    if not os.path.isfile(path):
+        raise ConfigProblem(f"{path}: no such file; give the scenario YAML the run used")
+    try:
+        with open(path, encoding="utf-8") as f:
+            top = yaml.safe_load(f)
+    except yaml.YAMLError as e:
+        raise ConfigProblem(f"{path}: not valid YAML: {e}") from e
+    if not isinstance(top, dict):
+        raise ConfigProblem(f"{path}: expected a YAML map of settings at the top level")
+    merged = None
+    inc = top.pop("include", None)
+    if inc is not None:
+        items = [inc] if isinstance(inc, str) else inc
+        if not isinstance(items, list):
+            raise ConfigProblem(f"{path}: key 'include': expected a file name or a list of them")
+        stack.add(key)
+        for item in items:
+            if not isinstance(item, str):
+                raise ConfigProblem(f"{path}: key 'include': expected a file name, got {item!r}")
+            inc_path = os.path.join(os.path.dirname(path), item)
+            try:
+                merged = deep_merge(merged, load_config(inc_path, stack))
+            except ConfigProblem as e:
+                raise ConfigProblem(f"{e} (included from {path})") from e
+        stack.discard(key)
+    return deep_merge(merged, top)
+
+
+def get(cfg, dotted, default=None, required=True):
+    node = cfg
+    for part in dotted.split("."):
+        if not isinstance(node, dict) or part not in node:
+            if required and default is None:
+                raise ConfigProblem(f"config has no key '{dotted}'")
+            return default
+        node = node[part]
+    return node
+
+
+def num(x, what):
+    """A number from YAML (PyYAML reads '1e-3' as a string: convert it the way yaml-cpp does)."""
+    try:
+        return float(x)
+    except (TypeError, ValueError) as e:
+        raise ConfigProblem(f"config key '{what}': expected a number, got {x!r}") from e
+
+
+def nums(x, n, what):
+    if not isinstance(x, list) or len(x) != n:
+        raise ConfigProblem(f"config key '{what}': expected a list of {n} numbers, got {x!r}")
+    return [num(v, what) for v in x]
+
+
+def vehicles_of(cfg):
+    """[(name, role)] in config order; defaults as in vehicle_ctrl/src/controller_config.cc."""
+    vs = get(cfg, "vehicles")
+    if not isinstance(vs, list) or not vs:
+        raise ConfigProblem("config key 'vehicles': expected a list of vehicles")
+    out = []
+    for i, v in enumerate(vs):
+        name = str(v.get("name", f"UVMS{i}"))
+        role = str(v.get("role", "leader" if i == 0 else "follower"))
+        out.append((name, role, v))
+    return out
+
+
+def obstacles_of(cfg):
+    spheres = get(cfg, "world.spheres", default=[], required=False) or []
+    out = []
+    for i, s in enumerate(spheres):
+        out.append({"center": nums(s.get("center_m"), 3, f"world.spheres[{i}].center_m"),
+                    "radius": num(s.get("radius_m"), f"world.spheres[{i}].radius_m")})
+    return out
+
+
+# ---- kinematics --------------------------------------------------------------------------------
+
+def rot_rpy(rpy):
+    """R = Rz(yaw) Ry(pitch) Rx(roll), the paper's eq. (1) (ZYX)."""
+    r, p, y = rpy
+    cr, sr = math.cos(r), math.sin(r)
+    cp, sp = math.cos(p), math.sin(p)
+    cy, sy = math.cos(y), math.sin(y)
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def rotation_angle(R):
+    """Angle of a rotation matrix [rad], accurate near 0 and pi."""
+    s = 0.5 * np.linalg.norm([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    c = 0.5 * (np.trace(R) - 1.0)
+    return float(math.atan2(s, c))
+
+
+def dh_transform(a, alpha, d, theta):
+    """Classic DH: A = Rz(theta) Tz(d) Tx(a) Rx(alpha)."""
+    ct, st, ca, sa = math.cos(theta), math.sin(theta), math.cos(alpha), math.sin(alpha)
+    return np.array([[ct, -st * ca, st * sa, a * ct],
+                     [st, ct * ca, -ct * sa, a * st],
+                     [0.0, sa, ca, d],
+                     [0.0, 0.0, 0.0, 1.0]])
+
+
+def end_effector_in_body(arm, q):
+    """p_BE_B, the end effector in the body frame for joint angles q [rad].
+
+    Mirrors math::ForwardKinematics of common/src/uvms_kinematics.cc with the vehicle at the
+    origin: X_BE = X_BM A1(q1) A2(q2) A3(q3) A4(q4) X_4E, X_BM from arm_model.mount_position_m
+    and mount_rotation (3 rows of 3, as common/config/src/models.cc reads it), X_4E a pure
+    translation by tool_offset_m. Keep the two in step.
+    """
+    X = np.eye(4)
+    X[:3, :3] = np.array([nums(row, 3, "arm_model.mount_rotation")
+                          for row in arm["mount_rotation"]])
+    X[:3, 3] = nums(arm["mount_position_m"], 3, "arm_model.mount_position_m")
+    dh = arm["dh"]
+    if not isinstance(dh, list) or len(dh) != len(q):
+        raise ConfigProblem(f"config key 'arm_model.dh': expected {len(q)} DH rows")
+    for k, row in enumerate(dh):
+        theta = q[k] + num(row["theta_offset"], "dh.theta_offset")
+        X = X @ dh_transform(num(row["a"], "dh.a"), num(row["alpha"], "dh.alpha"),
+                             num(row["d"], "dh.d"), theta)
+    X_4E = np.eye(4)
+    X_4E[:3, 3] = nums(arm.get("tool_offset_m", [0.0, 0.0, 0.0]), 3, "arm_model.tool_offset_m")
+    return (X @ X_4E)[:3, 3]
+
+
+def team_radius(cfg, leader):
+    """(R [m], source): the mission's team_radius_m, else as vehicle_ctrl/src/controller_config.cc
+    computes it: R = r_o + r_bar (paper Sec. II.C), r_o = half the object box diagonal, r_bar =
+    |end effector to CoG| at the nominal joints + half the hull diagonal."""
+    mission = leader.get("mission") or {}
+    if "team_radius_m" in mission:
+        return num(mission["team_radius_m"], "mission.team_radius_m"), "mission"
+    arm = get(cfg, "arm_model")
+    q = nums(leader["joints_rad"], 4, "joints_rad") if "joints_rad" in leader else \
+        nums(arm["nominal_joints_rad"], 4, "arm_model.nominal_joints_rad")
+    ee_to_cog = float(np.linalg.norm(end_effector_in_body(arm, q)))
+    hull = 0.5 * float(np.linalg.norm(nums(get(cfg, "vehicle_model.hull_size_m"), 3,
+                                           "vehicle_model.hull_size_m")))
+    obj = get(cfg, "object", required=False)
+    r_o = 0.5 * float(np.linalg.norm(nums(obj["size_m"], 3, "object.size_m"))) if obj else 0.0
+    return r_o + ee_to_cog + hull, "computed"
+
+
+# ---- CSV -----------------------------------------------------------------------------------
+
+def read_csv(path):
+    """{column: numpy float array, or list of str for quoted (string) columns}, row count.
+
+    uvms_log2csv quotes strings and nothing else, so QUOTE_NONNUMERIC gives floats for numbers
+    (nan and inf included) and str for strings."""
+    with open(path, newline="", encoding="utf-8") as f:
+        header = f.readline().rstrip("\r\n").split(",")
+        rows = list(csv.reader(f, quoting=csv.QUOTE_NONNUMERIC))
+    cols = {}
+    for k, name in enumerate(header):
+        values = [r[k] for r in rows if k < len(r)]
+        if values and isinstance(values[0], str):
+            cols[name] = [str(v) for v in values]
+        else:
+            cols[name] = np.array(values, dtype=float)
+    return cols, len(rows)
+
+
+def need_csv(csv_dir, channel, why):
+    path = os.path.join(csv_dir, channel + ".csv")
+    if not os.path.isfile(path):
+        raise SummaryError(f"{path} not found: needed for {why}. Does the run have a {channel} "
+                           f"channel, and did `uvms_log2csv RUN/run.lcm RUN/csv` run?")
+    cols, n = read_csv(path)
+    if n == 0:
+        raise SummaryError(f"{path} has no rows: the log holds no {channel} message")
+    return cols
+
+
+def column(cols, name, path):
+    if name not in cols:
+        raise SummaryError(f"{path}: no column '{name}' (written by an older uvms_log2csv or "
+                           "another message type?)")
+    return cols[name]
+
+
+def finite(x):
+    """JSON has no NaN or Infinity: those become null."""
+    if x is None:
+        return None
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+# ---- summary ---------------------------------------------------------------------------------
+
+def summarize(run_dir, config_path, lcm_url, wall_time):
+    cfg = load_config(config_path)
+    vehicles = vehicles_of(cfg)
+    leaders = [v for v in vehicles if v[1] == "leader"]
+    if not leaders:
+        raise ConfigProblem(f"{config_path}: no vehicle has role 'leader'")
+    leader = leaders[0][2]
+    mission = leader.get("mission")
+    if not isinstance(mission, dict):
+        raise ConfigProblem(f"{config_path}: the leader {leaders[0][0]} has no 'mission'")
+    goal_p = np.array(nums(mission.get("goal_position_m"), 3, "mission.goal_position_m"))
+    goal_rpy = np.array(nums(mission.get("goal_rpy_rad", [0.0, 0.0, 0.0]), 3,
+                             "mission.goal_rpy_rad"))
+    obstacles = obstacles_of(cfg)
+    R_team, R_source = team_radius(cfg, leader)
+
+    csv_dir = os.path.join(run_dir, "csv")
+    truth_path = os.path.join(csv_dir, "SIM_TRUTH.csv")
+    truth = need_csv(csv_dir, "SIM_TRUTH", "the object's path, clearances and collisions")
+
+    def tcol(name):
+        return column(truth, name, truth_path)
+
+    p_WO = np.stack([tcol(f"object_position_{i}") for i in range(3)], axis=1)
+    rpy_WO = np.stack([tcol(f"object_rpy_{i}") for i in range(3)], axis=1)
+    pos_err = float(np.linalg.norm(p_WO[-1] - goal_p))
+    ori_err = rotation_angle(rot_rpy(rpy_WO[-1]).T @ rot_rpy(goal_rpy))
+
+    team_ball = None
+    for ob in obstacles:
+        d = np.linalg.norm(p_WO - np.array(ob["center"]), axis=1) - ob["radius"] - R_team
+        m = float(np.min(d))
+        team_ball = m if team_ball is None else min(team_ball, m)
+    per_body = {"object": finite(np.min(tcol("object_clearance")))}
+    n_truth = int(tcol("num_vehicles")[0])
+    truth_names = [tcol(f"vehicle_name_{i}")[0] for i in range(n_truth)]
+    for i, name in enumerate(truth_names):
+        per_body[name] = finite(np.min(tcol(f"vehicle_clearance_{i}")))
+
+    ratios = {}
+    for name, role, _ in vehicles:
+        if role == "leader":
+            continue
+        path = os.path.join(csv_dir, f"{name}_CTRL.csv")
+        ctrl = need_csv(csv_dir, f"{name}_CTRL",
+                        f"the estimation error of follower {name} (max_estimation_error_ratio)")
+        follower = column(ctrl, "role", path) == ROLE_FOLLOWER
+        worst = 0.0
+        for j in range(6):
+            e = column(ctrl, f"estimation_error_{j}", path)[follower]
+            rho = column(ctrl, f"rho_{j}", path)[follower]
+            ok = rho > 0
+            if np.any(ok):
+                worst = max(worst, float(np.max(np.abs(e[ok]) / rho[ok])))
+        ratios[name] = worst if np.any(follower) else None
+    valid = [r for r in ratios.values() if r is not None]
+    max_ratio = max(valid) if valid else None
+
+    t_end = float(tcol("utime")[-1]) * 1e-6
+    tick_path = os.path.join(csv_dir, "SIM_TICK.csv")
+    if os.path.isfile(tick_path):
+        tick, n_ticks = read_csv(tick_path)
+        if n_ticks:
+            t_end = max(t_end, float(column(tick, "utime", tick_path)[-1]) * 1e-6)
+
+    events = {}
+    event_path = os.path.join(csv_dir, "SIM_EVENT.csv")
+    if os.path.isfile(event_path):
+        ev, n_ev = read_csv(event_path)
+        if n_ev:
+            for code in column(ev, "code", event_path):
+                events[code] = events.get(code, 0) + 1
+
+    wall = float(wall_time)
+    return {
+        "scenario": cfg.get("name", os.path.splitext(os.path.basename(config_path))[0]),
+        "config": os.path.abspath(config_path),
+        "reached_goal": bool(pos_err < POSITION_TOLERANCE_M and
+                             ori_err < ORIENTATION_TOLERANCE_RAD),
+        "goal_tolerance": {"position_m": POSITION_TOLERANCE_M,
+                           "orientation_rad": ORIENTATION_TOLERANCE_RAD},
+        "final_object_position_error_m": finite(pos_err),
+        "final_object_orientation_error_rad": finite(ori_err),
+        "final_object_position": [finite(x) for x in p_WO[-1]],
+        "final_object_rpy": [finite(x) for x in rpy_WO[-1]],
+        "min_obstacle_clearance_m": {"team_ball": finite(team_ball), "per_body": per_body},
+        "collisions": int(tcol("collision_count")[-1]),
+        "rejected_commands": int(tcol("rejected_cmd_count")[-1]),
+        "max_estimation_error_ratio": finite(max_ratio),
+        "estimation_error_ratio_per_vehicle": {k: finite(v) for k, v in ratios.items()},
+        "max_grasp_constraint_error_m": finite(np.max(tcol("max_grasp_error"))),
+        "sim_time_s": finite(t_end),
+        "wall_time_s": finite(wall),
+        "real_time_factor": finite(t_end / wall) if wall > 0 else None,
+        "truth_samples": int(len(p_WO)),
+        "vehicles": [v[0] for v in vehicles],
+        "obstacles": obstacles,
+        "goal": {"position": [float(x) for x in goal_p], "rpy": [float(x) for x in goal_rpy]},
+        "team_radius_m": finite(R_team),
+        "team_radius_source": R_source,
+        "lcm_url": lcm_url,
+        "events": events,
+    }
+
+
+# ---- self-test -------------------------------------------------------------------------------
+
+def self_test():
+    """Checks the merge semantics, the rotation helpers and the FK on the repository's config."""
+    import tempfile
+    failures = []
+
+    def check(ok, what):
+        print(f"uvms_summary self-test: {'ok' if ok else 'FAILED'}: {what}")
+        if not ok:
+            failures.append(what)
+
+    with tempfile.TemporaryDirectory() as tmp:
+        os.makedirs(os.path.join(tmp, "p"))
+        with open(os.path.join(tmp, "p", "a.yaml"), "w") as f:
+            f.write("m: {x: 1, y: 2, sub: {k: 1}}\nlist: [1, 2, 3]\nonly_a: 1e-3\n")
+        with open(os.path.join(tmp, "p", "b.yaml"), "w") as f:
+            f.write("m: {y: 3, sub: {j: 2}}\nlist: [9]\n")
+        with open(os.path.join(tmp, "s.yaml"), "w") as f:
+            f.write("include: [p/a.yaml, p/b.yaml]\nm: {x: 5}\nanchor: &a [1, 2]\nalias: *a\n")
+        c = load_config(os.path.join(tmp, "s.yaml"))
+        check(c["m"] == {"x": 5, "y": 3, "sub": {"k": 1, "j": 2}},
+              "maps merged key by key, file on top")
+        check(c["list"] == [9], "lists replaced, later include wins")
+        check(c["alias"] == [1, 2], "YAML anchors")
+        check(num(c["only_a"], "only_a") == 1e-3, "'1e-3' read as a number")
+        with open(os.path.join(tmp, "cycle.yaml"), "w") as f:
+            f.write("include: cycle.yaml\n")
+        try:
+            load_config(os.path.join(tmp, "cycle.yaml"))
+            check(False, "include cycle refused")
+        except ConfigProblem:
+            check(True, "include cycle refused")
+
+    R = rot_rpy([0.1, -0.2, 0.3])
+    check(np.allclose(R, rot_rpy([0, 0, 0.3]) @ rot_rpy([0, -0.2, 0]) @ rot_rpy([0.1, 0, 0])),
+          "R = Rz Ry Rx")
+    check(abs(rotation_angle(rot_rpy([0, 0, 0.3]).T @ rot_rpy([0, 0, 0.3 + 1e-9])) - 1e-9) < 1e-15,
+          "small rotation angle accurate")
+    check(abs(rotation_angle(rot_rpy([0, 0, math.pi - 1e-6])) - (math.pi - 1e-6)) < 1e-9,
+          "rotation angle near pi")
+    repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    scenario = os.path.join(repo, "config", "scenarios", "paper_4uvms.yaml")
+    if os.path.isfile(scenario):
+        cfg = load_config(scenario)
+        leader = [v for v in vehicles_of(cfg) if v[1] == "leader"][0][2]
+        arm = cfg["arm_model"]
+        # Reference: math::ForwardKinematics (common/src/uvms_kinematics.cc) on the same arm at
+        # q = (0, 2.5, 1.5, 0), printed with %.17g by a scratch C++ program.
+        p = end_effector_in_body(arm, [0.0, 2.5, 1.5, 0.0])
+        ref = SELF_TEST_P_BE
+        check(np.allclose(p, ref, atol=1e-9), f"FK p_BE {p.tolist()} matches C++ {ref}")
+        R_team, src = team_radius(cfg, leader)
+        check(src == "computed" and 1.0 < R_team < 3.0,
+              f"team radius of paper_4uvms: {R_team:.6f} m")
+
+    # A tiny run in uvms_log2csv's format: 2 vehicles, the object moving along x past a sphere.
+    with tempfile.TemporaryDirectory() as tmp:
+        with open(os.path.join(tmp, "s.yaml"), "w") as f:
+            f.write("world:\n  spheres:\n    - {center_m: [1.0, 3.0, 0.0], radius_m: 0.5}\n"
+                    "vehicles:\n  - name: A\n    mission: {goal_position_m: [2.0, 0.0, 0.0], "
+                    "goal_rpy_rad: [0, 0, 0.01], team_radius_m: 1.0}\n"
+                    "  - {name: B, role: follower}\n")
+        os.makedirs(os.path.join(tmp, "csv"))
+        cols = (["utime", "object_position_0", "object_position_1", "object_position_2",
+                 "object_rpy_0", "object_rpy_1", "object_rpy_2", "num_vehicles",
+                 "vehicle_name_0", "vehicle_name_1", "vehicle_clearance_0", "vehicle_clearance_1",
+                 "object_clearance", "collision_count", "max_grasp_error", "rejected_cmd_count"])
+        rows = [[0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2, '"A"', '"B"', 2.0, 1.5, 2.2, 0, 1e-4, 0],
+                [1000000, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2, '"A"', '"B"', 1.0, 0.7, 2.0, 1, 3e-4, 0],
+                [2000000, 1.99, 0.0, 0.0, 0.0, 0.0, 0.02, 2, '"A"', '"B"', 1.2, 0.9, 2.1, 1, 2e-4,
+                 2]]
+        with open(os.path.join(tmp, "csv", "SIM_TRUTH.csv"), "w") as f:
+            f.write(",".join(cols) + "\n" + "".join(",".join(map(str, r)) + "\n" for r in rows))
+        ctrl = "utime,role," + ",".join(f"estimation_error_{j}" for j in range(6)) + "," + \
+            ",".join(f"rho_{j}" for j in range(6)) + "\n"
+        ctrl += "0,1,0.5,0,0,0,0,-0.2," + "1,1,1,1,1,1\n"
+        ctrl += "100000,1,0.01,0,0,0,0,-0.09," + "0.1,0.1,0.1,0.1,0.1,0.1\n"
+        with open(os.path.join(tmp, "csv", "B_CTRL.csv"), "w") as f:
+            f.write(ctrl)
+        with open(os.path.join(tmp, "csv", "SIM_EVENT.csv"), "w") as f:
+            f.write('utime,severity,source,code,vehicle,text\n0,1,"p","X","","a, ""b"""\n'
+                    '5,2,"p","Y","B","c"\n7,1,"p","X","","d"\n')
+        s = summarize(tmp, os.path.join(tmp, "s.yaml"), "udpm://x", 4.0)
+        check(abs(s["final_object_position_error_m"] - 0.01) < 1e-12, "final position error")
+        check(abs(s["final_object_orientation_error_rad"] - 0.01) < 1e-12,
+              "final orientation error")
+        check(s["reached_goal"] is True, "reached_goal")
+        check(abs(s["min_obstacle_clearance_m"]["team_ball"] - (3.0 - 0.5 - 1.0)) < 1e-12,
+              "team-ball clearance = |p_O - c| - r - R at the closest point")
+        check(s["min_obstacle_clearance_m"]["per_body"] == {"object": 2.0, "A": 1.0, "B": 0.7},
+              "per-body clearances")
+        check(abs(s["max_estimation_error_ratio"] - 0.9) < 1e-12, "max |e| / rho")
+        check(s["collisions"] == 1 and s["rejected_commands"] == 2, "collisions, rejected commands")
+        check(s["events"] == {"X": 2, "Y": 1}, "events per code")
+        check(abs(s["max_grasp_constraint_error_m"] - 3e-4) < 1e-15, "max grasp error")
+        check(s["sim_time_s"] == 2.0 and s["real_time_factor"] == 0.5, "sim time, real-time factor")
+        check(s["team_radius_m"] == 1.0 and s["team_radius_source"] == "mission",
+              "team radius from mission")
+        check(s["vehicles"] == ["A", "B"] and s["goal"]["rpy"] == [0.0, 0.0, 0.01],
+              "vehicles, goal")
+        json.loads(to_json(s))
+        os.remove(os.path.join(tmp, "csv", "B_CTRL.csv"))
+        try:
+            summarize(tmp, os.path.join(tmp, "s.yaml"), "udpm://x", 4.0)
+            check(False, "a missing follower CTRL CSV is an error")
+        except SummaryError as e:
+            check("B_CTRL.csv" in str(e), f"a missing follower CTRL CSV is an error: {e}")
+    return 1 if failures else 0
+
+
+# p_BE_B of the Reach Alpha 5 arm of config/params/reach_alpha5.yaml at q = (0, 2.5, 1.5, 0),
+# from math::ForwardKinematics (C++, math::ReachAlpha5Default(), the same table) for the
+# self-test; the YAML rounds pi/2 to 10 digits, hence the 1e-9 tolerance.
+SELF_TEST_P_BE = [0.6159648511051915, -1.3626151424109283e-17, 0.20005731056249368]
+
+
+def to_json(s):
+    """Indented JSON with short lists of numbers ([x, y, z]) kept on one line."""
+    text = json.dumps(s, indent=2, allow_nan=False)
+    item = r"(?:-?[0-9][0-9.eE+-]*|null)"
+    flat = re.compile(r"\[\s*(" + item + r"(?:,\s*" + item + r")*)\s*\]")
+    return flat.sub(lambda m: "[" + ", ".join(x.strip() for x in m.group(1).split(",")) + "]",
+                    text) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--run", help="run directory (with csv/); summary.json is written there")
+    ap.add_argument("--config", help="the scenario YAML the run used")
+    ap.add_argument("--lcm-url", default="", help="the run's LCM URL, recorded as is")
+    ap.add_argument("--wall-time", type=float, help="wall-clock duration of the run [s]")
+    ap.add_argument("--self-test", action="store_true", help="check this script and exit")
+    a = ap.parse_args()
+    if a.self_test:
+        return self_test()
+    missing = [o for o, v in (("--run", a.run), ("--config", a.config),
+                              ("--wall-time", a.wall_time)) if v is None]
+    if missing:
+        print(f"uvms_summary: error: missing {', '.join(missing)} (see --help)", file=sys.stderr)
+        return 2
+    if not os.path.isdir(a.run):
+        print(f"uvms_summary: error: run directory '{a.run}' does not exist", file=sys.stderr)
+        return 2
+    try:
+        s = summarize(a.run, a.config, a.lcm_url, a.wall_time)
+    except ConfigProblem as e:
+        print(f"uvms_summary: error: {e}", file=sys.stderr)
+        return 2
+    except SummaryError as e:
+        print(f"uvms_summary: error: {e}", file=sys.stderr)
+        return 1
+    out = os.path.join(a.run, "summary.json")
+    tmp = out + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(to_json(s))
+    os.replace(tmp, out)
+    print(f"uvms_summary: wrote {out}: reached_goal={s['reached_goal']}, final error "
+          f"{s['final_object_position_error_m']:.4f} m / "
+          f"{s['final_object_orientation_error_rad']:.4f} rad, collisions {s['collisions']}, "
+          f"sim {s['sim_time_s']:.1f} s in {s['wall_time_s']:.1f} s wall")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
