@@ -11,14 +11,22 @@
 //   - arrays flattened: name_0, name_1, ...; 2-D arrays name_i_j; nested structs outer.inner;
 //   - doubles printed with %.17g (exact round trip), floats %.9g, integers and booleans (0/1)
 //     in decimal, strings always double-quoted with inner quotes doubled (RFC 4180);
-//   - variable-length arrays: the header comes from the first message of the channel; a later
-//     message whose sizes differ is an ERROR (message on stderr naming channel and event
-//     number, the message is left out, the rest is converted, exit code 1). No padding.
+//   - variable-length arrays: the log is read TWICE. Pass 1 decodes every message and records,
+//     per channel, the maximum of every size field (num_thrusters, num_vehicles, ...; in a
+//     2-D array x[n][m], m counts only in messages with n > 0). Pass 2 writes the header from
+//     those maxima (thrust_0 .. thrust_<max-1>) and every row against it: where a message has
+//     fewer elements the cells are EMPTY (nothing between the commas, not even quotes; an
+//     empty string is ""). So a controller's hello <V>_CMD (tick = -1, all arrays empty) is a
+//     row of empty array cells under the full header of the later 8/4/4 commands, and
+//     torque-mode commands (num_joint_refs = 0) leave the joint_position_* cells empty. The
+//     size fields are columns too, so a reader can tell a missing element from a value;
+//   - a message that does not decode (or whose fingerprint is not the channel's type) is
+//     reported on stderr with channel and event number and left out (exit code 1);
 //   - a channel name is used as the file name with every character outside [A-Za-z0-9_.-]
 //     replaced by '_'.
 //
-// Exit codes: 0 all converted (a truncated last event, as left by a killed logger, is reported
-// as a warning); 1 some messages could not be converted (each reported); 2 bad arguments, log
+// Exit codes: 0 all converted, empty cells included (a truncated last event, as left by a killed
+// logger, is reported as a warning); 1 some messages could not be converted (each reported); 2 bad arguments, log
 // missing or unreadable, output directory not writable.
 #include <cerrno>
 #include <cinttypes>
@@ -31,7 +39,6 @@
 #include <map>
 #include <memory>
 #include <set>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,9 +62,14 @@ constexpr const char* kUsage =
     "\n"
     "Columns: the message fields in .lcm order; arrays as name_0, name_1, ...; 2-D arrays\n"
     "name_i_j; nested structs outer.inner. Doubles with 17 significant digits, booleans 0/1,\n"
-    "strings double-quoted (RFC 4180). Variable-length arrays take their columns from the\n"
-    "first message of the channel; a later message of another size is an error (reported with\n"
-    "channel and event number, left out, exit code 1).\n"
+    "strings double-quoted (RFC 4180).\n"
+    "\n"
+    "Variable-length arrays: the log is read twice. Pass 1 finds, per channel, the largest\n"
+    "size of every variable-length dimension (num_thrusters, num_joints, ...); pass 2 writes\n"
+    "the header for those sizes and leaves a cell EMPTY (nothing between the commas) where a\n"
+    "message has fewer elements, e.g. a controller's hello <V>_CMD with empty arrays, or\n"
+    "joint_position_* of torque-mode commands. The size fields are columns as well.\n"
+    "A message that does not decode is reported (channel, event number), left out, exit 1.\n"
     "\n"
     "Exit codes: 0 converted (a truncated last event is only a warning), 1 some messages\n"
     "could not be converted, 2 bad arguments or unreadable log or output directory.\n";
@@ -95,36 +107,29 @@ std::string FileNameFor(const std::string& channel) {
   return out.empty() ? "_" : out;
 }
 
-// "num_vehicles = 3 where the first message had 2, ...": the size fields that differ.
-std::string ShapeDiff(const csv::Row& row, const std::vector<int64_t>& first_shape,
-                      const std::vector<std::string>& first_fields) {
-  std::ostringstream s;
-  if (row.shape.size() != first_shape.size()) {
-    s << row.shape.size() << " variable-length dimensions where the first message had "
-      << first_shape.size();
-    return s.str();
+// "num_thrusters = 8, num_joints = 4": a layout, for messages.
+std::string LayoutText(const csv::TypeEntry& type, const std::vector<int64_t>& dims) {
+  std::string s;
+  for (size_t i = 0; i < dims.size() && i < type.slot_names.size(); ++i) {
+    s += (i ? ", " : "") + std::string(type.slot_names[i]) + " = " + std::to_string(dims[i]);
   }
-  std::set<std::string> said;
-  for (size_t i = 0; i < row.shape.size(); ++i) {
-    if (row.shape[i] == first_shape[i]) continue;
-    // "field[size_field]" -> "size_field"
-    std::string dim = first_fields[i];
-    const auto open = dim.find('[');
-    if (open != std::string::npos) dim = dim.substr(open + 1, dim.size() - open - 2);
-    if (!said.insert(dim).second) continue;
-    s << (said.size() > 1 ? ", " : "") << dim << " = " << row.shape[i]
-      << " where the first message had " << first_shape[i];
-  }
-  return s.str();
+  return s;
 }
 
+// Pass 1: what a channel's messages need, for the header of pass 2.
+struct Layout {
+  const csv::TypeEntry* type = nullptr;  // nullptr: unknown type, skipped
+  std::vector<int64_t> dims;             // per size field, the maximum over the channel
+};
+
+// Pass 2: the CSV being written.
 struct Channel {
   const csv::TypeEntry* type = nullptr;  // nullptr: unknown type, skipped
+  const Layout* layout = nullptr;
   std::string path;
   std::unique_ptr<std::ofstream> out;
-  std::vector<int64_t> shape;  // variable-length sizes of the first message
-  std::vector<std::string> shape_fields;
   int64_t rows = 0;
+  int64_t padded_rows = 0;  // rows with empty cells (the message had fewer elements)
   int64_t skipped = 0;
 };
 
@@ -160,23 +165,48 @@ class Converter {
            (ec ? ec.message() : std::string("exists and is not a directory")));
       return 2;
     }
-    lcm::LogFile log(log_path_, "r");
-    if (!log.good()) {
-      Fail("cannot open log '" + log_path_ + "' with lcm::LogFile (is it an LCM log?)");
-      return 2;
-    }
 
+    // Pass 1: every message decoded, the largest size of every variable-length dimension.
     int64_t last_good_offset = 0;
     int64_t events = 0;
     int64_t last_eventnum = -1;
-    csv::Row row;
-    for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
-      ++events;
-      last_eventnum = ev->eventnum;
-      const long pos = std::ftell(log.getFilePtr());
-      if (pos >= 0) last_good_offset = pos;
-      if (!Convert(*ev, &row)) return 2;
+    {
+      lcm::LogFile log(log_path_, "r");
+      if (!log.good()) {
+        Fail("cannot open log '" + log_path_ + "' with lcm::LogFile (is it an LCM log?)");
+        return 2;
+      }
+      for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr;
+           ev = log.readNextEvent()) {
+        ++events;
+        last_eventnum = ev->eventnum;
+        const long pos = std::ftell(log.getFilePtr());
+        if (pos >= 0) last_good_offset = pos;
+        Measure(*ev);
+      }
     }
+
+    // Pass 2: the same events again (no more, should a logger still be appending), written.
+    {
+      lcm::LogFile log(log_path_, "r");
+      if (!log.good()) {
+        Fail("cannot open log '" + log_path_ + "' with lcm::LogFile for the second pass");
+        return 2;
+      }
+      csv::Row row;
+      int64_t n = 0;
+      while (n < events) {
+        const lcm::LogEvent* ev = log.readNextEvent();
+        if (ev == nullptr) break;
+        ++n;
+        if (!Convert(*ev, &row)) return 2;
+      }
+      if (n < events) {
+        Error(log_path_ + ": the second pass read " + std::to_string(n) + " event(s), the first " +
+              std::to_string(events) + " (did the log change while being converted?)");
+      }
+    }
+
     int code = errors_ > 0 ? 1 : 0;
     for (auto& [name, ch] : channels_) {
       if (!ch.out) continue;
@@ -196,6 +226,10 @@ class Converter {
     for (const auto& [name, ch] : channels_) {
       if (ch.type == nullptr) continue;
       std::cout << name << ": " << ch.type->name << ", " << ch.rows << " row(s)"
+                << (ch.padded_rows ? " (" + std::to_string(ch.padded_rows) +
+                                         " with empty cells: fewer elements than " +
+                                         LayoutText(*ch.type, ch.layout->dims) + ")"
+                                   : std::string())
                 << (ch.skipped ? ", " + std::to_string(ch.skipped) + " left out" : "")
                 << " -> " << ch.path << "\n";
     }
@@ -211,7 +245,29 @@ class Converter {
     Fail(what);
   }
 
-  // False only on an I/O error that stops everything.
+  // Pass 1, silent: the channel's type is decided exactly as Convert() does (first message that
+  // has an unknown fingerprint or decodes), then every message of that type widens the layout.
+  // Whatever is wrong is reported by pass 2.
+  void Measure(const lcm::LogEvent& ev) {
+    int64_t hash = 0;
+    const bool has_hash = Fingerprint(ev, &hash);
+    auto it = layouts_.find(ev.channel);
+    if (it == layouts_.end()) {
+      Layout layout;
+      layout.type = has_hash ? FindType(hash) : nullptr;
+      if (layout.type != nullptr) {
+        layout.dims.assign(layout.type->slot_names.size(), 0);
+        if (!layout.type->measure(ev.data, ev.datalen, layout.dims.data())) return;  // not yet
+      }
+      layouts_.emplace(ev.channel, std::move(layout));
+      return;
+    }
+    Layout& layout = it->second;
+    if (layout.type == nullptr || !has_hash || hash != layout.type->hash) return;
+    layout.type->measure(ev.data, ev.datalen, layout.dims.data());
+  }
+
+  // Pass 2. False only on an I/O error that stops everything.
   bool Convert(const lcm::LogEvent& ev, csv::Row* row) {
     const std::string where =
         "channel '" + ev.channel + "', event #" + std::to_string(ev.eventnum);
@@ -229,11 +285,20 @@ class Converter {
         channels_.emplace(ev.channel, std::move(ch));
         return true;
       }
-      row->Clear(true);
-      if (!ch.type->decode_flatten(ev.data, ev.datalen, row)) {
-        // Not yet a channel: the next message gets another chance to set the header.
+      const auto lit = layouts_.find(ev.channel);
+      if (lit == layouts_.end() || lit->second.type != ch.type) {
+        // Pass 1 saw no message of this type decode here: neither does this one. Not yet a
+        // channel: the next message gets another chance to set the channel's type.
         Error(where + ": " + ch.type->name + " message does not decode (" +
               std::to_string(ev.datalen) + " bytes); left out");
+        return true;
+      }
+      ch.layout = &lit->second;
+      row->Clear(false);
+      const csv::WriteResult result =
+          ch.type->write(ev.data, ev.datalen, ch.layout->dims.data(), row);
+      if (result != csv::WriteResult::kOk) {
+        ReportWriteError(where, ch, result, ev.datalen);  // not yet a channel, as above
         return true;
       }
       std::string file = FileNameFor(ev.channel) + ".csv";
@@ -250,11 +315,13 @@ class Converter {
       if (file != ev.channel + ".csv") {
         std::cerr << "uvms_log2csv: note: " << where << ": written to " << ch.path << "\n";
       }
-      for (size_t i = 0; i < row->names.size(); ++i) *ch.out << (i ? "," : "") << row->names[i];
-      *ch.out << "\n" << row->line << "\n";
-      ch.shape = row->shape;
-      ch.shape_fields.assign(row->shape_fields.begin(), row->shape_fields.end());
-      ch.rows = 1;
+      csv::Row header;
+      ch.type->header(ch.layout->dims.data(), &header);
+      for (size_t i = 0; i < header.names.size(); ++i) {
+        *ch.out << (i ? "," : "") << header.names[i];
+      }
+      *ch.out << "\n";
+      WriteRow(*row, &ch);
       channels_.emplace(ev.channel, std::move(ch));
       return true;
     }
@@ -268,27 +335,39 @@ class Converter {
       return true;
     }
     row->Clear(false);
-    if (!ch.type->decode_flatten(ev.data, ev.datalen, row)) {
+    const csv::WriteResult result =
+        ch.type->write(ev.data, ev.datalen, ch.layout->dims.data(), row);
+    if (result != csv::WriteResult::kOk) {
       ++ch.skipped;
-      Error(where + ": " + ch.type->name + " message does not decode (" +
-            std::to_string(ev.datalen) + " bytes); left out");
+      ReportWriteError(where, ch, result, ev.datalen);
       return true;
     }
-    if (row->shape != ch.shape) {
-      ++ch.skipped;
-      Error(where + ": " + ch.type->name + " with other array sizes than the channel's first "
-            "message, which set the CSV columns (" + ShapeDiff(*row, ch.shape, ch.shape_fields) +
-            "); message left out (uvms_log2csv does not pad)");
-      return true;
-    }
-    *ch.out << row->line << "\n";
-    ++ch.rows;
+    WriteRow(*row, &ch);
     return true;
+  }
+
+  static void WriteRow(const csv::Row& row, Channel* ch) {
+    *ch->out << row.line << "\n";
+    ++ch->rows;
+    if (row.empty_cells > 0) ++ch->padded_rows;
+  }
+
+  void ReportWriteError(const std::string& where, const Channel& ch, csv::WriteResult result,
+                        int32_t datalen) {
+    if (result == csv::WriteResult::kDoesNotDecode) {
+      Error(where + ": " + ch.type->name + " message does not decode (" +
+            std::to_string(datalen) + " bytes); left out");
+    } else {
+      Error(where + ": " + ch.type->name + " message larger than every message of the first "
+            "pass (" + LayoutText(*ch.type, ch.layout->dims) + "; did the log change while "
+            "being converted?); left out");
+    }
   }
 
   std::string log_path_;
   fs::path out_dir_;
-  std::map<std::string, Channel> channels_;
+  std::map<std::string, Layout> layouts_;    // pass 1
+  std::map<std::string, Channel> channels_;  // pass 2
   std::set<std::string> used_files_;
   int64_t errors_ = 0;
 };

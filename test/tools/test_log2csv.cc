@@ -2,7 +2,10 @@
 // one CSV per known channel with headers from the field names (arrays flattened, 2-D arrays
 // name_i_j), values that round-trip to 1e-15, CSV-quoted strings, unknown channels skipped
 // with a note, a missing log (exit 2, path named), a truncated last event (warning, the rest
-// written), a variable-length array that changes size (exit 1, channel and event named).
+// written); variable-length arrays: the header from the largest sizes of the channel (two
+// passes), empty cells where a message has fewer elements (a controller's hello <V>_CMD with
+// empty arrays before the full commands, torque mode without joint references, a vehicle that
+// appears), exit 0; a message that does not decode is reported (exit 1, channel and event named).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,6 +23,7 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
+#include "uvms/actuator_cmd_t.hpp"
 #include "uvms/event_t.hpp"
 #include "uvms/tick_t.hpp"
 #include "uvms/truth_t.hpp"
@@ -418,7 +422,126 @@ TEST(Log2Csv, TruncatedLastEventIsReportedAndTheRestWritten) {
   if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
 }
 
-TEST(Log2Csv, ArraySizeChangeIsAnErrorNamingChannelAndEvent) {
+// A cell the message does not have: empty and unquoted (an empty string would be "").
+void ExpectEmpty(const std::map<std::string, Cell>& row, const std::string& col) {
+  const auto it = row.find(col);
+  if (it == row.end()) {
+    ADD_FAILURE() << "no column '" << col << "'";
+    return;
+  }
+  EXPECT_EQ(it->second.text, "") << col;
+  EXPECT_FALSE(it->second.quoted) << col << " must be an empty cell, not a quoted empty string";
+}
+
+std::vector<std::string> Names(const std::string& base, int n) {
+  std::vector<std::string> v;
+  for (int i = 0; i < n; ++i) v.push_back(base + "_" + std::to_string(i));
+  return v;
+}
+
+// What LockstepClient::SendHello publishes: tick = -1, every array empty.
+uvms::actuator_cmd_t Hello() {
+  uvms::actuator_cmd_t c{};
+  c.tick = -1;
+  return c;
+}
+
+// A command of tick k: 8 thrusters, 4 joint torques, and 4 joint references (servo mode) or
+// none (torque mode).
+uvms::actuator_cmd_t Command(int64_t k, bool servo) {
+  uvms::actuator_cmd_t c{};
+  c.utime = 100000 * k;
+  c.tick = k;
+  c.num_thrusters = 8;
+  for (int j = 0; j < 8; ++j) c.thrust.push_back(V(static_cast<int>(k), j, 0) - 10.0);
+  c.num_joints = 4;
+  for (int j = 0; j < 4; ++j) c.joint_torque.push_back(-V(static_cast<int>(k), j, 1) * 1e-2);
+  c.num_joint_refs = servo ? 4 : 0;
+  for (int j = 0; servo && j < 4; ++j) c.joint_position.push_back(0.25 * j - 1.0 / 3.0 + k);
+  return c;
+}
+
+TEST(Log2Csv, HelloWithEmptyArraysThenFullCommandsGivesTheFullHeaderAndEmptyCells) {
+  const std::string dir = ScratchDir("hello");
+  const std::string log_path = dir + "/run.lcm", out = dir + "/csv";
+  {
+    lcm::LogFile log(log_path, "w");
+    ASSERT_TRUE(log.good());
+    int64_t n = 0;
+    Write(&log, "UVMS1_CMD", Hello(), n++);  // the first message of the channel
+    Write(&log, "SIM_TICK", Tick(0), n++);
+    Write(&log, "UVMS1_CMD", Hello(), n++);  // hellos repeat until the first tick arrives
+    Write(&log, "UVMS1_CMD", Command(0, true), n++);
+    Write(&log, "SIM_TICK", Tick(1), n++);
+    Write(&log, "UVMS1_CMD", Command(1, true), n++);
+    Write(&log, "UVMS1_CMD", Command(2, false), n++);  // torque mode: no joint references
+    Write(&log, "UVMS2_CMD", Command(0, false), n++);  // torque mode only: joint_position absent
+  }
+  const RunResult r = RunTool(log_path, out, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("error"), std::string::npos) << r.err;
+
+  std::vector<std::string> header = {"utime", "tick", "num_thrusters"};
+  for (const auto& c : Names("thrust", 8)) header.push_back(c);
+  header.push_back("num_joints");
+  for (const auto& c : Names("joint_torque", 4)) header.push_back(c);
+  header.push_back("num_joint_refs");
+  const std::vector<std::string> header_torque_only = header;
+  for (const auto& c : Names("joint_position", 4)) header.push_back(c);
+
+  const Csv cmd = LoadCsv(out + "/UVMS1_CMD.csv");
+  EXPECT_EQ(cmd.header, header);
+  ASSERT_EQ(cmd.rows.size(), 5u);  // every message: the 2 hellos and the 3 commands
+  for (size_t h = 0; h < 2; ++h) {
+    const auto& row = cmd.rows[h];
+    EXPECT_EQ(Num(row, "tick"), -1);
+    EXPECT_EQ(Num(row, "num_thrusters"), 0);
+    EXPECT_EQ(Num(row, "num_joints"), 0);
+    EXPECT_EQ(Num(row, "num_joint_refs"), 0);
+    for (const auto& c : Names("thrust", 8)) ExpectEmpty(row, c);
+    for (const auto& c : Names("joint_torque", 4)) ExpectEmpty(row, c);
+    for (const auto& c : Names("joint_position", 4)) ExpectEmpty(row, c);
+  }
+  // The raw hello line: the size fields 0, nothing between the commas of the array cells.
+  const std::string text = ReadFile(out + "/UVMS1_CMD.csv");
+  EXPECT_NE(text.find("\n0,-1,0,,,,,,,,,0,,,,,0,,,,\n"), std::string::npos) << text;
+  for (int k = 0; k < 3; ++k) {
+    const auto& row = cmd.rows[static_cast<size_t>(2 + k)];
+    const bool servo = k < 2;
+    const uvms::actuator_cmd_t m = Command(k, servo);
+    EXPECT_EQ(Num(row, "tick"), k);
+    EXPECT_EQ(Num(row, "utime"), static_cast<double>(m.utime));
+    for (int j = 0; j < 8; ++j) {
+      const std::string c = "thrust_" + std::to_string(j);
+      ExpectClose(Num(row, c), m.thrust[static_cast<size_t>(j)], c);
+    }
+    for (int j = 0; j < 4; ++j) {
+      const std::string c = "joint_torque_" + std::to_string(j);
+      ExpectClose(Num(row, c), m.joint_torque[static_cast<size_t>(j)], c);
+    }
+    EXPECT_EQ(Num(row, "num_joint_refs"), servo ? 4 : 0);
+    for (int j = 0; j < 4; ++j) {
+      const std::string c = "joint_position_" + std::to_string(j);
+      if (servo) {
+        ExpectClose(Num(row, c), m.joint_position[static_cast<size_t>(j)], c);
+      } else {
+        ExpectEmpty(row, c);
+      }
+    }
+  }
+  // A channel whose sizes never exceed 0 has no columns for that array.
+  const Csv cmd2 = LoadCsv(out + "/UVMS2_CMD.csv");
+  EXPECT_EQ(cmd2.header, header_torque_only);
+  ASSERT_EQ(cmd2.rows.size(), 1u);
+  ExpectClose(Num(cmd2.rows[0], "thrust_7"), Command(0, false).thrust[7], "UVMS2 thrust_7");
+  // The summary on stdout says which rows have empty cells.
+  EXPECT_NE(r.out.find("UVMS1_CMD: uvms.actuator_cmd_t, 5 row(s) (3 with empty cells"),
+            std::string::npos)
+      << r.out;
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
+}
+
+TEST(Log2Csv, ArraySizeChangeWidensTheHeaderAndLeavesCellsEmpty) {
   const std::string dir = ScratchDir("resize");
   const std::string log_path = dir + "/run.lcm", out = dir + "/csv";
   {
@@ -426,18 +549,84 @@ TEST(Log2Csv, ArraySizeChangeIsAnErrorNamingChannelAndEvent) {
     ASSERT_TRUE(log.good());
     Write(&log, "SIM_TRUTH", Truth(0, 2), 0);
     Write(&log, "SIM_TICK", Tick(0), 1);
-    Write(&log, "SIM_TRUTH", Truth(1, 3), 2);  // a third vehicle appears: not in the header
+    Write(&log, "SIM_TRUTH", Truth(1, 3), 2);  // a third vehicle appears
     Write(&log, "SIM_TRUTH", Truth(2, 2), 3);
   }
   const RunResult r = RunTool(log_path, out, dir);
-  EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("'SIM_TRUTH', event #2"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("num_vehicles"), std::string::npos) << r.err;
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("error"), std::string::npos) << r.err;
   const Csv truth = LoadCsv(out + "/SIM_TRUTH.csv");
-  ASSERT_EQ(truth.rows.size(), 2u);  // events 0 and 3; event 2 left out
-  EXPECT_EQ(Num(truth.rows[0], "tick"), 0);
-  EXPECT_EQ(Num(truth.rows[1], "tick"), 2);
+  const int n = 3;  // the largest num_vehicles
+  EXPECT_EQ(truth.header.size(), 3 + 12 + 2 + n + 9 * n + 4 * n + 1 + 8 * n + 3 + 1 + n + 4);
+  ASSERT_EQ(truth.rows.size(), 3u);  // every message
+  for (int k = 0; k < 3; ++k) {
+    const auto& row = truth.rows[static_cast<size_t>(k)];
+    const int vehicles = k == 1 ? 3 : 2;
+    const uvms::truth_t m = Truth(k, vehicles);
+    EXPECT_EQ(Num(row, "tick"), k);
+    EXPECT_EQ(Num(row, "num_vehicles"), vehicles);
+    for (int v = 0; v < n; ++v) {
+      const std::string sv = std::to_string(v);
+      if (v < vehicles) {
+        EXPECT_EQ(Str(row, "vehicle_name_" + sv), "UVMS" + sv);
+        ExpectClose(Num(row, "thrust_" + sv + "_7"), m.thrust[static_cast<size_t>(v)][7],
+                    "thrust_" + sv + "_7");
+        ExpectClose(Num(row, "vehicle_clearance_" + sv),
+                    m.vehicle_clearance[static_cast<size_t>(v)], "vehicle_clearance_" + sv);
+      } else {
+        ExpectEmpty(row, "vehicle_name_" + sv);  // a string cell too: empty, not ""
+        ExpectEmpty(row, "vehicle_position_" + sv + "_2");
+        ExpectEmpty(row, "joint_position_" + sv + "_3");
+        ExpectEmpty(row, "thrust_" + sv + "_7");
+        ExpectEmpty(row, "vehicle_clearance_" + sv);
+      }
+    }
+    ExpectClose(Num(row, "max_grasp_error"), m.max_grasp_error, "max_grasp_error");  // after
+  }
   EXPECT_EQ(LoadCsv(out + "/SIM_TICK.csv").rows.size(), 1u);
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
+}
+
+std::vector<uint8_t> Encode(const uvms::actuator_cmd_t& m) {
+  std::vector<uint8_t> buf(static_cast<size_t>(m.getEncodedSize()));
+  EXPECT_EQ(m.encode(buf.data(), 0, static_cast<int>(buf.size())), static_cast<int>(buf.size()));
+  return buf;
+}
+
+TEST(Log2Csv, MessagesThatDoNotDecodeAreReportedAndTheRestWritten) {
+  const std::string dir = ScratchDir("undecodable");
+  const std::string log_path = dir + "/run.lcm", out = dir + "/csv";
+  std::vector<uint8_t> cut = Encode(Command(0, true));
+  cut.resize(cut.size() - 5);  // the right fingerprint, but the arrays end early
+  std::vector<uint8_t> negative = Encode(Hello());
+  for (size_t i = 24; i < 28; ++i) negative[i] = 0xff;  // num_thrusters = -1 (after hash, 2 x int64)
+  {
+    lcm::LogFile log(log_path, "w");
+    ASSERT_TRUE(log.good());
+    WriteRaw(&log, "UVMS1_CMD", cut, 0);       // the channel's first message
+    Write(&log, "UVMS1_CMD", Hello(), 1);
+    WriteRaw(&log, "UVMS1_CMD", negative, 2);  // must not crash the tool
+    Write(&log, "UVMS1_CMD", Command(1, true), 3);
+    Write(&log, "UVMS1_CMD", Tick(4), 4);      // another type on the channel
+    WriteRaw(&log, "UVMS1_CMD", cut, 5);
+  }
+  const RunResult r = RunTool(log_path, out, dir);
+  EXPECT_EQ(r.code, 1) << r.err;
+  for (const char* event : {"event #0", "event #2", "event #4", "event #5"}) {
+    EXPECT_NE(r.err.find("channel 'UVMS1_CMD', " + std::string(event)), std::string::npos)
+        << event << "\n" << r.err;
+  }
+  EXPECT_NE(r.err.find("does not decode"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("event #1"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("event #3"), std::string::npos) << r.err;
+  const Csv cmd = LoadCsv(out + "/UVMS1_CMD.csv");
+  EXPECT_EQ(cmd.header.size(), 3u + 8 + 1 + 4 + 1 + 4);
+  ASSERT_EQ(cmd.rows.size(), 2u);  // events 1 and 3
+  EXPECT_EQ(Num(cmd.rows[0], "tick"), -1);
+  ExpectEmpty(cmd.rows[0], "thrust_0");
+  EXPECT_EQ(Num(cmd.rows[1], "tick"), 1);
+  ExpectClose(Num(cmd.rows[1], "joint_position_3"), Command(1, true).joint_position[3],
+              "joint_position_3");
   if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
 }
 
