@@ -54,3 +54,7 @@ foreach(dir plant_sim vehicle_ctrl tools)
   endif()
 endforeach()
 add_subdirectory(test)
+# Benchmarks (not tests): build/bench/uvms_bench_plant, see docs/PERFORMANCE.md.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -9,3 +9,18 @@ add_library(uvms_plant_core STATIC
 target_include_directories(uvms_plant_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(uvms_plant_core PUBLIC Eigen3::Eigen)
 target_compile_features(uvms_plant_core PUBLIC cxx_std_17)
+
+# uvms_world: OctoMap world and its Bullet collision shape.
+include(${CMAKE_CURRENT_SOURCE_DIR}/world.cmake)
+
+# uvms_plant_sim: the Bullet plant (multibodies, grasps, sensors) and its config loader.
+add_library(uvms_plant_sim STATIC
+  src/plant_config.cc
+  src/plant.cc
+)
+target_include_directories(uvms_plant_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(uvms_plant_sim PUBLIC uvms_plant_core uvms_world uvms_common uvms_config
+                      uvms_bullet)
+
+add_executable(uvms_plant src/plant_main.cc)
+target_link_libraries(uvms_plant PRIVATE uvms_plant_sim uvms_bus)

@@ -3,7 +3,23 @@
 add_library(uvms_ctrl_core STATIC
   src/navigation_function.cc
   src/prescribed_performance_estimator.cc
+  src/thruster_allocation.cc
+  src/momentum_observer.cc
+  src/impedance_controller.cc
 )
 target_include_directories(uvms_ctrl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(uvms_ctrl_core PUBLIC Eigen3::Eigen)
+target_link_libraries(uvms_ctrl_core PUBLIC uvms_common Eigen3::Eigen)
 target_compile_features(uvms_ctrl_core PUBLIC cxx_std_17)
+
+# uvms_vehicle_controller: one vehicle's controller (the laws wired together) and its config
+# loader (which reads the scenario file).
+add_library(uvms_vehicle_controller STATIC
+  src/controller_config.cc
+  src/uvms_controller.cc
+)
+target_include_directories(uvms_vehicle_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(uvms_vehicle_controller PUBLIC uvms_ctrl_core uvms_config)
+
+# uvms_ctrl: the process (LCM front end).
+add_executable(uvms_ctrl src/ctrl_main.cc)
+target_link_libraries(uvms_ctrl PRIVATE uvms_vehicle_controller uvms_bus)

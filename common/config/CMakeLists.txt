@@ -1,5 +1,5 @@
 # uvms_config: scenario files (YAML with `include:`), typed access with errors that name the
-# file, the line and the key. Used by the plant, the controllers and the tools.
-add_library(uvms_config STATIC src/config.cc)
+# file, the line and the key; the models shared by the plant and the controllers (models.h).
+add_library(uvms_config STATIC src/config.cc src/models.cc)
 target_include_directories(uvms_config PUBLIC include)
-target_link_libraries(uvms_config PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(uvms_config PUBLIC Eigen3::Eigen uvms_common PRIVATE yaml-cpp)

@@ -326,6 +326,10 @@ LeaderTrajectory::LeaderTrajectory(NavigationFunction navigation, LeaderTrajecto
     throw std::invalid_argument("LeaderTrajectoryConfig.max_substep = " +
                                 Num(config_.max_substep) + " s must be finite and > 0");
   }
+  if (!(std::isfinite(config_.ramp_time) && config_.ramp_time >= 0.0)) {
+    throw std::invalid_argument("LeaderTrajectoryConfig.ramp_time = " + Num(config_.ramp_time) +
+                                " s must be finite and >= 0");
+  }
   Reset(pose0, t0);
 }
 
@@ -338,6 +342,19 @@ void LeaderTrajectory::Reset(const Vector6d& pose0, double t0) {
   p_ = p0;
   rpy_ = Wrap(Eigen::Vector3d(pose0.tail<3>()));
   t_ = t0;
+  t_start_ = t0;
+}
+
+double LeaderTrajectory::Ramp(double t, double* rate) const {
+  const double T = config_.ramp_time;
+  const double tau = T > 0.0 ? (t - t_start_) / T : 1.0;
+  if (tau >= 1.0) {
+    if (rate != nullptr) *rate = 0.0;
+    return 1.0;
+  }
+  const double a = 0.5 * kPi * std::max(0.0, tau);
+  if (rate != nullptr) *rate = tau > 0.0 ? (0.5 * kPi / T) * std::sin(2.0 * a) : 0.0;
+  return std::sin(a) * std::sin(a);
 }
 
 Eigen::Vector3d LeaderTrajectory::AngularRate(const Eigen::Vector3d& rpy,
@@ -361,16 +378,18 @@ LeaderTrajectorySample LeaderTrajectory::Step(double dt) {
   Eigen::Vector3d p = p_;
   Eigen::Vector3d rpy = rpy_;
   for (int i = 0; i < n; ++i) {
-    // Classic RK4 on x' = v(x) (position) and rpy' = w(rpy) (orientation), both autonomous.
-    const Eigen::Vector3d k1 = navigation_.DesiredVelocity(p);
-    const Eigen::Vector3d k2 = navigation_.DesiredVelocity(p + 0.5 * h * k1);
-    const Eigen::Vector3d k3 = navigation_.DesiredVelocity(p + 0.5 * h * k2);
-    const Eigen::Vector3d k4 = navigation_.DesiredVelocity(p + h * k3);
+    // Classic RK4 on x' = s(t) v(x) (position) and rpy' = s(t) w(rpy) (orientation).
+    const double t = t_ + i * h;
+    const double s0 = Ramp(t, nullptr), sm = Ramp(t + 0.5 * h, nullptr), s1 = Ramp(t + h, nullptr);
+    const Eigen::Vector3d k1 = s0 * navigation_.DesiredVelocity(p);
+    const Eigen::Vector3d k2 = sm * navigation_.DesiredVelocity(p + 0.5 * h * k1);
+    const Eigen::Vector3d k3 = sm * navigation_.DesiredVelocity(p + 0.5 * h * k2);
+    const Eigen::Vector3d k4 = s1 * navigation_.DesiredVelocity(p + h * k3);
     p += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    const Eigen::Vector3d w1 = AngularRate(rpy, nullptr);
-    const Eigen::Vector3d w2 = AngularRate(rpy + 0.5 * h * w1, nullptr);
-    const Eigen::Vector3d w3 = AngularRate(rpy + 0.5 * h * w2, nullptr);
-    const Eigen::Vector3d w4 = AngularRate(rpy + h * w3, nullptr);
+    const Eigen::Vector3d w1 = s0 * AngularRate(rpy, nullptr);
+    const Eigen::Vector3d w2 = sm * AngularRate(rpy + 0.5 * h * w1, nullptr);
+    const Eigen::Vector3d w3 = sm * AngularRate(rpy + 0.5 * h * w2, nullptr);
+    const Eigen::Vector3d w4 = s1 * AngularRate(rpy + h * w3, nullptr);
     rpy = Wrap(Eigen::Vector3d(rpy + (h / 6.0) * (w1 + 2.0 * w2 + 2.0 * w3 + w4)));
   }
   navigation_.Beta(p);  // the committed point must be free (throws otherwise)
@@ -396,7 +415,12 @@ LeaderTrajectorySample LeaderTrajectory::Current() const {
   // rpy_dot = W u with u = e/|e| and du/dt = (I - u u^T) (-rpy_dot)/|e| = 0 since rpy_dot || u.
   const Eigen::Vector3d angular_acc =
       sat ? Eigen::Vector3d::Zero() : Eigen::Vector3d(-navigation_.config().k_nf * w);
-  s.acceleration << navigation_.DesiredAcceleration(p_), angular_acc;
+  // With the ramp: x' = r v(x) => x'' = r^2 (dv/dx) v + rdot v (and likewise for rpy).
+  double rdot = 0.0;
+  const double r = Ramp(t_, &rdot);
+  s.velocity *= r;
+  s.acceleration << r * r * navigation_.DesiredAcceleration(p_) + rdot * v,
+      r * r * angular_acc + rdot * w;
   s.phi = navigation_.Phi(p_);
   s.clearance = navigation_.Clearance(p_);
   return s;

@@ -198,6 +198,20 @@ PrescribedPerformanceOutput PrescribedPerformanceEstimator::Step(const Vector6d&
       xhat += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
     WrapAngles(&xhat);
+    // Re-acquisition (departure, docs/CONTROL.md): eq12's exact solution never leaves the
+    // funnel, but a measurement jump larger than rho (or a clamped, overshooting step) would
+    // leave the discrete estimate outside it for good (the clamped rate, ~25 1/s, overshoots by
+    // more than rho on every sub-step). Then the axis restarts on the measurement; the
+    // clamp counter and the reported ratio >= 1 of that sample keep the event visible.
+    const Vector6d e_new = Error(hold(s + h), xhat);
+    const Vector6d rho_new = Rho(t_ + s + h);
+    for (int j = 0; j < 6 && config_.reacquire; ++j) {
+      if (std::abs(e_new(j)) >= config_.ratio_limit * rho_new(j)) {
+        xhat(j) = hold(s + h)(j);
+        ++reacquisitions_;
+      }
+    }
+    WrapAngles(&xhat);
   }
   PrescribedPerformanceOutput out = Outputs(hold(dt), xdot_meas, xhat, t_ + dt);
   for (bool c : out.clamped) clamps += c ? 1 : 0;

@@ -73,6 +73,7 @@ void LockstepClient::OnTick(const lcm::ReceiveBuffer*, const std::string&, const
   last_attempt_ = 0;
   ++steps_;
   Publish(last_tick_, 0);
+  if (after_command) after_command(*msg);
 }
 
 int LockstepClient::Run(double idle_timeout_s) {

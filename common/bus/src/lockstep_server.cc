@@ -61,6 +61,8 @@ void LockstepServer::OnCommand(const lcm::ReceiveBuffer*, const std::string& cha
   if (config_.lockstep) {
     if (msg->tick == awaited_tick_) {
       newest_[v] = *msg;
+    } else if (msg->tick > awaited_tick_) {
+      unknown_ticks_.push_back({v, msg->tick, awaited_tick_});
     } else {
       ++stale_commands_;
     }
@@ -68,6 +70,12 @@ void LockstepServer::OnCommand(const lcm::ReceiveBuffer*, const std::string& cha
     const auto n = newest_.find(v);
     if (n == newest_.end() || msg->tick >= n->second.tick) newest_[v] = *msg;
   }
+}
+
+std::vector<LockstepServer::UnknownTick> LockstepServer::TakeUnknownTickCommands() {
+  std::vector<UnknownTick> out;
+  out.swap(unknown_ticks_);
+  return out;
 }
 
 std::vector<std::string> LockstepServer::WaitForHellos() {

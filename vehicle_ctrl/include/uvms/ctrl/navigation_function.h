@@ -140,6 +140,10 @@ struct LeaderTrajectoryConfig {
   /// Longest integration sub-step [s], > 0. A Step(dt) uses n = max(10, ceil(dt/max_substep))
   /// RK4 sub-steps of dt/n, so a sub-step is never longer than dt/10.
   double max_substep{0.01};
+  /// Start-up ramp [s], >= 0: the desired velocity is s(t) v(x) with s rising smoothly from 0
+  /// to 1 over ramp_time (s = sin^2(pi/2 (t - t0)/T)), so the team is not asked for a step in
+  /// velocity at t0. A positive scalar on the field: the integral curves are unchanged.
+  double ramp_time{0.0};
 };
 
 /// The leader's desired trajectory at one instant. Pose and rates are the paper's
@@ -186,11 +190,14 @@ class LeaderTrajectory {
  private:
   // Orientation field rpy_dot(rpy) and whether it saturated.
   Eigen::Vector3d AngularRate(const Eigen::Vector3d& rpy, bool* saturated) const;
+  /// Ramp factor s(t) and its derivative.
+  double Ramp(double t, double* rate) const;
 
   NavigationFunction navigation_;
   LeaderTrajectoryConfig config_;
   Eigen::Vector3d p_{Eigen::Vector3d::Zero()};    // desired position [m]
   Eigen::Vector3d rpy_{Eigen::Vector3d::Zero()};  // desired rpy [rad], wrapped
+  double t_start_{0.0};                             // Reset time, origin of the ramp [s]
   double t_{0.0};                                 // time [s]
 };
 

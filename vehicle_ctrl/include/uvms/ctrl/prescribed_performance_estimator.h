@@ -48,6 +48,9 @@ struct PrescribedPerformanceConfig {
   /// (25.7 m/s for the defaults). A clamp means the funnel was (numerically) left.
   double ratio_limit{1.0 - 1e-9};
   PpeIntegrator integrator{PpeIntegrator::kRk4};
+  /// Re-acquisition: an axis whose discrete estimate leaves the funnel restarts on the
+  /// measurement (departure, docs/CONTROL.md). Off by default (the paper's law as printed).
+  bool reacquire{false};
 };
 
 /// Estimator outputs at one instant.
@@ -116,6 +119,8 @@ class PrescribedPerformanceEstimator {
   /// since construction or ResetClampCount(). Zero in a healthy run.
   std::int64_t clamp_count() const { return clamp_count_; }
   void ResetClampCount() { clamp_count_ = 0; }
+  /// Sub-steps at which an axis left the funnel and restarted on the measurement.
+  std::int64_t reacquisitions() const { return reacquisitions_; }
 
  private:
   // e = x - xhat per axis, wrapped for the angle axes.
@@ -133,6 +138,7 @@ class PrescribedPerformanceEstimator {
   double t_{0.0};                        // current time [s]
   double t0_{0.0};                       // Reset time, origin of rho [s]
   bool initialized_{false};
+  std::int64_t reacquisitions_ = 0;
   std::int64_t clamp_count_{0};
 };
 

@@ -98,6 +98,16 @@ class LockstepServer {
   /// Number of datagrams received with a tick other than the awaited one (stale duplicates).
   int stale_commands() const { return stale_commands_; }
 
+  /// A command whose tick is neither the awaited one nor an earlier one (so not a late
+  /// duplicate): a controller confused about time. Collected for the plant to reject and report.
+  struct UnknownTick {
+    std::string vehicle;
+    int64_t tick = 0;
+    int64_t awaited = 0;
+  };
+  /// Returns and forgets the unknown-tick commands received so far.
+  std::vector<UnknownTick> TakeUnknownTickCommands();
+
  private:
   void OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
                  const actuator_cmd_t* msg);
@@ -112,6 +122,7 @@ class LockstepServer {
   std::vector<std::string> lost_;
   int64_t awaited_tick_ = -1;
   int stale_commands_ = 0;
+  std::vector<UnknownTick> unknown_ticks_;
 };
 
 /// The newest sensor messages of one vehicle at the time a tick arrives.
@@ -152,6 +163,8 @@ class LockstepClient {
 
   /// Test hook: return true to drop (not publish) the command for `tick`, `attempt` 0 first.
   std::function<bool(int64_t tick, int attempt)> drop_command_filter;
+  /// Called after the command of a new tick has been published (e.g. to publish <V>_CTRL).
+  std::function<void(const tick_t& tick)> after_command;
   /// Test hook: once false, the client stops answering (a silent controller).
   std::function<bool(int64_t tick)> answer_filter;
 

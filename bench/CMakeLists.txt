@@ -1,0 +1,7 @@
+# uvms_bench_plant: microseconds per physics step of the plant (hydrodynamics + Bullet) for the
+# paper's 4-UVMS scene and for generated teams of 1..16 UVMSs, with peak RSS. See
+# docs/PERFORMANCE.md. Not a test: run it by hand, `build/bench/uvms_bench_plant --help`.
+add_executable(uvms_bench_plant uvms_bench_plant.cc)
+target_link_libraries(uvms_bench_plant PRIVATE uvms_plant_sim)
+target_compile_definitions(uvms_bench_plant PRIVATE
+  UVMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,37 @@
+# Controller gains shared by every vehicle (docs/CONTROL.md lists each departure from the
+# paper's Tables I and II with its reason).
+controller:
+  # desired object dynamics for y_cmd (paper Table I: M_dO = D_dO = K_dO = I)
+  M_dO: [1, 1, 1, 1, 1, 1]
+  D_dO: [1, 1, 1, 1, 1, 1]
+  K_dO: [1, 1, 1, 1, 1, 1]
+  # robot impedance (departure: the paper's I, I, I gives F + Y = 1, F Y = 1 with no real
+  # solution, and a 1 N/m stiffness would let a 1 N load move the object by 1 m). F = Y = 1/s.
+  M_d: [200, 200, 200, 50, 50, 50]
+  D_d: [400, 400, 400, 100, 100, 100]
+  K_d: [200, 200, 200, 50, 50, 50]
+  K: [60, 60, 60, 60, 60, 60]          # eq10a gain on z_i (not given in the paper)
+  Gamma: 10                            # eq10b: Gamma_i = 10 I_10 (paper Table I)
+  Gamma_d: 200                         # eq10c: departure from the paper's 10 I_6 (docs/CONTROL.md)
+  # theta = [m_x m_y m_z I_x I_y I_z d_x d_y d_z w] of the robot seen at its end effector:
+  # nominal BlueROV2 + arm (mass + added mass, inertia about the end effector, linear drag,
+  # net weight along +z_W, Fossen's sign: heavy -> negative)
+  theta0:    [25, 25, 32, 9, 9, 9, 14, 14, 33, -0.86]
+  theta_min: [1, 1, 1, 0.1, 0.1, 0.1, 0, 0, 0, -50]
+  theta_max: [200, 200, 200, 50, 50, 50, 500, 500, 500, 50]
+  theta_d_min: [-60, -60, -60, -20, -20, -20]
+  theta_d_max: [60, 60, 60, 20, 20, 20]
+  force_cancellation_gain: 0.5         # departure: the paper's 1 integrates sensor noise (DESIGN 6)
+  internal_wrench: [0, 0, 0, 0, 0, 0]
+  K_mu: 3.0                            # momentum observer [1/s]: K_mu T_s = 0.3 < 2
+  estimator:                           # paper Table II
+    k: 1.2
+    rho_0: [5, 4, 4, 1, 1, 1]
+    rho_inf: 0.03
+    lambda: 1.0
+    max_substep_s: 0.02                # DESIGN section 6: the 0.1 s Euler step leaves the funnel
+  null_space:
+    level_stiffness_nm: 20.0
+    level_damping_nms: 10.0
+    joint_stiffness_nm: 2.0
+    joint_damping_nms: 0.5

@@ -1,0 +1,20 @@
+# Simulation settings shared by the scenarios.
+sim:
+  physics_step_s: 0.001     # Bullet step
+  control_period_s: 0.1     # the paper's sampling time
+  duration_s: 120.0
+  truth_rate_hz: 30.0
+  solver_iterations: 20
+  lockstep: {retransmit_timeout_s: 0.05, lost_limit_s: 5.0, hello_timeout_s: 30.0, on_lost: abort}
+  realtime: {stale_command_limit_s: 0.5}
+current:
+  model: sinusoidal         # the paper: v_cx = 0.3 sin(pi t/15), v_cy = 0.3 cos(pi t/15)
+  amplitude_m_s: [0.3, 0.3, 0.0]
+  half_period_s: [15.0, 15.0, 15.0]
+  phase_rad: [0.0, 1.5707963268, 0.0]
+sensors:
+  # navigation fusion output (DVL-aided INS): small white noise on top of a smooth solution
+  nav: {rate_hz: 10, position_noise_m: 0.002, rpy_noise_rad: 0.001, velocity_noise_m_s: 0.003, angular_velocity_noise_rad_s: 0.001}
+  ft: {rate_hz: 10, force_noise_n: 0.5, torque_noise_nm: 0.05, force_bias_std_n: 0.2, torque_bias_std_nm: 0.02}
+  joints: {rate_hz: 10, position_noise_rad: 0.0005, velocity_noise_rad_s: 0.001}
+  altimeter: {max_range_m: 30.0, noise_m: 0.01}

@@ -1,0 +1,37 @@
+# The paper's scenario (Sec. IV): four UVMSs grasp an object at its corners, one leader (UVMS0)
+# and three followers; spherical obstacles of 1 m radius block the straight line to the goal so
+# that the team has to pass between them; the paper's currents; sensor noise on; a fixed seed.
+include:
+  - ../params/water.yaml
+  - ../params/sim_defaults.yaml
+  - ../params/bluerov2_heavy.yaml
+  - ../params/reach_alpha5.yaml
+  - ../params/object_frame.yaml
+  - ../params/controller_defaults.yaml
+name: paper_4uvms
+seed: 20240601
+object:
+  initial_position_m: [0.0, 0.0, 10.0]
+  initial_rpy_rad: [0.0, 0.0, 0.0]
+world:
+  resolution_m: 0.1
+  bounds_min_m: [-6.0, -12.0, 0.0]
+  bounds_max_m: [26.0, 12.0, 22.0]
+  seabed_depth_m: 20.0
+  spheres: &obstacles
+    - {center_m: [7.0, 0.0, 10.0], radius_m: 1.0}     # on the straight line to the goal
+    - {center_m: [12.0, -3.4, 10.0], radius_m: 1.0}   # the gate the team passes through
+    - {center_m: [12.0, 3.4, 10.0], radius_m: 1.0}
+vehicles:
+  - name: UVMS0
+    role: leader
+    grasp_point_m: [0.6, 0.6, 0.0]
+    mission:                       # only the leader knows the goal and the obstacles
+      goal_position_m: [20.0, 0.0, 10.0]
+      goal_rpy_rad: [0.0, 0.0, 0.0]
+      workspace: {center_m: [10.0, 0.0, 10.0], radius_m: 16.0}
+      obstacles: *obstacles
+      max_speed_m_s: 0.25
+  - {name: UVMS1, role: follower, grasp_point_m: [ 0.6, -0.6, 0.0]}
+  - {name: UVMS2, role: follower, grasp_point_m: [-0.6, -0.6, 0.0]}
+  - {name: UVMS3, role: follower, grasp_point_m: [-0.6,  0.6, 0.0]}

@@ -1,0 +1,128 @@
+#pragma once
+/// Everything the plant needs from a scenario file, parsed and validated
+/// (LoadPlantConfig). Units are SI; frames as in docs/ICD.md.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "uvms/common/uvms_kinematics.h"
+#include "uvms/config/config.h"
+#include "uvms/plant/current_model.h"
+#include "uvms/plant/hydrodynamics.h"
+#include "uvms/plant/thrusters.h"
+#include "uvms/plant/world.h"
+
+namespace uvms::plant {
+
+struct SimSpec {
+  double physics_step_s = 0.001;    ///< Bullet step h [s]
+  double control_period_s = 0.1;    ///< tick period T_s [s], an integer multiple of h
+  double duration_s = 60.0;         ///< simulated time of a run [s]
+  double truth_rate_hz = 30.0;      ///< SIM_TRUTH rate [Hz]
+  int solver_iterations = 50;       ///< sequential-impulse iterations per step (contacts, and
+                                    ///< the grasps with grasp_solver "bullet") [-]
+  /// How the grasp constraints are solved: "direct" (default: an exact solve of the grasp
+  /// constraints' linear system each step) or "bullet" (btMultiBodyFixedConstraint rows in
+  /// Bullet's sequential-impulse solver, solver_iterations iterations; for cross-checks).
+  std::string grasp_solver = "direct";
+  // Lockstep protocol (docs/ICD.md).
+  double retransmit_timeout_s = 0.05;
+  double lost_limit_s = 2.0;
+  double hello_timeout_s = 20.0;
+  std::string on_lost = "abort";    ///< "abort" or "failsafe"
+  double stale_command_limit_s = 0.5;  ///< real time: older commands trigger the failsafe [s]
+};
+
+struct VehicleModel {
+  HydroParams hydro;                       ///< hull, origin at the CoG
+  Eigen::Vector3d hull_size_m = Eigen::Vector3d(0.457, 0.575, 0.254);
+  std::vector<ThrusterConfig> thrusters;
+};
+
+struct ArmModel {
+  math::ArmParams kinematics;
+  std::array<double, 4> link_mass_kg{};
+  std::array<double, 4> link_volume_m3{};
+  std::array<double, 4> link_radius_m{};
+  double link_drag_coefficient = 1.0;
+  Eigen::Vector4d joint_lower_rad = Eigen::Vector4d::Constant(-3.1);
+  Eigen::Vector4d joint_upper_rad = Eigen::Vector4d::Constant(3.1);
+  Eigen::Vector4d joint_torque_limit_nm = Eigen::Vector4d::Constant(10.0);
+  Eigen::Vector4d joint_damping_nm_s = Eigen::Vector4d::Constant(0.5);
+  Eigen::Vector4d nominal_joints_rad = Eigen::Vector4d(0.0, 2.5, 1.5, 0.0);
+  /// Joint-servo mode gains of the arm's own joint loop [N m/rad], [N m s/rad].
+  Eigen::Vector4d servo_stiffness_nm_rad = Eigen::Vector4d::Constant(40.0);
+  Eigen::Vector4d servo_damping_nms_rad = Eigen::Vector4d::Constant(2.0);
+};
+
+struct ObjectModel {
+  bool present = false;
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  ///< box edge lengths in O
+  HydroParams hydro;                                 ///< origin at the CoG = box centre
+  Eigen::Isometry3d X_WO0 = Eigen::Isometry3d::Identity();  ///< initial pose
+};
+
+struct VehicleSpec {
+  std::string name;
+  std::string role;                         ///< "leader" or "follower" (the plant ignores it)
+  Eigen::Vector3d grasp_point_O = Eigen::Vector3d::Zero();  ///< l_i in the object frame [m]
+  double heading_rad = 0.0;                 ///< initial yaw of the vehicle [rad]
+  Eigen::Vector4d joints_rad = Eigen::Vector4d::Zero();     ///< initial arm joints [rad]
+  Eigen::Vector3d position_W = Eigen::Vector3d::Zero();     ///< no object: initial position [m]
+  Eigen::Vector3d velocity_B = Eigen::Vector3d::Zero();     ///< initial body velocity [m/s]
+  Eigen::Vector3d angular_velocity_B = Eigen::Vector3d::Zero();  ///< initial [rad/s]
+};
+
+struct SensorSpec {
+  double nav_rate_hz = 10.0;
+  double nav_position_noise_m = 0.0;
+  double nav_rpy_noise_rad = 0.0;
+  double nav_velocity_noise_m_s = 0.0;
+  double nav_angular_velocity_noise_rad_s = 0.0;
+  double ft_rate_hz = 10.0;
+  double ft_force_noise_n = 0.0;
+  double ft_torque_noise_nm = 0.0;
+  double ft_force_bias_std_n = 0.0;
+  double ft_torque_bias_std_nm = 0.0;
+  double joints_rate_hz = 10.0;
+  double joints_position_noise_rad = 0.0;
+  double joints_velocity_noise_rad_s = 0.0;
+  double altimeter_max_range_m = 50.0;
+  double altimeter_noise_m = 0.0;
+};
+
+struct PlantConfig {
+  std::string source_file;
+  std::string name;
+  uint64_t seed = 1;
+  SimSpec sim;
+  HydroEnvironment water;
+  std::string current_model = "sinusoidal";
+  CurrentModelParams current;
+  WorldSpec world;
+  std::optional<std::string> world_bt_file;  ///< load this .bt instead of rasterising
+  VehicleModel vehicle;
+  ArmModel arm;
+  /// Vehicles without arm links (YAML `arm_model: none`): hull only, for validation of the
+  /// hull's hydrodynamics against closed forms. Not allowed with an object. The arm model then
+  /// keeps its defaults and joint readings are zero.
+  bool hull_only = false;
+  ObjectModel object;
+  std::vector<VehicleSpec> vehicles;
+  SensorSpec sensors;
+};
+
+/// Parses and validates the plant's part of a scenario.
+/// @throws config::ConfigError naming the file, the key and what is expected.
+PlantConfig LoadPlantConfig(const config::Node& root);
+
+/// Parses the arm and vehicle models (shared with the controllers).
+ArmModel LoadArmModel(const config::Node& arm);
+VehicleModel LoadVehicleModel(const config::Node& vehicle, const HydroEnvironment& water);
+
+}  // namespace uvms::plant

@@ -1,0 +1,478 @@
+#include "uvms/plant/plant_config.h"
+
+#include <cmath>
+#include <set>
+
+#include "uvms/common/rotation.h"
+
+namespace uvms::plant {
+namespace {
+
+using config::ConfigError;
+using config::Node;
+
+Vector6 AsVector6(const Node& n) {
+  const auto v = n.AsDoubles(6);
+  Vector6 out;
+  for (int i = 0; i < 6; ++i) {
+    if (!(v[i] >= 0.0) || !std::isfinite(v[i])) n[i].Fail("a finite number >= 0");
+    out(i) = v[i];
+  }
+  return out;
+}
+
+Eigen::Vector4d AsVector4(const Node& n) {
+  const auto v = n.AsDoubles(4);
+  return Eigen::Vector4d(v[0], v[1], v[2], v[3]);
+}
+
+std::array<double, 4> AsPositive4(const Node& n, const std::string& unit) {
+  if (!n.IsSequence() || n.size() != 4) n.Fail("a list of 4 numbers > 0 " + unit);
+  std::array<double, 4> out{};
+  for (size_t i = 0; i < 4; ++i) out[i] = n[i].AsPositive(unit);
+  return out;
+}
+
+Eigen::Matrix3d AsRotation(const Node& n) {
+  if (!n.IsSequence() || n.size() != 3) n.Fail("a 3x3 rotation matrix (3 rows of 3 numbers)");
+  Eigen::Matrix3d R;
+  for (int r = 0; r < 3; ++r) {
+    const auto row = n[r].AsDoubles(3);
+    for (int c = 0; c < 3; ++c) R(r, c) = row[c];
+  }
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0) {
+    n.Fail("a proper rotation matrix (orthonormal, determinant +1)");
+  }
+  return R;
+}
+
+double RequirePositive(const Node& parent, const std::string& key, const std::string& unit) {
+  return parent[key].AsPositive(unit);
+}
+
+}  // namespace
+
+VehicleModel LoadVehicleModel(const Node& n, const HydroEnvironment& /*water*/) {
+  n.CheckKeys({"mass_kg", "volume_m3", "inertia_kg_m2", "cog_m", "cob_m", "added_mass",
+               "linear_damping", "quadratic_damping", "hull_size_m", "ballast_kg", "thrusters"});
+  VehicleModel m;
+  const double ballast = n.Has("ballast_kg") ? n["ballast_kg"].AsNonNegative("[kg]") : 0.0;
+  m.hydro.mass = RequirePositive(n, "mass_kg", "[kg]") + ballast;
+  m.hydro.volume = n["volume_m3"].AsNonNegative("[m^3]");
+  const Eigen::Vector3d inertia = n["inertia_kg_m2"].AsVector3();
+  for (int i = 0; i < 3; ++i) {
+    if (!(inertia(i) > 0.0)) n["inertia_kg_m2"][i].Fail("a number > 0 [kg m^2]");
+  }
+  m.hydro.inertia_diag_G = inertia;
+  const Eigen::Vector3d cog = n.Has("cog_m") ? n["cog_m"].AsVector3() : Eigen::Vector3d::Zero();
+  if (cog.norm() > 1e-12) {
+    n["cog_m"].Fail("[0, 0, 0]: the body frame's origin is the centre of gravity; give cob_m "
+                    "relative to it");
+  }
+  m.hydro.r_BB_B = n["cob_m"].AsVector3();
+  m.hydro.added_mass_diag = AsVector6(n["added_mass"]);
+  m.hydro.linear_damping = AsVector6(n["linear_damping"]);
+  m.hydro.quadratic_damping = AsVector6(n["quadratic_damping"]);
+  const Eigen::Vector3d hull = n["hull_size_m"].AsVector3();
+  for (int i = 0; i < 3; ++i) {
+    if (!(hull(i) > 0.0)) n["hull_size_m"][i].Fail("a number > 0 [m]");
+  }
+  m.hull_size_m = hull;
+  const Node t = n["thrusters"];
+  t.CheckKeys({"max_forward_n", "max_reverse_n", "time_constant_s", "layout"});
+  const double fwd = t["max_forward_n"].AsPositive("[N]");
+  const double rev = t["max_reverse_n"].AsPositive("[N]");
+  const double tau = t["time_constant_s"].AsNonNegative("[s]");
+  const Node layout = t["layout"];
+  if (!layout.IsSequence() || layout.size() != 8) {
+    layout.Fail("a list of 8 thrusters (BlueROV2 Heavy: 4 horizontal, 4 vertical)");
+  }
+  for (size_t i = 0; i < layout.size(); ++i) {
+    const Node th = layout[i];
+    th.CheckKeys({"position_m", "direction"});
+    ThrusterConfig c;
+    c.position_B = th["position_m"].AsVector3();
+    c.direction_B = th["direction"].AsVector3();
+    if (std::abs(c.direction_B.norm() - 1.0) > 1e-6) th["direction"].Fail("a unit vector");
+    c.direction_B.normalize();
+    c.max_forward_N = fwd;
+    c.max_reverse_N = rev;
+    c.time_constant_s = tau;
+    m.thrusters.push_back(c);
+  }
+  // Allocation must span all 6 DoF or the vehicle is not fully actuated (paper assumption).
+  Eigen::Matrix<double, 6, 8> B;
+  for (int i = 0; i < 8; ++i) {
+    B.col(i).head<3>() = m.thrusters[i].direction_B;
+    B.col(i).tail<3>() = m.thrusters[i].position_B.cross(m.thrusters[i].direction_B);
+  }
+  Eigen::JacobiSVD<Eigen::Matrix<double, 6, 8>> svd(B);
+  if (svd.singularValues()(5) < 1e-3) {
+    layout.Fail("a thruster layout whose allocation matrix has rank 6 (fully actuated)");
+  }
+  return m;
+}
+
+ArmModel LoadArmModel(const Node& n) {
+  n.CheckKeys({"mount_position_m", "mount_rotation", "dh", "tool_offset_m", "link_mass_kg",
+               "link_volume_m3", "link_radius_m", "link_drag_coefficient", "joint_lower_rad",
+               "joint_upper_rad", "joint_torque_limit_nm", "joint_damping_nm_s",
+               "nominal_joints_rad", "servo_stiffness_nm_rad",
+               "servo_damping_nms_rad"});
+  ArmModel a;
+  a.kinematics.X_BM = Eigen::Isometry3d::Identity();
+  a.kinematics.X_BM.translation() = n["mount_position_m"].AsVector3();
+  a.kinematics.X_BM.linear() = AsRotation(n["mount_rotation"]);
+  const Node dh = n["dh"];
+  if (!dh.IsSequence() || dh.size() != 4) dh.Fail("a list of 4 DH rows {a, alpha, d, theta_offset}");
+  for (size_t i = 0; i < 4; ++i) {
+    dh[i].CheckKeys({"a", "alpha", "d", "theta_offset"});
+    a.kinematics.dh[i].a = dh[i]["a"].AsDouble();
+    a.kinematics.dh[i].alpha = dh[i]["alpha"].AsDouble();
+    a.kinematics.dh[i].d = dh[i]["d"].AsDouble();
+    a.kinematics.dh[i].theta_offset = dh[i]["theta_offset"].AsDouble();
+  }
+  a.kinematics.X_4E = Eigen::Isometry3d::Identity();
+  if (n.Has("tool_offset_m")) a.kinematics.X_4E.translation() = n["tool_offset_m"].AsVector3();
+  a.link_mass_kg = AsPositive4(n["link_mass_kg"], "[kg]");
+  const Node vol = n["link_volume_m3"];
+  if (!vol.IsSequence() || vol.size() != 4) vol.Fail("a list of 4 numbers >= 0 [m^3]");
+  for (size_t i = 0; i < 4; ++i) a.link_volume_m3[i] = vol[i].AsNonNegative("[m^3]");
+  a.link_radius_m = AsPositive4(n["link_radius_m"], "[m]");
+  a.link_drag_coefficient = n.Has("link_drag_coefficient")
+                                ? n["link_drag_coefficient"].AsNonNegative()
+                                : 1.0;
+  a.joint_lower_rad = AsVector4(n["joint_lower_rad"]);
+  a.joint_upper_rad = AsVector4(n["joint_upper_rad"]);
+  for (int i = 0; i < 4; ++i) {
+    if (!(a.joint_lower_rad(i) < a.joint_upper_rad(i))) {
+      n["joint_upper_rad"][i].Fail("a number above joint_lower_rad[" + std::to_string(i) + "]");
+    }
+  }
+  const Node tl = n["joint_torque_limit_nm"];
+  for (int i = 0; i < 4; ++i) a.joint_torque_limit_nm(i) = tl[i].AsPositive("[N m]");
+  if (tl.size() != 4) tl.Fail("a list of 4 numbers > 0 [N m]");
+  const Node jd = n["joint_damping_nm_s"];
+  if (jd.size() != 4) jd.Fail("a list of 4 numbers >= 0 [N m s/rad]");
+  for (int i = 0; i < 4; ++i) a.joint_damping_nm_s(i) = jd[i].AsNonNegative("[N m s/rad]");
+  a.nominal_joints_rad = AsVector4(n["nominal_joints_rad"]);
+  if (n.Has("servo_stiffness_nm_rad")) a.servo_stiffness_nm_rad = AsVector4(n["servo_stiffness_nm_rad"]);
+  if (n.Has("servo_damping_nms_rad")) a.servo_damping_nms_rad = AsVector4(n["servo_damping_nms_rad"]);
+  try {
+    math::ValidateArmParams(a.kinematics);
+  } catch (const std::invalid_argument& e) {
+    n.Fail(std::string("a valid arm (") + e.what() + ")");
+  }
+  return a;
+}
+
+PlantConfig LoadPlantConfig(const Node& root) {
+  PlantConfig c;
+  c.source_file = root.file();
+  c.name = root.GetString("name", "scenario");
+  c.seed = static_cast<uint64_t>(root["seed"].AsInt());
+
+  // ---- sim
+  const Node sim = root["sim"];
+  sim.CheckKeys({"physics_step_s", "control_period_s", "duration_s", "truth_rate_hz",
+                 "solver_iterations", "grasp_solver", "lockstep", "realtime"});
+  c.sim.physics_step_s = sim["physics_step_s"].AsInRange(1e-5, 0.01, "[s]");
+  c.sim.control_period_s = sim["control_period_s"].AsInRange(1e-3, 1.0, "[s]");
+  const double ratio = c.sim.control_period_s / c.sim.physics_step_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-6) {
+    sim["control_period_s"].Fail("an integer multiple of sim.physics_step_s");
+  }
+  c.sim.duration_s = sim["duration_s"].AsPositive("[s]");
+  c.sim.truth_rate_hz = sim.Has("truth_rate_hz") ? sim["truth_rate_hz"].AsPositive("[Hz]") : 30.0;
+  if (c.sim.truth_rate_hz > 1.0 / c.sim.physics_step_s) {
+    sim["truth_rate_hz"].Fail("at most 1 / sim.physics_step_s");
+  }
+  c.sim.solver_iterations =
+      sim.Has("solver_iterations") ? static_cast<int>(sim["solver_iterations"].AsInt()) : 50;
+  if (c.sim.solver_iterations < 1 || c.sim.solver_iterations > 1000) {
+    sim["solver_iterations"].Fail("an integer in [1, 1000]");
+  }
+  c.sim.grasp_solver = sim.GetString("grasp_solver", "direct");
+  if (c.sim.grasp_solver != "direct" && c.sim.grasp_solver != "bullet") {
+    sim["grasp_solver"].Fail("'direct' (exact grasp solve) or 'bullet' (btMultiBodyFixedConstraint)");
+  }
+  if (sim.Has("lockstep")) {
+    const Node l = sim["lockstep"];
+    l.CheckKeys({"retransmit_timeout_s", "lost_limit_s", "hello_timeout_s", "on_lost"});
+    c.sim.retransmit_timeout_s = l.Has("retransmit_timeout_s")
+                                     ? l["retransmit_timeout_s"].AsPositive("[s]")
+                                     : c.sim.retransmit_timeout_s;
+    c.sim.lost_limit_s = l.Has("lost_limit_s") ? l["lost_limit_s"].AsPositive("[s]")
+                                                : c.sim.lost_limit_s;
+    c.sim.hello_timeout_s = l.Has("hello_timeout_s") ? l["hello_timeout_s"].AsPositive("[s]")
+                                                      : c.sim.hello_timeout_s;
+    c.sim.on_lost = l.GetString("on_lost", "abort");
+    if (c.sim.on_lost != "abort" && c.sim.on_lost != "failsafe") {
+      l["on_lost"].Fail("'abort' or 'failsafe'");
+    }
+  }
+  if (sim.Has("realtime")) {
+    const Node r = sim["realtime"];
+    r.CheckKeys({"stale_command_limit_s"});
+    c.sim.stale_command_limit_s = r["stale_command_limit_s"].AsPositive("[s]");
+  }
+
+  // ---- water and current
+  const Node water = root["water"];
+  water.CheckKeys({"density_kg_m3", "gravity_m_s2"});
+  c.water.rho_water = water["density_kg_m3"].AsPositive("[kg/m^3]");
+  c.water.g = water["gravity_m_s2"].AsPositive("[m/s^2]");
+
+  if (root.Has("current")) {
+    const Node cur = root["current"];
+    c.current_model = cur["model"].AsString();
+    if (c.current_model == "sinusoidal") {
+      cur.CheckKeys({"model", "amplitude_m_s", "half_period_s", "phase_rad"});
+      if (cur.Has("amplitude_m_s")) c.current.sinusoidal.amplitude_W = cur["amplitude_m_s"].AsVector3();
+      if (cur.Has("half_period_s")) {
+        c.current.sinusoidal.half_period_s = cur["half_period_s"].AsVector3();
+        for (int i = 0; i < 3; ++i) {
+          if (!(c.current.sinusoidal.half_period_s(i) > 0)) {
+            cur["half_period_s"][i].Fail("a number > 0 [s]");
+          }
+        }
+      }
+      if (cur.Has("phase_rad")) c.current.sinusoidal.phase_rad = cur["phase_rad"].AsVector3();
+    } else if (c.current_model == "constant") {
+      cur.CheckKeys({"model", "velocity_m_s"});
+      c.current.constant_v_W = cur["velocity_m_s"].AsVector3();
+    } else if (c.current_model == "gauss_markov") {
+      cur.CheckKeys({"model", "mean_m_s", "mu_per_s", "sigma", "min_m_s", "max_m_s", "dt_s"});
+      auto& g = c.current.gauss_markov;
+      if (cur.Has("mean_m_s")) g.mean_W = cur["mean_m_s"].AsVector3();
+      if (cur.Has("mu_per_s")) g.mu_per_s = cur["mu_per_s"].AsVector3();
+      if (cur.Has("sigma")) g.sigma = cur["sigma"].AsVector3();
+      if (cur.Has("min_m_s")) g.v_min_W = cur["min_m_s"].AsVector3();
+      if (cur.Has("max_m_s")) g.v_max_W = cur["max_m_s"].AsVector3();
+      if (cur.Has("dt_s")) g.dt_s = cur["dt_s"].AsPositive("[s]");
+      g.seed = c.seed * 6364136223846793005ULL + 1442695040888963407ULL;
+      g.history_s = c.sim.duration_s + 10.0;
+    } else {
+      cur["model"].Fail("one of: sinusoidal, constant, gauss_markov");
+    }
+    try {
+      MakeCurrentModel(c.current_model, c.current);
+    } catch (const std::exception& e) {
+      cur.Fail(std::string("valid current parameters (") + e.what() + ")");
+    }
+  }
+
+  // ---- world
+  const Node world = root["world"];
+  world.CheckKeys({"resolution_m", "bounds_min_m", "bounds_max_m", "seabed_depth_m",
+                   "seabed_thickness_m", "spheres", "boxes", "octomap_file", "max_distance_m"});
+  c.world.resolution_m = world["resolution_m"].AsInRange(0.01, 2.0, "[m]");
+  c.world.min_W = world["bounds_min_m"].AsVector3();
+  c.world.max_W = world["bounds_max_m"].AsVector3();
+  for (int i = 0; i < 3; ++i) {
+    if (!(c.world.min_W(i) < c.world.max_W(i))) {
+      world["bounds_max_m"][i].Fail("a number above bounds_min_m[" + std::to_string(i) + "]");
+    }
+  }
+  if (world.Has("seabed_depth_m")) c.world.seabed_depth_m = world["seabed_depth_m"].AsDouble();
+  if (world.Has("seabed_thickness_m")) {
+    c.world.seabed_thickness_m = world["seabed_thickness_m"].AsPositive("[m]");
+  }
+  if (world.Has("max_distance_m")) c.world.max_distance_m = world["max_distance_m"].AsPositive("[m]");
+  if (world.Has("spheres")) {
+    const Node s = world["spheres"];
+    if (!s.IsSequence()) s.Fail("a list of {center_m: [x, y, z], radius_m: r}");
+    for (size_t i = 0; i < s.size(); ++i) {
+      s[i].CheckKeys({"center_m", "radius_m"});
+      Sphere sp;
+      sp.center_W = s[i]["center_m"].AsVector3();
+      sp.radius_m = s[i]["radius_m"].AsPositive("[m]");
+      c.world.spheres.push_back(sp);
+    }
+  }
+  if (world.Has("boxes")) {
+    const Node b = world["boxes"];
+    if (!b.IsSequence()) b.Fail("a list of {center_m, size_m, yaw_rad}");
+    for (size_t i = 0; i < b.size(); ++i) {
+      b[i].CheckKeys({"center_m", "size_m", "yaw_rad"});
+      Box bx;
+      bx.center_W = b[i]["center_m"].AsVector3();
+      bx.size_m = b[i]["size_m"].AsVector3();
+      for (int k = 0; k < 3; ++k) {
+        if (!(bx.size_m(k) > 0)) b[i]["size_m"][k].Fail("a number > 0 [m]");
+      }
+      bx.yaw_rad = b[i].GetDouble("yaw_rad", 0.0);
+      c.world.boxes.push_back(bx);
+    }
+  }
+  if (world.Has("octomap_file")) {
+    const std::string f = world["octomap_file"].AsString();
+    // Relative to the scenario file.
+    const std::string dir = world["octomap_file"].file();
+    const auto slash = dir.find_last_of('/');
+    c.world_bt_file = (f.empty() || f[0] == '/' || slash == std::string::npos)
+                          ? f
+                          : dir.substr(0, slash + 1) + f;
+  } else {
+    try {
+      ValidateWorldSpec(c.world);
+    } catch (const std::invalid_argument& e) {
+      world.Fail(std::string("a valid world (") + e.what() + ")");
+    }
+  }
+
+  // ---- models
+  c.vehicle = LoadVehicleModel(root["vehicle_model"], c.water);
+  if (root["arm_model"].IsScalar() && root["arm_model"].AsString() == "none") {
+    c.hull_only = true;  // validation: vehicles without arm links
+    if (root.Has("object")) root["arm_model"].Fail("an arm model: a scenario with an object needs arms");
+  } else {
+    c.arm = LoadArmModel(root["arm_model"]);
+  }
+
+  // ---- object
+  if (root.Has("object")) {
+    const Node o = root["object"];
+    o.CheckKeys({"size_m", "mass_kg", "volume_m3", "added_mass", "linear_damping",
+                 "quadratic_damping", "initial_position_m", "initial_rpy_rad", "cob_m"});
+    c.object.present = true;
+    c.object.size_m = o["size_m"].AsVector3();
+    for (int i = 0; i < 3; ++i) {
+      if (!(c.object.size_m(i) > 0)) o["size_m"][i].Fail("a number > 0 [m]");
+    }
+    auto& h = c.object.hydro;
+    h.mass = o["mass_kg"].AsPositive("[kg]");
+    h.volume = o["volume_m3"].AsNonNegative("[m^3]");
+    const Eigen::Vector3d& s = c.object.size_m;
+    h.inertia_diag_G = h.mass / 12.0 *
+                       Eigen::Vector3d(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
+                                       s.x() * s.x() + s.y() * s.y());
+    h.r_BB_B = o.Has("cob_m") ? o["cob_m"].AsVector3() : Eigen::Vector3d::Zero();
+    h.added_mass_diag = AsVector6(o["added_mass"]);
+    h.linear_damping = AsVector6(o["linear_damping"]);
+    h.quadratic_damping = AsVector6(o["quadratic_damping"]);
+    c.object.X_WO0 = Eigen::Isometry3d::Identity();
+    c.object.X_WO0.translation() = o["initial_position_m"].AsVector3();
+    const Eigen::Vector3d rpy =
+        o.Has("initial_rpy_rad") ? o["initial_rpy_rad"].AsVector3() : Eigen::Vector3d::Zero();
+    if (std::cos(rpy.y()) < 0.1) o["initial_rpy_rad"][1].Fail("a pitch within +-84 deg");
+    c.object.X_WO0.linear() = math::RotationFromRpy(rpy);
+  }
+
+  // ---- vehicles
+  const Node vs = root["vehicles"];
+  if (!vs.IsSequence() || vs.size() < 1 || vs.size() > 64) vs.Fail("a list of 1 to 64 vehicles");
+  std::set<std::string> names;
+  int leaders = 0;
+  for (size_t i = 0; i < vs.size(); ++i) {
+    const Node v = vs[i];
+    VehicleSpec spec;
+    spec.name = v.GetString("name", "UVMS" + std::to_string(i));
+    bool valid = !spec.name.empty() && std::isalpha(static_cast<unsigned char>(spec.name[0]));
+    for (char ch : spec.name) valid = valid && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_');
+    if (!valid) v["name"].Fail("a name of letters, digits and '_' starting with a letter");
+    if (!names.insert(spec.name).second) v["name"].Fail("a name used by no other vehicle");
+    spec.role = v.GetString("role", i == 0 ? "leader" : "follower");
+    if (spec.role != "leader" && spec.role != "follower") v["role"].Fail("'leader' or 'follower'");
+    leaders += spec.role == "leader" ? 1 : 0;
+    spec.joints_rad = v.Has("joints_rad") ? AsVector4(v["joints_rad"]) : c.arm.nominal_joints_rad;
+    for (int j = 0; j < 4; ++j) {
+      if (spec.joints_rad(j) < c.arm.joint_lower_rad(j) ||
+          spec.joints_rad(j) > c.arm.joint_upper_rad(j)) {
+        (v.Has("joints_rad") ? v["joints_rad"][j] : root["arm_model.nominal_joints_rad"][j])
+            .Fail("an angle within the joint limits [" + std::to_string(c.arm.joint_lower_rad(j)) +
+                  ", " + std::to_string(c.arm.joint_upper_rad(j)) + "] rad");
+      }
+    }
+    if (c.object.present) {
+      spec.grasp_point_O = v["grasp_point_m"].AsVector3();
+      // The gripper holds the object at its surface: a point inside the box or away from it
+      // cannot be grasped.
+      const Eigen::Vector3d half = 0.5 * c.object.size_m;
+      const Eigen::Vector3d p = spec.grasp_point_O.cwiseAbs();
+      const Eigen::Vector3d outside = (p - half).cwiseMax(0.0);
+      const double inside_depth = (half - p).minCoeff();
+      const double surface_distance = outside.norm() > 0 ? outside.norm() : inside_depth;
+      if (surface_distance > 0.05) {
+        v["grasp_point_m"].Fail("a point on the object's surface (within 0.05 m of the " +
+                                std::to_string(c.object.size_m.x()) + " x " +
+                                std::to_string(c.object.size_m.y()) + " x " +
+                                std::to_string(c.object.size_m.z()) +
+                                " m box); this point is unreachable for a gripper");
+      }
+      spec.heading_rad = v.Has("heading_rad") ? v["heading_rad"].AsDouble()
+                                              : std::nan("");  // default: face the centre
+      v.CheckKeys({"name", "role", "grasp_point_m", "heading_rad", "joints_rad",
+                   "mission", "controller"});
+    } else {
+      spec.position_W = v["position_m"].AsVector3();
+      spec.heading_rad = v.GetDouble("heading_rad", 0.0);
+      if (v.Has("velocity_m_s")) spec.velocity_B = v["velocity_m_s"].AsVector3();
+      if (v.Has("angular_velocity_rad_s")) spec.angular_velocity_B = v["angular_velocity_rad_s"].AsVector3();
+      v.CheckKeys({"name", "role", "position_m", "heading_rad", "joints_rad", "velocity_m_s",
+                   "angular_velocity_rad_s", "mission", "controller"});
+    }
+    c.vehicles.push_back(spec);
+  }
+  if (leaders != 1) vs.Fail("exactly one vehicle with role 'leader' (found " + std::to_string(leaders) + ")");
+  if (!c.object.present && vs.size() != 1) {
+    vs.Fail("one vehicle when the scenario has no object (a team needs an 'object')");
+  }
+
+  // ---- sensors
+  if (root.Has("sensors")) {
+    const Node s = root["sensors"];
+    s.CheckKeys({"nav", "ft", "joints", "altimeter"});
+    auto& o = c.sensors;
+    if (s.Has("nav")) {
+      const Node n = s["nav"];
+      n.CheckKeys({"rate_hz", "position_noise_m", "rpy_noise_rad", "velocity_noise_m_s",
+                   "angular_velocity_noise_rad_s"});
+      o.nav_rate_hz = n.Has("rate_hz") ? n["rate_hz"].AsPositive("[Hz]") : o.nav_rate_hz;
+      o.nav_position_noise_m = n.GetDouble("position_noise_m", 0.0);
+      o.nav_rpy_noise_rad = n.GetDouble("rpy_noise_rad", 0.0);
+      o.nav_velocity_noise_m_s = n.GetDouble("velocity_noise_m_s", 0.0);
+      o.nav_angular_velocity_noise_rad_s = n.GetDouble("angular_velocity_noise_rad_s", 0.0);
+    }
+    if (s.Has("ft")) {
+      const Node n = s["ft"];
+      n.CheckKeys({"rate_hz", "force_noise_n", "torque_noise_nm", "force_bias_std_n",
+                   "torque_bias_std_nm"});
+      o.ft_rate_hz = n.Has("rate_hz") ? n["rate_hz"].AsPositive("[Hz]") : o.ft_rate_hz;
+      o.ft_force_noise_n = n.GetDouble("force_noise_n", 0.0);
+      o.ft_torque_noise_nm = n.GetDouble("torque_noise_nm", 0.0);
+      o.ft_force_bias_std_n = n.GetDouble("force_bias_std_n", 0.0);
+      o.ft_torque_bias_std_nm = n.GetDouble("torque_bias_std_nm", 0.0);
+    }
+    if (s.Has("joints")) {
+      const Node n = s["joints"];
+      n.CheckKeys({"rate_hz", "position_noise_rad", "velocity_noise_rad_s"});
+      o.joints_rate_hz = n.Has("rate_hz") ? n["rate_hz"].AsPositive("[Hz]") : o.joints_rate_hz;
+      o.joints_position_noise_rad = n.GetDouble("position_noise_rad", 0.0);
+      o.joints_velocity_noise_rad_s = n.GetDouble("velocity_noise_rad_s", 0.0);
+    }
+    if (s.Has("altimeter")) {
+      const Node n = s["altimeter"];
+      n.CheckKeys({"max_range_m", "noise_m"});
+      o.altimeter_max_range_m = n.Has("max_range_m") ? n["max_range_m"].AsPositive("[m]") : o.altimeter_max_range_m;
+      o.altimeter_noise_m = n.GetDouble("noise_m", 0.0);
+    }
+    for (double* rate : {&o.nav_rate_hz, &o.ft_rate_hz, &o.joints_rate_hz}) {
+      const double per_tick = (1.0 / *rate) / c.sim.control_period_s;
+      if (per_tick < 1.0 - 1e-9 || std::abs(per_tick - std::round(per_tick)) > 1e-6) {
+        s.Fail("sensor rates that divide the control rate 1/sim.control_period_s (a sensor "
+               "publishes on tick boundaries)");
+      }
+    }
+    for (double noise : {o.nav_position_noise_m, o.nav_rpy_noise_rad, o.nav_velocity_noise_m_s,
+                         o.nav_angular_velocity_noise_rad_s, o.ft_force_noise_n,
+                         o.ft_torque_noise_nm, o.ft_force_bias_std_n, o.ft_torque_bias_std_nm,
+                         o.joints_position_noise_rad, o.joints_velocity_noise_rad_s,
+                         o.altimeter_noise_m}) {
+      if (!(noise >= 0.0) || !std::isfinite(noise)) s.Fail("noise standard deviations >= 0");
+    }
+  }
+  return c;
+}
+
+}  // namespace uvms::plant

@@ -1,0 +1,372 @@
+// uvms_plant: the ocean and the hardware on the LCM bus. A thin front end around
+// uvms::plant::Plant: parse flags, load the scenario, run the lockstep (or real-time) loop,
+// convert readings and commands to and from the bus types (docs/ICD.md).
+#include <csignal>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include "uvms/bus/channels.h"
+#include "uvms/bus/lcm_open.h"
+#include "uvms/bus/lockstep.h"
+#include "uvms/config/config.h"
+#include "uvms/plant/plant.h"
+#include "uvms/truth_t.hpp"
+
+namespace {
+
+using uvms::bus::LockstepServer;
+using uvms::bus::TickResult;
+
+volatile std::sig_atomic_t g_stop = 0;
+void OnSignal(int sig) { g_stop = sig; }
+
+constexpr const char* kUsage =
+    "usage: uvms_plant --config SCENARIO.yaml [--realtime [--speed X]] [--duration S]\n"
+    "                  [--lcm-url URL] [--world-out FILE.bt]\n"
+    "  --config     scenario file (config/scenarios/*.yaml)\n"
+    "  --realtime   pace ticks to the wall clock and use the newest commands (default: lockstep)\n"
+    "  --speed X    real-time factor target in --realtime mode (default 1)\n"
+    "  --duration S simulated seconds (default: sim.duration_s of the scenario)\n"
+    "  --lcm-url    LCM URL (default $UVMS_LCM_URL or udpm://239.255.76.67:7667?ttl=0)\n"
+    "  --world-out  where to save the rasterised OctoMap (default world.bt; '' = do not save)\n"
+    "  --check      load the scenario, build the world and the start, then exit (0 = valid)\n"
+    "  --list-vehicles  print 'NAME ROLE' per vehicle and exit\n"
+    "exit codes: 0 done, 2 bad config or arguments, 3 LCM unusable, 4 a controller never said\n"
+    "hello, 5 a controller was lost (on_lost: abort), 130/143 interrupted\n";
+
+int64_t ToUtime(double t) { return static_cast<int64_t>(std::llround(t * 1e6)); }
+
+void Copy3(double* dst, const Eigen::Vector3d& v) {
+  for (int i = 0; i < 3; ++i) dst[i] = v(i);
+}
+
+struct Options {
+  std::string config;
+  bool realtime = false;
+  double speed = 1.0;
+  double duration = -1.0;
+  std::string lcm_url = uvms::bus::DefaultLcmUrl();
+  std::string world_out = "world.bt";
+  bool check = false;
+  bool list_vehicles = false;
+};
+
+bool ParseArgs(int argc, char** argv, Options* o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* name) -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "uvms_plant: error: " << name << " needs a value\n" << kUsage;
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    auto number = [&](const char* name) {
+      const std::string s = value(name);
+      char* end = nullptr;
+      const double d = std::strtod(s.c_str(), &end);
+      if (s.empty() || *end != '\0' || !std::isfinite(d) || d <= 0) {
+        std::cerr << "uvms_plant: error: " << name << " expects a number > 0, got '" << s << "'\n";
+        std::exit(2);
+      }
+      return d;
+    };
+    if (a == "--config") o->config = value("--config");
+    else if (a == "--realtime") o->realtime = true;
+    else if (a == "--speed") o->speed = number("--speed");
+    else if (a == "--duration") o->duration = number("--duration");
+    else if (a == "--lcm-url") o->lcm_url = value("--lcm-url");
+    else if (a == "--world-out") o->world_out = value("--world-out");
+    else if (a == "--check") o->check = true;
+    else if (a == "--list-vehicles") o->list_vehicles = true;
+    else if (a == "-h" || a == "--help") { std::cout << kUsage; std::exit(0); }
+    else {
+      std::cerr << "uvms_plant: error: unknown argument '" << a << "'\n" << kUsage;
+      return false;
+    }
+  }
+  if (o->config.empty()) {
+    std::cerr << "uvms_plant: error: --config SCENARIO.yaml is required\n" << kUsage;
+    return false;
+  }
+  return true;
+}
+
+// Checks a command's arrays; returns an empty string if valid, else what is wrong.
+std::string CheckCommand(const uvms::actuator_cmd_t& c, const std::string& channel) {
+  if (c.num_thrusters != 8 || static_cast<int>(c.thrust.size()) != c.num_thrusters) {
+    return channel + ": field 'num_thrusters' is " + std::to_string(c.num_thrusters) +
+           ", expected 8 thruster setpoints";
+  }
+  if (c.num_joints != 4 || static_cast<int>(c.joint_torque.size()) != c.num_joints) {
+    return channel + ": field 'num_joints' is " + std::to_string(c.num_joints) +
+           ", expected 4 joint torques";
+  }
+  if (!(c.num_joint_refs == 0 || c.num_joint_refs == 4) ||
+      static_cast<int>(c.joint_position.size()) != c.num_joint_refs) {
+    return channel + ": field 'num_joint_refs' is " + std::to_string(c.num_joint_refs) +
+           ", expected 0 (torque mode) or 4 (joint-servo mode)";
+  }
+  for (int i = 0; i < c.num_joint_refs; ++i) {
+    if (!std::isfinite(c.joint_position[i])) {
+      return channel + ": field 'joint_position[" + std::to_string(i) + "]' is not finite";
+    }
+  }
+  for (int i = 0; i < 8; ++i) {
+    if (!std::isfinite(c.thrust[i])) {
+      return channel + ": field 'thrust[" + std::to_string(i) + "]' is not finite";
+    }
+  }
+  for (int i = 0; i < 4; ++i) {
+    if (!std::isfinite(c.joint_torque[i])) {
+      return channel + ": field 'joint_torque[" + std::to_string(i) + "]' is not finite";
+    }
+  }
+  return "";
+}
+
+uvms::truth_t ToMessage(const uvms::plant::TruthSample& s, const uvms::plant::PlantConfig& cfg,
+                        int64_t tick, int rejected) {
+  uvms::truth_t m{};
+  m.utime = ToUtime(s.t);
+  m.tick = tick;
+  m.has_object = s.has_object;
+  Copy3(m.object_position, s.p_WO);
+  Copy3(m.object_rpy, s.rpy_WO);
+  Copy3(m.object_velocity, s.v_WO_W);
+  Copy3(m.object_angular_velocity, s.w_WO_W);
+  const int n = static_cast<int>(s.p_WB.size());
+  m.num_vehicles = n;
+  m.num_joints = 4;
+  m.num_thrusters = 8;
+  for (int v = 0; v < n; ++v) {
+    m.vehicle_name.push_back(cfg.vehicles[v].name);
+    m.vehicle_position.push_back({s.p_WB[v].x(), s.p_WB[v].y(), s.p_WB[v].z()});
+    m.vehicle_rpy.push_back({s.rpy_WB[v].x(), s.rpy_WB[v].y(), s.rpy_WB[v].z()});
+    m.vehicle_velocity.push_back({s.v_WB_B[v].x(), s.v_WB_B[v].y(), s.v_WB_B[v].z()});
+    m.joint_position.push_back({s.q_m[v](0), s.q_m[v](1), s.q_m[v](2), s.q_m[v](3)});
+    m.thrust.emplace_back(s.thrust[v].data(), s.thrust[v].data() + s.thrust[v].size());
+    m.vehicle_clearance.push_back(s.vehicle_clearance[v]);
+  }
+  Copy3(m.current_velocity, s.current_W);
+  m.min_clearance = s.min_clearance;
+  m.object_clearance = s.has_object ? s.object_clearance : -1.0;
+  m.collision_count = s.collision_count;
+  m.max_grasp_error = s.max_grasp_error;
+  m.rejected_cmd_count = rejected;
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  if (!ParseArgs(argc, argv, &opt)) return 2;
+
+  // 1. Config and plant: every error here ends with exit code 2, before anything starts.
+  uvms::plant::PlantConfig cfg;
+  std::unique_ptr<uvms::plant::Plant> plant;
+  try {
+    const auto root = uvms::config::Node::LoadFile(opt.config);
+    cfg = uvms::plant::LoadPlantConfig(root);
+    if (opt.duration > 0) cfg.sim.duration_s = opt.duration;
+    plant = std::make_unique<uvms::plant::Plant>(cfg);
+  } catch (const uvms::config::ConfigError& e) {
+    std::cerr << "uvms_plant: config error: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "uvms_plant: config error: " << opt.config << ": " << e.what() << std::endl;
+    return 2;
+  }
+  if (opt.list_vehicles) {
+    for (const auto& v : cfg.vehicles) std::cout << v.name << " " << v.role << "\n";
+    return 0;
+  }
+  if (opt.check) {
+    std::cout << "uvms_plant: " << opt.config << ": valid (" << cfg.vehicles.size()
+              << " vehicles, " << plant->world().OccupiedLeaves().size() << " occupied leaves)\n";
+    return 0;
+  }
+  if (!opt.world_out.empty()) {
+    try {
+      plant->world().Save(opt.world_out);
+    } catch (const std::exception& e) {
+      std::cerr << "uvms_plant: error: cannot save the world to '" << opt.world_out
+                << "': " << e.what() << std::endl;
+      return 2;
+    }
+  }
+
+  // 2. The bus.
+  auto lcm = uvms::bus::OpenLcmOrExit(opt.lcm_url, "uvms_plant");
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+
+  uvms::bus::LockstepServerConfig lcfg;
+  for (const auto& v : cfg.vehicles) lcfg.vehicles.push_back(v.name);
+  lcfg.dt = cfg.sim.control_period_s;
+  lcfg.lockstep = !opt.realtime;
+  lcfg.retransmit_timeout_s = cfg.sim.retransmit_timeout_s;
+  lcfg.lost_limit_s = cfg.sim.lost_limit_s;
+  lcfg.hello_timeout_s = cfg.sim.hello_timeout_s;
+  lcfg.lost_policy = cfg.sim.on_lost == "failsafe" ? uvms::bus::LostPolicy::kFailsafe
+                                                   : uvms::bus::LostPolicy::kAbort;
+  LockstepServer server(lcm.get(), lcfg);
+
+  std::cerr << "uvms_plant: " << cfg.name << ": " << cfg.vehicles.size() << " vehicle(s), "
+            << (opt.realtime ? "real time" : "lockstep") << ", waiting for controllers on "
+            << opt.lcm_url << std::endl;
+  const auto missing = server.WaitForHellos();
+  if (!missing.empty()) {
+    std::cerr << "uvms_plant: error: no hello from";
+    for (const auto& v : missing) std::cerr << " " << v;
+    std::cerr << " within " << cfg.sim.hello_timeout_s
+              << " s; start one uvms_ctrl per vehicle on the same --lcm-url" << std::endl;
+    server.RunTick(0, 0, true, nullptr);
+    return 4;
+  }
+
+  const int n = plant->num_vehicles();
+  const double T = cfg.sim.control_period_s;
+  const int substeps = static_cast<int>(std::llround(T / cfg.sim.physics_step_s));
+  const int64_t ticks = static_cast<int64_t>(std::llround(cfg.sim.duration_s / T));
+  auto due = [&](double rate_hz, int64_t k) {
+    const int64_t every = std::max<int64_t>(1, std::llround(1.0 / (rate_hz * T)));
+    return k % every == 0;
+  };
+  int rejected = 0;
+  std::vector<bool> failsafe(n, false);
+  auto publish_truth = [&](const uvms::plant::TruthSample& s, int64_t k) {
+    const uvms::truth_t m = ToMessage(s, cfg, k, rejected);
+    lcm->publish(uvms::bus::kTruthChannel, &m);
+  };
+  publish_truth(plant->Truth(), 0);
+
+  // Sensor messages of tick k, built once so that a re-publication repeats them exactly.
+  std::vector<uvms::nav_t> nav(n);
+  std::vector<uvms::wrench_t> ft(n);
+  std::vector<uvms::joint_state_t> joints(n);
+  std::vector<bool> nav_due(n), ft_due(n), joints_due(n);
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  int exit_code = 0;
+  int64_t k = 0;
+  std::vector<uvms::plant::TruthSample> truth;
+  for (; k < ticks && g_stop == 0; ++k) {
+    const int64_t utime = ToUtime(plant->time());
+    const bool nd = due(cfg.sensors.nav_rate_hz, k), fd = due(cfg.sensors.ft_rate_hz, k),
+               jd = due(cfg.sensors.joints_rate_hz, k);
+    for (int v = 0; v < n; ++v) {
+      if (nd) {
+        const auto r = plant->ReadNav(v);
+        nav[v].utime = utime;
+        Copy3(nav[v].position, r.p_WB);
+        Copy3(nav[v].rpy, r.rpy);
+        Copy3(nav[v].linear_velocity, r.v_WB_B);
+        Copy3(nav[v].angular_velocity, r.w_WB_B);
+        nav[v].altitude = r.altitude;
+      }
+      if (fd) {
+        const auto r = plant->ReadFt(v);
+        ft[v].utime = utime;
+        Copy3(ft[v].force, r.force_E);
+        Copy3(ft[v].torque, r.torque_E);
+      }
+      if (jd) {
+        const auto r = plant->ReadJoints(v);
+        joints[v].utime = utime;
+        joints[v].num_joints = 4;
+        joints[v].position.assign(r.q.data(), r.q.data() + 4);
+        joints[v].velocity.assign(r.qdot.data(), r.qdot.data() + 4);
+        joints[v].effort.assign(r.tau.data(), r.tau.data() + 4);
+      }
+    }
+    auto publish_sensors = [&] {
+      for (int v = 0; v < n; ++v) {
+        const std::string& name = cfg.vehicles[v].name;
+        if (nd) lcm->publish(uvms::bus::NavChannel(name), &nav[v]);
+        if (fd) lcm->publish(uvms::bus::FtChannel(name), &ft[v]);
+        if (jd) lcm->publish(uvms::bus::JointsChannel(name), &joints[v]);
+      }
+    };
+    if (opt.realtime) {
+      // Pace: tick k is due at wall time k T / speed.
+      const auto target = wall0 + std::chrono::duration<double>(k * T / opt.speed);
+      const double wait =
+          std::chrono::duration<double>(target - std::chrono::steady_clock::now()).count();
+      if (wait > 0) server.Pump(wait);
+    }
+    const TickResult r = server.RunTick(k, utime, false, publish_sensors);
+    for (const auto& u : server.TakeUnknownTickCommands()) {
+      ++rejected;
+      server.PublishEvent(utime, uvms::event_t::SEVERITY_WARNING, "CMD_REJECTED", u.vehicle,
+                          uvms::bus::CmdChannel(u.vehicle) + ": field 'tick' is " +
+                              std::to_string(u.tick) + " while tick " + std::to_string(u.awaited) +
+                              " is being served; command rejected, the last valid one is held");
+    }
+    if (r.status == TickResult::Status::kLost) {
+      std::cerr << "uvms_plant: error: controller(s) lost at tick " << k << ":";
+      for (const auto& v : r.missing) std::cerr << " " << v;
+      std::cerr << " (no " << "<V>_CMD for " << cfg.sim.lost_limit_s
+                << " s); ending the run (sim.lockstep.on_lost: abort)" << std::endl;
+      exit_code = 5;
+      break;
+    }
+    for (int v = 0; v < n; ++v) {
+      const std::string& name = cfg.vehicles[v].name;
+      const auto it = r.commands.find(name);
+      const bool stale = it == r.commands.end() ||
+                         (opt.realtime && r.command_age_s.at(name) > cfg.sim.stale_command_limit_s);
+      if (stale) {
+        if (!failsafe[v] && (k > 0 || !opt.realtime)) {
+          failsafe[v] = true;
+          server.PublishEvent(utime, uvms::event_t::SEVERITY_ERROR, "FAILSAFE", name,
+                              name + ": no fresh command (" + uvms::bus::CmdChannel(name) +
+                                  "); actuators zeroed until a fresh command arrives");
+        }
+        plant->SetCommand(v, Eigen::VectorXd::Zero(8), Eigen::Vector4d::Zero());
+        continue;
+      }
+      if (failsafe[v]) {
+        failsafe[v] = false;
+        server.PublishEvent(utime, uvms::event_t::SEVERITY_INFO, "FAILSAFE_CLEARED", name,
+                            name + ": fresh commands again");
+      }
+      const std::string problem = CheckCommand(it->second, uvms::bus::CmdChannel(name));
+      if (!problem.empty()) {
+        ++rejected;
+        server.PublishEvent(utime, uvms::event_t::SEVERITY_WARNING, "CMD_REJECTED", name,
+                            problem + "; command rejected, the last valid one is held");
+        continue;
+      }
+      Eigen::VectorXd thrust(8);
+      for (int i = 0; i < 8; ++i) thrust(i) = it->second.thrust[i];
+      Eigen::Vector4d tau;
+      for (int i = 0; i < 4; ++i) tau(i) = it->second.joint_torque[i];
+      plant->SetCommand(v, thrust, tau);
+      if (it->second.num_joint_refs == 4) {
+        Eigen::Vector4d q_ref;
+        for (int i = 0; i < 4; ++i) q_ref(i) = it->second.joint_position[i];
+        plant->SetJointServo(v, q_ref);
+      } else {
+        plant->ClearJointServo(v);
+      }
+    }
+    truth.clear();
+    plant->Advance(substeps, &truth);
+    for (const auto& s : truth) publish_truth(s, k + 1);
+  }
+  server.RunTick(k, ToUtime(plant->time()), true, nullptr);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  std::cerr << "uvms_plant: " << (g_stop ? "interrupted" : "finished") << " at t = "
+            << plant->time() << " s (" << k << " ticks) in " << wall << " s wall, real-time factor "
+            << (wall > 0 ? plant->time() / wall : 0.0) << ", " << rejected
+            << " command(s) rejected" << std::endl;
+  if (g_stop != 0) return 128 + g_stop;
+  return exit_code;
+}

@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# Runs one scenario end to end: lcm-logger on the whole bus, the plant, one uvms_ctrl per
+# vehicle (each its own process and log), then the exports (CSV, plots, video, summary.json).
+#
+# Usage: scripts/run_scenario.sh CONFIG --out DIR [--realtime [--speed X]] [--no-video]
+#                                [--duration S] [--lcm-url URL] [--build-dir DIR]
+# Leaves in DIR: run.lcm, logs/*.log, config.yaml (the merged config it ran with), world.bt,
+# csv/, plots/, video.mp4, summary.json. Exit code: 0 on success, 2 bad config or arguments,
+# otherwise the failing process's code (named on stderr with its last log lines).
+set -uo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/.." && pwd)"
+build="$root/build"
+config="" out="" realtime=() video=1 duration=() url=""
+usage() { sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out="$2"; shift 2 ;;
+    --realtime) realtime+=(--realtime); shift ;;
+    --speed) realtime+=(--speed "$2"); shift 2 ;;
+    --no-video) video=0; shift ;;
+    --duration) duration=(--duration "$2"); shift 2 ;;
+    --lcm-url) url="$2"; shift 2 ;;
+    --build-dir) build="$2"; shift 2 ;;
+    -h|--help) usage; exit 0 ;;
+    -*) echo "run_scenario.sh: error: unknown option '$1'" >&2; usage >&2; exit 2 ;;
+    *) if [ -z "$config" ]; then config="$1"; shift; else
+         echo "run_scenario.sh: error: unexpected argument '$1'" >&2; exit 2; fi ;;
+  esac
+done
+[ -n "$config" ] || { echo "run_scenario.sh: error: give a scenario file" >&2; usage >&2; exit 2; }
+[ -n "$out" ] || { echo "run_scenario.sh: error: --out DIR is required" >&2; exit 2; }
+plant="$build/plant_sim/uvms_plant"
+ctrl="$build/vehicle_ctrl/uvms_ctrl"
+for b in "$plant" "$ctrl"; do
+  [ -x "$b" ] || { echo "run_scenario.sh: error: $b not built; run ./run_tests.sh or cmake --build build" >&2; exit 2; }
+done
+command -v lcm-logger >/dev/null || { echo "run_scenario.sh: error: lcm-logger not found (package liblcm-bin); run scripts/install_deps.sh" >&2; exit 2; }
+
+# 1. Check the config before anything starts.
+"$plant" --config "$config" --check >/dev/null || exit 2
+mapfile -t vehicles < <("$plant" --config "$config" --list-vehicles | awk '{print $1}')
+for v in "${vehicles[@]}"; do
+  "$ctrl" --config "$config" --vehicle "$v" --print-subscriptions >/dev/null || exit 2
+done
+
+mkdir -p "$out/logs"
+out="$(cd "$out" && pwd)"
+rm -f "$out/run.lcm"
+# Every run gets its own multicast port so that two runs never hear each other.
+if [ -z "$url" ]; then
+  port=$(( 20000 + ( $(printf '%s' "$out$$" | cksum | cut -d' ' -f1) % 20000 ) ))
+  url="udpm://239.255.76.67:${port}?ttl=0"
+fi
+echo "$url" > "$out/lcm_url.txt"
+cp "$config" "$out/scenario.yaml"
+
+pids=() names=()
+cleanup() {
+  local sig=${1:-TERM}
+  for i in "${!pids[@]}"; do kill -"$sig" "${pids[$i]}" 2>/dev/null; done
+}
+on_signal() {
+  echo "run_scenario.sh: interrupted; stopping every process" >&2
+  [ -n "${plant_pid:-}" ] && kill -TERM "$plant_pid" 2>/dev/null
+  sleep 0.5
+  cleanup TERM
+  [ -n "${logger_pid:-}" ] && { sleep 0.2; kill -INT "$logger_pid" 2>/dev/null; wait "$logger_pid" 2>/dev/null; }
+  exit 130
+}
+trap on_signal INT TERM
+
+lcm-logger --lcm-url="$url" --quiet "$out/run.lcm" > "$out/logs/lcm-logger.log" 2>&1 &
+logger_pid=$!
+sleep 0.3
+for v in "${vehicles[@]}"; do
+  "$ctrl" --config "$config" --vehicle "$v" --lcm-url "$url" > "$out/logs/$v.log" 2>&1 &
+  pids+=($!); names+=("uvms_ctrl --vehicle $v")
+done
+t0=$(date +%s.%N)
+"$plant" --config "$config" --lcm-url "$url" --world-out "$out/world.bt" "${realtime[@]}" "${duration[@]}" \
+  > "$out/logs/plant.log" 2>&1 &
+plant_pid=$!
+wait "$plant_pid"; plant_rc=$?
+t1=$(date +%s.%N)
+
+fail=0
+if [ "$plant_rc" -ne 0 ]; then
+  echo "run_scenario.sh: error: uvms_plant exited with code $plant_rc; last lines of $out/logs/plant.log:" >&2
+  tail -n 15 "$out/logs/plant.log" >&2
+  fail=$plant_rc
+fi
+# Controllers exit on the end tick; give them a few seconds, then stop them.
+for i in "${!pids[@]}"; do
+  for _ in $(seq 1 50); do kill -0 "${pids[$i]}" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "${pids[$i]}" 2>/dev/null; then kill -TERM "${pids[$i]}" 2>/dev/null; fi
+  wait "${pids[$i]}"; rc=$?
+  if [ "$rc" -ne 0 ] && [ "$fail" -eq 0 ]; then
+    echo "run_scenario.sh: error: ${names[$i]} exited with code $rc; last lines of its log:" >&2
+    tail -n 15 "$out/logs/${vehicles[$i]}.log" >&2
+    fail=$rc
+  fi
+done
+sleep 0.2
+kill -INT "$logger_pid" 2>/dev/null; wait "$logger_pid" 2>/dev/null
+trap - INT TERM
+wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
+echo "$wall" > "$out/wall_time_s.txt"
+[ "$fail" -eq 0 ] || exit "$fail"
+
+# 2. Exports (each tool is optional until it exists in the build).
+if [ -x "$build/tools/uvms_log2csv" ]; then
+  "$build/tools/uvms_log2csv" "$out/run.lcm" "$out/csv" > "$out/logs/log2csv.log" 2>&1 ||
+    { echo "run_scenario.sh: error: uvms_log2csv failed:" >&2; tail -n 15 "$out/logs/log2csv.log" >&2; exit 1; }
+fi
+if [ -x "$root/tools/uvms_summary.py" ] && [ -d "$out/csv" ]; then
+  /usr/bin/python3 "$root/tools/uvms_summary.py" --run "$out" --config "$config" --lcm-url "$url" \
+    --wall-time "$wall" > "$out/logs/summary.log" 2>&1 ||
+    { echo "run_scenario.sh: error: summary failed:" >&2; tail -n 15 "$out/logs/summary.log" >&2; exit 1; }
+fi
+if [ -x "$root/tools/uvms_plots.py" ] && [ -d "$out/csv" ]; then
+  /usr/bin/python3 "$root/tools/uvms_plots.py" --run "$out" > "$out/logs/plots.log" 2>&1 ||
+    { echo "run_scenario.sh: error: plots failed:" >&2; tail -n 15 "$out/logs/plots.log" >&2; exit 1; }
+fi
+if [ "$video" -eq 1 ] && [ -x "$build/tools/uvms_render" ]; then
+  "$build/tools/uvms_render" "$out/run.lcm" --out "$out/video.mp4" --world "$out/world.bt" \
+    > "$out/logs/render.log" 2>&1 ||
+    { echo "run_scenario.sh: error: uvms_render failed:" >&2; tail -n 15 "$out/logs/render.log" >&2; exit 1; }
+fi
+echo "run_scenario.sh: done in ${wall} s wall: $out"

@@ -1,0 +1,74 @@
+#pragma once
+/// What one vehicle's controller knows, read from the scenario: its own geometry and actuators,
+/// the object's geometry and nominal dynamics, the gains, and -- for the leader only -- the goal
+/// and the obstacles ("given beforehand", paper Sec. II). The loader reads nothing else: a
+/// follower's loader never opens `world` or another vehicle's entry, and it refuses a follower
+/// entry that carries a `mission` (goal or obstacles).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "uvms/config/config.h"
+#include "uvms/config/models.h"
+#include "uvms/ctrl/impedance_controller.h"
+#include "uvms/ctrl/momentum_observer.h"
+#include "uvms/ctrl/navigation_function.h"
+#include "uvms/ctrl/prescribed_performance_estimator.h"
+
+namespace uvms::ctrl {
+
+
+struct NullSpaceGains {
+  double level_stiffness_nm = 20.0;       ///< roll/pitch levelling [N m/rad]
+  double level_damping_nms = 10.0;        ///< [N m s/rad]
+  double joint_stiffness_nm = 2.0;        ///< posture about the nominal joints [N m/rad]
+  double joint_damping_nms = 0.5;         ///< [N m s/rad]
+};
+
+struct LeaderMission {
+  NavigationFunctionConfig navigation;
+  LeaderTrajectoryConfig trajectory;
+};
+
+struct ControllerConfig {
+  std::string source_file;
+  std::string vehicle;
+  bool leader = false;
+  int team_size = 1;
+  double load_share = 1.0;  ///< c_i
+  config::ArmModel arm;
+  std::vector<config::ThrusterSpec> thrusters;
+  Eigen::Vector3d vehicle_mass_diag = Eigen::Vector3d::Constant(20.0);    ///< for the null-space weighting [kg]
+  Eigen::Vector3d vehicle_inertia_diag = Eigen::Vector3d::Constant(0.4);  ///< [kg m^2]
+  bool has_object = false;
+  ObjectNominalModel object;  ///< nominal dynamics (geometry known, dynamics only nominal)
+  Eigen::Vector3d object_size_m = Eigen::Vector3d::Ones();
+  Eigen::Isometry3d X_EO = Eigen::Isometry3d::Identity();  ///< object frame seen from E
+  Eigen::Isometry3d X_WO0 = Eigen::Isometry3d::Identity(); ///< the object's start pose (config)
+  Eigen::Vector4d nominal_joints = Eigen::Vector4d::Zero();
+  ImpedanceGains impedance;
+  PrescribedPerformanceConfig estimator;
+  /// Follower: time constant of the first-order filter on the estimated desired velocity
+  /// before it enters the impedance law [s] (departure: eq12's output is a high-gain
+  /// differentiator, 2k/rho_inf = 80 1/s, that passes sensor noise at 10 Hz), and its bounds.
+  double estimate_velocity_filter_s = 0.5;
+  double estimate_max_speed_m_s = 1.0;
+  double estimate_max_rate_rad_s = 0.5;
+  Vector6 K_mu = Vector6::Constant(3.0);  ///< momentum observer gain [1/s]
+  NullSpaceGains null_space;
+  double control_period_s = 0.1;
+  /// Arm mode: true = joint-servo (the arm's firmware holds the nominal joints; the vehicle's
+  /// thrusters produce the end-effector wrench), false = joint torques from J^T u.
+  bool arm_servo = true;
+  std::optional<LeaderMission> mission;  ///< leader only
+};
+
+/// Loads the controller of `vehicle` from a scenario.
+/// @throws config::ConfigError naming file, key and what is expected (e.g. a follower entry with
+///         a mission, a leader without one, an unknown vehicle name).
+ControllerConfig LoadControllerConfig(const config::Node& root, const std::string& vehicle);
+
+}  // namespace uvms::ctrl

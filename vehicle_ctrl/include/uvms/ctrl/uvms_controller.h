@@ -1,0 +1,73 @@
+#pragma once
+/// One vehicle's controller: from its own sensor readings to its actuator setpoints.
+///  leader:   navigation function -> desired object trajectory (Sec. III.A, eq8, eq9)
+///  follower: prescribed-performance estimate of it (Sec. III.C, eq11-eq13, eq20)
+///  both:     momentum observer (momen_obj, lowpass, external_estimate), adaptive impedance law
+///            (desired_wrench, eq32-eq38, eq10a-eq10c), tau = J^T u + null-space term,
+///            thruster allocation, joint torques.
+/// Explicit state; Step(inputs, dt); time only from the inputs.
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "uvms/ctrl/controller_config.h"
+#include "uvms/ctrl/impedance_controller.h"
+#include "uvms/ctrl/momentum_observer.h"
+#include "uvms/ctrl/thruster_allocation.h"
+
+namespace uvms::ctrl {
+
+/// The vehicle's own sensors at one tick.
+struct ControllerInputs {
+  double t = 0.0;                                         ///< simulation time of the tick [s]
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();         ///< nav position (NED) [m]
+  Eigen::Vector3d rpy_WB = Eigen::Vector3d::Zero();       ///< nav attitude [rad]
+  Eigen::Vector3d v_WB_B = Eigen::Vector3d::Zero();       ///< nav body velocity [m/s]
+  Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();       ///< nav body rate [rad/s]
+  Eigen::Vector4d q_m = Eigen::Vector4d::Zero();          ///< joints [rad]
+  Eigen::Vector4d qdot_m = Eigen::Vector4d::Zero();       ///< joint rates [rad/s]
+  Eigen::Vector3d force_E = Eigen::Vector3d::Zero();      ///< F/T force (object on E), in E [N]
+  Eigen::Vector3d torque_E = Eigen::Vector3d::Zero();     ///< F/T torque about E, in E [N m]
+};
+
+struct ControllerOutputs {
+  Eigen::Matrix<double, 8, 1> thrust = Eigen::Matrix<double, 8, 1>::Zero();  ///< [N]
+  Eigen::Vector4d joint_torque = Eigen::Vector4d::Zero();                     ///< [N m]
+  bool joint_servo = false;                                                   ///< servo mode
+  Eigen::Vector4d joint_position_ref = Eigen::Vector4d::Zero();               ///< [rad]
+  // Status (<V>_CTRL).
+  Vector6 x_desired = Vector6::Zero(), xdot_desired = Vector6::Zero(), xddot_desired = Vector6::Zero();
+  Vector6 x_object = Vector6::Zero(), v_object = Vector6::Zero();
+  Vector6 pose_error = Vector6::Zero(), estimation_error = Vector6::Zero(), rho = Vector6::Zero();
+  Vector6 z = Vector6::Zero(), external_wrench = Vector6::Zero(), measured_wrench = Vector6::Zero();
+  Vector6 u = Vector6::Zero();
+  double theta_norm = 0.0, theta_d_norm = 0.0;
+  bool thrust_saturated = false;
+};
+
+class UvmsController {
+ public:
+  /// @throws std::invalid_argument on inconsistent gains (the loader checks them first).
+  explicit UvmsController(ControllerConfig config);
+  ~UvmsController();
+
+  /// One control step at inputs.t; dt is the time to the next step [s] (the tick period).
+  /// @throws std::domain_error near the Euler singularity (object pitch +-90 deg).
+  ControllerOutputs Step(const ControllerInputs& in, double dt);
+
+  const ControllerConfig& config() const { return config_; }
+
+ private:
+  ControllerConfig config_;
+  ImpedanceController impedance_;
+  ThrusterAllocation allocation_;
+  std::unique_ptr<MomentumObserver> observer_;
+  std::unique_ptr<LeaderTrajectory> leader_;
+  std::unique_ptr<PrescribedPerformanceEstimator> estimator_;
+  Vector6 xddot_estimate_ = Vector6::Zero();
+  Vector6 v_d_filtered_ = Vector6::Zero();  // follower: filtered desired velocity (W)
+  double dt_prev_ = 0.0;
+  bool started_ = false;
+};
+
+}  // namespace uvms::ctrl

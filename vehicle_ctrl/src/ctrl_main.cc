@@ -1,0 +1,188 @@
+// uvms_ctrl: one vehicle's controller on the LCM bus. A thin front end around
+// uvms::ctrl::UvmsController: it hears SIM_TICK and its own <V>_NAV, <V>_FT, <V>_JOINTS only,
+// answers every tick with <V>_CMD and reports <V>_CTRL. Time comes from the messages.
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include "uvms/bus/channels.h"
+#include "uvms/bus/lcm_open.h"
+#include "uvms/bus/lockstep.h"
+#include "uvms/config/config.h"
+#include "uvms/ctrl/controller_config.h"
+#include "uvms/ctrl/uvms_controller.h"
+#include "uvms/ctrl_status_t.hpp"
+#include "uvms/event_t.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: uvms_ctrl --config SCENARIO.yaml --vehicle NAME [--lcm-url URL]\n"
+    "                 [--idle-timeout S] [--print-subscriptions] [--report-compute-time]\n"
+    "  --config               scenario file; the vehicle's role (leader/follower) comes from it\n"
+    "  --vehicle              vehicle name, e.g. UVMS1 (channel prefix)\n"
+    "  --lcm-url              LCM URL (default $UVMS_LCM_URL or udpm://239.255.76.67:7667?ttl=0)\n"
+    "  --idle-timeout S       exit with code 4 when no SIM_TICK arrives for S wall seconds (60)\n"
+    "  --print-subscriptions  print the channels this controller listens to and exit\n"
+    "  --report-compute-time  fill ctrl_status_t.step_compute_time (wall clock; makes <V>_CTRL\n"
+    "                         differ between runs)\n"
+    "exit codes: 0 end of run, 2 bad config or arguments, 3 LCM unusable, 4 idle timeout\n";
+
+void Copy6(double* dst, const uvms::ctrl::Vector6& v) {
+  for (int i = 0; i < 6; ++i) dst[i] = v(i);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string config_path, vehicle, url = uvms::bus::DefaultLcmUrl();
+  double idle_timeout = 60.0;
+  bool print_subscriptions = false, report_compute = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "uvms_ctrl: error: " << a << " needs a value\n" << kUsage;
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--config") config_path = value();
+    else if (a == "--vehicle") vehicle = value();
+    else if (a == "--lcm-url") url = value();
+    else if (a == "--idle-timeout") {
+      const std::string s = value();
+      char* end = nullptr;
+      idle_timeout = std::strtod(s.c_str(), &end);
+      if (s.empty() || *end != '\0' || !(idle_timeout > 0)) {
+        std::cerr << "uvms_ctrl: error: --idle-timeout expects seconds > 0, got '" << s << "'\n";
+        return 2;
+      }
+    } else if (a == "--print-subscriptions") print_subscriptions = true;
+    else if (a == "--report-compute-time") report_compute = true;
+    else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
+    else {
+      std::cerr << "uvms_ctrl: error: unknown argument '" << a << "'\n" << kUsage;
+      return 2;
+    }
+  }
+  if (config_path.empty() || vehicle.empty()) {
+    std::cerr << "uvms_ctrl: error: --config and --vehicle are required\n" << kUsage;
+    return 2;
+  }
+  const std::string who = "uvms_ctrl[" + vehicle + "]";
+
+  std::unique_ptr<uvms::ctrl::UvmsController> controller;
+  try {
+    const auto root = uvms::config::Node::LoadFile(config_path);
+    controller = std::make_unique<uvms::ctrl::UvmsController>(
+        uvms::ctrl::LoadControllerConfig(root, vehicle));
+  } catch (const uvms::config::ConfigError& e) {
+    std::cerr << who << ": config error: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << who << ": config error: " << config_path << ": " << e.what() << std::endl;
+    return 2;
+  }
+  const bool leader = controller->config().leader;
+
+  std::unique_ptr<lcm::LCM> lcm;
+  if (print_subscriptions) {
+    lcm = std::make_unique<lcm::LCM>("memq://");
+  } else {
+    lcm = uvms::bus::OpenLcmOrExit(url, who);
+  }
+  bool failed = false;
+  uvms::ctrl::ControllerOutputs last;
+  int64_t last_utime = 0;
+  double compute_s = 0.0;
+  uvms::bus::LockstepClient client(
+      lcm.get(), vehicle, [&](const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s) {
+        uvms::actuator_cmd_t cmd{};
+        cmd.num_thrusters = 8;
+        cmd.thrust.assign(8, 0.0);
+        cmd.num_joints = 4;
+        cmd.joint_torque.assign(4, 0.0);
+        if (!s.nav || !s.joints || (controller->config().has_object && !s.ft) || failed) {
+          return cmd;  // nothing to act on yet: actuators off
+        }
+        uvms::ctrl::ControllerInputs in;
+        in.t = static_cast<double>(tick.utime) * 1e-6;
+        for (int i = 0; i < 3; ++i) {
+          in.p_WB(i) = s.nav->position[i];
+          in.rpy_WB(i) = s.nav->rpy[i];
+          in.v_WB_B(i) = s.nav->linear_velocity[i];
+          in.w_WB_B(i) = s.nav->angular_velocity[i];
+        }
+        if (s.joints->num_joints != 4) return cmd;
+        for (int i = 0; i < 4; ++i) {
+          in.q_m(i) = s.joints->position[i];
+          in.qdot_m(i) = s.joints->velocity[i];
+        }
+        if (s.ft) {
+          for (int i = 0; i < 3; ++i) {
+            in.force_E(i) = s.ft->force[i];
+            in.torque_E(i) = s.ft->torque[i];
+          }
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        try {
+          last = controller->Step(in, tick.dt);
+        } catch (const std::exception& e) {
+          failed = true;
+          uvms::event_t ev{};
+          ev.utime = tick.utime;
+          ev.severity = uvms::event_t::SEVERITY_FATAL;
+          ev.source = who;
+          ev.code = "CONTROLLER_FAULT";
+          ev.vehicle = vehicle;
+          ev.text = std::string("controller step failed: ") + e.what() + "; actuators zeroed";
+          lcm->publish(uvms::bus::kEventChannel, &ev);
+          std::cerr << who << ": error: " << ev.text << std::endl;
+          return cmd;
+        }
+        compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        for (int i = 0; i < 8; ++i) cmd.thrust[i] = last.thrust(i);
+        for (int i = 0; i < 4; ++i) cmd.joint_torque[i] = last.joint_torque(i);
+        if (last.joint_servo) {
+          cmd.num_joint_refs = 4;
+          cmd.joint_position.assign(last.joint_position_ref.data(), last.joint_position_ref.data() + 4);
+        }
+        last_utime = tick.utime;
+        return cmd;
+      });
+  client.after_command = [&](const uvms::tick_t& tick) {
+    if (last_utime != tick.utime) return;
+    uvms::ctrl_status_t st{};
+    st.utime = tick.utime;
+    st.tick = tick.tick;
+    st.role = leader ? uvms::ctrl_status_t::ROLE_LEADER : uvms::ctrl_status_t::ROLE_FOLLOWER;
+    Copy6(st.x_desired, last.x_desired);
+    Copy6(st.xdot_desired, last.xdot_desired);
+    Copy6(st.xddot_desired, last.xddot_desired);
+    Copy6(st.x_object, last.x_object);
+    Copy6(st.v_object, last.v_object);
+    Copy6(st.pose_error, last.pose_error);
+    Copy6(st.estimation_error, last.estimation_error);
+    Copy6(st.rho, last.rho);
+    Copy6(st.z, last.z);
+    st.theta_norm = last.theta_norm;
+    st.theta_d_norm = last.theta_d_norm;
+    Copy6(st.external_wrench, last.external_wrench);
+    Copy6(st.measured_wrench, last.measured_wrench);
+    Copy6(st.u, last.u);
+    st.step_compute_time = report_compute ? compute_s : 0.0;
+    lcm->publish(uvms::bus::CtrlChannel(vehicle), &st);
+  };
+  if (print_subscriptions) {
+    for (const auto& c : client.SubscribedChannels()) std::cout << c << "\n";
+    return 0;
+  }
+  std::cerr << who << ": " << (leader ? "leader" : "follower") << " ready on " << url << std::endl;
+  const int rc = client.Run(idle_timeout);
+  std::cerr << who << ": " << (rc == 0 ? "end of run" : "stopped") << " after " << client.steps()
+            << " ticks" << std::endl;
+  return rc;
+}

@@ -1,0 +1,217 @@
+#include "uvms/ctrl/uvms_controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "uvms/common/euler_jacobian.h"
+#include "uvms/common/grasp.h"
+#include "uvms/common/rotation.h"
+#include "uvms/common/uvms_kinematics.h"
+
+namespace uvms::ctrl {
+namespace {
+
+std::vector<ThrusterGeometry> ToGeometry(const std::vector<config::ThrusterSpec>& specs) {
+  std::vector<ThrusterGeometry> out;
+  for (const auto& s : specs) {
+    ThrusterGeometry g;
+    g.position_B = s.position_B;
+    g.direction_B = s.direction_B;
+    g.max_forward_N = s.max_forward_N;
+    g.max_reverse_N = s.max_reverse_N;
+    out.push_back(g);
+  }
+  return out;
+}
+
+MomentumObserverConfig ObserverConfig(const ControllerConfig& c) {
+  MomentumObserverConfig p;
+  p.object = c.object;
+  p.load_share = c.load_share;
+  p.k_mu = c.K_mu;
+  p.sample_period_s = c.control_period_s;
+  return p;
+}
+
+
+}  // namespace
+
+UvmsController::UvmsController(ControllerConfig config)
+    : config_(std::move(config)),
+      impedance_(config_.impedance),
+      allocation_(ToGeometry(config_.thrusters)) {
+  if (config_.has_object) {
+    observer_ = std::make_unique<MomentumObserver>(ObserverConfig(config_));
+  }
+  if (config_.leader) {
+    Vector6 pose0;
+    pose0 << config_.X_WO0.translation(), math::RpyFromRotation(config_.X_WO0.linear());
+    leader_ = std::make_unique<LeaderTrajectory>(NavigationFunction(config_.mission->navigation),
+                                                 config_.mission->trajectory, pose0, 0.0);
+  } else {
+    estimator_ = std::make_unique<PrescribedPerformanceEstimator>(config_.estimator);
+  }
+}
+
+UvmsController::~UvmsController() = default;
+
+ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
+  ControllerOutputs out;
+  const auto& arm = config_.arm.kinematics;
+
+  // ---- own state: q, zeta, end effector, and the object through the rigid grasp (eq4)
+  math::Vector10d q, zeta;
+  q << in.p_WB, in.rpy_WB, in.q_m;
+  zeta << in.v_WB_B, in.w_WB_B, in.qdot_m;
+  const Eigen::Isometry3d X_WE = math::ForwardKinematics(arm, q);
+  const math::Matrix6x10d J = math::GeometricJacobian(arm, q);  // eq222
+  const Vector6 v_E = J * zeta;
+  const Eigen::Isometry3d X_WO = X_WE * config_.X_EO;
+  const Eigen::Matrix3d R_WO = X_WO.linear();
+  const Eigen::Vector3d p_O = X_WO.translation();
+  const Eigen::Vector3d p_OE_W = X_WE.translation() - p_O;  // l_i in W
+  const Vector6 v_O = math::GraspJacobianInverse(p_OE_W) * v_E;  // inverse of eq4
+  const Eigen::Vector3d rpy_O = math::RpyFromRotation(R_WO);
+  Vector6 x_O;
+  x_O << p_O, rpy_O;
+  out.x_object = x_O;
+  out.v_object = v_O;
+
+  // F/T reading rotated to W: the wrench the object exerts on E, about E (lambda_i of eq6).
+  Vector6 lambda;
+  lambda << X_WE.linear() * in.force_E, X_WE.linear() * in.torque_E;
+  out.measured_wrench = lambda;
+
+  // ---- desired object motion: leader (eq8, eq9) or follower estimate (eq12, eq13, eq20)
+  Eigen::Vector3d p_d;
+  Eigen::Matrix3d R_d;
+  Vector6 v_d, vdot_d;
+  if (!started_) {
+    if (leader_) leader_->Reset(x_O, in.t);
+    if (estimator_) estimator_->Reset(x_O, in.t);
+    if (observer_) observer_->Reset(v_O, R_WO, in.t);
+  }
+  if (leader_) {
+    const LeaderTrajectorySample s = leader_->Current();
+    out.x_desired = s.pose;
+    out.xdot_desired = s.velocity;
+    out.xddot_desired = s.acceleration;
+    const Eigen::Vector3d rpy_d = s.pose.tail<3>();
+    p_d = s.pose.head<3>();
+    R_d = math::RotationFromRpy(rpy_d);
+    // v_d = J_O^-1(eta_d) xdot_d; vdot_d = J_O^-1 xddot_d + d/dt(J_O^-1) xdot_d.
+    const Matrix6 Jinv = math::ObjectRepresentationJacobianInverse(rpy_d);
+    v_d = Jinv * s.velocity;
+    vdot_d = Jinv * s.acceleration +
+             math::ObjectRepresentationJacobianInverseDot(rpy_d, s.velocity.tail<3>()) * s.velocity;
+    leader_->Step(dt);
+  } else {
+    // eq20 uses the measured orientation eta_2,O.
+    const Vector6 xdot_O = math::ObjectRepresentationJacobian(rpy_O) * v_O;
+    const PrescribedPerformanceOutput e = estimator_->Evaluate(x_O, xdot_O);
+    out.x_desired = e.xhat;
+    out.xdot_desired = e.xhat_dot;
+    out.xddot_desired = xddot_estimate_;
+    out.estimation_error = e.e;
+    out.rho = e.rho;
+    p_d = e.xhat.head<3>();
+    R_d = math::RotationFromRpy(e.xhat.tail<3>());
+    // eq20: v_d = J_O^-1(eta_2,O) xhat_dot, then (departure) a first-order filter and bounds;
+    // vdot_d is the filter's own derivative, consistent with the filtered v_d.
+    const Matrix6 Jinv = math::ObjectRepresentationJacobianInverse(rpy_O);
+    Vector6 v_raw = Jinv * e.xhat_dot;
+    const double vn = v_raw.head<3>().norm(), wn = v_raw.tail<3>().norm();
+    if (vn > config_.estimate_max_speed_m_s) v_raw.head<3>() *= config_.estimate_max_speed_m_s / vn;
+    if (wn > config_.estimate_max_rate_rad_s) v_raw.tail<3>() *= config_.estimate_max_rate_rad_s / wn;
+    const double tau_f = config_.estimate_velocity_filter_s;
+    if (!started_ || tau_f <= 0.0) {
+      v_d_filtered_ = v_raw;
+      vdot_d = Jinv * xddot_estimate_;
+    } else {
+      const double a = 1.0 - std::exp(-dt / tau_f);
+      vdot_d = (v_raw - v_d_filtered_) / tau_f;
+      v_d_filtered_ += a * (v_raw - v_d_filtered_);
+    }
+    v_d = v_d_filtered_;
+    const PrescribedPerformanceOutput next = estimator_->Step(x_O, xdot_O, dt);
+    xddot_estimate_ = next.xhat_ddot_mean;
+  }
+
+  // ---- object model share and external wrench (momen_obj, lowpass, external_estimate)
+  ImpedanceInputs ii;
+  ii.p_O = p_O;
+  ii.R_WO = R_WO;
+  ii.v_O = v_O;
+  ii.p_d = p_d;
+  ii.R_d = R_d;
+  ii.v_d = v_d;
+  ii.vdot_d = vdot_d;
+  ii.lambda = lambda;
+  ii.p_OE_W = p_OE_W;
+  if (observer_) {
+    const Vector6 zeta_i = started_ ? observer_->Step(v_O, R_WO, dt_prev_) : Vector6::Zero();
+    const Vector6 JTlambda = math::GraspJacobian(p_OE_W).transpose() * lambda;
+    ii.lambda_ei = ExternalWrenchEstimate(zeta_i, JTlambda);
+    ii.M_Oi = config_.load_share * ObjectInertiaW(config_.object, R_WO);
+    ii.n_Oi = config_.load_share * ObjectBiasW(config_.object, v_O, R_WO);
+  } else {
+    ii.M_Oi.setZero();
+    ii.n_Oi.setZero();
+  }
+  out.external_wrench = ii.lambda_ei;
+
+  // ---- the impedance law (desired_wrench, eq32-eq38, eq10a-eq10c)
+  const ImpedanceOutputs io = impedance_.Step(ii, dt);
+  out.pose_error = io.pose_error;
+  out.z = io.z;
+  out.u = io.u;
+  out.theta_norm = io.theta_norm;
+  out.theta_d_norm = io.theta_d_norm;
+
+  // ---- task space to actuators: tau = J^T u + N tau_0 (eq. UVMS_task_space)
+  math::Vector10d tau = J.transpose() * io.u;
+  // Null space: keep the vehicle level and the arm near its nominal pose, without disturbing
+  // the end-effector wrench: N = I - J^T (J^+)^T, J^+ = W^-1 J^T (J W^-1 J^T)^-1, W a
+  // diagonal inertia-like weight.
+  math::Vector10d w_diag;
+  w_diag << config_.vehicle_mass_diag, config_.vehicle_inertia_diag, Eigen::Vector4d::Constant(0.05);
+  const math::Vector10d Winv = w_diag.cwiseInverse();
+  const Matrix6 JWJ = J * Winv.asDiagonal() * J.transpose();
+  const Eigen::Matrix<double, 10, 6> Jpinv = Winv.asDiagonal() * J.transpose() * JWJ.inverse();
+  const Eigen::Matrix<double, 10, 10> N =
+      Eigen::Matrix<double, 10, 10>::Identity() - J.transpose() * Jpinv.transpose();
+  math::Vector10d tau0 = math::Vector10d::Zero();
+  if (config_.arm_servo) {
+    // Joint-servo mode: the arm holds its nominal joints (its own loop), so the end-effector
+    // wrench comes from the vehicle: J_v^T u; the arm part of J^T u is the servo's feed-forward.
+    const ThrusterAllocationResult a = allocation_.Allocate(tau.head<6>());
+    out.thrust = a.thrust_N;
+    out.thrust_saturated = a.saturated;
+    out.joint_servo = true;
+    out.joint_position_ref = config_.nominal_joints;
+    out.joint_torque = tau.tail<4>()
+                           .cwiseMax(-config_.arm.joint_torque_limit_nm)
+                           .cwiseMin(config_.arm.joint_torque_limit_nm);
+    started_ = true;
+    dt_prev_ = dt;
+    return out;
+  }
+  const auto& ns = config_.null_space;
+  tau0(3) = -ns.level_stiffness_nm * math::WrapAngle(in.rpy_WB.x()) - ns.level_damping_nms * in.w_WB_B.x();
+  tau0(4) = -ns.level_stiffness_nm * math::WrapAngle(in.rpy_WB.y()) - ns.level_damping_nms * in.w_WB_B.y();
+  tau0.tail<4>() = -ns.joint_stiffness_nm * (in.q_m - config_.nominal_joints) - ns.joint_damping_nms * in.qdot_m;
+  tau += N * tau0;
+
+  // Body wrench -> 8 thrusters; joint torques within their limits.
+  const ThrusterAllocationResult a = allocation_.Allocate(tau.head<6>());
+  out.thrust = a.thrust_N;
+  out.thrust_saturated = a.saturated;
+  out.joint_torque = tau.tail<4>()
+                         .cwiseMax(-config_.arm.joint_torque_limit_nm)
+                         .cwiseMin(config_.arm.joint_torque_limit_nm);
+  started_ = true;
+  dt_prev_ = dt;
+  return out;
+}
+
+}  // namespace uvms::ctrl
