@@ -10,15 +10,18 @@ controller:
   M_d: [200, 200, 200, 50, 50, 50]
   D_d: [400, 400, 400, 100, 100, 100]
   K_d: [200, 200, 200, 50, 50, 50]
-  K: [60, 60, 60, 60, 60, 60]          # eq10a gain on z_i (not given in the paper)
+  K: [60, 60, 60, 5, 5, 5]             # eq10a: K_i = J_iO^T diag(K) J_iO, K at the end effector (not given in the paper)
   Gamma: 10                            # eq10b: Gamma_i = 10 I_10 (paper Table I)
-  Gamma_d: 200                         # eq10c: departure from the paper's 10 I_6 (docs/CONTROL.md)
-  # theta = [m_x m_y m_z I_x I_y I_z d_x d_y d_z w] of the robot seen at its end effector:
-  # nominal BlueROV2 + arm (mass + added mass, inertia about the end effector, linear drag,
-  # net weight along +z_W, Fossen's sign: heavy -> negative)
-  theta0:    [25, 25, 32, 9, 9, 9, 14, 14, 33, -0.86]
-  theta_min: [1, 1, 1, 0.1, 0.1, 0.1, 0, 0, 0, -50]
-  theta_max: [200, 200, 200, 50, 50, 50, 500, 500, 500, 50]
+  Gamma_d: 10                          # eq10c: Gamma_d,i = 10 I_6 (paper Table I)
+  # theta = [m_x m_y m_z I d_x d_y d_z q_x q_y q_z] of the robot seen at its end effector:
+  # nominal BlueROV2 + arm (mass + added mass per axis, rotational inertia about the end
+  # effector, linear and quadratic drag per axis; von Benzon et al. 2022 numbers)
+  theta0:    [25, 25, 32, 9, 14, 14, 33, 0, 0, 0]
+  theta_min: [1, 1, 1, 0.1, 0, 0, 0, 0, 0, 0]
+  theta_max: [200, 200, 200, 50, 500, 500, 500, 1000, 1000, 1000]
+  # theta_d = a constant wrench at the end effector [N, N m] (disturbances, net weight:
+  # the vehicle + arm sink with 0.86 N, Fossen's sign: -0.86 along z)
+  theta_d0: [0, 0, -0.86, 0, 0, 0]
   theta_d_min: [-60, -60, -60, -20, -20, -20]
   theta_d_max: [60, 60, 60, 20, 20, 20]
   force_cancellation_gain: 0.5         # departure: the paper's 1 integrates sensor noise (DESIGN 6)

@@ -31,7 +31,7 @@ vehicles:
       goal_rpy_rad: [0.0, 0.0, 0.0]
       workspace: {center_m: [10.0, 0.0, 10.0], radius_m: 16.0}
       obstacles: *obstacles
-      max_speed_m_s: 0.25
+      max_speed_m_s: 0.15
   - {name: UVMS1, role: follower, grasp_point_m: [ 0.6, -0.6, 0.0]}
   - {name: UVMS2, role: follower, grasp_point_m: [-0.6, -0.6, 0.0]}
   - {name: UVMS3, role: follower, grasp_point_m: [-0.6,  0.6, 0.0]}

@@ -425,9 +425,10 @@ struct Plant::Impl {
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
     Eigen::Vector3d w = Eigen::Vector3d::Zero();
-    // Inertial acceleration of the COM (W), finite difference over the last step, for the
-    // lagged residual added mass.
-    Eigen::Vector3d a_W = Eigen::Vector3d::Zero();
+    // Finite-difference accelerations (W) over the last two steps, [k-1] and [k-2]: the
+    // inertial acceleration of the COM and the angular acceleration.
+    Eigen::Vector3d a_W = Eigen::Vector3d::Zero(), a_W_prev = Eigen::Vector3d::Zero();
+    Eigen::Vector3d alpha_W = Eigen::Vector3d::Zero(), alpha_W_prev = Eigen::Vector3d::Zero();
   };
 
   struct Vehicle {
@@ -497,7 +498,7 @@ struct Plant::Impl {
 
   double h = 0.001;
   int64_t truth_every = 33;  // physics steps between truth samples (rounded)
-  bool have_prev_velocity = false;
+  int accel_history = 0;  // steps of acceleration history available (0, 1, 2)
 
   // Refreshes the kinematics cache of every body from Bullet's state: one forwardKinematics
   // and one compTreeLinkVelocities per multibody.
@@ -946,20 +947,36 @@ void Plant::StepPhysics() {
   for (auto& veh : m.vehicles) veh.mb->clearForcesAndTorques();
   if (m.object) m.object->clearForcesAndTorques();
 
-  // Hydrodynamics on every body, from the state at t (kinematics cache).
+  // Hydrodynamics on every body (FoldedHydroWrench), explicit in Bullet's step but second-order
+  // in time: the velocity-dependent terms (damping, added-mass Coriolis and Munk moment) are
+  // evaluated at the predicted mid-step velocity v + (h/2) a, and the residual added mass at
+  // the acceleration extrapolated to this step, a = 2 a[k-1] - a[k-2]. With the plain one-step
+  // lag and start-of-step velocities, both terms are first order and each injects energy at a
+  // rate of order h (the lag about h |dA| |a|^2, the explicit gyroscopic terms about
+  // h |C v|^2 / m): a tumbling BlueROV2 hull without damping gained 4.5% of its kinetic energy in
+  // 60 s; with the prediction 0.05% (test/physics/plant_energy_test.cc). The extrapolated lag
+  // stays stable: the loop (m + A_max) a[k] = F + |dA| (2 a[k-1] - a[k-2]) has roots of modulus
+  // sqrt(|dA| / (m + A_max)) < 1 (0.62 in surge).
   const bool damping = m.switches.damping;
   for (auto& b : m.bodies) {
     BodyState bs;
     bs.R_WB = b.R;
-    bs.nu << b.R.transpose() * b.v, b.R.transpose() * b.w;
+    // Second-order extrapolations to the step being taken (see the comment above the loop).
+    Eigen::Vector3d a_pred = b.a_W, alpha_pred = b.alpha_W;
+    if (m.accel_history >= 2) {
+      a_pred = 2.0 * b.a_W - b.a_W_prev;
+      alpha_pred = 2.0 * b.alpha_W - b.alpha_W_prev;
+    }
+    const Eigen::Vector3d v_mid = b.v + 0.5 * h * a_pred, w_mid = b.w + 0.5 * h * alpha_pred;
+    bs.nu << b.R.transpose() * v_mid, b.R.transpose() * w_mid;
     Vector6 wrench;
     if (damping) {
-      wrench = FoldedHydroWrench(b.hydro, m.cfg.water, b.fold, bs, cur, b.R.transpose() * b.a_W);
+      wrench = FoldedHydroWrench(b.hydro, m.cfg.water, b.fold, bs, cur, b.R.transpose() * a_pred);
     } else {
       HydroParams hp = b.hydro;
       hp.linear_damping.setZero();
       hp.quadratic_damping.setZero();
-      wrench = FoldedHydroWrench(hp, m.cfg.water, b.fold, bs, cur, b.R.transpose() * b.a_W);
+      wrench = FoldedHydroWrench(hp, m.cfg.water, b.fold, bs, cur, b.R.transpose() * a_pred);
     }
     if (!m.switches.restoring) wrench -= RestoringWrench(b.hydro, m.cfg.water, b.R);
     m.ApplyWrench(b, b.R * wrench.head<3>(), b.R * wrench.tail<3>());
@@ -999,14 +1016,20 @@ void Plant::StepPhysics() {
   t_ += h;
   ++steps_;
 
-  // Kinematics at t + h and the accelerations for the lagged residual added mass (zero on the
-  // first step: no previous velocity).
-  for (auto& b : m.bodies) b.a_W = b.v;  // previous velocity, temporarily
+  // Kinematics at t + h and the finite-difference accelerations of the step just taken (the
+  // history starts empty: zero, then first order, then second order).
+  for (auto& b : m.bodies) {
+    b.a_W_prev = b.a_W;
+    b.alpha_W_prev = b.alpha_W;
+    b.a_W = b.v;      // previous velocities, temporarily
+    b.alpha_W = b.w;
+  }
   m.UpdateKinematics();
   for (auto& b : m.bodies) {
-    b.a_W = m.have_prev_velocity ? Eigen::Vector3d((b.v - b.a_W) / h) : Eigen::Vector3d::Zero();
+    b.a_W = (b.v - b.a_W) / h;
+    b.alpha_W = (b.w - b.alpha_W) / h;
   }
-  m.have_prev_velocity = true;
+  m.accel_history = std::min(m.accel_history + 1, 2);
 
   // F/T: the constraint reaction on the end effector (body A), accumulated in E (R_WE at the
   // start of the step, the frame the constraint rows were built in).

@@ -33,9 +33,12 @@ Vector6 GetAny6(const Node& parent, const std::string& key, const Vector6& fallb
 
 void LoadGains(const Node& c, ControllerConfig* cfg) {
   c.CheckKeys({"load_share", "M_dO", "D_dO", "K_dO", "M_d", "D_d", "K_d", "K", "Gamma", "Gamma_d",
-               "theta0", "theta_min", "theta_max", "theta_d_min", "theta_d_max",
+               "theta0", "theta_min", "theta_max", "theta_d0", "theta_d_min", "theta_d_max",
                "force_cancellation_gain", "internal_wrench", "K_mu", "estimator", "null_space",
-               "arm_mode"});
+               "arm_mode", "disturbance_observer_rate"});
+  if (c.Has("disturbance_observer_rate")) {
+    cfg->disturbance_observer_rate = c["disturbance_observer_rate"].AsNonNegative("[1/s]");
+  }
   if (c.Has("arm_mode")) {
     const std::string mode = c["arm_mode"].AsString();
     if (mode != "servo" && mode != "torque") c["arm_mode"].Fail("'servo' or 'torque'");
@@ -57,6 +60,7 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
   g.theta0 = Get10(c, "theta0", g.theta0);
   g.theta_min = Get10(c, "theta_min", g.theta_min);
   g.theta_max = Get10(c, "theta_max", g.theta_max);
+  g.theta_d0 = GetAny6(c, "theta_d0", g.theta_d0);
   g.theta_d_min = GetAny6(c, "theta_d_min", g.theta_d_min);
   g.theta_d_max = GetAny6(c, "theta_d_max", g.theta_d_max);
   if (c.Has("force_cancellation_gain")) {
@@ -134,6 +138,13 @@ ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehic
     cfg.vehicle_mass_diag = Eigen::Vector3d(m + A[0], m + A[1], m + A[2]);
     const Eigen::Vector3d I = vm["inertia_kg_m2"].AsVector3();
     cfg.vehicle_inertia_diag = I + Eigen::Vector3d(A[3], A[4], A[5]);
+    cfg.vehicle_mass_kg = m + (vm.Has("ballast_kg") ? vm["ballast_kg"].AsNonNegative("[kg]") : 0.0);
+    cfg.vehicle_volume_m3 = vm["volume_m3"].AsNonNegative("[m^3]");
+    cfg.vehicle_cob_m = vm["cob_m"].AsVector3();
+    cfg.vehicle_linear_damping = config::AsNonNegative6(vm["linear_damping"]);
+    cfg.vehicle_quadratic_damping = config::AsNonNegative6(vm["quadratic_damping"]);
+    cfg.water_density = root["water.density_kg_m3"].AsPositive("[kg/m^3]");
+    cfg.gravity = root["water.gravity_m_s2"].AsPositive("[m/s^2]");
   }
 
   cfg.has_object = root.Has("object");
@@ -185,8 +196,10 @@ ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehic
   if (cfg.leader) {
     const Node m = me["mission"];
     m.CheckKeys({"goal_position_m", "goal_rpy_rad", "workspace", "obstacles", "team_radius_m",
-                 "k", "k_nf", "max_speed_m_s", "max_angular_rate_rad_s", "ramp_time_s"});
+                 "k", "k_nf", "max_speed_m_s", "max_angular_rate_rad_s", "ramp_time_s",
+                 "wait_distance_m"});
     LeaderMission mission;
+    if (m.Has("wait_distance_m")) mission.wait_distance_m = m["wait_distance_m"].AsNonNegative("[m]");
     auto& nav = mission.navigation;
     nav.p_W_goal = m["goal_position_m"].AsVector3();
     mission.trajectory.rpy_goal =

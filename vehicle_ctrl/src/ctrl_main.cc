@@ -173,6 +173,7 @@ int main(int argc, char** argv) {
     Copy6(st.external_wrench, last.external_wrench);
     Copy6(st.measured_wrench, last.measured_wrench);
     Copy6(st.u, last.u);
+    Copy6(st.vehicle_disturbance, last.vehicle_disturbance);
     st.step_compute_time = report_compute ? compute_s : 0.0;
     lcm->publish(uvms::bus::CtrlChannel(vehicle), &st);
   };

@@ -72,9 +72,12 @@ Eigen::Matrix<double, 6, kNumTheta> ImpedanceController::Regressor(const Eigen::
   const Vector6 vE = J * v_r;
   const Vector6 aE = J * vdot_r + Jdot * v_r;
   Eigen::Matrix<double, 6, kNumTheta> omega_E = Eigen::Matrix<double, 6, kNumTheta>::Zero();
-  for (int i = 0; i < 6; ++i) omega_E(i, i) = aE(i);
-  for (int i = 0; i < 3; ++i) omega_E(i, 6 + i) = vE(i);
-  omega_E(2, 9) = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    omega_E(i, i) = aE(i);                              // m_x, m_y, m_z
+    omega_E(3 + i, 3) = aE(3 + i);                      // I (one rotational inertia)
+    omega_E(i, 4 + i) = vE(i);                          // d_x, d_y, d_z (linear drag)
+    omega_E(i, 7 + i) = std::abs(vE(i)) * vE(i);        // q_x, q_y, q_z (quadratic drag)
+  }
   return J.transpose() * omega_E;
 }
 
@@ -112,8 +115,13 @@ ImpedanceOutputs ImpedanceController::Step(const ImpedanceInputs& in, double dt)
   // eq10a: u_i = -lambda_i + J_iO^-T [Omega theta_hat + Delta theta_hat_d - K z].
   const auto omega = Regressor(in.p_OE_W, in.v_O.tail<3>(), out.v_r, out.vdot_r);
   const Matrix6 delta = DisturbanceRegressor(in.p_OE_W);
+  // K_i = J_iO^T diag(K_E) J_iO: positive definite as eq10a requires, with K_E given at the end
+  // effector, so that an object rotation error is corrected by end-effector forces on the lever
+  // arm l_i rather than by wrist torques (the wrist of a ~10 N m arm is the weak link).
+  const Matrix6 J = math::GraspJacobian(in.p_OE_W);
+  const Matrix6 K_i = J.transpose() * g.K.asDiagonal() * J;
   out.u = -g.force_cancellation_gain * in.lambda +
-          J_inv_T * (omega * theta_ + delta * theta_d_ - g.K.cwiseProduct(out.z));
+          J_inv_T * (omega * theta_ + delta * theta_d_ - K_i * out.z);
   // eq10b, eq10c with projection onto the bounds (keeps the estimates bounded).
   theta_ = (theta_ - dt * g.Gamma.cwiseProduct(omega.transpose() * out.z))
                .cwiseMax(g.theta_min)

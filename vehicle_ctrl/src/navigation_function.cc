@@ -367,7 +367,13 @@ Eigen::Vector3d LeaderTrajectory::AngularRate(const Eigen::Vector3d& rpy,
   return sat ? Eigen::Vector3d(w * (config_.max_angular_rate / rate)) : w;
 }
 
-LeaderTrajectorySample LeaderTrajectory::Step(double dt) {
+LeaderTrajectorySample LeaderTrajectory::Step(double dt) { return Step(dt, 1.0); }
+
+LeaderTrajectorySample LeaderTrajectory::Step(double dt, double speed_scale) {
+  if (!(std::isfinite(speed_scale) && speed_scale >= 0.0 && speed_scale <= 1.0)) {
+    throw std::invalid_argument("LeaderTrajectory::Step: speed_scale = " + Num(speed_scale) +
+                                " must be in [0, 1]");
+  }
   if (!(std::isfinite(dt) && dt > 0.0)) {
     throw std::invalid_argument("LeaderTrajectory::Step: dt = " + Num(dt) +
                                 " s must be finite and > 0");
@@ -380,7 +386,8 @@ LeaderTrajectorySample LeaderTrajectory::Step(double dt) {
   for (int i = 0; i < n; ++i) {
     // Classic RK4 on x' = s(t) v(x) (position) and rpy' = s(t) w(rpy) (orientation).
     const double t = t_ + i * h;
-    const double s0 = Ramp(t, nullptr), sm = Ramp(t + 0.5 * h, nullptr), s1 = Ramp(t + h, nullptr);
+    const double s0 = speed_scale * Ramp(t, nullptr), sm = speed_scale * Ramp(t + 0.5 * h, nullptr),
+                 s1 = speed_scale * Ramp(t + h, nullptr);
     const Eigen::Vector3d k1 = s0 * navigation_.DesiredVelocity(p);
     const Eigen::Vector3d k2 = sm * navigation_.DesiredVelocity(p + 0.5 * h * k1);
     const Eigen::Vector3d k3 = sm * navigation_.DesiredVelocity(p + 0.5 * h * k2);

@@ -104,7 +104,14 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     v_d = Jinv * s.velocity;
     vdot_d = Jinv * s.acceleration +
              math::ObjectRepresentationJacobianInverseDot(rpy_d, s.velocity.tail<3>()) * s.velocity;
-    leader_->Step(dt);
+    // The plan waits for a team that lags behind it (departure, docs/CONTROL.md).
+    double scale = 1.0;
+    const double wait = config_.mission->wait_distance_m;
+    if (wait > 0.0) {
+      const double lag = (p_O - p_d).norm();
+      scale = std::clamp(2.0 - 2.0 * lag / wait, 0.0, 1.0);
+    }
+    leader_->Step(dt, scale);
   } else {
     // eq20 uses the measured orientation eta_2,O.
     const Vector6 xdot_O = math::ObjectRepresentationJacobian(rpy_O) * v_O;
@@ -150,8 +157,19 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   ii.p_OE_W = p_OE_W;
   if (observer_) {
     const Vector6 zeta_i = started_ ? observer_->Step(v_O, R_WO, dt_prev_) : Vector6::Zero();
+    // external_estimate, with the reading passed through the observer's own low-pass so that
+    // both terms carry the same lag (otherwise every change of the robot's own wrench shows up
+    // as an external disturbance for ~1/K_mu).
     const Vector6 JTlambda = math::GraspJacobian(p_OE_W).transpose() * lambda;
-    ii.lambda_ei = ExternalWrenchEstimate(zeta_i, JTlambda);
+    if (!started_) {
+      jtl_filtered_ = Vector6::Zero();
+    } else {
+      for (int j = 0; j < 6; ++j) {
+        const double a = 1.0 - std::exp(-config_.K_mu(j) * dt_prev_);
+        jtl_filtered_(j) += a * (JTlambda(j) - jtl_filtered_(j));
+      }
+    }
+    ii.lambda_ei = ExternalWrenchEstimate(zeta_i, jtl_filtered_);
     ii.M_Oi = config_.load_share * ObjectInertiaW(config_.object, R_WO);
     ii.n_Oi = config_.load_share * ObjectBiasW(config_.object, v_O, R_WO);
   } else {
@@ -169,7 +187,21 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   out.theta_d_norm = io.theta_d_norm;
 
   // ---- task space to actuators: tau = J^T u + N tau_0 (eq. UVMS_task_space)
-  math::Vector10d tau = J.transpose() * io.u;
+  // The arm carries u from the vehicle to the object: never ask it for more than its joints
+  // hold (departure, docs/CONTROL.md): u is scaled down, direction kept, so that the joint
+  // torques J_q^T u stay within 80% of the limits.
+  Vector6 u_cmd = io.u;
+  {
+    const Eigen::Vector4d tq = J.rightCols<4>().transpose() * u_cmd;
+    double scale = 1.0;
+    for (int j = 0; j < 4; ++j) {
+      const double cap = 0.8 * config_.arm.joint_torque_limit_nm(j);
+      if (std::abs(tq(j)) > cap) scale = std::min(scale, cap / std::abs(tq(j)));
+    }
+    u_cmd *= scale;
+    out.u = u_cmd;
+  }
+  math::Vector10d tau = J.transpose() * u_cmd;
   // Null space: keep the vehicle level and the arm near its nominal pose, without disturbing
   // the end-effector wrench: N = I - J^T (J^+)^T, J^+ = W^-1 J^T (J W^-1 J^T)^-1, W a
   // diagonal inertia-like weight.
@@ -181,10 +213,45 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   const Eigen::Matrix<double, 10, 10> N =
       Eigen::Matrix<double, 10, 10>::Identity() - J.transpose() * Jpinv.transpose();
   math::Vector10d tau0 = math::Vector10d::Zero();
+  // Vehicle disturbance observer (departure, docs/CONTROL.md; the role of Delta_i theta_d,i
+  // for the vehicle's own unmodelled forces, chiefly the current's drag): from the body
+  // momentum balance M nudot + C(nu) nu + D(nu) nu + g = tau_thr + tau_arm + d with the nominal
+  // vehicle model, d_raw = M (nu_k - nu_k-1)/T - tau_thr - tau_arm + C nu + D nu + g, low-passed.
+  Vector6 nu;
+  nu << in.v_WB_B, in.w_WB_B;
+  Vector6 tau_arm;  // the arm's reaction on the vehicle: the F/T wrench carried to B (J_v^T lambda)
+  tau_arm = J.leftCols<6>().transpose() * lambda;
+  if (started_ && config_.disturbance_observer_rate > 0.0 && dt_prev_ > 0.0) {
+    Vector6 Mdiag;
+    Mdiag << config_.vehicle_mass_diag, config_.vehicle_inertia_diag;
+    const Eigen::Vector3d v = nu.head<3>(), w = nu.tail<3>();
+    const Eigen::Vector3d Mv = Mdiag.head<3>().cwiseProduct(v), Mw = Mdiag.tail<3>().cwiseProduct(w);
+    Vector6 coriolis;
+    coriolis << w.cross(Mv), w.cross(Mw) + v.cross(Mv);
+    const Vector6 damping = (config_.vehicle_linear_damping +
+                             config_.vehicle_quadratic_damping.cwiseProduct(nu.cwiseAbs()))
+                                .cwiseProduct(nu);
+    const Eigen::Matrix3d R_WB = math::RotationFromRpy(in.rpy_WB);
+    const Eigen::Vector3d fg = R_WB.transpose() * Eigen::Vector3d(0, 0, config_.vehicle_mass_kg * config_.gravity);
+    const Eigen::Vector3d fb = -R_WB.transpose() *
+                               Eigen::Vector3d(0, 0, config_.water_density * config_.gravity * config_.vehicle_volume_m3);
+    Vector6 restoring;  // Fossen's g(eta): minus the applied gravity and buoyancy
+    restoring << -(fg + fb), -config_.vehicle_cob_m.cross(fb);
+    const Vector6 d_raw = Mdiag.cwiseProduct(nu - nu_prev_) / dt_prev_ - tau_thr_prev_ -
+                          tau_arm_prev_ + coriolis + damping + restoring;
+    const double a = 1.0 - std::exp(-config_.disturbance_observer_rate * dt_prev_);
+    d_hat_ += a * (d_raw - d_hat_);
+  }
+  nu_prev_ = nu;
+  tau_arm_prev_ = tau_arm;
+  out.vehicle_disturbance = d_hat_;
+
   if (config_.arm_servo) {
     // Joint-servo mode: the arm holds its nominal joints (its own loop), so the end-effector
-    // wrench comes from the vehicle: J_v^T u; the arm part of J^T u is the servo's feed-forward.
-    const ThrusterAllocationResult a = allocation_.Allocate(tau.head<6>());
+    // wrench comes from the vehicle: J_v^T u (minus the vehicle's own estimated disturbance);
+    // the arm part of J^T u is the servo's feed-forward.
+    const ThrusterAllocationResult a = allocation_.Allocate(tau.head<6>() - d_hat_);
+    tau_thr_prev_ = a.achieved_wrench_B;
     out.thrust = a.thrust_N;
     out.thrust_saturated = a.saturated;
     out.joint_servo = true;

@@ -31,6 +31,9 @@ struct NullSpaceGains {
 struct LeaderMission {
   NavigationFunctionConfig navigation;
   LeaderTrajectoryConfig trajectory;
+  /// The plan advances at full speed while the object is within wait_distance_m / 2 of it and
+  /// stops when it lags by wait_distance_m (linear in between; 0 disables) [m].
+  double wait_distance_m = 0.5;
 };
 
 struct ControllerConfig {
@@ -41,7 +44,18 @@ struct ControllerConfig {
   double load_share = 1.0;  ///< c_i
   config::ArmModel arm;
   std::vector<config::ThrusterSpec> thrusters;
-  Eigen::Vector3d vehicle_mass_diag = Eigen::Vector3d::Constant(20.0);    ///< for the null-space weighting [kg]
+  /// Nominal vehicle model (vehicle_model of the config) for the vehicle's own disturbance
+  /// observer (departure, docs/CONTROL.md): mass, displaced volume, centre of buoyancy, added
+  /// mass, damping, and water.
+  double vehicle_mass_kg = 13.5;
+  double vehicle_volume_m3 = 0.0134;
+  Eigen::Vector3d vehicle_cob_m = Eigen::Vector3d(0, 0, -0.01);
+  Vector6 vehicle_linear_damping = Vector6::Zero();
+  Vector6 vehicle_quadratic_damping = Vector6::Zero();
+  double water_density = 1027.0, gravity = 9.81;
+  /// Bandwidth of the vehicle disturbance observer [1/s]; 0 disables it.
+  double disturbance_observer_rate = 1.0;
+  Eigen::Vector3d vehicle_mass_diag = Eigen::Vector3d::Constant(20.0);    ///< m + added mass [kg]
   Eigen::Vector3d vehicle_inertia_diag = Eigen::Vector3d::Constant(0.4);  ///< [kg m^2]
   bool has_object = false;
   ObjectNominalModel object;  ///< nominal dynamics (geometry known, dynamics only nominal)

@@ -31,8 +31,9 @@ struct ImpedanceGains {
   /// F + Y = K_g, F Y = K_p (needs K_g^2 >= 4 K_p per axis, DESIGN section 6).
   Vector6 M_d = Vector6::Constant(100.0), D_d = Vector6::Constant(283.0),
           K_d = Vector6::Constant(200.0);
-  /// eq10a gain K on z_i [N s/m, N m s/rad].
-  Vector6 K = (Vector6() << 60, 60, 60, 20, 20, 20).finished();
+  /// eq10a gain: K_i = J_iO^T diag(K) J_iO, i.e. K is given at the end effector
+  /// [N s/m, N m s/rad] (docs/CONTROL.md).
+  Vector6 K = (Vector6() << 60, 60, 60, 5, 5, 5).finished();
   /// eq10b, eq10c adaptation gains (paper Table I: 10 I_10 and 10 I_6).
   Vector10 Gamma = Vector10::Constant(10.0);
   Vector6 Gamma_d = Vector6::Constant(10.0);
@@ -89,10 +90,11 @@ class ImpedanceController {
   ImpedanceOutputs Step(const ImpedanceInputs& in, double dt);
 
   /// The regressor Omega_i (6 x 10) of eq10b at the reference motion, documented in
-  /// docs/CONTROL.md: theta = [m_x m_y m_z I_x I_y I_z d_x d_y d_z w] of the robot seen at its
-  /// end effector (masses, rotational inertias, linear drag, net weight along +z_W),
-  /// Omega_i = J_iO^T [diag(a_r,E) | [diag(v_r,E,lin); 0] | e_z], with v_r,E = J_iO v_r and
-  /// a_r,E = J_iO vdot_r + Jdot_iO v_r.
+  /// docs/CONTROL.md: theta = [m_x m_y m_z I d_x d_y d_z q_x q_y q_z] of the robot seen at its
+  /// end effector (masses per axis, one rotational inertia, linear and quadratic drag per axis;
+  /// the net weight is a constant end-effector wrench, part of Delta_i theta_d,i),
+  /// Omega_i = J_iO^T [diag(a_r,E,lin) | a_r,E,rot | diag(v_r,E,lin) | diag(|v| v)_r,E,lin] with
+  /// v_r,E = J_iO v_r and a_r,E = J_iO vdot_r + Jdot_iO v_r.
   static Eigen::Matrix<double, 6, kNumTheta> Regressor(const Eigen::Vector3d& p_OE_W,
                                                        const Eigen::Vector3d& w_O,
                                                        const Vector6& v_r, const Vector6& vdot_r);

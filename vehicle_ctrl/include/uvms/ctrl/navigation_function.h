@@ -179,6 +179,9 @@ class LeaderTrajectory {
   /// @throws std::invalid_argument for a bad dt; std::domain_error if an RK4 stage leaves
   ///   the free space (cannot happen for sub-steps small against the clearance).
   LeaderTrajectorySample Step(double dt);
+  /// Step with an extra speed scale in [0, 1] over this step (a positive scalar on the field:
+  /// same integral curves), e.g. to let the plan wait for a team that lags behind it.
+  LeaderTrajectorySample Step(double dt, double speed_scale);
 
   /// The sample at the current state, without advancing.
   LeaderTrajectorySample Current() const;

@@ -1,0 +1,673 @@
+#include "render_gl.h"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
+
+#include "uvms/common/rotation.h"
+
+namespace uvms::tools::render {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Colours (linear RGB in [0, 1]).
+struct Rgb {
+  float r, g, b;
+};
+constexpr Rgb kLeaderColour{0.15f, 0.42f, 0.95f};    // blue
+constexpr Rgb kFollowerColour{0.98f, 0.55f, 0.12f};  // orange
+constexpr Rgb kArmColour{0.72f, 0.74f, 0.78f};       // anodised grey
+constexpr Rgb kDomeColour{0.85f, 0.92f, 1.0f};       // the hull's front (camera dome)
+constexpr Rgb kObjectColour{0.98f, 0.82f, 0.18f};    // yellow
+constexpr Rgb kObstacleColour{0.72f, 0.30f, 0.26f};  // muted red
+constexpr Rgb kGoalColour{0.25f, 1.0f, 0.45f};       // green
+constexpr Rgb kTrailColour{0.70f, 0.97f, 1.0f};      // pale cyan
+constexpr Rgb kCurrentColour{0.35f, 0.95f, 0.95f};   // cyan
+constexpr Rgb kSeabedColour{0.46f, 0.41f, 0.31f};    // sand
+constexpr Rgb kFogColour{0.05f, 0.20f, 0.30f};       // water
+constexpr Rgb kSkyTop{0.10f, 0.36f, 0.50f};          // background, top of the picture
+constexpr Rgb kSkyBottom{0.02f, 0.08f, 0.14f};       // background, bottom
+
+constexpr double kNear_m = 0.1;
+constexpr double kFar_m = 400.0;
+constexpr double kCurrentArrowScale_s = 5.0;  // arrow length [m] per [m/s] of current
+constexpr double kCurrentArrowAbove_m = 2.0;  // drawn this far above the object [m]
+
+void Colour(const Rgb& c, float alpha = 1.0f) { glColor4f(c.r, c.g, c.b, alpha); }
+
+Rgb Mix(const Rgb& a, const Rgb& b, float s) {
+  return {a.r + s * (b.r - a.r), a.g + s * (b.g - a.g), a.b + s * (b.b - a.b)};
+}
+
+void MultMatrix(const Eigen::Matrix4d& m) { glMultMatrixd(m.data()); }
+
+// Unit cube [-0.5, 0.5]^3 with outward normals; `faces` selects faces (bit f as VoxelCube).
+void EmitCubeFaces(const Eigen::Vector3f& c, float s, uint8_t faces) {
+  const float h = 0.5f * s;
+  for (int f = 0; f < 6; ++f) {
+    if (!(faces & (1u << f))) continue;
+    const int axis = f / 2;
+    const float sign = (f % 2 == 0) ? 1.0f : -1.0f;
+    const int u = (axis + 1) % 3;
+    const int v = (axis + 2) % 3;
+    Eigen::Vector3f n = Eigen::Vector3f::Zero();
+    n(axis) = sign;
+    glNormal3f(n.x(), n.y(), n.z());
+    // Counter-clockwise seen from outside.
+    const float us[4] = {-1, 1, 1, -1};
+    const float vs[4] = {-1, -1, 1, 1};
+    for (int k = 0; k < 4; ++k) {
+      const int kk = sign > 0 ? k : 3 - k;
+      Eigen::Vector3f p = c;
+      p(axis) += sign * h;
+      p(u) += us[kk] * h;
+      p(v) += vs[kk] * h;
+      glVertex3f(p.x(), p.y(), p.z());
+    }
+  }
+}
+
+void CompileUnitCube() {
+  glBegin(GL_QUADS);
+  EmitCubeFaces(Eigen::Vector3f::Zero(), 1.0f, 0x3f);
+  glEnd();
+}
+
+void CompileUnitCubeEdges() {
+  glBegin(GL_LINES);
+  for (int a = 0; a < 3; ++a) {
+    const int u = (a + 1) % 3, v = (a + 2) % 3;
+    for (int i = 0; i < 4; ++i) {
+      Eigen::Vector3f p = Eigen::Vector3f::Zero();
+      p(u) = (i & 1) ? 0.5f : -0.5f;
+      p(v) = (i & 2) ? 0.5f : -0.5f;
+      p(a) = -0.5f;
+      glVertex3f(p.x(), p.y(), p.z());
+      p(a) = 0.5f;
+      glVertex3f(p.x(), p.y(), p.z());
+    }
+  }
+  glEnd();
+}
+
+// Unit sphere (radius 1) by latitude bands.
+void CompileUnitSphere(int slices, int stacks) {
+  for (int i = 0; i < stacks; ++i) {
+    const double t0 = kPi * i / stacks, t1 = kPi * (i + 1) / stacks;
+    glBegin(GL_QUAD_STRIP);
+    for (int j = 0; j <= slices; ++j) {
+      const double p = 2.0 * kPi * j / slices;
+      for (const double t : {t0, t1}) {
+        const double x = std::sin(t) * std::cos(p), y = std::sin(t) * std::sin(p), z = std::cos(t);
+        glNormal3d(x, y, z);
+        glVertex3d(x, y, z);
+      }
+    }
+    glEnd();
+  }
+}
+
+// Unit cylinder: radius 1 about +z, from z = 0 to z = 1, with caps.
+void CompileUnitCylinder(int slices) {
+  glBegin(GL_QUAD_STRIP);
+  for (int j = 0; j <= slices; ++j) {
+    const double p = 2.0 * kPi * j / slices;
+    glNormal3d(std::cos(p), std::sin(p), 0.0);
+    glVertex3d(std::cos(p), std::sin(p), 1.0);
+    glVertex3d(std::cos(p), std::sin(p), 0.0);
+  }
+  glEnd();
+  for (const double z : {0.0, 1.0}) {
+    glBegin(GL_TRIANGLE_FAN);
+    glNormal3d(0, 0, z > 0.5 ? 1.0 : -1.0);
+    glVertex3d(0, 0, z);
+    for (int j = 0; j <= slices; ++j) {
+      const double p = 2.0 * kPi * (z > 0.5 ? j : slices - j) / slices;
+      glVertex3d(std::cos(p), std::sin(p), z);
+    }
+    glEnd();
+  }
+}
+
+// Unit cone: base radius 1 at z = 0, apex at z = 1.
+void CompileUnitCone(int slices) {
+  const double k = 1.0 / std::sqrt(2.0);
+  glBegin(GL_TRIANGLES);
+  for (int j = 0; j < slices; ++j) {
+    const double p0 = 2.0 * kPi * j / slices, p1 = 2.0 * kPi * (j + 1) / slices;
+    const double pm = 0.5 * (p0 + p1);
+    glNormal3d(k * std::cos(pm), k * std::sin(pm), k);
+    glVertex3d(0, 0, 1);
+    glNormal3d(k * std::cos(p0), k * std::sin(p0), k);
+    glVertex3d(std::cos(p0), std::sin(p0), 0);
+    glNormal3d(k * std::cos(p1), k * std::sin(p1), k);
+    glVertex3d(std::cos(p1), std::sin(p1), 0);
+  }
+  glEnd();
+  glBegin(GL_TRIANGLE_FAN);
+  glNormal3d(0, 0, -1);
+  glVertex3d(0, 0, 0);
+  for (int j = slices; j >= 0; --j) {
+    const double p = 2.0 * kPi * j / slices;
+    glVertex3d(std::cos(p), std::sin(p), 0);
+  }
+  glEnd();
+}
+
+// A frame whose z axis runs from a to b, scaled by (r, r, |b - a|).
+Eigen::Matrix4d SegmentFrame(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
+  Eigen::Vector3d z = b - a;
+  const double len = z.norm();
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  if (len < 1e-9) {
+    m.block<3, 3>(0, 0) *= 0.0;
+    m.block<3, 1>(0, 3) = a;
+    return m;
+  }
+  z /= len;
+  const Eigen::Vector3d helper =
+      std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d x = z.cross(helper).normalized();
+  const Eigen::Vector3d y = z.cross(x);
+  m.block<3, 1>(0, 0) = r * x;
+  m.block<3, 1>(0, 1) = r * y;
+  m.block<3, 1>(0, 2) = len * z;
+  m.block<3, 1>(0, 3) = a;
+  return m;
+}
+
+Eigen::Matrix4d PoseScaled(const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
+                           const Eigen::Vector3d& scale) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.block<3, 3>(0, 0) = R * scale.asDiagonal();
+  m.block<3, 1>(0, 3) = p;
+  return m;
+}
+
+Eigen::Matrix4d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                       const Eigen::Vector3d& up) {
+  Eigen::Vector3d f = target - eye;
+  if (f.norm() < 1e-9) f = Eigen::Vector3d::UnitX();
+  f.normalize();
+  Eigen::Vector3d s = f.cross(up);
+  if (s.norm() < 1e-9) {  // up parallel to the view: pick another up
+    s = f.cross(std::abs(f.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY());
+  }
+  s.normalize();
+  const Eigen::Vector3d u = s.cross(f);
+  Eigen::Matrix4d v = Eigen::Matrix4d::Identity();
+  v.block<1, 3>(0, 0) = s.transpose();
+  v.block<1, 3>(1, 0) = u.transpose();
+  v.block<1, 3>(2, 0) = -f.transpose();
+  v(0, 3) = -s.dot(eye);
+  v(1, 3) = -u.dot(eye);
+  v(2, 3) = f.dot(eye);
+  return v;
+}
+
+Eigen::Matrix4d Perspective(double fov_y_deg, double aspect, double near_m, double far_m) {
+  const double f = 1.0 / std::tan(0.5 * fov_y_deg * kPi / 180.0);
+  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
+  p(0, 0) = f / aspect;
+  p(1, 1) = f;
+  p(2, 2) = (far_m + near_m) / (near_m - far_m);
+  p(2, 3) = 2.0 * far_m * near_m / (near_m - far_m);
+  p(3, 2) = -1.0;
+  return p;
+}
+
+}  // namespace
+
+struct SceneRenderer::Impl {
+  SceneSpec scene;
+  GridSpec grid;
+  int width = 0, height = 0;
+  OSMesaContext ctx = nullptr;
+  std::vector<unsigned char> buffer;  // RGBA, bottom row first
+  int msaa = 0;
+  GLuint fbo = 0, color_rb = 0, depth_rb = 0;
+  // Display lists.
+  GLuint list_cube = 0, list_cube_edges = 0, list_sphere = 0, list_sphere_coarse = 0,
+         list_cylinder = 0, list_cone = 0, list_world = 0;
+  Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4d proj = Eigen::Matrix4d::Identity();
+  std::string renderer_name;
+
+  void SetUpMultisampling(int requested);
+  void CompileWorld(const VoxelWorld* voxels);
+  void DrawGrid() const;
+  void DrawBackground() const;
+  void DrawBox(const Eigen::Vector3d& p, const Eigen::Matrix3d& R, const Eigen::Vector3d& size,
+               const Rgb& colour, bool edges) const;
+  void DrawSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) const;
+  void DrawSphere(const Eigen::Vector3d& c, double r, bool coarse) const;
+  void DrawArrow(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double r) const;
+  void DrawVehicle(const VehicleSample& v, const Rgb& colour) const;
+};
+
+void SceneRenderer::Impl::SetUpMultisampling(int requested) {
+  if (requested <= 1) return;
+  GLint max_samples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  const int samples = std::min(requested, static_cast<int>(max_samples));
+  if (samples <= 1) return;
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glGenRenderbuffers(1, &color_rb);
+  glBindRenderbuffer(GL_RENDERBUFFER, color_rb);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb);
+  glGenRenderbuffers(1, &depth_rb);
+  glBindRenderbuffer(GL_RENDERBUFFER, depth_rb);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glDeleteRenderbuffers(1, &color_rb);
+    glDeleteRenderbuffers(1, &depth_rb);
+    glDeleteFramebuffers(1, &fbo);
+    fbo = color_rb = depth_rb = 0;
+    return;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  msaa = samples;
+}
+
+// The seabed (filled, with grid lines) or a reference grid (lines only).
+void SceneRenderer::Impl::DrawGrid() const {
+  const double z = grid.depth_m;
+  const double x0 = std::floor(grid.min_xy.x()), x1 = std::ceil(grid.max_xy.x());
+  const double y0 = std::floor(grid.min_xy.y()), y1 = std::ceil(grid.max_xy.y());
+  if (grid.is_seabed) {
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 1.0f);
+    Colour(kSeabedColour);
+    glNormal3d(0, 0, -1);  // facing up (towards the surface)
+    for (double x = x0; x < x1; x += 1.0) {
+      glBegin(GL_QUAD_STRIP);
+      for (double y = y0; y <= y1; y += 1.0) {  // counter-clockwise seen from above (-z)
+        glVertex3d(x + 1.0, y, z);
+        glVertex3d(x, y, z);
+      }
+      glEnd();
+    }
+    glDisable(GL_POLYGON_OFFSET_FILL);
+  }
+  glDisable(GL_LIGHTING);
+  glBegin(GL_LINES);
+  const Rgb minor = grid.is_seabed ? Mix(kSeabedColour, Rgb{0, 0, 0}, 0.35f)
+                                   : Mix(kFogColour, Rgb{1, 1, 1}, 0.25f);
+  const Rgb major = grid.is_seabed ? Mix(kSeabedColour, Rgb{1, 1, 1}, 0.35f)
+                                   : Mix(kFogColour, Rgb{1, 1, 1}, 0.45f);
+  for (double x = x0; x <= x1; x += 1.0) {
+    Colour(std::fmod(std::abs(x), 5.0) < 1e-9 ? major : minor);
+    glVertex3d(x, y0, z);
+    glVertex3d(x, y1, z);
+  }
+  for (double y = y0; y <= y1; y += 1.0) {
+    Colour(std::fmod(std::abs(y), 5.0) < 1e-9 ? major : minor);
+    glVertex3d(x0, y, z);
+    glVertex3d(x1, y, z);
+  }
+  glEnd();
+  glEnable(GL_LIGHTING);
+}
+
+void SceneRenderer::Impl::CompileWorld(const VoxelWorld* voxels) {
+  list_world = glGenLists(1);
+  glNewList(list_world, GL_COMPILE);
+  if (grid.enabled) DrawGrid();
+  // Configured obstacles.
+  Colour(kObstacleColour);
+  for (const SphereObstacle& s : scene.spheres) {
+    glPushMatrix();
+    glTranslated(s.center_W.x(), s.center_W.y(), s.center_W.z());
+    glScaled(s.radius_m, s.radius_m, s.radius_m);
+    glCallList(list_sphere);
+    glPopMatrix();
+  }
+  for (const BoxObstacle& b : scene.boxes) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(b.yaw_rad, Eigen::Vector3d::UnitZ()).matrix();
+    DrawBox(b.center_W, R, b.size_m, kObstacleColour, true);
+  }
+  // OctoMap leaves, shaded from shallow (obstacle red) to deep (sand).
+  if (voxels != nullptr && !voxels->cubes.empty()) {
+    const float zmin = static_cast<float>(voxels->min_W.z());
+    const float zmax = static_cast<float>(voxels->max_W.z());
+    const float span = std::max(zmax - zmin, 1e-3f);
+    glBegin(GL_QUADS);
+    for (const VoxelCube& c : voxels->cubes) {
+      const float s = std::clamp((c.center_W.z() - zmin) / span, 0.0f, 1.0f);
+      Colour(Mix(kObstacleColour, kSeabedColour, s));
+      EmitCubeFaces(c.center_W, c.size_m, c.visible_faces);
+    }
+    glEnd();
+  }
+  glEndList();
+}
+
+void SceneRenderer::Impl::DrawBackground() const {
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_LIGHTING);
+  glDisable(GL_FOG);
+  glBegin(GL_QUADS);
+  Colour(kSkyBottom);
+  glVertex2d(-1, -1);
+  glVertex2d(1, -1);
+  Colour(kSkyTop);
+  glVertex2d(1, 1);
+  glVertex2d(-1, 1);
+  glEnd();
+  glEnable(GL_DEPTH_TEST);
+  glEnable(GL_LIGHTING);
+  glEnable(GL_FOG);
+}
+
+void SceneRenderer::Impl::DrawBox(const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
+                                  const Eigen::Vector3d& size, const Rgb& colour,
+                                  bool edges) const {
+  glPushMatrix();
+  MultMatrix(PoseScaled(p, R, size));
+  Colour(colour);
+  glCallList(list_cube);
+  if (edges) {
+    glDisable(GL_LIGHTING);
+    Colour(Mix(colour, Rgb{0, 0, 0}, 0.6f));
+    glCallList(list_cube_edges);
+    glEnable(GL_LIGHTING);
+  }
+  glPopMatrix();
+}
+
+void SceneRenderer::Impl::DrawSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                      double r) const {
+  glPushMatrix();
+  MultMatrix(SegmentFrame(a, b, r));
+  glCallList(list_cylinder);
+  glPopMatrix();
+}
+
+void SceneRenderer::Impl::DrawSphere(const Eigen::Vector3d& c, double r, bool coarse) const {
+  glPushMatrix();
+  glTranslated(c.x(), c.y(), c.z());
+  glScaled(r, r, r);
+  glCallList(coarse ? list_sphere_coarse : list_sphere);
+  glPopMatrix();
+}
+
+void SceneRenderer::Impl::DrawArrow(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                                    double r) const {
+  const Eigen::Vector3d d = to - from;
+  const double len = d.norm();
+  if (len < 1e-6) return;
+  const double head = std::min(0.35 * len, 6.0 * r);
+  const Eigen::Vector3d neck = to - head * d / len;
+  DrawSegment(from, neck, r);
+  glPushMatrix();
+  MultMatrix(SegmentFrame(neck, to, 2.5 * r));
+  glCallList(list_cone);
+  glPopMatrix();
+}
+
+void SceneRenderer::Impl::DrawVehicle(const VehicleSample& v, const Rgb& colour) const {
+  if (!v.p_WB.allFinite() || !v.rpy_WB.allFinite() || !v.q_m.allFinite()) return;
+  const Eigen::Matrix3d R_WB = math::RotationFromRpy(v.rpy_WB);
+  DrawBox(v.p_WB, R_WB, scene.hull_size_m, colour, true);
+  // The front: a dome at the bow, so that the heading reads at a glance.
+  Colour(kDomeColour);
+  const double dome_r = 0.22 * scene.hull_size_m.z() + 0.02;
+  DrawSphere(v.p_WB + R_WB * Eigen::Vector3d(0.5 * scene.hull_size_m.x(), 0.0, 0.0), dome_r,
+             true);
+  // The arm through the DH frames: mount (frame 0), frames 1..4, end effector.
+  math::Vector10d q = math::Vector10d::Zero();
+  q.segment<3>(0) = v.p_WB;
+  q.segment<3>(3) = v.rpy_WB;
+  q.segment<4>(6) = v.q_m;
+  math::UvmsFrames frames;
+  try {
+    frames = math::ForwardKinematicsAllFrames(scene.arm, q);
+  } catch (const std::invalid_argument&) {
+    return;
+  }
+  const double r = std::max(scene.arm_link_radius_m, 0.015);
+  Colour(kArmColour);
+  // A strut from the bow of the hull to the arm base (frame 0), then the links.
+  const Eigen::Vector3d p_BM = scene.arm.X_BM.translation();
+  const Eigen::Vector3d half = 0.5 * scene.hull_size_m;
+  const Eigen::Vector3d p_B_strut(std::clamp(p_BM.x(), -half.x(), half.x()) - 0.03,
+                                  std::clamp(p_BM.y(), -half.y(), half.y()),
+                                  std::clamp(p_BM.z(), -half.z(), half.z()));
+  std::vector<Eigen::Vector3d> pts;
+  pts.push_back(v.p_WB + R_WB * p_B_strut);
+  for (const auto& X : frames.X_Wk) pts.push_back(X.translation());
+  pts.push_back(frames.X_WE.translation());
+  for (size_t i = 0; i + 1 < pts.size(); ++i) DrawSegment(pts[i], pts[i + 1], r);
+  for (size_t i = 1; i < pts.size(); ++i) DrawSphere(pts[i], 1.35 * r, true);
+}
+
+SceneRenderer::SceneRenderer(const SceneSpec& scene, const VoxelWorld* voxels,
+                             const GridSpec& grid, int width, int height, int msaa_samples)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.scene = scene;
+  m.grid = grid;
+  m.width = width;
+  m.height = height;
+  m.ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+  if (m.ctx == nullptr) {
+    throw std::runtime_error("OSMesaCreateContextExt failed (is libosmesa6 installed? run "
+                             "scripts/install_deps.sh)");
+  }
+  m.buffer.assign(static_cast<size_t>(width) * static_cast<size_t>(height) * 4u, 0);
+  if (!OSMesaMakeCurrent(m.ctx, m.buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
+    OSMesaDestroyContext(m.ctx);
+    m.ctx = nullptr;
+    throw std::runtime_error("OSMesaMakeCurrent failed for a " + std::to_string(width) + "x" +
+                             std::to_string(height) + " buffer");
+  }
+  const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const char* ver = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  m.renderer_name = std::string(r ? r : "?") + ", OpenGL " + (ver ? ver : "?");
+  m.SetUpMultisampling(msaa_samples);
+
+  glViewport(0, 0, width, height);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
+  glShadeModel(GL_SMOOTH);
+  glEnable(GL_NORMALIZE);
+  glEnable(GL_LIGHTING);
+  glEnable(GL_COLOR_MATERIAL);
+  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  const GLfloat ambient[] = {0.30f, 0.33f, 0.36f, 1.0f};
+  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
+  const GLfloat key_diffuse[] = {0.80f, 0.80f, 0.78f, 1.0f};
+  const GLfloat fill_diffuse[] = {0.25f, 0.30f, 0.35f, 1.0f};
+  const GLfloat specular[] = {0.25f, 0.25f, 0.25f, 1.0f};
+  const GLfloat zero[] = {0.0f, 0.0f, 0.0f, 1.0f};
+  glEnable(GL_LIGHT0);
+  glLightfv(GL_LIGHT0, GL_DIFFUSE, key_diffuse);
+  glLightfv(GL_LIGHT0, GL_SPECULAR, specular);
+  glLightfv(GL_LIGHT0, GL_AMBIENT, zero);
+  glEnable(GL_LIGHT1);
+  glLightfv(GL_LIGHT1, GL_DIFFUSE, fill_diffuse);
+  glLightfv(GL_LIGHT1, GL_SPECULAR, zero);
+  glLightfv(GL_LIGHT1, GL_AMBIENT, zero);
+  const GLfloat mat_specular[] = {0.3f, 0.3f, 0.3f, 1.0f};
+  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, mat_specular);
+  glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 24.0f);
+  glEnable(GL_FOG);
+  glFogi(GL_FOG_MODE, GL_LINEAR);
+  const GLfloat fog[] = {kFogColour.r, kFogColour.g, kFogColour.b, 1.0f};
+  glFogfv(GL_FOG_COLOR, fog);
+  glEnable(GL_LINE_SMOOTH);
+  glHint(GL_LINE_SMOOTH_HINT, GL_NICEST);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+
+  m.list_cube = glGenLists(1);
+  glNewList(m.list_cube, GL_COMPILE);
+  CompileUnitCube();
+  glEndList();
+  m.list_cube_edges = glGenLists(1);
+  glNewList(m.list_cube_edges, GL_COMPILE);
+  CompileUnitCubeEdges();
+  glEndList();
+  m.list_sphere = glGenLists(1);
+  glNewList(m.list_sphere, GL_COMPILE);
+  CompileUnitSphere(40, 24);
+  glEndList();
+  m.list_sphere_coarse = glGenLists(1);
+  glNewList(m.list_sphere_coarse, GL_COMPILE);
+  CompileUnitSphere(14, 8);
+  glEndList();
+  m.list_cylinder = glGenLists(1);
+  glNewList(m.list_cylinder, GL_COMPILE);
+  CompileUnitCylinder(12);
+  glEndList();
+  m.list_cone = glGenLists(1);
+  glNewList(m.list_cone, GL_COMPILE);
+  CompileUnitCone(16);
+  glEndList();
+  m.CompileWorld(voxels);
+}
+
+SceneRenderer::~SceneRenderer() {
+  if (impl_ && impl_->ctx != nullptr) {
+    if (impl_->fbo != 0) {
+      glDeleteRenderbuffers(1, &impl_->color_rb);
+      glDeleteRenderbuffers(1, &impl_->depth_rb);
+      glDeleteFramebuffers(1, &impl_->fbo);
+    }
+    OSMesaDestroyContext(impl_->ctx);
+  }
+}
+
+void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d>& trail_W,
+                         const CameraPose& camera) {
+  Impl& m = *impl_;
+  if (m.fbo != 0) glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
+  glClearColor(kFogColour.r, kFogColour.g, kFogColour.b, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  m.DrawBackground();
+
+  const double aspect = static_cast<double>(m.width) / static_cast<double>(m.height);
+  m.proj = Perspective(camera.fov_y_deg, aspect, kNear_m, kFar_m);
+  m.view = LookAt(camera.eye_W, camera.target_W, camera.up_W);
+  glMatrixMode(GL_PROJECTION);
+  glLoadMatrixd(m.proj.data());
+  glMatrixMode(GL_MODELVIEW);
+  glLoadMatrixd(m.view.data());
+  // Water: fog that leaves the subject clear and fades what lies far beyond it.
+  const double dist = (camera.target_W - camera.eye_W).norm();
+  glFogf(GL_FOG_START, static_cast<GLfloat>(1.2 * dist + 4.0));
+  glFogf(GL_FOG_END, static_cast<GLfloat>(4.0 * dist + 60.0));
+  // Lights in W, from the surface: a key light and a weak fill from the other side.
+  const GLfloat key_dir[] = {-0.35f, -0.25f, -1.0f, 0.0f};  // towards the light (up = -z)
+  const GLfloat fill_dir[] = {0.5f, 0.6f, -0.2f, 0.0f};
+  glLightfv(GL_LIGHT0, GL_POSITION, key_dir);
+  glLightfv(GL_LIGHT1, GL_POSITION, fill_dir);
+
+  glCallList(m.list_world);
+
+  // Object and its trail.
+  if (s.has_object && s.p_WO.allFinite() && s.rpy_WO.allFinite()) {
+    m.DrawBox(s.p_WO, math::RotationFromRpy(s.rpy_WO), m.scene.object_size_m, kObjectColour,
+              true);
+  }
+  glDisable(GL_LIGHTING);
+  if (trail_W.size() >= 2) {
+    glLineWidth(2.0f);
+    Colour(kTrailColour);
+    glBegin(GL_LINE_STRIP);
+    for (const Eigen::Vector3d& p : trail_W) glVertex3d(p.x(), p.y(), p.z());
+    glEnd();
+    glLineWidth(1.0f);
+  }
+  glEnable(GL_LIGHTING);
+
+  // Vehicles.
+  const size_t leader = LeaderIndex(s, m.scene.leader_name);
+  for (size_t i = 0; i < s.vehicles.size(); ++i) {
+    m.DrawVehicle(s.vehicles[i], i == leader ? kLeaderColour : kFollowerColour);
+  }
+
+  // Water current: an arrow above the object (or above the team without an object).
+  Eigen::Vector3d anchor = s.p_WO;
+  if (!s.has_object && !s.vehicles.empty()) anchor = s.vehicles[leader].p_WB;
+  if (anchor.allFinite() && s.v_current_W.allFinite() && s.v_current_W.norm() > 1e-3) {
+    const Eigen::Vector3d from = anchor - kCurrentArrowAbove_m * Eigen::Vector3d::UnitZ();
+    Colour(kCurrentColour);
+    m.DrawArrow(from, from + kCurrentArrowScale_s * s.v_current_W, 0.035);
+  }
+
+  // Goal last: a wireframe box and a translucent fill.
+  if (m.scene.goal_position_W) {
+    const Eigen::Matrix3d R = math::RotationFromRpy(m.scene.goal_rpy);
+    glPushMatrix();
+    MultMatrix(PoseScaled(*m.scene.goal_position_W, R, m.scene.object_size_m));
+    glDisable(GL_LIGHTING);
+    glLineWidth(2.0f);
+    Colour(kGoalColour);
+    glCallList(m.list_cube_edges);
+    glLineWidth(1.0f);
+    glEnable(GL_BLEND);
+    glDepthMask(GL_FALSE);
+    glDisable(GL_CULL_FACE);
+    Colour(kGoalColour, 0.22f);
+    glCallList(m.list_cube);
+    glEnable(GL_CULL_FACE);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glEnable(GL_LIGHTING);
+    glPopMatrix();
+  }
+
+  if (m.fbo != 0) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBlitFramebuffer(0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+  glFinish();
+}
+
+void SceneRenderer::ReadBgr(cv::Mat* bgr) const {
+  const Impl& m = *impl_;
+  const cv::Mat rgba(m.height, m.width, CV_8UC4, const_cast<unsigned char*>(m.buffer.data()));
+  cv::Mat tmp;
+  cv::cvtColor(rgba, tmp, cv::COLOR_RGBA2BGR);
+  cv::flip(tmp, *bgr, 0);  // GL's first row is the bottom of the picture
+}
+
+std::optional<cv::Point2f> SceneRenderer::Project(const Eigen::Vector3d& p_W) const {
+  const Impl& m = *impl_;
+  const Eigen::Vector4d clip = m.proj * m.view * p_W.homogeneous();
+  if (!(clip.w() > 1e-6)) return std::nullopt;
+  const Eigen::Vector3d ndc = clip.head<3>() / clip.w();
+  if (std::abs(ndc.x()) > 1.0 || std::abs(ndc.y()) > 1.0) return std::nullopt;
+  return cv::Point2f(static_cast<float>((0.5 * ndc.x() + 0.5) * m.width),
+                     static_cast<float>((0.5 - 0.5 * ndc.y()) * m.height));
+}
+
+int SceneRenderer::width() const { return impl_->width; }
+int SceneRenderer::height() const { return impl_->height; }
+int SceneRenderer::msaa_samples() const { return impl_->msaa; }
+std::string SceneRenderer::gl_renderer() const { return impl_->renderer_name; }
+
+}  // namespace uvms::tools::render

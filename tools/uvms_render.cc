@@ -1,0 +1,780 @@
+// uvms_render LOG --out video.mp4: renders a run (the SIM_TRUTH messages of an LCM log, or of
+// the live bus with --live) into an MP4 video, off-screen and without a GPU: OpenGL through
+// OSMesa, a HUD with OpenCV, H.264 through OpenCV's FFmpeg backend. Usage: `--help`.
+//
+// Frames are sampled at --fps in simulation time: frame k shows t_k = t_from + k / fps, the
+// ground truth interpolated between the samples around t_k (render_scene.h). The scene:
+// seabed grid, obstacles (config spheres and boxes, or the occupied leaves of an OctoMap),
+// every vehicle (hull box + arm through its DH frames), the object and its trail, the goal,
+// the current arrow (render_gl.h); the HUD (render_video.h).
+//
+// Exit codes: 0 written; 1 rendering or encoding failed; 2 bad arguments, log missing or
+// unreadable, no SIM_TRUTH in it (or none received live), bad config or world file;
+// 3 LCM could not be opened (--live; uvms::bus::OpenLcmOrExit).
+#include <signal.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "render_gl.h"
+#include "render_scene.h"
+#include "render_video.h"
+#include <opencv2/imgcodecs.hpp>
+#include "uvms/bus/channels.h"
+#include "uvms/bus/lcm_open.h"
+#include "uvms/config/config.h"
+#include "uvms/truth_t.hpp"
+
+namespace uvms::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using render::CameraMode;
+using render::TruthSample;
+
+constexpr const char* kProcess = "uvms_render";
+
+constexpr const char* kUsage =
+    "usage: uvms_render LOG --out VIDEO.mp4 [options]\n"
+    "       uvms_render --live --out VIDEO.mp4 [--lcm-url URL] [--idle-timeout S] [options]\n"
+    "\n"
+    "Renders the ground truth of a run (SIM_TRUTH, uvms::truth_t) into an MP4 video, off-screen\n"
+    "(OpenGL through OSMesa, no display, no GPU), with a HUD. Frames are sampled at --fps in\n"
+    "SIMULATION time; the truth is interpolated between the samples around each frame.\n"
+    "\n"
+    "  --out FILE          the video to write (required); H.264 ('avc1'), else MPEG-4 ('mp4v')\n"
+    "  --width W           frame width [px], even, 16..7680 (default 1280)\n"
+    "  --height H          frame height [px], even, 16..4320 (default 720)\n"
+    "  --fps F             frames per second of simulation time, 1..240 (default 30)\n"
+    "  --camera MODE       chase (default): behind the object's direction of travel, above it;\n"
+    "                      orbit: circling the object; top: straight above it, north up;\n"
+    "                      fixed: one view framing start, path, goal and obstacles\n"
+    "  --from T, --to T    render only simulation times T [s] in [from, to] (default: all)\n"
+    "  --config FILE       scenario YAML: seabed, obstacle spheres/boxes, hull size, arm,\n"
+    "                      object size, leader, goal. Default: config.yaml in the log's\n"
+    "                      directory if there is one (the merged config of a run), else the\n"
+    "                      project defaults (BlueROV2 Heavy hull, Reach Alpha 5 arm, 1.2 x 1.2\n"
+    "                      x 0.3 m object, first vehicle leads, no goal, no obstacles)\n"
+    "  --world FILE.bt     draw the occupied leaves of this OctoMap (uvms_plant --world-out)\n"
+    "                      instead of the config's spheres and boxes\n"
+    "  --max-voxels N      at most N OctoMap cubes; a bigger map is drawn at a coarser depth\n"
+    "                      (default 200000)\n"
+    "  --msaa N            multisample anti-aliasing samples, 0 = off (default 4)\n"
+    "  --channel NAME      the truth channel (default SIM_TRUTH)\n"
+    "  --live              render SIM_TRUTH from the bus as it arrives (e.g. from lcm-logplayer)\n"
+    "                      instead of reading LOG; stops on SIGINT/SIGTERM (finalising the file)\n"
+    "                      or after --idle-timeout seconds without a message (after rendering\n"
+    "                      what it received)\n"
+    "  --lcm-url URL       with --live (default $UVMS_LCM_URL, else udpm://239.255.76.67:7667?ttl=0)\n"
+    "  --idle-timeout S    with --live: wall-clock seconds without SIM_TRUTH before stopping\n"
+    "                      (default 10; counts from the start until the first message)\n"
+    "  --snapshot FILE     also save the first frame rendered as an image (PNG, JPEG)\n"
+    "  --quiet             no progress lines\n"
+    "  -h, --help          this text\n"
+    "\n"
+    "Colours: leader blue, followers orange, object yellow, goal green (wireframe), obstacles\n"
+    "red, object trail pale cyan, water current cyan arrow (5 m per m/s, 2 m above the object).\n"
+    "Progress (frames done of total, rendering rate, time left) goes to stderr once a second.\n"
+    "\n"
+    "Exit codes: 0 written; 1 rendering or encoding failed; 2 bad arguments, log missing or\n"
+    "unreadable, no SIM_TRUTH in the log (or none received live), bad config or world file;\n"
+    "3 LCM could not be opened (--live).\n";
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Options {
+  std::string log;
+  std::string out;
+  std::string config;
+  std::string world;
+  std::string channel = bus::kTruthChannel;
+  std::string lcm_url;
+  std::string snapshot;
+  int width = 1280;
+  int height = 720;
+  double fps = 30.0;
+  CameraMode camera = CameraMode::kChase;
+  std::optional<double> from_s, to_s;
+  bool live = false;
+  double idle_timeout_s = 10.0;
+  size_t max_voxels = 200000;
+  int msaa = 4;
+  bool quiet = false;
+  bool help = false;
+};
+
+double ParseNumber(const std::string& flag, const std::string& text) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(v)) {
+    throw UsageError(flag + " expects a number, got '" + text + "'");
+  }
+  return v;
+}
+
+int ParseInt(const std::string& flag, const std::string& text, int lo, int hi) {
+  const double v = ParseNumber(flag, text);
+  if (v != std::floor(v) || v < lo || v > hi) {
+    throw UsageError(flag + " expects an integer in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "], got '" + text + "'");
+  }
+  return static_cast<int>(v);
+}
+
+Options ParseArgs(int argc, char** argv) {
+  Options o;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  for (size_t i = 0; i < args.size(); ++i) {
+    std::string a = args[i];
+    std::optional<std::string> inline_value;
+    if (a.rfind("--", 0) == 0 && a.find('=') != std::string::npos) {
+      inline_value = a.substr(a.find('=') + 1);
+      a = a.substr(0, a.find('='));
+    }
+    auto value = [&]() -> std::string {
+      if (inline_value) return *inline_value;
+      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+      return args[++i];
+    };
+    auto no_value = [&]() {
+      if (inline_value) throw UsageError(a + " takes no value");
+    };
+    if (a == "-h" || a == "--help") {
+      o.help = true;
+    } else if (a == "--out") {
+      o.out = value();
+    } else if (a == "--width") {
+      o.width = ParseInt(a, value(), 16, 7680);
+    } else if (a == "--height") {
+      o.height = ParseInt(a, value(), 16, 4320);
+    } else if (a == "--fps") {
+      o.fps = ParseNumber(a, value());
+      if (!(o.fps >= 1.0 && o.fps <= 240.0)) throw UsageError("--fps must be in [1, 240]");
+    } else if (a == "--camera") {
+      const std::string v = value();
+      const auto mode = render::ParseCameraMode(v);
+      if (!mode) throw UsageError("--camera must be chase, orbit, top or fixed, got '" + v + "'");
+      o.camera = *mode;
+    } else if (a == "--from") {
+      o.from_s = ParseNumber(a, value());
+    } else if (a == "--to") {
+      o.to_s = ParseNumber(a, value());
+    } else if (a == "--config") {
+      o.config = value();
+    } else if (a == "--world") {
+      o.world = value();
+    } else if (a == "--max-voxels") {
+      o.max_voxels = static_cast<size_t>(ParseInt(a, value(), 1, 50000000));
+    } else if (a == "--msaa") {
+      o.msaa = ParseInt(a, value(), 0, 16);
+    } else if (a == "--channel") {
+      o.channel = value();
+      if (o.channel.empty()) throw UsageError("--channel needs a name");
+    } else if (a == "--live") {
+      no_value();
+      o.live = true;
+    } else if (a == "--lcm-url") {
+      o.lcm_url = value();
+    } else if (a == "--idle-timeout") {
+      o.idle_timeout_s = ParseNumber(a, value());
+      if (!(o.idle_timeout_s > 0.0)) throw UsageError("--idle-timeout must be > 0 [s]");
+    } else if (a == "--snapshot") {
+      o.snapshot = value();
+    } else if (a == "--quiet") {
+      no_value();
+      o.quiet = true;
+    } else if (a.size() > 1 && a[0] == '-') {
+      throw UsageError("unknown option '" + a + "'");
+    } else if (o.log.empty()) {
+      o.log = a;
+    } else {
+      throw UsageError("unexpected argument '" + a + "' (one LOG only)");
+    }
+  }
+  if (o.help) return o;
+  if (o.out.empty()) throw UsageError("--out VIDEO.mp4 is required");
+  if (o.live && !o.log.empty()) throw UsageError("give either LOG or --live, not both");
+  if (!o.live && o.log.empty()) throw UsageError("give a LOG file (or --live)");
+  if (!o.live && (!o.lcm_url.empty())) throw UsageError("--lcm-url needs --live");
+  if (o.width % 2 != 0 || o.height % 2 != 0) {
+    throw UsageError("--width and --height must be even (H.264 4:2:0), got " +
+                     std::to_string(o.width) + "x" + std::to_string(o.height));
+  }
+  if (o.from_s && o.to_s && !(*o.from_s < *o.to_s)) {
+    throw UsageError("--from must be before --to");
+  }
+  const fs::path parent = fs::absolute(fs::path(o.out)).parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec)) {
+    throw UsageError("--out " + o.out + ": directory " + parent.string() + " does not exist");
+  }
+  return o;
+}
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void OnSignal(int) { g_stop = 1; }
+
+TruthSample FromMessage(const uvms::truth_t& m) {
+  TruthSample s;
+  s.utime = m.utime;
+  s.has_object = m.has_object != 0;
+  s.p_WO = Eigen::Vector3d(m.object_position[0], m.object_position[1], m.object_position[2]);
+  s.rpy_WO = Eigen::Vector3d(m.object_rpy[0], m.object_rpy[1], m.object_rpy[2]);
+  s.v_WO = Eigen::Vector3d(m.object_velocity[0], m.object_velocity[1], m.object_velocity[2]);
+  s.v_current_W =
+      Eigen::Vector3d(m.current_velocity[0], m.current_velocity[1], m.current_velocity[2]);
+  s.min_clearance_m = m.min_clearance;
+  s.collision_count = m.collision_count;
+  s.max_grasp_error_m = m.max_grasp_error;
+  const size_t n = static_cast<size_t>(std::max(0, m.num_vehicles));
+  s.vehicles.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    render::VehicleSample& v = s.vehicles[i];
+    v.name = i < m.vehicle_name.size() ? m.vehicle_name[i] : "UVMS" + std::to_string(i);
+    if (i < m.vehicle_position.size() && m.vehicle_position[i].size() >= 3) {
+      v.p_WB = Eigen::Vector3d(m.vehicle_position[i][0], m.vehicle_position[i][1],
+                               m.vehicle_position[i][2]);
+    }
+    if (i < m.vehicle_rpy.size() && m.vehicle_rpy[i].size() >= 3) {
+      v.rpy_WB = Eigen::Vector3d(m.vehicle_rpy[i][0], m.vehicle_rpy[i][1], m.vehicle_rpy[i][2]);
+    }
+    if (i < m.joint_position.size()) {
+      for (size_t j = 0; j < 4 && j < m.joint_position[i].size(); ++j) {
+        v.q_m(static_cast<int>(j)) = m.joint_position[i][j];
+      }
+    }
+    if (i < m.vehicle_clearance.size()) v.clearance_m = m.vehicle_clearance[i];
+  }
+  return s;
+}
+
+std::string Duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long t = std::lround(s);
+  char buf[32];
+  if (t >= 3600) {
+    std::snprintf(buf, sizeof(buf), "%ldh%02ldm%02lds", t / 3600, (t / 60) % 60, t % 60);
+  } else if (t >= 60) {
+    std::snprintf(buf, sizeof(buf), "%ldm%02lds", t / 60, t % 60);
+  } else {
+    std::snprintf(buf, sizeof(buf), "%lds", t);
+  }
+  return buf;
+}
+
+// The box the fixed camera frames: bodies of the samples in [t0, t1], the goal, the spheres.
+void GrowRegion(const TruthSample& s, Eigen::Vector3d* lo, Eigen::Vector3d* hi, bool* any) {
+  auto add = [&](const Eigen::Vector3d& p, double r) {
+    if (!p.allFinite()) return;
+    const Eigen::Vector3d e = Eigen::Vector3d::Constant(r);
+    if (!*any) {
+      *lo = p - e;
+      *hi = p + e;
+      *any = true;
+    } else {
+      *lo = lo->cwiseMin(p - e);
+      *hi = hi->cwiseMax(p + e);
+    }
+  };
+  if (s.has_object) add(s.p_WO, 0.8);
+  for (const auto& v : s.vehicles) add(v.p_WB, 0.5);
+}
+
+void GrowRegion(const render::SceneSpec& scene, Eigen::Vector3d* lo, Eigen::Vector3d* hi,
+                bool* any) {
+  auto add = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& e) {
+    if (!*any) {
+      *lo = p - e;
+      *hi = p + e;
+      *any = true;
+    } else {
+      *lo = lo->cwiseMin(p - e);
+      *hi = hi->cwiseMax(p + e);
+    }
+  };
+  if (scene.goal_position_W) add(*scene.goal_position_W, 0.5 * scene.object_size_m);
+  for (const auto& s : scene.spheres) add(s.center_W, Eigen::Vector3d::Constant(s.radius_m));
+  for (const auto& b : scene.boxes) add(b.center_W, 0.5 * b.size_m);
+}
+
+// The seabed grid from the config, else (without an OctoMap, which holds its own seabed) a
+// reference grid 3 m below the deepest body.
+render::GridSpec MakeGrid(const render::SceneSpec& scene, bool have_voxels,
+                          const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  render::GridSpec g;
+  if (scene.bounds_W) {
+    g.min_xy = (*scene.bounds_W)[0].head<2>();
+    g.max_xy = (*scene.bounds_W)[1].head<2>();
+  } else {
+    g.min_xy = lo.head<2>() - Eigen::Vector2d::Constant(12.0);
+    g.max_xy = hi.head<2>() + Eigen::Vector2d::Constant(12.0);
+  }
+  if (scene.seabed_depth_m) {
+    g.depth_m = *scene.seabed_depth_m;
+    g.is_seabed = true;
+  } else {
+    g.depth_m = hi.z() + 3.0;
+    g.is_seabed = false;
+    g.enabled = !have_voxels;
+  }
+  return g;
+}
+
+// Once a second: frames done of total, rate, time left.
+class Progress {
+ public:
+  Progress(bool quiet, long total) : quiet_(quiet), total_(total) {
+    start_ = last_ = std::chrono::steady_clock::now();
+  }
+  void Tick(long done, double sim_t_s, const std::string& extra = "") {
+    const auto now = std::chrono::steady_clock::now();
+    if (quiet_ || std::chrono::duration<double>(now - last_).count() < 1.0) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = elapsed > 0 ? done / elapsed : 0.0;
+    char buf[256];
+    if (total_ > 0) {
+      std::snprintf(buf, sizeof(buf), "%s: frame %ld/%ld (%.0f %%), sim t = %.1f s, %.1f fps, %s left%s",
+                    kProcess, done, total_, 100.0 * done / total_, sim_t_s, rate,
+                    Duration(rate > 0 ? (total_ - done) / rate : -1).c_str(), extra.c_str());
+    } else {
+      std::snprintf(buf, sizeof(buf), "%s: frame %ld, sim t = %.1f s, %.1f fps%s", kProcess, done,
+                    sim_t_s, rate, extra.c_str());
+    }
+    std::cerr << buf << std::endl;
+  }
+  double Elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  bool quiet_;
+  long total_;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+// Turns samples into frames of one video: GL scene, HUD, file.
+class FrameMaker {
+ public:
+  FrameMaker(const Options& opt, const render::SceneSpec& scene, const render::VoxelWorld* voxels,
+             const Eigen::Vector3d& region_lo, const Eigen::Vector3d& region_hi,
+             std::string title)
+      : opt_(opt),
+        scene_(scene),
+        title_(std::move(title)),
+        rig_(opt.camera, region_lo, region_hi, scene.goal_position_W,
+             static_cast<double>(opt.width) / opt.height) {
+    const render::GridSpec grid = MakeGrid(scene, voxels != nullptr, region_lo, region_hi);
+    renderer_ = std::make_unique<render::SceneRenderer>(scene, voxels, grid, opt.width,
+                                                        opt.height, opt.msaa);
+    sink_ = std::make_unique<render::VideoSink>(opt.out, opt.fps, opt.width, opt.height);
+    std::cerr << kProcess << ": " << renderer_->gl_renderer() << ", " << opt.width << "x"
+              << opt.height << ", msaa " << renderer_->msaa_samples() << ", camera "
+              << render::CameraModeName(opt.camera) << ", " << sink_->codec() << " -> " << opt.out
+              << std::endl;
+  }
+
+  // Renders and writes the frame at t_s from `samples` (sorted by time).
+  void Frame(const std::vector<TruthSample>& samples, double t_s) {
+    const TruthSample s = render::SampleAt(samples, t_s, &hint_);
+    // The trail: every recorded object position up to t_s, at least 2 cm apart.
+    while (trail_next_ < samples.size() && samples[trail_next_].time_s() <= t_s) {
+      const TruthSample& p = samples[trail_next_++];
+      if (!p.has_object || !p.p_WO.allFinite()) continue;
+      if (trail_.empty() || (trail_.back() - p.p_WO).norm() >= 0.02) trail_.push_back(p.p_WO);
+    }
+    if (s.has_object) trail_.push_back(s.p_WO);
+    const size_t leader = render::LeaderIndex(s, scene_.leader_name);
+    Eigen::Vector3d focus = s.p_WO;
+    if (!s.has_object && !s.vehicles.empty()) focus = s.vehicles[leader].p_WB;
+    const render::CameraPose cam = rig_.Update(t_s, focus, s.v_WO);
+    const auto c0 = std::chrono::steady_clock::now();
+    renderer_->Draw(s, trail_, cam);
+    if (s.has_object) trail_.pop_back();
+    const auto c1 = std::chrono::steady_clock::now();
+    renderer_->ReadBgr(&frame_);
+
+    render::HudInfo hud;
+    hud.sim_time_s = t_s;
+    if (scene_.goal_position_W && s.has_object) {
+      hud.goal_error_m = (s.p_WO - *scene_.goal_position_W).norm();
+    }
+    hud.min_clearance_m = s.min_clearance_m;
+    hud.collision_count = s.collision_count;
+    hud.current_speed_m_s = s.v_current_W.norm();
+    hud.camera = render::CameraModeName(opt_.camera);
+    hud.title = title_;
+    hud.leader_name = s.vehicles.empty() ? "" : s.vehicles[leader].name;
+    for (size_t i = 0; i < s.vehicles.size(); ++i) {
+      const auto& v = s.vehicles[i];
+      const auto px = renderer_->Project(v.p_WB - 0.5 * scene_.hull_size_m.z() * Eigen::Vector3d::UnitZ());
+      if (px) hud.labels.push_back({v.name, *px, i == leader});
+    }
+    render::DrawHud(hud, &frame_);
+    const auto c2 = std::chrono::steady_clock::now();
+    sink_->Write(frame_);
+    const auto c3 = std::chrono::steady_clock::now();
+    gl_s_ += std::chrono::duration<double>(c1 - c0).count();
+    hud_s_ += std::chrono::duration<double>(c2 - c1).count();
+    encode_s_ += std::chrono::duration<double>(c3 - c2).count();
+    if (sink_->frames() == 1 && !opt_.snapshot.empty()) {
+      if (!cv::imwrite(opt_.snapshot, frame_)) {
+        std::cerr << kProcess << ": warning: could not write the snapshot " << opt_.snapshot
+                  << std::endl;
+      }
+    }
+  }
+
+  void Close() { sink_->Close(); }
+  // Mean wall time per frame of each stage [ms], for the final line.
+  std::string Timing() const {
+    const double n = std::max<long>(1, sink_->frames());
+    char buf[160];
+    std::snprintf(buf, sizeof(buf),
+                  "per frame: GL %.1f ms, read-back + HUD %.1f ms, waiting for the encoder %.1f ms; "
+                  "encoder thread %.1f ms",
+                  1e3 * gl_s_ / n, 1e3 * hud_s_ / n, 1e3 * encode_s_ / n,
+                  1e3 * sink_->encode_seconds() / n);
+    return buf;
+  }
+  long frames() const { return sink_->frames(); }
+  const std::string& codec() const { return sink_->codec(); }
+
+ private:
+  const Options& opt_;
+  render::SceneSpec scene_;
+  std::string title_;
+  render::CameraRig rig_;
+  std::unique_ptr<render::SceneRenderer> renderer_;
+  std::unique_ptr<render::VideoSink> sink_;
+  size_t hint_ = 0;
+  size_t trail_next_ = 0;
+  std::vector<Eigen::Vector3d> trail_;
+  cv::Mat frame_;
+  double gl_s_ = 0.0, hud_s_ = 0.0, encode_s_ = 0.0;  // wall time per stage [s] (encode_s_: blocked in Write)
+};
+
+// The config: --config, else config.yaml next to the log (a run directory), else none.
+render::SceneSpec LoadScene(const Options& opt) {
+  if (!opt.config.empty()) return render::LoadSceneSpec(opt.config);
+  if (!opt.log.empty()) {
+    const fs::path candidate = fs::path(opt.log).parent_path() / "config.yaml";
+    std::error_code ec;
+    if (fs::is_regular_file(candidate, ec)) {
+      try {
+        render::SceneSpec s = render::LoadSceneSpec(candidate.string());
+        std::cerr << kProcess << ": using the run's config " << candidate.string()
+                  << " (give --config to choose another)" << std::endl;
+        return s;
+      } catch (const std::exception& e) {
+        std::cerr << kProcess << ": warning: ignoring " << candidate.string() << ": " << e.what()
+                  << "; give --config SCENARIO.yaml" << std::endl;
+      }
+    }
+  }
+  std::cerr << kProcess << ": no --config: project default geometry, first vehicle as leader, "
+            << "no goal, no configured obstacles" << std::endl;
+  return render::SceneSpec{};
+}
+
+std::unique_ptr<render::VoxelWorld> LoadWorld(const Options& opt) {
+  if (opt.world.empty()) return nullptr;
+  std::error_code ec;
+  if (!fs::is_regular_file(opt.world, ec)) {
+    throw std::runtime_error("--world " + opt.world + ": no such file");
+  }
+  auto w = std::make_unique<render::VoxelWorld>(render::LoadVoxelWorld(opt.world, opt.max_voxels));
+  std::cerr << kProcess << ": world " << opt.world << ": " << w->occupied_leaves
+            << " occupied leaves at depth " << w->depth << " (cube >= " << w->cube_size_min_m
+            << " m), " << w->cubes.size() << " with a visible face" << std::endl;
+  return w;
+}
+
+int RunLog(const Options& opt) {
+  std::error_code ec;
+  if (!fs::is_regular_file(opt.log, ec)) {
+    std::cerr << kProcess << ": error: log " << opt.log << ": no such file" << std::endl;
+    return 2;
+  }
+  lcm::LogFile log(opt.log, "r");
+  if (!log.good()) {
+    std::cerr << kProcess << ": error: cannot open log " << opt.log << std::endl;
+    return 2;
+  }
+  std::vector<TruthSample> samples;
+  std::map<std::string, long> channels;
+  long bad = 0;
+  for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
+    ++channels[ev->channel];
+    if (ev->channel != opt.channel) continue;
+    uvms::truth_t msg;
+    if (msg.decode(ev->data, 0, ev->datalen) < 0) {
+      ++bad;
+      continue;
+    }
+    samples.push_back(FromMessage(msg));
+  }
+  if (bad > 0) {
+    std::cerr << kProcess << ": warning: " << bad << " " << opt.channel
+              << " messages did not decode as uvms::truth_t (skipped)" << std::endl;
+  }
+  if (samples.empty()) {
+    std::cerr << kProcess << ": error: no " << opt.channel << " (uvms::truth_t) messages in "
+              << opt.log << "; channels in the log:";
+    if (channels.empty()) std::cerr << " none (empty or not an LCM log)";
+    for (const auto& [name, count] : channels) std::cerr << " " << name << " (" << count << ")";
+    std::cerr << std::endl;
+    return 2;
+  }
+  std::stable_sort(samples.begin(), samples.end(),
+                   [](const TruthSample& a, const TruthSample& b) { return a.utime < b.utime; });
+  const double t_first = samples.front().time_s();
+  const double t_last = samples.back().time_s();
+  const double t0 = opt.from_s ? std::max(*opt.from_s, t_first) : t_first;
+  const double t1 = opt.to_s ? std::min(*opt.to_s, t_last) : t_last;
+  if (t1 < t0) {
+    std::cerr << kProcess << ": error: --from/--to select no time in the log, which covers "
+              << t_first << " .. " << t_last << " s of simulation" << std::endl;
+    return 2;
+  }
+  const long total = static_cast<long>(std::floor((t1 - t0) * opt.fps + 1e-6)) + 1;
+
+  render::SceneSpec scene;
+  std::unique_ptr<render::VoxelWorld> world;
+  try {
+    scene = LoadScene(opt);
+    world = LoadWorld(opt);
+  } catch (const std::exception& e) {
+    std::cerr << kProcess << ": error: " << e.what() << std::endl;
+    return 2;
+  }
+  if (world) {
+    scene.spheres.clear();  // the OctoMap holds them
+    scene.boxes.clear();
+  }
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+  bool any = false;
+  for (const TruthSample& s : samples) {
+    if (s.time_s() >= t0 && s.time_s() <= t1) GrowRegion(s, &lo, &hi, &any);
+  }
+  GrowRegion(scene, &lo, &hi, &any);
+  if (!any) lo = hi = samples.front().p_WO;
+
+  std::unique_ptr<FrameMaker> maker;
+  try {
+    maker = std::make_unique<FrameMaker>(opt, scene, world.get(), lo, hi,
+                                         fs::path(opt.log).filename().string());
+  } catch (const std::exception& e) {
+    std::cerr << kProcess << ": error: " << e.what() << std::endl;
+    return 1;
+  }
+  std::cerr << kProcess << ": " << samples.size() << " " << opt.channel << " samples, "
+            << t_first << " .. " << t_last << " s; rendering " << total << " frames of " << t0
+            << " .. " << t1 << " s at " << opt.fps << " fps" << std::endl;
+  Progress progress(opt.quiet, total);
+  long done = 0;
+  for (; done < total && !g_stop; ++done) {
+    const double t = t0 + static_cast<double>(done) / opt.fps;
+    maker->Frame(samples, t);
+    progress.Tick(done + 1, t);
+  }
+  maker->Close();
+  const double wall = progress.Elapsed();
+  if (g_stop) {
+    std::cerr << kProcess << ": interrupted: " << done << " of " << total << " frames written"
+              << std::endl;
+  }
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%s: wrote %s: %ld frames %dx%d at %.4g fps, %s, in %.1f s (%.1f frames/s)",
+                kProcess, opt.out.c_str(), maker->frames(), opt.width, opt.height, opt.fps,
+                maker->codec().c_str(), wall, wall > 0 ? maker->frames() / wall : 0.0);
+  std::cerr << buf << "; " << maker->Timing() << std::endl;
+  return 0;
+}
+
+// --live: an LCM thread collects samples; this thread renders each frame once the truth past
+// its time has arrived (so it can interpolate), and the rest when the stream goes idle.
+class LiveCollector {
+ public:
+  void OnTruth(const lcm::ReceiveBuffer*, const std::string&, const uvms::truth_t* msg) {
+    TruthSample s = FromMessage(*msg);
+    std::lock_guard<std::mutex> lock(mu_);
+    last_message_ = std::chrono::steady_clock::now();
+    ++received_;
+    if (!samples_.empty() && s.utime < samples_.back().utime) {
+      ++out_of_order_;
+      return;
+    }
+    samples_.push_back(std::move(s));
+    cv_.notify_all();
+  }
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::vector<TruthSample> samples_;  // guarded by mu_, append only
+  std::chrono::steady_clock::time_point last_message_ = std::chrono::steady_clock::now();
+  long received_ = 0;
+  long out_of_order_ = 0;
+};
+
+int RunLive(const Options& opt) {
+  render::SceneSpec scene;
+  std::unique_ptr<render::VoxelWorld> world;
+  try {
+    scene = LoadScene(opt);
+    world = LoadWorld(opt);
+  } catch (const std::exception& e) {
+    std::cerr << kProcess << ": error: " << e.what() << std::endl;
+    return 2;
+  }
+  if (world) {
+    scene.spheres.clear();
+    scene.boxes.clear();
+  }
+  const std::string url = opt.lcm_url.empty() ? bus::DefaultLcmUrl() : opt.lcm_url;
+  std::unique_ptr<lcm::LCM> lcm = bus::OpenLcmOrExit(url, kProcess);
+  LiveCollector collector;
+  lcm->subscribe(opt.channel, &LiveCollector::OnTruth, &collector);
+  std::atomic<bool> quit{false};
+  std::thread receiver([&] {
+    while (!quit && !g_stop) lcm->handleTimeout(100);
+  });
+  std::cerr << kProcess << ": live: listening for " << opt.channel << " on " << url
+            << " (stop with Ctrl-C, or after " << opt.idle_timeout_s << " s without messages)"
+            << std::endl;
+
+  std::unique_ptr<FrameMaker> maker;
+  std::vector<TruthSample> local;  // a copy of the samples received so far
+  double t0 = 0.0;
+  long done = 0;
+  int rc = 0;
+  bool idle = false;
+  Progress progress(opt.quiet, -1);
+  while (!g_stop) {
+    {
+      std::unique_lock<std::mutex> lock(collector.mu_);
+      collector.cv_.wait_for(lock, std::chrono::milliseconds(100));
+      for (size_t i = local.size(); i < collector.samples_.size(); ++i) {
+        local.push_back(collector.samples_[i]);
+      }
+      const double silent = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                           collector.last_message_).count();
+      idle = silent > opt.idle_timeout_s;
+    }
+    if (local.empty()) {
+      if (idle) break;
+      continue;
+    }
+    if (!maker) {
+      t0 = opt.from_s ? std::max(*opt.from_s, local.front().time_s()) : local.front().time_s();
+      Eigen::Vector3d lo, hi;
+      bool any = false;
+      GrowRegion(local.front(), &lo, &hi, &any);
+      GrowRegion(scene, &lo, &hi, &any);
+      try {
+        maker = std::make_unique<FrameMaker>(opt, scene, world.get(), lo, hi, "live");
+      } catch (const std::exception& e) {
+        std::cerr << kProcess << ": error: " << e.what() << std::endl;
+        rc = 1;
+        break;
+      }
+    }
+    // Render every frame whose time the truth has passed (all of them once idle).
+    const double t_have = local.back().time_s();
+    bool finished = false;
+    while (!g_stop) {
+      const double t = t0 + static_cast<double>(done) / opt.fps;
+      if (opt.to_s && t > *opt.to_s + 1e-9) {
+        finished = true;
+        break;
+      }
+      if (t > t_have || (t == t_have && !idle)) break;
+      maker->Frame(local, t);
+      ++done;
+      char extra[64];
+      std::snprintf(extra, sizeof(extra), ", %.1f s of truth behind", t_have - t);
+      progress.Tick(done, t, extra);
+    }
+    if (finished || idle) break;
+  }
+  quit = true;
+  receiver.join();
+  if (rc != 0) return rc;
+  if (!maker || done == 0) {
+    if (maker) maker->Close();
+    std::cerr << kProcess << ": error: no " << opt.channel << " received on " << url
+              << (g_stop ? " before the interrupt" : " within the idle timeout")
+              << "; nothing written" << std::endl;
+    if (maker) std::remove(opt.out.c_str());
+    return 2;
+  }
+  maker->Close();
+  if (collector.out_of_order_ > 0) {
+    std::cerr << kProcess << ": warning: " << collector.out_of_order_
+              << " samples older than their predecessor were dropped (a second run on the bus?)"
+              << std::endl;
+  }
+  const double wall = progress.Elapsed();
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%s: wrote %s: %ld frames %dx%d at %.4g fps, %s, from %ld samples (%s)",
+                kProcess, opt.out.c_str(), maker->frames(), opt.width, opt.height, opt.fps,
+                maker->codec().c_str(), collector.received_,
+                g_stop ? "interrupted" : (idle ? "idle timeout" : "--to reached"));
+  std::cerr << buf << "; " << Duration(wall) << " wall" << std::endl;
+  return 0;
+}
+
+int Main(int argc, char** argv) {
+  Options opt;
+  try {
+    opt = ParseArgs(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << kProcess << ": error: " << e.what() << "\n(see uvms_render --help)" << std::endl;
+    return 2;
+  }
+  if (opt.help) {
+    std::cout << kUsage;
+    return 0;
+  }
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  try {
+    return opt.live ? RunLive(opt) : RunLog(opt);
+  } catch (const std::exception& e) {
+    std::cerr << kProcess << ": error: " << e.what() << std::endl;
+    return 1;
+  }
+}
+
+}  // namespace
+}  // namespace uvms::tools
+
+int main(int argc, char** argv) { return uvms::tools::Main(argc, argv); }
