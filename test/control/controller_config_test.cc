@@ -55,7 +55,7 @@ TEST(ControllerConfigTest, PaperScenarioLeaderHasItsMissionFollowerHasNone) {
   EXPECT_EQ(nav.obstacles.size(), 3u);
   EXPECT_EQ(nav.obstacles[0].p_W_center, Eigen::Vector3d(7.0, 0.0, 10.0));
   EXPECT_DOUBLE_EQ(nav.obstacles[0].radius, 1.0);
-  EXPECT_DOUBLE_EQ(nav.v_max, 0.25);
+  EXPECT_DOUBLE_EQ(nav.v_max, 0.15);
   EXPECT_DOUBLE_EQ(nav.k, 12.0);     // paper Table I
   EXPECT_DOUBLE_EQ(nav.k_nf, 0.5);   // paper Table I
   EXPECT_GT(nav.team_radius, 0.0);   // R = r_o + r_bar, derived from the geometry

@@ -176,6 +176,16 @@ ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehic
     cfg.X_EO = place.X_WE.inverse() * X_WO0;
     cfg.X_WO0 = X_WO0;
   }
+  if (!cfg.has_object) {
+    // No object: the controlled "object" is the end effector itself, starting where the
+    // vehicle starts (vehicles[i].position_m, heading_rad, the nominal joints).
+    math::Vector10d q = math::Vector10d::Zero();
+    q.head<3>() = me["position_m"].AsVector3();
+    q(5) = me.GetDouble("heading_rad", 0.0);
+    q.tail<4>() = cfg.nominal_joints;
+    cfg.X_WO0 = math::ForwardKinematics(cfg.arm.kinematics, q);
+    cfg.X_EO = Eigen::Isometry3d::Identity();
+  }
   cfg.load_share = 1.0 / cfg.team_size;  // eq. C_I
   cfg.estimator.reacquire = true;        // departure (docs/CONTROL.md)
 

@@ -92,7 +92,18 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     if (observer_) observer_->Reset(v_O, R_WO, in.t);
   }
   if (leader_) {
-    const LeaderTrajectorySample s = leader_->Current();
+    // The plan waits for a team that lags behind it (departure, docs/CONTROL.md): the field is
+    // scaled by s in [0, 1] over this step (same integral curves), and so are the velocity and
+    // acceleration the impedance law tracks.
+    LeaderTrajectorySample s = leader_->Current();
+    double scale = 1.0;
+    const double wait = config_.mission->wait_distance_m;
+    if (wait > 0.0) {
+      const double lag = (p_O - s.pose.head<3>()).norm();
+      scale = std::clamp(2.0 - 2.0 * lag / wait, 0.0, 1.0);
+    }
+    s.velocity *= scale;
+    s.acceleration *= scale * scale;
     out.x_desired = s.pose;
     out.xdot_desired = s.velocity;
     out.xddot_desired = s.acceleration;
@@ -104,13 +115,6 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     v_d = Jinv * s.velocity;
     vdot_d = Jinv * s.acceleration +
              math::ObjectRepresentationJacobianInverseDot(rpy_d, s.velocity.tail<3>()) * s.velocity;
-    // The plan waits for a team that lags behind it (departure, docs/CONTROL.md).
-    double scale = 1.0;
-    const double wait = config_.mission->wait_distance_m;
-    if (wait > 0.0) {
-      const double lag = (p_O - p_d).norm();
-      scale = std::clamp(2.0 - 2.0 * lag / wait, 0.0, 1.0);
-    }
     leader_->Step(dt, scale);
   } else {
     // eq20 uses the measured orientation eta_2,O.
@@ -270,7 +274,8 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   tau += N * tau0;
 
   // Body wrench -> 8 thrusters; joint torques within their limits.
-  const ThrusterAllocationResult a = allocation_.Allocate(tau.head<6>());
+  const ThrusterAllocationResult a = allocation_.Allocate(tau.head<6>() - d_hat_);
+  tau_thr_prev_ = a.achieved_wrench_B;
   out.thrust = a.thrust_N;
   out.thrust_saturated = a.saturated;
   out.joint_torque = tau.tail<4>()
