@@ -123,7 +123,7 @@ if [ -x "$root/tools/uvms_plots.py" ] && [ -d "$out/csv" ]; then
     { echo "run_scenario.sh: error: plots failed:" >&2; tail -n 15 "$out/logs/plots.log" >&2; exit 1; }
 fi
 if [ "$video" -eq 1 ] && [ -x "$build/tools/uvms_render" ]; then
-  "$build/tools/uvms_render" "$out/run.lcm" --out "$out/video.mp4" --world "$out/world.bt" \
+  "$build/tools/uvms_render" "$out/run.lcm" --out "$out/video.mp4" --config "$config" --quiet \
     > "$out/logs/render.log" 2>&1 ||
     { echo "run_scenario.sh: error: uvms_render failed:" >&2; tail -n 15 "$out/logs/render.log" >&2; exit 1; }
 fi

@@ -32,11 +32,13 @@ constexpr Rgb kObstacleColour{0.72f, 0.30f, 0.26f};  // muted red
 constexpr Rgb kGoalColour{0.25f, 1.0f, 0.45f};       // green
 constexpr Rgb kTrailColour{0.70f, 0.97f, 1.0f};      // pale cyan
 constexpr Rgb kCurrentColour{0.35f, 0.95f, 0.95f};   // cyan
-constexpr Rgb kSeabedColour{0.46f, 0.41f, 0.31f};    // sand
+constexpr Rgb kSeabedColour{0.58f, 0.49f, 0.33f};    // sand
 constexpr Rgb kFogColour{0.05f, 0.20f, 0.30f};       // water
 constexpr Rgb kSkyTop{0.10f, 0.36f, 0.50f};          // background, top of the picture
 constexpr Rgb kSkyBottom{0.02f, 0.08f, 0.14f};       // background, bottom
 
+constexpr double kGridRepeat_m = 5.0;  // the grid texture repeats every 5 m (major lines)
+constexpr double kOcclusionMargin_m = 0.8;  // obstacles this close to the line of sight fade
 constexpr double kNear_m = 0.1;
 constexpr double kFar_m = 400.0;
 constexpr double kCurrentArrowScale_s = 5.0;  // arrow length [m] per [m/s] of current
@@ -163,6 +165,55 @@ void CompileUnitCone(int slices) {
   glEnd();
 }
 
+// The grid texture: one repeat is kGridRepeat_m square, with a minor line every metre and a
+// major line on its border. RGB modulates the lit seabed colour; alpha is the line coverage for
+// the blended reference grid. Trilinear mipmapping (anisotropic filtering would look sharper
+// at grazing angles, but costs llvmpipe about twice the frame time).
+GLuint MakeGridTexture() {
+  constexpr int kPxPerM = 64;
+  constexpr int kSize = static_cast<int>(kGridRepeat_m) * kPxPerM;
+  std::vector<unsigned char> texels(static_cast<size_t>(kSize) * kSize * 4);
+  auto on_line = [](int i, int width, int period) {
+    const int r = i % period;
+    return r < width / 2 || r >= period - width / 2;
+  };
+  for (int v = 0; v < kSize; ++v) {
+    for (int u = 0; u < kSize; ++u) {
+      const bool major = on_line(u, 4, kSize) || on_line(v, 4, kSize);
+      const bool minor = on_line(u, 2, kPxPerM) || on_line(v, 2, kPxPerM);
+      unsigned char* t = &texels[(static_cast<size_t>(v) * kSize + u) * 4];
+      const unsigned char grey = major ? 255 : (minor ? 130 : 210);
+      t[0] = t[1] = t[2] = grey;
+      t[3] = major ? 190 : (minor ? 110 : 0);
+    }
+  }
+  GLuint tex = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kSize, kSize, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               texels.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  return tex;
+}
+
+// Unit disc in the z = 0 plane, facing -z (up), darker in the middle: a shadow (drawn blended).
+void CompileUnitDisc(int slices) {
+  glBegin(GL_TRIANGLE_FAN);
+  glColor4f(0.0f, 0.0f, 0.0f, 0.45f);
+  glVertex3d(0, 0, 0);
+  glColor4f(0.0f, 0.0f, 0.0f, 0.0f);
+  for (int j = slices; j >= 0; --j) {  // counter-clockwise seen from -z
+    const double p = 2.0 * kPi * j / slices;
+    glVertex3d(std::cos(p), std::sin(p), 0);
+  }
+  glEnd();
+}
+
 // A frame whose z axis runs from a to b, scaled by (r, r, |b - a|).
 Eigen::Matrix4d SegmentFrame(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
   Eigen::Vector3d z = b - a;
@@ -237,14 +288,17 @@ struct SceneRenderer::Impl {
   GLuint fbo = 0, color_rb = 0, depth_rb = 0;
   // Display lists.
   GLuint list_cube = 0, list_cube_edges = 0, list_sphere = 0, list_sphere_coarse = 0,
-         list_cylinder = 0, list_cone = 0, list_world = 0;
+         list_cylinder = 0, list_cone = 0, list_disc = 0, list_world = 0;
+  GLuint grid_texture = 0;
   Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
   Eigen::Matrix4d proj = Eigen::Matrix4d::Identity();
   std::string renderer_name;
 
   void SetUpMultisampling(int requested);
   void CompileWorld(const VoxelWorld* voxels);
-  void DrawGrid() const;
+  void DrawGrid(bool filled) const;
+  void DrawShadow(const Eigen::Vector3d& p, double radius) const;
+  void DrawObstacles(const CameraPose& cam, bool in_the_way_pass) const;
   void DrawBackground() const;
   void DrawBox(const Eigen::Vector3d& p, const Eigen::Matrix3d& R, const Eigen::Vector3d& size,
                const Rgb& colour, bool edges) const;
@@ -282,62 +336,107 @@ void SceneRenderer::Impl::SetUpMultisampling(int requested) {
   msaa = samples;
 }
 
-// The seabed (filled, with grid lines) or a reference grid (lines only).
-void SceneRenderer::Impl::DrawGrid() const {
-  const double z = grid.depth_m;
+// The grid plane: the seabed (opaque, sand, lit) or a reference grid (lines only, blended),
+// textured with grid lines every 1 m, brighter every 5 m. A mipmapped texture rather than GL
+// lines: far lines fade into the plane instead of aliasing (which also keeps the video small
+// and the encoder fast), and llvmpipe draws long multisampled lines slowly. The plane lies 2 cm
+// above the seabed depth so that it covers the top of an OctoMap's seabed slab.
+void SceneRenderer::Impl::DrawGrid(bool filled) const {
+  const double z = grid.depth_m - 0.02;
   const double x0 = std::floor(grid.min_xy.x()), x1 = std::ceil(grid.max_xy.x());
   const double y0 = std::floor(grid.min_xy.y()), y1 = std::ceil(grid.max_xy.y());
-  if (grid.is_seabed) {
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(1.0f, 1.0f);
+  constexpr double kCell_m = 2.0;  // tessellation, for per-vertex light and fog
+  glEnable(GL_TEXTURE_2D);
+  glBindTexture(GL_TEXTURE_2D, grid_texture);
+  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+  if (filled) {
     Colour(kSeabedColour);
-    glNormal3d(0, 0, -1);  // facing up (towards the surface)
-    for (double x = x0; x < x1; x += 1.0) {
-      glBegin(GL_QUAD_STRIP);
-      for (double y = y0; y <= y1; y += 1.0) {  // counter-clockwise seen from above (-z)
-        glVertex3d(x + 1.0, y, z);
-        glVertex3d(x, y, z);
-      }
-      glEnd();
+  } else {
+    glDisable(GL_LIGHTING);
+    glEnable(GL_BLEND);
+    glDepthMask(GL_FALSE);
+    Colour(Mix(kFogColour, Rgb{1, 1, 1}, 0.6f));
+  }
+  glNormal3d(0, 0, -1);  // facing up (towards the surface)
+  for (double x = x0; x < x1; x += kCell_m) {
+    const double xn = std::min(x + kCell_m, x1);
+    glBegin(GL_QUAD_STRIP);
+    for (double y = y0;; y = std::min(y + kCell_m, y1)) {  // counter-clockwise from above
+      glTexCoord2d(xn / kGridRepeat_m, y / kGridRepeat_m);
+      glVertex3d(xn, y, z);
+      glTexCoord2d(x / kGridRepeat_m, y / kGridRepeat_m);
+      glVertex3d(x, y, z);
+      if (y >= y1) break;
     }
-    glDisable(GL_POLYGON_OFFSET_FILL);
+    glEnd();
   }
-  glDisable(GL_LIGHTING);
-  glBegin(GL_LINES);
-  const Rgb minor = grid.is_seabed ? Mix(kSeabedColour, Rgb{0, 0, 0}, 0.35f)
-                                   : Mix(kFogColour, Rgb{1, 1, 1}, 0.25f);
-  const Rgb major = grid.is_seabed ? Mix(kSeabedColour, Rgb{1, 1, 1}, 0.35f)
-                                   : Mix(kFogColour, Rgb{1, 1, 1}, 0.45f);
-  for (double x = x0; x <= x1; x += 1.0) {
-    Colour(std::fmod(std::abs(x), 5.0) < 1e-9 ? major : minor);
-    glVertex3d(x, y0, z);
-    glVertex3d(x, y1, z);
+  if (!filled) {
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glEnable(GL_LIGHTING);
   }
-  for (double y = y0; y <= y1; y += 1.0) {
-    Colour(std::fmod(std::abs(y), 5.0) < 1e-9 ? major : minor);
-    glVertex3d(x0, y, z);
-    glVertex3d(x1, y, z);
+  glDisable(GL_TEXTURE_2D);
+}
+
+// The configured spheres and boxes: opaque (pass 0), or only those between the camera and its
+// target, translucent, so that they never hide the team (pass 1).
+void SceneRenderer::Impl::DrawObstacles(const CameraPose& cam, bool in_the_way_pass) const {
+  auto in_the_way = [&](const Eigen::Vector3d& c, double r) {
+    const Eigen::Vector3d d = cam.target_W - cam.eye_W;
+    const double len2 = d.squaredNorm();
+    const double s = len2 > 0 ? std::clamp((c - cam.eye_W).dot(d) / len2, 0.0, 1.0) : 0.0;
+    return (cam.eye_W + s * d - c).norm() < r + kOcclusionMargin_m;
+  };
+  if (in_the_way_pass) {
+    glEnable(GL_BLEND);
+    glDepthMask(GL_FALSE);
   }
-  glEnd();
-  glEnable(GL_LIGHTING);
+  const float alpha = in_the_way_pass ? 0.28f : 1.0f;
+  for (const SphereObstacle& o : scene.spheres) {
+    if (in_the_way(o.center_W, o.radius_m) != in_the_way_pass) continue;
+    Colour(kObstacleColour, alpha);
+    DrawSphere(o.center_W, o.radius_m, false);
+  }
+  for (const BoxObstacle& b : scene.boxes) {
+    if (in_the_way(b.center_W, 0.5 * b.size_m.norm()) != in_the_way_pass) continue;
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(b.yaw_rad, Eigen::Vector3d::UnitZ()).matrix();
+    glPushMatrix();
+    MultMatrix(PoseScaled(b.center_W, R, b.size_m));
+    Colour(kObstacleColour, alpha);
+    glCallList(list_cube);
+    glPopMatrix();
+  }
+  if (in_the_way_pass) {
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+}
+
+// A soft shadow straight below a body on the grid plane, so that depth reads from any view.
+void SceneRenderer::Impl::DrawShadow(const Eigen::Vector3d& p, double radius) const {
+  if (!grid.enabled || !p.allFinite() || p.z() >= grid.depth_m) return;
+  glPushMatrix();
+  glTranslated(p.x(), p.y(), grid.depth_m - 0.03);
+  glScaled(radius, radius, 1.0);
+  glCallList(list_disc);
+  glPopMatrix();
 }
 
 void SceneRenderer::Impl::CompileWorld(const VoxelWorld* voxels) {
   list_world = glGenLists(1);
   glNewList(list_world, GL_COMPILE);
-  if (grid.enabled) DrawGrid();
-  // Configured obstacles.
-  Colour(kObstacleColour);
-  for (const SphereObstacle& s : scene.spheres) {
-    glPushMatrix();
-    glTranslated(s.center_W.x(), s.center_W.y(), s.center_W.z());
-    glScaled(s.radius_m, s.radius_m, s.radius_m);
-    glCallList(list_sphere);
-    glPopMatrix();
-  }
-  for (const BoxObstacle& b : scene.boxes) {
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(b.yaw_rad, Eigen::Vector3d::UnitZ()).matrix();
-    DrawBox(b.center_W, R, b.size_m, kObstacleColour, true);
+  if (grid.enabled) DrawGrid(grid.is_seabed);
+  // Configured obstacles are drawn per frame (DrawObstacles: see-through when in the way).
+  // Their shadows on the grid plane.
+  if (grid.enabled) {
+    glDisable(GL_LIGHTING);
+    glEnable(GL_BLEND);
+    glDepthMask(GL_FALSE);
+    for (const SphereObstacle& s : scene.spheres) DrawShadow(s.center_W, 1.2 * s.radius_m);
+    for (const BoxObstacle& b : scene.boxes) DrawShadow(b.center_W, 0.6 * b.size_m.head<2>().norm());
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glEnable(GL_LIGHTING);
   }
   // OctoMap leaves, shaded from shallow (obstacle red) to deep (sand).
   if (voxels != nullptr && !voxels->cubes.empty()) {
@@ -543,6 +642,11 @@ SceneRenderer::SceneRenderer(const SceneSpec& scene, const VoxelWorld* voxels,
   glNewList(m.list_cone, GL_COMPILE);
   CompileUnitCone(16);
   glEndList();
+  m.grid_texture = MakeGridTexture();
+  m.list_disc = glGenLists(1);
+  glNewList(m.list_disc, GL_COMPILE);
+  CompileUnitDisc(24);
+  glEndList();
   m.CompileWorld(voxels);
 }
 
@@ -574,8 +678,8 @@ void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d
   glLoadMatrixd(m.view.data());
   // Water: fog that leaves the subject clear and fades what lies far beyond it.
   const double dist = (camera.target_W - camera.eye_W).norm();
-  glFogf(GL_FOG_START, static_cast<GLfloat>(1.2 * dist + 4.0));
-  glFogf(GL_FOG_END, static_cast<GLfloat>(4.0 * dist + 60.0));
+  glFogf(GL_FOG_START, static_cast<GLfloat>(0.5 * dist));
+  glFogf(GL_FOG_END, static_cast<GLfloat>(2.5 * dist + 40.0));
   // Lights in W, from the surface: a key light and a weak fill from the other side.
   const GLfloat key_dir[] = {-0.35f, -0.25f, -1.0f, 0.0f};  // towards the light (up = -z)
   const GLfloat fill_dir[] = {0.5f, 0.6f, -0.2f, 0.0f};
@@ -583,6 +687,30 @@ void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d
   glLightfv(GL_LIGHT1, GL_POSITION, fill_dir);
 
   glCallList(m.list_world);
+  m.DrawObstacles(camera, false);
+
+  // Shadows below the object and the vehicles, and a plumb line from the object.
+  if (m.grid.enabled) {
+    glDisable(GL_LIGHTING);
+    glEnable(GL_BLEND);
+    glDepthMask(GL_FALSE);
+    if (s.has_object) {
+      m.DrawShadow(s.p_WO, 0.6 * std::max(m.scene.object_size_m.x(), m.scene.object_size_m.y()));
+    }
+    for (const VehicleSample& v : s.vehicles) {
+      m.DrawShadow(v.p_WB, 0.6 * std::max(m.scene.hull_size_m.x(), m.scene.hull_size_m.y()));
+    }
+    if (s.has_object && s.p_WO.allFinite() && s.p_WO.z() < m.grid.depth_m) {
+      glColor4f(0.85f, 0.95f, 1.0f, 0.35f);
+      glBegin(GL_LINES);
+      glVertex3d(s.p_WO.x(), s.p_WO.y(), s.p_WO.z());
+      glVertex3d(s.p_WO.x(), s.p_WO.y(), m.grid.depth_m - 0.03);
+      glEnd();
+    }
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glEnable(GL_LIGHTING);
+  }
 
   // Object and its trail.
   if (s.has_object && s.p_WO.allFinite() && s.rpy_WO.allFinite()) {
@@ -615,7 +743,9 @@ void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d
     m.DrawArrow(from, from + kCurrentArrowScale_s * s.v_current_W, 0.035);
   }
 
-  // Goal last: a wireframe box and a translucent fill.
+  // Translucent last: obstacles in the line of sight, then the goal (a wireframe box and a
+  // translucent fill).
+  m.DrawObstacles(camera, true);
   if (m.scene.goal_position_W) {
     const Eigen::Matrix3d R = math::RotationFromRpy(m.scene.goal_rpy);
     glPushMatrix();

@@ -10,7 +10,8 @@
 //
 // Exit codes: 0 written; 1 rendering or encoding failed; 2 bad arguments, log missing or
 // unreadable, no SIM_TRUTH in it (or none received live), bad config or world file;
-// 3 LCM could not be opened (--live; uvms::bus::OpenLcmOrExit).
+// 3 LCM could not be opened (--live; uvms::bus::OpenLcmOrExit); 130 a log render interrupted
+// by SIGINT/SIGTERM (the frames so far are a valid, finalised file; --live exits 0 then).
 #include <signal.h>
 
 #include <algorithm>
@@ -91,12 +92,16 @@ constexpr const char* kUsage =
     "  -h, --help          this text\n"
     "\n"
     "Colours: leader blue, followers orange, object yellow, goal green (wireframe), obstacles\n"
-    "red, object trail pale cyan, water current cyan arrow (5 m per m/s, 2 m above the object).\n"
+    "red (configured ones turn translucent when they stand between the camera and the\n"
+    "object), object trail pale cyan, water current cyan arrow (5 m per m/s, 2 m above the\n"
+    "object); soft shadows straight below on the seabed (or on a reference grid 3 m below\n"
+    "the deepest body when no seabed is configured).\n"
     "Progress (frames done of total, rendering rate, time left) goes to stderr once a second.\n"
     "\n"
     "Exit codes: 0 written; 1 rendering or encoding failed; 2 bad arguments, log missing or\n"
     "unreadable, no SIM_TRUTH in the log (or none received live), bad config or world file;\n"
-    "3 LCM could not be opened (--live).\n";
+    "3 LCM could not be opened (--live); 130 a LOG render interrupted by SIGINT/SIGTERM (the\n"
+    "frames so far are a valid file; with --live the signal is the normal stop, exit 0).\n";
 
 class UsageError : public std::runtime_error {
  public:
@@ -323,17 +328,17 @@ void GrowRegion(const render::SceneSpec& scene, Eigen::Vector3d* lo, Eigen::Vect
   for (const auto& b : scene.boxes) add(b.center_W, 0.5 * b.size_m);
 }
 
-// The seabed grid from the config, else (without an OctoMap, which holds its own seabed) a
+// The seabed grid from the config (over the world bounds and 30 m beyond: the seabed does not
+// end where the OctoMap does), else (without an OctoMap, which holds its own seabed) a
 // reference grid 3 m below the deepest body.
 render::GridSpec MakeGrid(const render::SceneSpec& scene, bool have_voxels,
                           const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   render::GridSpec g;
+  g.min_xy = lo.head<2>() - Eigen::Vector2d::Constant(30.0);
+  g.max_xy = hi.head<2>() + Eigen::Vector2d::Constant(30.0);
   if (scene.bounds_W) {
-    g.min_xy = (*scene.bounds_W)[0].head<2>();
-    g.max_xy = (*scene.bounds_W)[1].head<2>();
-  } else {
-    g.min_xy = lo.head<2>() - Eigen::Vector2d::Constant(12.0);
-    g.max_xy = hi.head<2>() + Eigen::Vector2d::Constant(12.0);
+    g.min_xy = g.min_xy.cwiseMin((*scene.bounds_W)[0].head<2>() - Eigen::Vector2d::Constant(30.0));
+    g.max_xy = g.max_xy.cwiseMax((*scene.bounds_W)[1].head<2>() + Eigen::Vector2d::Constant(30.0));
   }
   if (scene.seabed_depth_m) {
     g.depth_m = *scene.seabed_depth_m;
@@ -398,6 +403,13 @@ class FrameMaker {
               << opt.height << ", msaa " << renderer_->msaa_samples() << ", camera "
               << render::CameraModeName(opt.camera) << ", " << sink_->codec() << " -> " << opt.out
               << std::endl;
+    if (grid.enabled) {
+      std::cerr << kProcess << ": " << (grid.is_seabed ? "seabed" : "reference grid (no seabed "
+                                                                   "configured)")
+                << " at z = " << grid.depth_m << " m, over x " << grid.min_xy.x() << " .. "
+                << grid.max_xy.x() << ", y " << grid.min_xy.y() << " .. " << grid.max_xy.y()
+                << " m" << std::endl;
+    }
   }
 
   // Renders and writes the frame at t_s from `samples` (sorted by time).
@@ -615,7 +627,7 @@ int RunLog(const Options& opt) {
                 kProcess, opt.out.c_str(), maker->frames(), opt.width, opt.height, opt.fps,
                 maker->codec().c_str(), wall, wall > 0 ? maker->frames() / wall : 0.0);
   std::cerr << buf << "; " << maker->Timing() << std::endl;
-  return 0;
+  return g_stop ? 130 : 0;
 }
 
 // --live: an LCM thread collects samples; this thread renders each frame once the truth past
@@ -674,6 +686,7 @@ int RunLive(const Options& opt) {
   long done = 0;
   int rc = 0;
   bool idle = false;
+  bool reached_to = false;
   Progress progress(opt.quiet, -1);
   while (!g_stop) {
     {
@@ -720,6 +733,7 @@ int RunLive(const Options& opt) {
       std::snprintf(extra, sizeof(extra), ", %.1f s of truth behind", t_have - t);
       progress.Tick(done, t, extra);
     }
+    reached_to = finished;
     if (finished || idle) break;
   }
   quit = true;
@@ -727,9 +741,16 @@ int RunLive(const Options& opt) {
   if (rc != 0) return rc;
   if (!maker || done == 0) {
     if (maker) maker->Close();
-    std::cerr << kProcess << ": error: no " << opt.channel << " received on " << url
-              << (g_stop ? " before the interrupt" : " within the idle timeout")
-              << "; nothing written" << std::endl;
+    if (local.empty()) {
+      std::cerr << kProcess << ": error: no " << opt.channel << " received on " << url
+                << (g_stop ? " before the interrupt" : " within the idle timeout")
+                << "; nothing written" << std::endl;
+    } else {
+      std::cerr << kProcess << ": error: " << local.size() << " " << opt.channel
+                << " samples received (" << local.front().time_s() << " .. "
+                << local.back().time_s() << " s), none in the --from/--to range; nothing written"
+                << std::endl;
+    }
     if (maker) std::remove(opt.out.c_str());
     return 2;
   }
@@ -744,7 +765,7 @@ int RunLive(const Options& opt) {
   std::snprintf(buf, sizeof(buf), "%s: wrote %s: %ld frames %dx%d at %.4g fps, %s, from %ld samples (%s)",
                 kProcess, opt.out.c_str(), maker->frames(), opt.width, opt.height, opt.fps,
                 maker->codec().c_str(), collector.received_,
-                g_stop ? "interrupted" : (idle ? "idle timeout" : "--to reached"));
+                reached_to ? "--to reached" : (g_stop ? "interrupted" : "idle timeout"));
   std::cerr << buf << "; " << Duration(wall) << " wall" << std::endl;
   return 0;
 }
