@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -44,6 +45,10 @@ constexpr double kEndStopDamping = 5.0;
 // error removed per physics step (Bullet's m_erp2 for the Bullet path). 0.2 removes a drift in
 // about 5 steps, well inside one control period, without stiffening the velocity solve.
 constexpr double kGraspErp = 0.2;
+// Edge of the cubes the world's collision mesh is split into [m] (a broadphase granularity,
+// no physics): small enough that bodies in open water overlap no chunk, large enough that a
+// 0.1 m world stays at a few hundred collision objects.
+constexpr double kWorldChunkM = 4.0;
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
@@ -164,8 +169,8 @@ class SmallCholesky {
       double d = A(j, j);
       for (int k = 0; k < j; ++k) d -= L_(j, k) * L_(j, k);
       if (!(d > 0.0)) {
-        throw std::runtime_error("grasp constraint solve: matrix not positive definite (a singular arm "
-                                 "configuration or a degenerate grasp)");
+        throw std::runtime_error("plant: a mass or constraint matrix is not positive definite (a "
+                                 "degenerate body or grasp; check the masses and inertias in the config)");
       }
       L_(j, j) = std::sqrt(d);
       const double inv = 1.0 / L_(j, j);
@@ -203,6 +208,68 @@ class SmallCholesky {
   Vector inv_diag_ = Vector::Zero();
 };
 
+// ---- the joint-space mass matrix of a UVMS ------------------------------------------------
+//
+// M (10 x 10) over Bullet's generalized velocities u = [w_0 (W); v_0 of the hull's COM (W);
+// qdot_0..3] by the composite-rigid-body algorithm, with Bullet's folded masses and inertias
+// (the M that Bullet's articulated-body algorithm inverts): spatial inertias I_b and joint axes
+// s_j = [a_j; a_j x (p_0 - o_j)] expressed at the hull's COM p_0, where Bullet's base twist
+// lives (joint j turns about a_j through o_j); C_j = sum of I_b from link j to the tip;
+//   M_00 = C_hull,  M_0j = C_j s_j,  M_ij = s_i^T C_max(i,j) s_j.
+// Used by the grasp solve (M^-1 J^T, cheaper than 6 calls of calcAccelerationDeltasMultiDof,
+// checked equal to them to 1e-14) and by the joint drives (the effective inverse inertia of
+// each joint, (M^-1)_jj, for the implicit end stops and the dampers' stability check). Needs
+// Bullet's link transforms at the current positions (forwardKinematics).
+struct ArmDynamics {
+  static constexpr int kDof = 10;
+  Eigen::Matrix<double, kDof, kDof> M = Eigen::Matrix<double, kDof, kDof>::Identity();
+  SmallCholesky<kDof> M_chol{Eigen::Matrix<double, kDof, kDof>::Identity()};
+  Eigen::Vector3d p_0 = Eigen::Vector3d::Zero();  // hull COM (W)
+  std::array<Eigen::Vector3d, 4> axis_W{}, pivot_W{};
+  /// (M^-1)_jj of joint j [1/(kg m^2)]: its acceleration per unit joint torque, all else free.
+  double JointInverseInertia(int j) const {
+    return M_chol.Solve(Eigen::Matrix<double, kDof, 1>::Unit(6 + j))(6 + j);
+  }
+
+  void Update(const btMultiBody& mb) {
+    p_0 = ToEigen(mb.getBasePos());
+    auto spatial_inertia = [&](double mass, const Eigen::Matrix3d& I_c, const Eigen::Vector3d& c) {
+      const Eigen::Matrix3d S_c = Skew(c);
+      Matrix6d I6;
+      I6.topLeftCorner<3, 3>() = I_c - mass * S_c * S_c;
+      I6.topRightCorner<3, 3>() = mass * S_c;
+      I6.bottomLeftCorner<3, 3>() = -mass * S_c;
+      I6.bottomRightCorner<3, 3>() = mass * Eigen::Matrix3d::Identity();
+      return I6;
+    };
+    std::array<Vector6d, 4> s_axis;
+    std::array<Matrix6d, 4> C;  // composite inertia of links k..3 at p_0
+    for (int k = 0; k < 4; ++k) {
+      const btMultibodyLink& link = mb.getLink(k);
+      const btTransform& Tk = link.m_cachedWorldTransform;
+      const Eigen::Matrix3d R_Wk = ToEigen(Tk.getBasis());
+      const Eigen::Vector3d p_k = ToEigen(Tk.getOrigin());
+      axis_W[k] = R_Wk * ToEigen(link.getAxisTop(0));
+      pivot_W[k] = p_k - R_Wk * ToEigen(link.m_dVector);
+      s_axis[k] << axis_W[k], axis_W[k].cross(p_0 - pivot_W[k]);
+      C[k] = spatial_inertia(mb.getLinkMass(k), R_Wk * ToEigen(mb.getLinkInertia(k)).asDiagonal() * R_Wk.transpose(),
+                             p_k - p_0);
+    }
+    for (int k = 2; k >= 0; --k) C[k] += C[k + 1];
+    const Eigen::Matrix3d R_W0 = ToEigen(btMatrix3x3(mb.getWorldToBaseRot().inverse()));
+    M.topLeftCorner<6, 6>() =
+        C[0] + spatial_inertia(mb.getBaseMass(), R_W0 * ToEigen(mb.getBaseInertia()).asDiagonal() * R_W0.transpose(),
+                               Eigen::Vector3d::Zero());
+    for (int j = 0; j < 4; ++j) {
+      const Vector6d Cs = C[j].lazyProduct(s_axis[j]);
+      M.block<6, 1>(0, 6 + j) = Cs;
+      M.block<1, 6>(6 + j, 0) = Cs.transpose();
+      for (int i = 0; i <= j; ++i) M(6 + i, 6 + j) = M(6 + j, 6 + i) = s_axis[i].dot(Cs);
+    }
+    M_chol = SmallCholesky<kDof>(M);
+  }
+};
+
 // ---- the grasp constraints, solved exactly -----------------------------------------------
 //
 // Each grasp g fixes the end-effector frame E_g (a frame on the last arm link of vehicle g,
@@ -220,6 +287,7 @@ class SmallCholesky {
 // Bullet's folded link inertias), M_B the object's folded rigid inertia.
 struct GraspRow {
   btMultiBody* mb = nullptr;  // vehicle (body A)
+  const ArmDynamics* dyn = nullptr;  // its mass matrix at the start of the step (Plant updates it)
   int link = 3;               // last arm link
   Eigen::Vector3d pivot_L = Eigen::Vector3d::Zero();        // E in the link's COM frame
   Eigen::Matrix3d R_LE = Eigen::Matrix3d::Identity();
@@ -273,54 +341,12 @@ class GraspSolver {
       err.tail<3>() = 0.5 * Eigen::Vector3d(dR(2, 1) - dR(1, 2), dR(0, 2) - dR(2, 0), dR(1, 0) - dR(0, 1));
       // Body A: rows 0-2 linear along the W axes at p_A, rows 3-5 angular, over Bullet's
       // generalized velocities [w_0; v_0; qdot_0..3] (joint j turns about a_j through o_j).
-      // The vehicle's joint-space mass matrix M by the composite-rigid-body algorithm, with
-      // Bullet's folded masses and inertias (the M that Bullet's articulated-body algorithm
-      // inverts): spatial inertias I_b and joint axes s_j = [a_j; a_j x (p_0 - o_j)] expressed
-      // at the hull's COM p_0, where Bullet's base twist [w_0; v_0] lives; C_j = sum of I_b
-      // from link j to the tip;  M_00 = C_hull,  M_0j = C_j s_j,  M_ij = s_i^T C_max(i,j) s_j.
-      // Then M^-1 J_A^T by Cholesky (cheaper than 6 calls of calcAccelerationDeltasMultiDof).
+      const ArmDynamics& d = *gr.dyn;  // M and the joint axes at the start of the step
+      const Eigen::Vector3d& p_0 = d.p_0;
+      const auto& a = d.axis_W;
+      const auto& o = d.pivot_W;
       JacobianA& J = jac_[g];
       MinvJtA& MJ = minv_jt_[g];
-      const Eigen::Vector3d p_0 = ToEigen(mb->getBasePos());
-      auto spatial_inertia = [&](double mass, const Eigen::Matrix3d& I_c, const Eigen::Vector3d& c) {
-        const Eigen::Matrix3d S_c = Skew(c);
-        Matrix6d I6;
-        I6.topLeftCorner<3, 3>() = I_c - mass * S_c * S_c;
-        I6.topRightCorner<3, 3>() = mass * S_c;
-        I6.bottomLeftCorner<3, 3>() = -mass * S_c;
-        I6.bottomRightCorner<3, 3>() = mass * Eigen::Matrix3d::Identity();
-        return I6;
-      };
-      std::array<Eigen::Vector3d, 4> a, o;
-      std::array<Vector6d, 4> s_axis;
-      std::array<Matrix6d, 4> C;  // composite inertia of links k..3 at p_0
-      for (int k = 0; k < 4; ++k) {
-        const btMultibodyLink& link = mb->getLink(k);
-        const btTransform& Tk = link.m_cachedWorldTransform;
-        const Eigen::Matrix3d R_Wk = ToEigen(Tk.getBasis());
-        const Eigen::Vector3d p_k = ToEigen(Tk.getOrigin());
-        a[k] = R_Wk * ToEigen(link.getAxisTop(0));
-        o[k] = p_k - R_Wk * ToEigen(link.m_dVector);
-        s_axis[k] << a[k], a[k].cross(p_0 - o[k]);
-        C[k] = spatial_inertia(mb->getLinkMass(k),
-                               R_Wk * ToEigen(mb->getLinkInertia(k)).asDiagonal() * R_Wk.transpose(),
-                               p_k - p_0);
-      }
-      for (int k = 2; k >= 0; --k) C[k] += C[k + 1];
-      const Eigen::Matrix3d R_W0 = ToEigen(btMatrix3x3(mb->getWorldToBaseRot().inverse()));
-      Eigen::Matrix<double, kDof, kDof> M;
-      M.topLeftCorner<6, 6>() = C[0] + spatial_inertia(mb->getBaseMass(),
-                                                       R_W0 * ToEigen(mb->getBaseInertia()).asDiagonal() *
-                                                           R_W0.transpose(),
-                                                       Eigen::Vector3d::Zero());
-      for (int j = 0; j < 4; ++j) {
-        const Vector6d Cs = C[j].lazyProduct(s_axis[j]);
-        M.block<6, 1>(0, 6 + j) = Cs;
-        M.block<1, 6>(6 + j, 0) = Cs.transpose();
-        for (int i = 0; i <= j; ++i) {
-          M(6 + i, 6 + j) = M(6 + j, 6 + i) = s_axis[i].dot(Cs);
-        }
-      }
       J.setZero();
       J.block<3, 3>(0, 0) = -Skew(p_A - p_0);
       J.block<3, 3>(0, 3).setIdentity();
@@ -329,8 +355,7 @@ class GraspSolver {
         J.block<3, 1>(0, 6 + j) = a[j].cross(p_A - o[j]);
         J.block<3, 1>(3, 6 + j) = a[j];
       }
-      const SmallCholesky<kDof> M_chol(M);
-      for (int r = 0; r < 6; ++r) MJ.col(r) = M_chol.Solve(J.row(r).transpose());
+      for (int r = 0; r < 6; ++r) MJ.col(r) = d.M_chol.Solve(J.row(r).transpose());
       // Body B (the object): v(p) = v + w x (p - p_O)  =>  J_B = [[-S(r), I]; [I, 0]].
       Matrix6d JB = Matrix6d::Zero();
       const Eigen::Vector3d r_B = p_B - p_O;
@@ -457,17 +482,21 @@ struct Plant::Impl {
     std::unique_ptr<Gaussian> nav_noise, ft_noise, joint_noise;
     std::vector<int> bodies;  // indices into Impl::bodies: hull, link 0..num_links-1
     Eigen::Matrix<double, 10, 1> q0;
+    std::unique_ptr<ArmDynamics> dyn;  // vehicles with an arm: M at the start of the step
     bool has_grasp() const { return grasp >= 0 || bullet_grasp != nullptr; }
   };
 
   PlantConfig cfg;
   std::unique_ptr<World> world;
-  // The occupied OctoMap leaves as one static triangle mesh with a BVH: a body is tested only
-  // against the triangles near it. (A compound of 10^4 boxes costs O(children) per body and
-  // step in btCompoundCollisionAlgorithm; 10^4 separate objects cost O(objects) per step in the
-  // AABB update and island manager. Both measured at > 1 ms per step for the paper's scene.)
-  std::unique_ptr<btTriangleMesh> world_mesh;
-  std::unique_ptr<btBvhTriangleMeshShape> world_mesh_shape;
+  // The occupied OctoMap leaves as static triangle meshes with a BVH, one per chunk of
+  // kWorldChunkM: a body is tested only against the chunks its AABB overlaps, and within them
+  // only against the triangles near it. (A compound of 10^4 boxes costs O(children) per body
+  // and step in btCompoundCollisionAlgorithm; 10^4 separate objects cost O(objects) per step in
+  // the AABB update and island manager. Both measured at > 1 ms per step for the paper's
+  // scene. One mesh for the whole world overlaps every body's AABB: a narrow-phase query per
+  // body and step.)
+  std::vector<std::unique_ptr<btTriangleMesh>> world_meshes;
+  std::vector<std::unique_ptr<btBvhTriangleMeshShape>> world_mesh_shapes;
   std::vector<std::unique_ptr<btCollisionObject>> world_objects;
 
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
@@ -499,6 +528,23 @@ struct Plant::Impl {
   double h = 0.001;
   int64_t truth_every = 33;  // physics steps between truth samples (rounded)
   int accel_history = 0;  // steps of acceleration history available (0, 1, 2)
+
+  // Takes everything out of Bullet's world before the members are destroyed (also when the
+  // constructor throws half way: every body is owned here before it is added to the world).
+  ~Impl() {
+    if (!dyn) return;
+    dyn->SetGraspSolver(nullptr);
+    for (auto& veh : vehicles) {
+      if (veh.bullet_grasp) dyn->removeMultiBodyConstraint(veh.bullet_grasp.get());
+      for (auto& c : veh.colliders) dyn->removeCollisionObject(c.get());
+      if (veh.mb) dyn->removeMultiBody(veh.mb.get());
+    }
+    if (object) {
+      if (object_collider) dyn->removeCollisionObject(object_collider.get());
+      dyn->removeMultiBody(object.get());
+    }
+    for (auto& o : world_objects) dyn->removeCollisionObject(o.get());
+  }
 
   // Refreshes the kinematics cache of every body from Bullet's state: one forwardKinematics
   // and one compTreeLinkVelocities per multibody.
@@ -615,13 +661,22 @@ Plant::Plant(const PlantConfig& config) : impl_(std::make_unique<Impl>()), confi
   m.dyn = std::make_unique<GraspWorld>(m.dispatcher.get(), m.broadphase.get(), m.solver.get(),
                                        m.collision_config.get());
   m.dyn->setGravity(btVector3(0, 0, 0));  // gravity and buoyancy are applied by the hydro model
+  m.dyn->setForceUpdateAllAabbs(false);   // the world's chunks never move: skip their AABBs
   m.dyn->getSolverInfo().m_numIterations = config.sim.solver_iterations;
   m.dyn->getSolverInfo().m_erp = kGraspErp;
   m.dyn->getSolverInfo().m_erp2 = kGraspErp;
   m.dyn->getSolverInfo().m_globalCfm = 0.0;
 
-  m.world_mesh = std::make_unique<btTriangleMesh>(true, false);
+  // The world as static triangle meshes with a BVH each, one per cube of kWorldChunkM (by leaf
+  // centre): the broadphase then pairs a body only with the chunks its AABB overlaps (usually
+  // none), where one mesh spanning the whole world overlapped every body's AABB and cost a
+  // narrow-phase BVH query per body and step.
+  std::map<std::array<int64_t, 3>, std::unique_ptr<btTriangleMesh>> chunks;  // ordered: deterministic
   for (const auto& leaf : m.world->OccupiedLeaves()) {
+    std::array<int64_t, 3> key;
+    for (int i = 0; i < 3; ++i) key[i] = static_cast<int64_t>(std::floor(leaf.center_W(i) / kWorldChunkM));
+    auto& mesh = chunks[key];
+    if (!mesh) mesh = std::make_unique<btTriangleMesh>(true, false);
     const double a = 0.5 * leaf.edge_m;
     Eigen::Vector3d v[8];
     for (int i = 0; i < 8; ++i) {
@@ -630,16 +685,22 @@ Plant::Plant(const PlantConfig& config) : impl_(std::make_unique<Impl>()), confi
     static constexpr int kFaces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
                                          {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
     for (const auto& f : kFaces) {
-      m.world_mesh->addTriangle(ToBtVec(v[f[0]]), ToBtVec(v[f[1]]), ToBtVec(v[f[2]]), false);
-      m.world_mesh->addTriangle(ToBtVec(v[f[0]]), ToBtVec(v[f[2]]), ToBtVec(v[f[3]]), false);
+      mesh->addTriangle(ToBtVec(v[f[0]]), ToBtVec(v[f[1]]), ToBtVec(v[f[2]]), false);
+      mesh->addTriangle(ToBtVec(v[f[0]]), ToBtVec(v[f[2]]), ToBtVec(v[f[3]]), false);
     }
   }
-  if (m.world_mesh->getNumTriangles() > 0) {
-    m.world_mesh_shape = std::make_unique<btBvhTriangleMeshShape>(m.world_mesh.get(), true, true);
+  for (auto& [key, mesh] : chunks) {
+    auto shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), true, true);
     auto obj = std::make_unique<btCollisionObject>();
-    obj->setCollisionShape(m.world_mesh_shape.get());
+    obj->setCollisionShape(shape.get());
     obj->setWorldTransform(btTransform::getIdentity());
     obj->setUserIndex(kWorldGroup);
+    // Static and never active: Bullet then skips its AABB update every step (it treats a plain
+    // btCollisionObject as active); the team's bodies never sleep, so contacts still happen.
+    obj->setCollisionFlags(obj->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+    obj->setActivationState(ISLAND_SLEEPING);
+    m.world_meshes.push_back(std::move(mesh));
+    m.world_mesh_shapes.push_back(std::move(shape));
     m.dyn->addCollisionObject(obj.get(), kWorldGroup, kTeamGroup);
     m.world_objects.push_back(std::move(obj));
   }
@@ -682,7 +743,8 @@ Plant::Plant(const PlantConfig& config) : impl_(std::make_unique<Impl>()), confi
   const int num_links = config.hull_only ? 0 : 4;
   for (size_t vi = 0; vi < config.vehicles.size(); ++vi) {
     const VehicleSpec& spec = config.vehicles[vi];
-    Impl::Vehicle veh;
+    m.vehicles.emplace_back();  // owned by Impl before anything reaches Bullet's world
+    Impl::Vehicle& veh = m.vehicles.back();
     veh.name = spec.name;
     veh.num_links = num_links;
     Eigen::Matrix<double, 10, 1> q;
@@ -811,15 +873,37 @@ Plant::Plant(const PlantConfig& config) : impl_(std::make_unique<Impl>()), confi
     veh.ft_bias_force = bias.Vec(config.sensors.ft_force_bias_std_n);
     veh.ft_bias_torque = bias.Vec(config.sensors.ft_torque_bias_std_nm);
 
+    if (num_links == 4) veh.dyn = std::make_unique<ArmDynamics>();
+
     // End effector in the last link's COM frame.
     const auto& dh3 = arm.kinematics.dh[3];
     veh.pivot_L3 = s[3] - c[3] + Rx(dh3.alpha) * arm.kinematics.X_4E.translation();
     veh.R_L3E = Rx(dh3.alpha) * arm.kinematics.X_4E.linear();
-    m.vehicles.push_back(std::move(veh));
   }
   m.UpdateKinematics();
   for (auto& veh : m.vehicles) {
     veh.mb->updateCollisionObjectWorldTransforms(m.scratch_q, m.scratch_v);
+  }
+  // The joint dampers (gearbox friction + servo) are explicit: stable only while h g c < 2 for
+  // the joint's effective inverse inertia g = (M^-1)_jj (about 130, 80, 420, 710 1/(kg m^2) for
+  // the Alpha 5 class arm at its nominal pose; the wrist rolls a light link about its own axis).
+  for (auto& veh : m.vehicles) {
+    if (!veh.dyn) continue;
+    veh.dyn->Update(*veh.mb);
+    for (int i = 0; i < 4; ++i) {
+      const double c = arm.joint_damping_nm_s(i) + arm.servo_damping_nms_rad(i);
+      const double hgc = m.h * veh.dyn->JointInverseInertia(i) * c;
+      if (hgc >= 2.0) {
+        throw config::ConfigError(
+            config.source_file + ": keys 'arm_model.joint_damping_nm_s[" + std::to_string(i) +
+            "]' + 'arm_model.servo_damping_nms_rad[" + std::to_string(i) + "]' = " + std::to_string(c) +
+            " N m s/rad: with joint " + std::to_string(i) + "'s effective inertia " +
+            std::to_string(1.0 / veh.dyn->JointInverseInertia(i)) + " kg m^2 at the start (vehicle " + veh.name +
+            ") the damper is unstable at sim.physics_step_s = " + std::to_string(m.h) + " s (h c / I = " +
+            std::to_string(hgc) + " >= 2); lower the damping below " +
+            std::to_string(2.0 / (m.h * veh.dyn->JointInverseInertia(i))) + " N m s/rad or the physics step");
+      }
+    }
   }
   if (m.object) {
     m.object->updateCollisionObjectWorldTransforms(m.scratch_q, m.scratch_v);
@@ -836,6 +920,7 @@ Plant::Plant(const PlantConfig& config) : impl_(std::make_unique<Impl>()), confi
       if (direct_grasps) {
         GraspRow g;
         g.mb = veh.mb.get();
+        g.dyn = veh.dyn.get();
         g.link = 3;
         g.pivot_L = veh.pivot_L3;
         g.R_LE = veh.R_L3E;
@@ -873,21 +958,7 @@ Plant::Plant(const PlantConfig& config) : impl_(std::make_unique<Impl>()), confi
   }
 }
 
-Plant::~Plant() {
-  Impl& m = *impl_;
-  if (!m.dyn) return;
-  m.dyn->SetGraspSolver(nullptr);
-  for (auto& veh : m.vehicles) {
-    if (veh.bullet_grasp) m.dyn->removeMultiBodyConstraint(veh.bullet_grasp.get());
-    for (auto& c : veh.colliders) m.dyn->removeCollisionObject(c.get());
-    m.dyn->removeMultiBody(veh.mb.get());
-  }
-  if (m.object) {
-    m.dyn->removeCollisionObject(m.object_collider.get());
-    m.dyn->removeMultiBody(m.object.get());
-  }
-  for (auto& o : m.world_objects) m.dyn->removeCollisionObject(o.get());
-}
+Plant::~Plant() = default;
 
 int Plant::num_vehicles() const { return static_cast<int>(impl_->vehicles.size()); }
 const World& Plant::world() const { return *impl_->world; }
@@ -954,7 +1025,7 @@ void Plant::StepPhysics() {
   // lag and start-of-step velocities, both terms are first order and each injects energy at a
   // rate of order h (the lag about h |dA| |a|^2, the explicit gyroscopic terms about
   // h |C v|^2 / m): a tumbling BlueROV2 hull without damping gained 4.5% of its kinetic energy in
-  // 60 s; with the prediction 0.05% (test/physics/plant_energy_test.cc). The extrapolated lag
+  // 60 s; with the prediction 0.06% (test/physics/plant_energy_test.cc). The extrapolated lag
   // stays stable: the loop (m + A_max) a[k] = F + |dA| (2 a[k-1] - a[k-2]) has roots of modulus
   // sqrt(|dA| / (m + A_max)) < 1 (0.62 in surge).
   const bool damping = m.switches.damping;
@@ -989,8 +1060,25 @@ void Plant::StepPhysics() {
     const Eigen::Matrix3d& R_WB = m.bodies[veh.bodies[0]].R;
     veh.mb->addBaseForce(ToBtVec(Eigen::Vector3d(R_WB * tw.head<3>())));
     veh.mb->addBaseTorque(ToBtVec(Eigen::Vector3d(R_WB * tw.tail<3>())));
+    // M at the start of the step: for the grasp solve, and for an engaged end stop.
+    bool need_dynamics = veh.has_grasp();
+    for (int i = 0; i < veh.num_links && !need_dynamics; ++i) {
+      const double q = veh.mb->getJointPos(i);
+      need_dynamics = q < m.cfg.arm.joint_lower_rad(i) || q > m.cfg.arm.joint_upper_rad(i);
+    }
+    if (veh.dyn && need_dynamics) veh.dyn->Update(*veh.mb);
     for (int i = 0; i < veh.num_links; ++i) {
       const double q = veh.mb->getJointPos(i), qd = veh.mb->getJointVel(i);
+      // Joint torque = drive (command; in servo mode plus the arm's own position loop, within the
+      // torque limit) - gearbox friction + end stops beyond the limits. The gearbox and servo
+      // dampers are explicit (checked stable at construction: h g c < 2, with the joint's
+      // effective inverse inertia g = (M^-1)_jj). The end stop's damper is not: the wrist rolls
+      // a link about its own axis (g ~ 700 1/(kg m^2)), so an explicit stop (c = 5 N m s/rad,
+      // h g c = 3.5) sent each bounce back faster than it came in (a free arm on a spinning hull
+      // gained 10 J in 2 s). While a stop is engaged, the joint's torque is integrated with the
+      // stop's damping implicit for this joint alone (backward Euler in its velocity):
+      //   tau = tau_explicit / (1 + h g c_stop).
+      // (Its spring stays explicit: symplectic, stable while h^2 g K < 4, 0.14 at the wrist.)
       double drive = veh.tau_cmd(i);
       if (veh.servo) {
         // The arm's own joint loop at the physics rate (firmware), feed-forward included,
@@ -1000,11 +1088,23 @@ void Plant::StepPhysics() {
         drive = std::clamp(drive, -m.cfg.arm.joint_torque_limit_nm(i), m.cfg.arm.joint_torque_limit_nm(i));
       }
       double tau = drive - m.cfg.arm.joint_damping_nm_s(i) * qd;
-      // End stops: spring-damper beyond the limit (kEndStopStiffness, kEndStopDamping).
+      // End stops: spring-damper beyond the limit (kEndStopStiffness, kEndStopDamping; the
+      // damping only while moving further in).
       const double below = m.cfg.arm.joint_lower_rad(i) - q, above = q - m.cfg.arm.joint_upper_rad(i);
-      if (below > 0) tau += kEndStopStiffness * below - (qd < 0 ? kEndStopDamping * qd : 0.0);
-      if (above > 0) tau -= kEndStopStiffness * above + (qd > 0 ? kEndStopDamping * qd : 0.0);
-      veh.tau_applied(i) = drive;
+      double c_stop = 0.0;
+      if (below > 0) {
+        tau += kEndStopStiffness * below;
+        if (qd < 0) c_stop = kEndStopDamping;
+      }
+      if (above > 0) {
+        tau -= kEndStopStiffness * above;
+        if (qd > 0) c_stop = kEndStopDamping;
+      }
+      tau -= c_stop * qd;
+      const double g = (veh.dyn && c_stop > 0.0) ? veh.dyn->JointInverseInertia(i) : 0.0;
+      const double scale = 1.0 / (1.0 + h * g * c_stop);
+      tau *= scale;
+      veh.tau_applied(i) = drive * scale;
       veh.mb->addJointTorque(i, tau);
     }
     if (veh.has_grasp()) veh.R_WE_step = m.EndEffectorRotation(veh);
@@ -1194,3 +1294,4 @@ EnergySample Plant::Energy() const {
 }
 
 }  // namespace uvms::plant
+

@@ -13,9 +13,6 @@ set(UVMS_PHYSICS_PLANT_TESTS
   plant_determinism_test
 )
 foreach(name ${UVMS_PHYSICS_PLANT_TESTS})
-  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cc)  # TEMP
-    continue()  # TEMP
-  endif()  # TEMP
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE uvms_plant_sim GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE

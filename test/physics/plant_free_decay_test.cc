@@ -18,8 +18,8 @@ namespace {
 // so each axis is a decoupled 1-DoF decay (no Coriolis or Munk coupling for a motion along
 // one body axis).
 PlantConfig NeutralHull() {
-  PlantConfig c = LoadTestConfig("single_uvms.yaml");
-  c.hull_only = true;
+  PlantConfig c = LoadTestConfig("hull_only.yaml");  // arm_model: none
+  EXPECT_TRUE(c.hull_only);
   Trim(&c, StartQ(c, 0), 0.0);
   return c;
 }

@@ -63,6 +63,61 @@ TEST(PlantGrasp, BulletArmMatchesDhKinematicsWhileMoving) {
   EXPECT_LT(worst_grasp, 1e-4);
 }
 
+// Start-up errors are ConfigErrors that say what to change (and a Plant that throws half-built
+// cleans up after itself: no crash here).
+TEST(PlantGrasp, StartErrorsAreConfigErrors) {
+  {
+    PlantConfig c = PaperStill();
+    c.world.spheres.push_back(Sphere{c.object.X_WO0.translation() + Eigen::Vector3d(0.6, 0.6, 0.0), 0.5});
+    try {
+      Plant plant(c);
+      ADD_FAILURE() << "an obstacle on a grasp point was accepted";
+    } catch (const config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("key 'world'"), std::string::npos) << e.what();
+    }
+  }
+  {
+    // An explicit joint damper beyond its stability limit (h c / I >= 2 at the wrist).
+    PlantConfig c = PaperStill();
+    c.arm.servo_damping_nms_rad(3) = 50.0;
+    try {
+      Plant plant(c);
+      ADD_FAILURE() << "an unstable joint damper was accepted";
+    } catch (const config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("servo_damping_nms_rad[3]"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// Contacts: the paper's team pushed straight at the first sphere obstacle (centre x = 7 m,
+// radius 1 m) with 30 N per vehicle. It reaches the sphere at t ~ 12 s at 0.42 m/s; without
+// contacts the object would be at x ~ 6.6 m at t = 16 s. The world's collision chunks must
+// stop it (x < 5.6 m), count the contacts, and the grasps must hold through the impact (the
+// exact grasp solve runs after Bullet's contact solve).
+TEST(PlantGrasp, TeamDrivenIntoAnObstacleIsStoppedAndTheGraspsHold) {
+  const PlantConfig c = PaperStill();
+  Plant plant(c);
+  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetJointServo(v, plant.StartConfiguration(v).tail<4>());
+  double max_grasp = 0.0;
+  for (int k = 0; k < 160; ++k) {
+    const TruthSample s = plant.Truth();
+    for (int v = 0; v < plant.num_vehicles(); ++v) {
+      const Eigen::Matrix3d R_WB = math::RotationFromRpy(s.rpy_WB[v]);
+      Vector6 w = Vector6::Zero();
+      w.head<3>() = R_WB.transpose() * Eigen::Vector3d(30.0, 0.0, -2.0);
+      plant.SetCommand(v, Allocate(c, w), Eigen::Vector4d::Zero());
+    }
+    plant.Advance(100, nullptr);
+    max_grasp = std::max(max_grasp, plant.Truth().max_grasp_error);
+  }
+  const TruthSample s = plant.Truth();
+  std::printf("team into an obstacle, t = %.0f s: object x = %.3f m, %d contact(s), min clearance %.3f m, max grasp "
+              "error %.2e m\n", s.t, s.p_WO.x(), s.collision_count, s.min_clearance, max_grasp);
+  EXPECT_GT(s.collision_count, 0);
+  EXPECT_LT(s.p_WO.x(), 5.6);
+  EXPECT_LT(max_grasp, 1e-5);
+}
+
 struct StaticLoadCase {
   const char* name;
   std::string grasp_solver;

@@ -58,8 +58,9 @@ struct TruthSample {
   double max_grasp_error = 0.0;
 };
 
-/// Whole-system mechanical energy bookkeeping (for validation): kinetic energy of the Bullet
-/// bodies with their folded inertia, and potential energy of gravity and buoyancy.
+/// Whole-system mechanical energy bookkeeping (for validation): kinetic energy of every body with
+/// its physical inertia M_RB + M_A (diagonal added mass, not the folded one Bullet integrates),
+/// and potential energy of gravity (at the CoG) and buoyancy (at the CoB) [J].
 struct EnergySample {
   double kinetic = 0.0;
   double potential = 0.0;
@@ -69,7 +70,8 @@ class Plant {
  public:
   /// Builds the world, places every vehicle on its grasp point, checks the start.
   /// @throws config::ConfigError if the start is not possible (an obstacle overlapping a
-  ///         body at the start, a .bt file that cannot be loaded, ...).
+  ///         body at the start, a .bt file that cannot be loaded, an arm joint damper that
+  ///         would be unstable at the physics step, arm_model: none with an object, ...).
   explicit Plant(const PlantConfig& config);
   ~Plant();
   Plant(const Plant&) = delete;
@@ -92,14 +94,16 @@ class Plant {
   /// Back to torque mode.
   void ClearJointServo(int v);
 
-  /// Advances one physics step h.
+  /// Advances one physics step h (docs/MODEL.md, "Bullet multibody and constraints").
   void StepPhysics();
   /// Advances `n` physics steps; a TruthSample is appended to `truth_out` (if not null) at each
   /// truth-rate instant passed.
   void Advance(int n, std::vector<TruthSample>* truth_out);
 
   /// Sensor readings now (noise drawn from the seeded generators). The F/T reading is the mean
-  /// of the constraint reaction since the previous ReadFt of that vehicle.
+  /// of the grasp constraint's reaction on the end effector since the previous ReadFt of that
+  /// vehicle, each step's reaction expressed in E at that step (zero, plus bias and noise, if
+  /// no step was taken since).
   NavReading ReadNav(int v);
   FtReading ReadFt(int v);
   JointReading ReadJoints(int v);
@@ -118,7 +122,8 @@ class Plant {
   /// @throws std::logic_error for a vehicle without an arm (arm_model: none).
   Eigen::Isometry3d EndEffectorPose(int v) const;
 
-  /// Test hooks: switch hydrodynamic terms off (default all on).
+  /// Test hooks: switch hydrodynamic terms off (default all on). damping = false also drops the
+  /// damping of the current's relative velocity; current = false means still water.
   struct HydroSwitches {
     bool restoring = true;
     bool damping = true;
