@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# uvms_plant refuses bad scenarios before anything starts: exit code 2 and a message that names
+# the file, the key and what is expected. Usage: plant_bad_config.sh UVMS_PLANT SOURCE_DIR TMPDIR
+set -u
+plant="$1"; src="$2"; tmp="$3"
+mkdir -p "$tmp"
+good="$src/config/scenarios/team_2uvms.yaml"
+fails=0
+# expect NAME YAML_FILE PATTERN...: exit code 2 and every pattern in stderr
+expect() {
+  local name="$1" file="$2"; shift 2
+  local err rc
+  err=$("$plant" --config "$file" --check 2>&1 >/dev/null); rc=$?
+  if [ "$rc" -ne 2 ]; then echo "FAIL $name: exit code $rc, expected 2 ($err)"; fails=$((fails+1)); return; fi
+  for p in "$@"; do
+    if ! grep -qF -- "$p" <<<"$err"; then echo "FAIL $name: message lacks '$p': $err"; fails=$((fails+1)); return; fi
+  done
+  echo "ok   $name: $err"
+}
+# A variant of the good scenario with one change (the including file wins over the included).
+variant() {  # NAME YAML_TEXT
+  printf 'include: [%s]\n%s\n' "$good" "$2" > "$tmp/$1.yaml"
+  echo "$tmp/$1.yaml"
+}
+"$plant" --config "$good" --check >/dev/null || { echo "FAIL: the good scenario is refused"; exit 1; }
+expect missing_file "$tmp/does_not_exist.yaml" "does_not_exist.yaml" "no such file"
+: > "$tmp/empty.yaml"; expect empty_file "$tmp/empty.yaml" "empty.yaml" "empty"
+printf 'sim: [1, 2\n' > "$tmp/bad.yaml"; expect unparsable "$tmp/bad.yaml" "bad.yaml:" "not valid YAML"
+printf 'name: x\n' > "$tmp/nokey.yaml"; expect missing_key "$tmp/nokey.yaml" "key 'seed' is missing"
+expect wrong_type "$(variant wrong_type 'sim: {physics_step_s: fast}')" "wrong_type.yaml" "key 'sim.physics_step_s'" "expected a number"
+expect negative_mass "$(variant negative_mass 'object: {mass_kg: -3}')" "key 'object.mass_kg'" "> 0"
+expect unknown_current "$(variant unknown_current 'current: {model: tidal}')" "key 'current.model'" "sinusoidal, constant, gauss_markov"
+expect unreachable_grasp "$(variant unreachable_grasp 'vehicles:
+  - {name: UVMS0, role: leader, grasp_point_m: [0.0, 0.0, 0.0]}')" "grasp_point_m" "unreachable"
+expect obstacle_at_start "$(variant obstacle_at_start 'world: {spheres: [{center_m: [0.0, 0.0, 10.0], radius_m: 1.0}]}')" "obstacle overlaps"
+[ "$fails" -eq 0 ] && echo "all bad configs refused with exit 2" || exit 1
