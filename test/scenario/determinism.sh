@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Two lockstep runs of one scenario (through the real processes on loopback) give identical
+# SIM_TRUTH, value for value (%.17g CSV of every field). Usage: determinism.sh SOURCE BUILD TMP
+set -u
+src="$1"; build="$2"; tmp="$3"
+rm -rf "$tmp"; mkdir -p "$tmp"
+cfg="$src/config/scenarios/team_2uvms.yaml"
+for r in a b; do
+  "$src/scripts/run_scenario.sh" "$cfg" --out "$tmp/$r" --duration 15 --no-video --build-dir "$build" \
+    > "$tmp/$r.log" 2>&1 || { echo "FAIL: run $r failed:"; tail -n 20 "$tmp/$r.log"; exit 1; }
+done
+a="$tmp/a/csv/SIM_TRUTH.csv"; b="$tmp/b/csv/SIM_TRUTH.csv"
+[ -s "$a" ] && [ -s "$b" ] || { echo "FAIL: no SIM_TRUTH.csv"; exit 1; }
+rows=$(($(wc -l < "$a") - 1))
+[ "$rows" -ge 400 ] || { echo "FAIL: only $rows truth rows (expected 15 s x 30 Hz)"; exit 1; }
+if cmp -s "$a" "$b"; then
+  echo "identical SIM_TRUTH: $rows rows, $(head -1 "$a" | tr ',' '\n' | wc -l) columns"
+else
+  echo "FAIL: SIM_TRUTH differs between two runs of one config:"; diff "$a" "$b" | head -5; exit 1
+fi
