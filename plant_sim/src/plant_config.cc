@@ -21,30 +21,6 @@ Vector6 AsVector6(const Node& n) {
   return out;
 }
 
-Eigen::Vector4d AsVector4(const Node& n) {
-  const auto v = n.AsDoubles(4);
-  return Eigen::Vector4d(v[0], v[1], v[2], v[3]);
-}
-
-std::array<double, 4> AsPositive4(const Node& n, const std::string& unit) {
-  if (!n.IsSequence() || n.size() != 4) n.Fail("a list of 4 numbers > 0 " + unit);
-  std::array<double, 4> out{};
-  for (size_t i = 0; i < 4; ++i) out[i] = n[i].AsPositive(unit);
-  return out;
-}
-
-Eigen::Matrix3d AsRotation(const Node& n) {
-  if (!n.IsSequence() || n.size() != 3) n.Fail("a 3x3 rotation matrix (3 rows of 3 numbers)");
-  Eigen::Matrix3d R;
-  for (int r = 0; r < 3; ++r) {
-    const auto row = n[r].AsDoubles(3);
-    for (int c = 0; c < 3; ++c) R(r, c) = row[c];
-  }
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0) {
-    n.Fail("a proper rotation matrix (orthonormal, determinant +1)");
-  }
-  return R;
-}
 
 double RequirePositive(const Node& parent, const std::string& key, const std::string& unit) {
   return parent[key].AsPositive(unit);
@@ -78,93 +54,18 @@ VehicleModel LoadVehicleModel(const Node& n, const HydroEnvironment& /*water*/) 
     if (!(hull(i) > 0.0)) n["hull_size_m"][i].Fail("a number > 0 [m]");
   }
   m.hull_size_m = hull;
-  const Node t = n["thrusters"];
-  t.CheckKeys({"max_forward_n", "max_reverse_n", "time_constant_s", "layout"});
-  const double fwd = t["max_forward_n"].AsPositive("[N]");
-  const double rev = t["max_reverse_n"].AsPositive("[N]");
-  const double tau = t["time_constant_s"].AsNonNegative("[s]");
-  const Node layout = t["layout"];
-  if (!layout.IsSequence() || layout.size() != 8) {
-    layout.Fail("a list of 8 thrusters (BlueROV2 Heavy: 4 horizontal, 4 vertical)");
-  }
-  for (size_t i = 0; i < layout.size(); ++i) {
-    const Node th = layout[i];
-    th.CheckKeys({"position_m", "direction"});
+  for (const auto& spec : config::LoadThrusters(n["thrusters"])) {
     ThrusterConfig c;
-    c.position_B = th["position_m"].AsVector3();
-    c.direction_B = th["direction"].AsVector3();
-    if (std::abs(c.direction_B.norm() - 1.0) > 1e-6) th["direction"].Fail("a unit vector");
-    c.direction_B.normalize();
-    c.max_forward_N = fwd;
-    c.max_reverse_N = rev;
-    c.time_constant_s = tau;
+    c.position_B = spec.position_B;
+    c.direction_B = spec.direction_B;
+    c.max_forward_N = spec.max_forward_N;
+    c.max_reverse_N = spec.max_reverse_N;
+    c.time_constant_s = spec.time_constant_s;
     m.thrusters.push_back(c);
-  }
-  // Allocation must span all 6 DoF or the vehicle is not fully actuated (paper assumption).
-  Eigen::Matrix<double, 6, 8> B;
-  for (int i = 0; i < 8; ++i) {
-    B.col(i).head<3>() = m.thrusters[i].direction_B;
-    B.col(i).tail<3>() = m.thrusters[i].position_B.cross(m.thrusters[i].direction_B);
-  }
-  Eigen::JacobiSVD<Eigen::Matrix<double, 6, 8>> svd(B);
-  if (svd.singularValues()(5) < 1e-3) {
-    layout.Fail("a thruster layout whose allocation matrix has rank 6 (fully actuated)");
   }
   return m;
 }
 
-ArmModel LoadArmModel(const Node& n) {
-  n.CheckKeys({"mount_position_m", "mount_rotation", "dh", "tool_offset_m", "link_mass_kg",
-               "link_volume_m3", "link_radius_m", "link_drag_coefficient", "joint_lower_rad",
-               "joint_upper_rad", "joint_torque_limit_nm", "joint_damping_nm_s",
-               "nominal_joints_rad", "servo_stiffness_nm_rad",
-               "servo_damping_nms_rad"});
-  ArmModel a;
-  a.kinematics.X_BM = Eigen::Isometry3d::Identity();
-  a.kinematics.X_BM.translation() = n["mount_position_m"].AsVector3();
-  a.kinematics.X_BM.linear() = AsRotation(n["mount_rotation"]);
-  const Node dh = n["dh"];
-  if (!dh.IsSequence() || dh.size() != 4) dh.Fail("a list of 4 DH rows {a, alpha, d, theta_offset}");
-  for (size_t i = 0; i < 4; ++i) {
-    dh[i].CheckKeys({"a", "alpha", "d", "theta_offset"});
-    a.kinematics.dh[i].a = dh[i]["a"].AsDouble();
-    a.kinematics.dh[i].alpha = dh[i]["alpha"].AsDouble();
-    a.kinematics.dh[i].d = dh[i]["d"].AsDouble();
-    a.kinematics.dh[i].theta_offset = dh[i]["theta_offset"].AsDouble();
-  }
-  a.kinematics.X_4E = Eigen::Isometry3d::Identity();
-  if (n.Has("tool_offset_m")) a.kinematics.X_4E.translation() = n["tool_offset_m"].AsVector3();
-  a.link_mass_kg = AsPositive4(n["link_mass_kg"], "[kg]");
-  const Node vol = n["link_volume_m3"];
-  if (!vol.IsSequence() || vol.size() != 4) vol.Fail("a list of 4 numbers >= 0 [m^3]");
-  for (size_t i = 0; i < 4; ++i) a.link_volume_m3[i] = vol[i].AsNonNegative("[m^3]");
-  a.link_radius_m = AsPositive4(n["link_radius_m"], "[m]");
-  a.link_drag_coefficient = n.Has("link_drag_coefficient")
-                                ? n["link_drag_coefficient"].AsNonNegative()
-                                : 1.0;
-  a.joint_lower_rad = AsVector4(n["joint_lower_rad"]);
-  a.joint_upper_rad = AsVector4(n["joint_upper_rad"]);
-  for (int i = 0; i < 4; ++i) {
-    if (!(a.joint_lower_rad(i) < a.joint_upper_rad(i))) {
-      n["joint_upper_rad"][i].Fail("a number above joint_lower_rad[" + std::to_string(i) + "]");
-    }
-  }
-  const Node tl = n["joint_torque_limit_nm"];
-  for (int i = 0; i < 4; ++i) a.joint_torque_limit_nm(i) = tl[i].AsPositive("[N m]");
-  if (tl.size() != 4) tl.Fail("a list of 4 numbers > 0 [N m]");
-  const Node jd = n["joint_damping_nm_s"];
-  if (jd.size() != 4) jd.Fail("a list of 4 numbers >= 0 [N m s/rad]");
-  for (int i = 0; i < 4; ++i) a.joint_damping_nm_s(i) = jd[i].AsNonNegative("[N m s/rad]");
-  a.nominal_joints_rad = AsVector4(n["nominal_joints_rad"]);
-  if (n.Has("servo_stiffness_nm_rad")) a.servo_stiffness_nm_rad = AsVector4(n["servo_stiffness_nm_rad"]);
-  if (n.Has("servo_damping_nms_rad")) a.servo_damping_nms_rad = AsVector4(n["servo_damping_nms_rad"]);
-  try {
-    math::ValidateArmParams(a.kinematics);
-  } catch (const std::invalid_argument& e) {
-    n.Fail(std::string("a valid arm (") + e.what() + ")");
-  }
-  return a;
-}
 
 PlantConfig LoadPlantConfig(const Node& root) {
   PlantConfig c;
@@ -375,7 +276,7 @@ PlantConfig LoadPlantConfig(const Node& root) {
     spec.role = v.GetString("role", i == 0 ? "leader" : "follower");
     if (spec.role != "leader" && spec.role != "follower") v["role"].Fail("'leader' or 'follower'");
     leaders += spec.role == "leader" ? 1 : 0;
-    spec.joints_rad = v.Has("joints_rad") ? AsVector4(v["joints_rad"]) : c.arm.nominal_joints_rad;
+    spec.joints_rad = v.Has("joints_rad") ? config::AsVector4(v["joints_rad"]) : c.arm.nominal_joints_rad;
     for (int j = 0; j < 4; ++j) {
       if (spec.joints_rad(j) < c.arm.joint_lower_rad(j) ||
           spec.joints_rad(j) > c.arm.joint_upper_rad(j)) {

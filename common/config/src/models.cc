@@ -88,6 +88,8 @@ ArmModel LoadArmModel(const Node& n) {
   if (!jd.IsSequence() || jd.size() != 4) jd.Fail("a list of 4 numbers >= 0 [N m s/rad]");
   for (int i = 0; i < 4; ++i) a.joint_damping_nm_s(i) = jd[i].AsNonNegative("[N m s/rad]");
   a.nominal_joints_rad = AsVector4(n["nominal_joints_rad"]);
+  if (n.Has("servo_stiffness_nm_rad")) a.servo_stiffness_nm_rad = AsVector4(n["servo_stiffness_nm_rad"]);
+  if (n.Has("servo_damping_nms_rad")) a.servo_damping_nms_rad = AsVector4(n["servo_damping_nms_rad"]);
   for (int i = 0; i < 4; ++i) {
     if (a.nominal_joints_rad(i) < a.joint_lower_rad(i) || a.nominal_joints_rad(i) > a.joint_upper_rad(i)) {
       n["nominal_joints_rad"][i].Fail("an angle within the joint limits");

@@ -12,6 +12,7 @@
 
 #include "uvms/common/uvms_kinematics.h"
 #include "uvms/config/config.h"
+#include "uvms/config/models.h"
 #include "uvms/plant/current_model.h"
 #include "uvms/plant/hydrodynamics.h"
 #include "uvms/plant/thrusters.h"
@@ -44,21 +45,8 @@ struct VehicleModel {
   std::vector<ThrusterConfig> thrusters;
 };
 
-struct ArmModel {
-  math::ArmParams kinematics;
-  std::array<double, 4> link_mass_kg{};
-  std::array<double, 4> link_volume_m3{};
-  std::array<double, 4> link_radius_m{};
-  double link_drag_coefficient = 1.0;
-  Eigen::Vector4d joint_lower_rad = Eigen::Vector4d::Constant(-3.1);
-  Eigen::Vector4d joint_upper_rad = Eigen::Vector4d::Constant(3.1);
-  Eigen::Vector4d joint_torque_limit_nm = Eigen::Vector4d::Constant(10.0);
-  Eigen::Vector4d joint_damping_nm_s = Eigen::Vector4d::Constant(0.5);
-  Eigen::Vector4d nominal_joints_rad = Eigen::Vector4d(0.0, 2.5, 1.5, 0.0);
-  /// Joint-servo mode gains of the arm's own joint loop [N m/rad], [N m s/rad].
-  Eigen::Vector4d servo_stiffness_nm_rad = Eigen::Vector4d::Constant(40.0);
-  Eigen::Vector4d servo_damping_nms_rad = Eigen::Vector4d::Constant(2.0);
-};
+/// The arm model shared with the controllers (common/config/models.h).
+using ArmModel = config::ArmModel;
 
 struct ObjectModel {
   bool present = false;
@@ -122,7 +110,7 @@ struct PlantConfig {
 PlantConfig LoadPlantConfig(const config::Node& root);
 
 /// Parses the arm and vehicle models (shared with the controllers).
-ArmModel LoadArmModel(const config::Node& arm);
+using config::LoadArmModel;
 VehicleModel LoadVehicleModel(const config::Node& vehicle, const HydroEnvironment& water);
 
 }  // namespace uvms::plant

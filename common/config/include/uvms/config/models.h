@@ -23,6 +23,9 @@ struct ArmModel {
   Eigen::Vector4d joint_torque_limit_nm = Eigen::Vector4d::Constant(10.0);
   Eigen::Vector4d joint_damping_nm_s = Eigen::Vector4d::Constant(0.5);
   Eigen::Vector4d nominal_joints_rad = Eigen::Vector4d(0.0, 2.5, 1.5, 0.0);
+  /// Joint-servo mode gains of the arm's own joint loop [N m/rad], [N m s/rad].
+  Eigen::Vector4d servo_stiffness_nm_rad = Eigen::Vector4d::Constant(40.0);
+  Eigen::Vector4d servo_damping_nms_rad = Eigen::Vector4d::Constant(2.0);
 };
 
 /// One thruster of vehicle_model.thrusters.
