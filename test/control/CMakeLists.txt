@@ -5,7 +5,7 @@
 foreach(name navigation_function_test prescribed_performance_estimator_test
              thruster_allocation_test momentum_observer_test leader_ramp_test)
   add_executable(${name} ${name}.cc)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(${name} PRIVATE uvms_ctrl_core GTest::gtest GTest::gtest_main)
   add_test(NAME control.${name} COMMAND ${name})
   set_tests_properties(control.${name} PROPERTIES LABELS control TIMEOUT 300)
@@ -16,7 +16,7 @@ endforeach()
 # controller config loader (leader/follower, mission, c_i).
 foreach(name impedance_controller_test controller_config_test)
   add_executable(${name} ${name}.cc)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(${name} PRIVATE uvms_vehicle_controller GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE UVMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              UVMS_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")

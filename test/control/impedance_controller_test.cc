@@ -13,7 +13,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "eigen_compare.h"
+#include "test_utilities/eigen_compare.h"
 #include "uvms/common/grasp.h"
 #include "uvms/config/config.h"
 #include "uvms/ctrl/controller_config.h"

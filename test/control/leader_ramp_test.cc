@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "eigen_compare.h"
+#include "test_utilities/eigen_compare.h"
 #include "uvms/ctrl/navigation_function.h"
 
 namespace uvms {

@@ -13,7 +13,7 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
-#include "eigen_compare.h"
+#include "test_utilities/eigen_compare.h"
 #include "uvms/common/grasp.h"
 #include "uvms/common/rotation.h"
 

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "eigen_compare.h"
+#include "test_utilities/eigen_compare.h"
 
 namespace uvms {
 namespace ctrl {

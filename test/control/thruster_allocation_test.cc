@@ -12,7 +12,7 @@
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 
-#include "eigen_compare.h"
+#include "test_utilities/eigen_compare.h"
 
 namespace uvms {
 namespace ctrl {

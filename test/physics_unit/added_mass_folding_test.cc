@@ -10,14 +10,14 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "eigen_compare.h"
+#include "test_utilities/eigen_compare.h"
 #include "uvms/plant/current_model.h"
 #include "uvms/plant/hydrodynamics.h"
 
 namespace uvms::plant {
 namespace {
 
-using test::MatricesNear;
+using uvms::test::CompareMatrices;
 
 HydroParams BlueRov2() {
   HydroParams p;
@@ -59,9 +59,9 @@ Vector6 EngineFoldedInertiaWrench(const HydroParams& p, const AddedMassFolding& 
 TEST(FoldAddedMass, BlueRov2Values) {
   const AddedMassFolding f = FoldAddedMass(BlueRov2());
   EXPECT_NEAR(f.mass_sim, 13.5 + 18.686, 1e-12);
-  EXPECT_TRUE(MatricesNear(f.inertia_sim_G, Eigen::Vector3d(0.446, 0.365, 0.592), 1e-12));
+  EXPECT_TRUE(CompareMatrices(f.inertia_sim_G, Eigen::Vector3d(0.446, 0.365, 0.592), 1e-12));
   EXPECT_TRUE(
-      MatricesNear(f.residual_added_mass_B, Eigen::Vector3d(-12.329, -11.565, 0.0), 1e-12));
+      CompareMatrices(f.residual_added_mass_B, Eigen::Vector3d(-12.329, -11.565, 0.0), 1e-12));
 }
 
 TEST(FoldAddedMass, RejectsOriginAwayFromCentreOfGravity) {
@@ -92,7 +92,7 @@ TEST(FoldedHydroWrench, EngineInertiaPlusResidualEqualsFossen) {
     const Vector6 fossen = TotalHydroWrench(p, env, body, c) - m_a * nudot;
     const Vector6 folded = FoldedHydroWrench(p, env, f, body, c, a_WB_B) +
                            EngineFoldedInertiaWrench(p, f, body.nu, nudot);
-    EXPECT_TRUE(MatricesNear(folded, fossen, 1e-12)) << "trial " << trial;
+    EXPECT_TRUE(CompareMatrices(folded, fossen, 1e-12)) << "trial " << trial;
   }
 }
 
@@ -124,7 +124,7 @@ TEST(FoldedHydroWrench, LaggedResidualLoopConvergesAndNaiveLoopDiverges) {
     }
     previous_error = error;
   }
-  EXPECT_TRUE(MatricesNear(a, expected, 1e-12));
+  EXPECT_TRUE(CompareMatrices(a, expected, 1e-12));
   EXPECT_NEAR(a[2], expected[2], 1e-15);  // heave folds exactly: no lag at all
 
   // Naive: rigid mass m, -M_A a_{k-1} applied as a force. Heave eigenvalue -18.686/13.5.

@@ -10,25 +10,25 @@
 
 #include <gtest/gtest.h>
 
-#include "eigen_compare.h"
+#include "test_utilities/eigen_compare.h"
 
 namespace uvms::plant {
 namespace {
 
-using test::MatricesNear;
+using uvms::test::CompareMatrices;
 
 constexpr double kPi = 3.14159265358979323846;
 
 TEST(SinusoidalCurrent, PaperDefaultAtHandPickedTimes) {
   const SinusoidalCurrent c;
   // v_cx = 0.3 sin(pi t / 15), v_cy = 0.3 cos(pi t / 15), v_cz = 0.
-  EXPECT_TRUE(MatricesNear(c.VelocityW(0.0), Eigen::Vector3d(0.0, 0.3, 0.0), 1e-12));
-  EXPECT_TRUE(MatricesNear(c.VelocityW(7.5), Eigen::Vector3d(0.3, 0.0, 0.0), 1e-12));
-  EXPECT_TRUE(MatricesNear(c.VelocityW(15.0), Eigen::Vector3d(0.0, -0.3, 0.0), 1e-12));
+  EXPECT_TRUE(CompareMatrices(c.VelocityW(0.0), Eigen::Vector3d(0.0, 0.3, 0.0), 1e-12));
+  EXPECT_TRUE(CompareMatrices(c.VelocityW(7.5), Eigen::Vector3d(0.3, 0.0, 0.0), 1e-12));
+  EXPECT_TRUE(CompareMatrices(c.VelocityW(15.0), Eigen::Vector3d(0.0, -0.3, 0.0), 1e-12));
   // Derivative: 0.3 pi / 15 (cos, -sin) = (0.0628319, 0) at t = 0, (0, -0.0628319) at 7.5 s.
-  EXPECT_TRUE(MatricesNear(c.AccelerationW(0.0), Eigen::Vector3d(0.3 * kPi / 15.0, 0.0, 0.0),
+  EXPECT_TRUE(CompareMatrices(c.AccelerationW(0.0), Eigen::Vector3d(0.3 * kPi / 15.0, 0.0, 0.0),
                            1e-12));
-  EXPECT_TRUE(MatricesNear(c.AccelerationW(7.5), Eigen::Vector3d(0.0, -0.3 * kPi / 15.0, 0.0),
+  EXPECT_TRUE(CompareMatrices(c.AccelerationW(7.5), Eigen::Vector3d(0.0, -0.3 * kPi / 15.0, 0.0),
                            1e-12));
 }
 
@@ -41,7 +41,7 @@ TEST(SinusoidalCurrent, AccelerationIsTheDerivativeOfVelocity) {
   for (double t : {0.5, 3.0, 11.2, 40.0}) {
     const double h = 1e-5;
     const Eigen::Vector3d numeric = (c.VelocityW(t + h) - c.VelocityW(t - h)) / (2 * h);
-    EXPECT_TRUE(MatricesNear(c.AccelerationW(t), numeric, 1e-9)) << "t = " << t;
+    EXPECT_TRUE(CompareMatrices(c.AccelerationW(t), numeric, 1e-9)) << "t = " << t;
   }
 }
 
@@ -59,8 +59,8 @@ TEST(SinusoidalCurrent, PerAxisParametersAndValidation) {
 
 TEST(ConstantCurrent, ConstantWithZeroAcceleration) {
   const ConstantCurrent c(Eigen::Vector3d(0.1, -0.2, 0.03));
-  EXPECT_TRUE(MatricesNear(c.VelocityW(123.0), Eigen::Vector3d(0.1, -0.2, 0.03), 0.0));
-  EXPECT_TRUE(MatricesNear(c.AccelerationW(5.0), Eigen::Vector3d::Zero(), 0.0));
+  EXPECT_TRUE(CompareMatrices(c.VelocityW(123.0), Eigen::Vector3d(0.1, -0.2, 0.03), 0.0));
+  EXPECT_TRUE(CompareMatrices(c.AccelerationW(5.0), Eigen::Vector3d::Zero(), 0.0));
   EXPECT_THROW(ConstantCurrent(Eigen::Vector3d(INFINITY, 0, 0)), std::invalid_argument);
 }
 
@@ -91,7 +91,7 @@ TEST(GaussMarkovCurrent, SameSeedSameValuesWhateverTheQueryOrder) {
     EXPECT_EQ(v, forward.VelocityW(t)) << "same t twice, t = " << t;
     EXPECT_EQ(forward.AccelerationW(t), backward.AccelerationW(t)) << "t = " << t;
   }
-  EXPECT_TRUE(MatricesNear(forward.VelocityW(0.0), NoisyParams(11).mean_W, 0.0));
+  EXPECT_TRUE(CompareMatrices(forward.VelocityW(0.0), NoisyParams(11).mean_W, 0.0));
 }
 
 TEST(GaussMarkovCurrent, DifferentSeedDifferentValues) {
@@ -107,8 +107,8 @@ TEST(GaussMarkovCurrent, InterpolatesLinearlyAndAccelerationIsTheSlope) {
   const GaussMarkovCurrent c(NoisyParams(5));
   const Eigen::Vector3d v1 = c.VelocityW(1.0);
   const Eigen::Vector3d v2 = c.VelocityW(1.1);
-  EXPECT_TRUE(MatricesNear(c.VelocityW(1.025), 0.75 * v1 + 0.25 * v2, 1e-12));
-  EXPECT_TRUE(MatricesNear(c.AccelerationW(1.025), (v2 - v1) / 0.1, 1e-9));
+  EXPECT_TRUE(CompareMatrices(c.VelocityW(1.025), 0.75 * v1 + 0.25 * v2, 1e-12));
+  EXPECT_TRUE(CompareMatrices(c.AccelerationW(1.025), (v2 - v1) / 0.1, 1e-9));
 }
 
 TEST(GaussMarkovCurrent, StationaryVarianceIsSigmaSquaredOverTwoMu) {
@@ -192,9 +192,9 @@ TEST(GaussMarkovCurrent, RejectsInvalidParameters) {
 TEST(MakeCurrentModel, BuildsEachTypeAndNamesTheChoicesOtherwise) {
   CurrentModelParams params;
   params.constant_v_W = Eigen::Vector3d(0.0, 0.4, 0.0);
-  EXPECT_TRUE(MatricesNear(MakeCurrentModel("sinusoidal", params)->VelocityW(7.5),
+  EXPECT_TRUE(CompareMatrices(MakeCurrentModel("sinusoidal", params)->VelocityW(7.5),
                            Eigen::Vector3d(0.3, 0.0, 0.0), 1e-12));
-  EXPECT_TRUE(MatricesNear(MakeCurrentModel("constant", params)->VelocityW(1.0),
+  EXPECT_TRUE(CompareMatrices(MakeCurrentModel("constant", params)->VelocityW(1.0),
                            Eigen::Vector3d(0.0, 0.4, 0.0), 0.0));
   EXPECT_NE(dynamic_cast<GaussMarkovCurrent*>(MakeCurrentModel("gauss_markov", params).get()),
             nullptr);

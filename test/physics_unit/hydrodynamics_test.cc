@@ -11,12 +11,12 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "eigen_compare.h"
+#include "test_utilities/eigen_compare.h"
 
 namespace uvms::plant {
 namespace {
 
-using test::MatricesNear;
+using uvms::test::CompareMatrices;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -52,7 +52,7 @@ TEST(RestoringWrench, ZeroAttitudeNetHeaveIsBuoyancyMinusWeightUpward) {
   // rho V = 1027 * 0.0134 = 13.7618 kg > m = 13.5 kg: net buoyancy (rho V - m) g = 2.568258 N,
   // upward, i.e. along -z in NED.
   const Vector6 expected = Six(0.0, 0.0, -2.568258, 0.0, 0.0, 0.0);
-  EXPECT_TRUE(MatricesNear(RestoringWrench(BlueRov2(), env, Eigen::Matrix3d::Identity()),
+  EXPECT_TRUE(CompareMatrices(RestoringWrench(BlueRov2(), env, Eigen::Matrix3d::Identity()),
                            expected, 1e-12));
   EXPECT_NEAR(NetBuoyancy(BlueRov2(), env), 2.568258, 1e-12);
 }
@@ -65,7 +65,7 @@ TEST(RestoringWrench, ThirtyDegreeRollGivesRestoringMoment) {
   const Vector6 expected = Six(0.0, -1.284129, -2.568258 * std::sqrt(3.0) / 2.0,  //
                                -0.67501629, 0.0, 0.0);
   const Vector6 actual = RestoringWrench(BlueRov2(), env, RotationRpy(kPi / 6.0, 0.0, 0.0));
-  EXPECT_TRUE(MatricesNear(actual, expected, 1e-12));
+  EXPECT_TRUE(CompareMatrices(actual, expected, 1e-12));
   EXPECT_LT(actual[3], 0.0);
   // Negative roll: the moment changes sign (still restoring).
   EXPECT_NEAR(RestoringWrench(BlueRov2(), env, RotationRpy(-kPi / 6.0, 0.0, 0.0))[3], 0.67501629,
@@ -93,7 +93,7 @@ TEST(RestoringWrench, MatchesFossenClosedFormAtGeneralAttitude) {
                             -(yg * W - yb * B) * ct * cf + (zg * W - zb * B) * ct * sf,  //
                             (zg * W - zb * B) * st + (xg * W - xb * B) * ct * cf,       //
                             -(xg * W - xb * B) * ct * sf - (yg * W - yb * B) * st);
-  EXPECT_TRUE(MatricesNear(RestoringWrench(p, env, RotationRpy(phi, theta, psi)), -g_eta, 1e-12));
+  EXPECT_TRUE(CompareMatrices(RestoringWrench(p, env, RotationRpy(phi, theta, psi)), -g_eta, 1e-12));
 }
 
 TEST(DampingWrench, HandPickedVelocity) {
@@ -106,7 +106,7 @@ TEST(DampingWrench, HandPickedVelocity) {
   //   M = -(0.8 + 0.47 * 0.1) * (-0.1) =   0.0847
   //   N = -(0 + 1.5 * 0.2) * 0.2       =  -0.06
   const Vector6 expected = Six(-42.1, 8.68, -5.2, -0.1071, 0.0847, -0.06);
-  EXPECT_TRUE(MatricesNear(DampingWrench(BlueRov2(), nu_r), expected, 1e-12));
+  EXPECT_TRUE(CompareMatrices(DampingWrench(BlueRov2(), nu_r), expected, 1e-12));
 }
 
 TEST(DampingWrench, DissipatesPower) {
@@ -122,13 +122,13 @@ TEST(AddedMassCoriolis, SurgeWithYawRateGivesSwayForce) {
   // nu = (u = 1, r = 1): -C_A nu = [(A11 v) x w; ...] = (6.357, 0, 0) x (0, 0, 1) = (0, -6.357, 0),
   // the classical X_udot u r term of the sway equation (X_udot = -6.357).
   const Vector6 w = AddedMassCoriolisWrench(BlueRov2(), Six(1.0, 0.0, 0.0, 0.0, 0.0, 1.0));
-  EXPECT_TRUE(MatricesNear(w, Six(0.0, -6.357, 0.0, 0.0, 0.0, 0.0), 1e-12));
+  EXPECT_TRUE(CompareMatrices(w, Six(0.0, -6.357, 0.0, 0.0, 0.0, 0.0), 1e-12));
 }
 
 TEST(AddedMassCoriolis, MunkMomentOfObliqueMotion) {
   // nu = (u = 1, v = 1): yaw moment (A11 v) x v = (Xu' - Yv') u v = 6.357 - 7.121 = -0.764 N m.
   const Vector6 w = AddedMassCoriolisWrench(BlueRov2(), Six(1.0, 1.0, 0.0, 0.0, 0.0, 0.0));
-  EXPECT_TRUE(MatricesNear(w, Six(0.0, 0.0, 0.0, 0.0, 0.0, -0.764), 1e-12));
+  EXPECT_TRUE(CompareMatrices(w, Six(0.0, 0.0, 0.0, 0.0, 0.0, -0.764), 1e-12));
 }
 
 TEST(AddedMassCoriolis, SkewSymmetricAndDoesNoWork) {
@@ -138,20 +138,20 @@ TEST(AddedMassCoriolis, SkewSymmetricAndDoesNoWork) {
   for (int trial = 0; trial < 1000; ++trial) {
     const Vector6 nu = Six(u(rng), u(rng), u(rng), u(rng), u(rng), u(rng));
     const Matrix6 c = AddedMassCoriolisMatrix(p, nu);
-    EXPECT_TRUE(MatricesNear(c + c.transpose(), Matrix6::Zero(), 1e-15));
+    EXPECT_TRUE(CompareMatrices(c + c.transpose(), Matrix6::Zero(), 1e-15));
     // Power conservation: nu^T C_A(nu) nu = 0.
     EXPECT_NEAR(nu.dot(c * nu), 0.0, 1e-12);
     EXPECT_NEAR(nu.dot(AddedMassCoriolisWrench(p, nu)), 0.0, 1e-12);
-    EXPECT_TRUE(MatricesNear(AddedMassCoriolisWrench(p, nu), -c * nu, 1e-12));
+    EXPECT_TRUE(CompareMatrices(AddedMassCoriolisWrench(p, nu), -c * nu, 1e-12));
   }
 }
 
 TEST(AddedMass, MatrixAndEffectiveInertia) {
   const HydroParams p = BlueRov2();
-  EXPECT_TRUE(MatricesNear(AddedMassMatrix(p), Matrix6(p.added_mass_diag.asDiagonal()), 0.0));
+  EXPECT_TRUE(CompareMatrices(AddedMassMatrix(p), Matrix6(p.added_mass_diag.asDiagonal()), 0.0));
   const EffectiveInertiaDiag e = EffectiveInertia(p);
-  EXPECT_TRUE(MatricesNear(e.mass_B, Eigen::Vector3d(19.857, 20.621, 32.186), 1e-12));
-  EXPECT_TRUE(MatricesNear(e.inertia_B, Eigen::Vector3d(0.446, 0.365, 0.592), 1e-12));
+  EXPECT_TRUE(CompareMatrices(e.mass_B, Eigen::Vector3d(19.857, 20.621, 32.186), 1e-12));
+  EXPECT_TRUE(CompareMatrices(e.inertia_B, Eigen::Vector3d(0.446, 0.365, 0.592), 1e-12));
 }
 
 TEST(CurrentKinematics, BodyFrameCurrentAndItsRate) {
@@ -159,10 +159,10 @@ TEST(CurrentKinematics, BodyFrameCurrentAndItsRate) {
   const Eigen::Matrix3d R = RotationRpy(0.0, 0.0, kPi / 2.0);
   CurrentState c;
   c.v_WC_W = Eigen::Vector3d(0.2, 0.0, 0.0);
-  EXPECT_TRUE(MatricesNear(CurrentVelocityInBody(R, c), Six(0.0, -0.2, 0.0, 0.0, 0.0, 0.0), 1e-15));
+  EXPECT_TRUE(CompareMatrices(CurrentVelocityInBody(R, c), Six(0.0, -0.2, 0.0, 0.0, 0.0, 0.0), 1e-15));
   // Constant current, yaw rate 0.5 rad/s at zero attitude: nudot_c = -w x v_c
   // = -(0, 0, 0.5) x (0.2, 0, 0) = (0, -0.1, 0).
-  EXPECT_TRUE(MatricesNear(
+  EXPECT_TRUE(CompareMatrices(
       CurrentVelocityRateInBody(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 0.5), c),
       Six(0.0, -0.1, 0.0, 0.0, 0.0, 0.0), 1e-15));
 }
@@ -175,14 +175,14 @@ TEST(CurrentAccelerationWrench, AddedMassPlusFroudeKrylov) {
   c.a_WC_W = Eigen::Vector3d(0.1, 0.0, 0.0);
   // X = Xu' a + rho V a = 0.6357 + 1.37618 = 2.01188 N; the Froude-Krylov part acts at the
   // centre of buoyancy (0, 0, -0.01): M = r_BB x F_fk = (0, -0.01 * 1.37618, 0).
-  EXPECT_TRUE(MatricesNear(CurrentAccelerationWrench(p, env, body, c),
+  EXPECT_TRUE(CompareMatrices(CurrentAccelerationWrench(p, env, body, c),
                            Six(2.01188, 0.0, 0.0, 0.0, -0.0137618, 0.0), 1e-12));
   // Constant current seen from a yawing body: only the added-mass part of the rotation term,
   // M_A (0, -0.1, 0, 0, 0, 0) = (0, -0.7121, 0, ...).
   CurrentState constant;
   constant.v_WC_W = Eigen::Vector3d(0.2, 0.0, 0.0);
   body.nu = Six(0.0, 0.0, 0.0, 0.0, 0.0, 0.5);
-  EXPECT_TRUE(MatricesNear(CurrentAccelerationWrench(p, env, body, constant),
+  EXPECT_TRUE(CompareMatrices(CurrentAccelerationWrench(p, env, body, constant),
                            Six(0.0, -0.7121, 0.0, 0.0, 0.0, 0.0), 1e-12));
 }
 
@@ -194,7 +194,7 @@ TEST(TotalHydroWrench, BodyDriftingWithCurrentFeelsOnlyRestoring) {
   BodyState body;
   body.R_WB = RotationRpy(0.1, -0.2, 0.7);
   body.nu.head<3>() = body.R_WB.transpose() * c.v_WC_W;  // moving with the water, no rotation
-  EXPECT_TRUE(MatricesNear(TotalHydroWrench(p, env, body, c),
+  EXPECT_TRUE(CompareMatrices(TotalHydroWrench(p, env, body, c),
                            RestoringWrench(p, env, body.R_WB), 1e-12));
 }
 
@@ -211,7 +211,7 @@ TEST(TotalHydroWrench, IsTheSumOfItsTerms) {
   const Vector6 expected = RestoringWrench(p, env, body.R_WB) + DampingWrench(p, nu_r) +
                            AddedMassCoriolisWrench(p, nu_r) +
                            CurrentAccelerationWrench(p, env, body, c);
-  EXPECT_TRUE(MatricesNear(TotalHydroWrench(p, env, body, c), expected, 1e-12));
+  EXPECT_TRUE(CompareMatrices(TotalHydroWrench(p, env, body, c), expected, 1e-12));
 }
 
 TEST(TerminalHeaveSpeed, DampingBalancesNetBuoyancy) {

@@ -12,12 +12,12 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "eigen_compare.h"
+#include "test_utilities/eigen_compare.h"
 
 namespace uvms::plant {
 namespace {
 
-using test::MatricesNear;
+using uvms::test::CompareMatrices;
 using Vector6Col = Eigen::Matrix<double, 6, 1>;
 
 ThrusterConfig Single(double tau) {
@@ -67,11 +67,11 @@ TEST(ThrusterBank, SaturatesAtPlus50AndMinus40) {
   u << 80.0, -100.0, 20.0;
   Eigen::VectorXd expected(3);
   expected << 50.0, -40.0, 20.0;
-  EXPECT_TRUE(MatricesNear(bank.Saturate(u), expected, 0.0));
+  EXPECT_TRUE(CompareMatrices(bank.Saturate(u), expected, 0.0));
   for (int k = 0; k < 200; ++k) {
     bank.Step(u, 0.01);  // 2 s = 40 time constants
   }
-  EXPECT_TRUE(MatricesNear(bank.Thrust(), expected, 1e-12));
+  EXPECT_TRUE(CompareMatrices(bank.Thrust(), expected, 1e-12));
 }
 
 TEST(ThrusterBank, BlueRov2AllocationColumns) {
@@ -83,16 +83,16 @@ TEST(ThrusterBank, BlueRov2AllocationColumns) {
   //   r x d = (0.085 c, 0.085 c, -(0.156 + 0.111) c) = (0.0601041, 0.0601041, -0.1887975).
   Vector6Col expected0;
   expected0 << c, -c, 0.0, 0.085 * c, 0.085 * c, -0.267 * c;
-  EXPECT_TRUE(MatricesNear(b.col(0), expected0, 1e-12));
+  EXPECT_TRUE(CompareMatrices(b.col(0), expected0, 1e-12));
   // Thruster 4 (vertical) at (0.12, 0.218, 0), d = (0, 0, 1): r x d = (0.218, -0.12, 0).
   Vector6Col expected4;
   expected4 << 0.0, 0.0, 1.0, 0.218, -0.12, 0.0;
-  EXPECT_TRUE(MatricesNear(b.col(4), expected4, 1e-12));
+  EXPECT_TRUE(CompareMatrices(b.col(4), expected4, 1e-12));
   // Every column is [d; r x d] of its config.
   for (int i = 0; i < bank.size(); ++i) {
     const ThrusterConfig& t = bank.configs()[static_cast<std::size_t>(i)];
-    EXPECT_TRUE(MatricesNear(b.col(i).head<3>(), t.direction_B, 0.0)) << "thruster " << i;
-    EXPECT_TRUE(MatricesNear(b.col(i).tail<3>(), t.position_B.cross(t.direction_B), 1e-15));
+    EXPECT_TRUE(CompareMatrices(b.col(i).head<3>(), t.direction_B, 0.0)) << "thruster " << i;
+    EXPECT_TRUE(CompareMatrices(b.col(i).tail<3>(), t.position_B.cross(t.direction_B), 1e-15));
     EXPECT_NEAR(t.direction_B.norm(), 1.0, 1e-15);
     EXPECT_EQ(t.max_forward_N, 50.0);
     EXPECT_EQ(t.max_reverse_N, 40.0);
@@ -111,13 +111,13 @@ TEST(ThrusterBank, BlueRov2IsFullyActuatedAndYawsWithHorizontalsAlone) {
   u.head<4>() << -1.0, 1.0, 1.0, -1.0;
   Vector6Col pure_yaw;
   pure_yaw << 0, 0, 0, 0, 0, 4.0 * 0.267 * std::sqrt(0.5);
-  EXPECT_TRUE(MatricesNear(b * u, pure_yaw, 1e-12));
+  EXPECT_TRUE(CompareMatrices(b * u, pure_yaw, 1e-12));
   // And a least-squares solve on the horizontal columns reaches (0, 0, 0, 0, 0, 1) exactly.
   const Eigen::MatrixXd horizontal = b.leftCols(4);
   Vector6Col target;
   target << 0, 0, 0, 0, 0, 1;
   const Eigen::VectorXd x = horizontal.colPivHouseholderQr().solve(target);
-  EXPECT_TRUE(MatricesNear(horizontal * x, target, 1e-12));
+  EXPECT_TRUE(CompareMatrices(horizontal * x, target, 1e-12));
 }
 
 TEST(ThrusterBank, BodyWrenchIsAllocationTimesThrust) {
@@ -125,9 +125,9 @@ TEST(ThrusterBank, BodyWrenchIsAllocationTimesThrust) {
   Eigen::VectorXd u(8);
   u << 10, -5, 3, 7, -20, 15, 0, 45;
   bank.Step(u, 0.01);
-  EXPECT_TRUE(MatricesNear(bank.BodyWrench(), bank.AllocationMatrix() * u, 1e-12));
+  EXPECT_TRUE(CompareMatrices(bank.BodyWrench(), bank.AllocationMatrix() * u, 1e-12));
   bank.Reset(Eigen::VectorXd::Zero(8));
-  EXPECT_TRUE(MatricesNear(bank.BodyWrench(), Vector6Col::Zero(), 0.0));
+  EXPECT_TRUE(CompareMatrices(bank.BodyWrench(), Vector6Col::Zero(), 0.0));
 }
 
 TEST(ThrusterBank, RejectsBadConfigurationsAndSetpoints) {
@@ -152,7 +152,7 @@ TEST(ThrusterBank, RejectsBadConfigurationsAndSetpoints) {
   EXPECT_THROW(bank.Step(Eigen::VectorXd::Zero(8), -0.01), std::invalid_argument);
   EXPECT_THROW(bank.Reset(Eigen::VectorXd::Constant(8, 60.0)), std::invalid_argument);
   // A rejected call leaves the state untouched.
-  EXPECT_TRUE(MatricesNear(bank.Thrust(), Eigen::VectorXd::Zero(8), 0.0));
+  EXPECT_TRUE(CompareMatrices(bank.Thrust(), Eigen::VectorXd::Zero(8), 0.0));
 }
 
 }  // namespace

@@ -68,5 +68,15 @@ template <typename DerivedA, typename DerivedB>
   return ::testing::AssertionFailure() << os.str();
 }
 
+/// Passes if every |a_ij - b_ij| <= abs_tol + rel_tol * max_ij |b_ij| (a mixed bound: absolute
+/// near zero, relative to the reference's size otherwise). Prints both sides on failure.
+template <typename DerivedA, typename DerivedB>
+::testing::AssertionResult CompareMatrices(const Eigen::MatrixBase<DerivedA>& a,
+                                           const Eigen::MatrixBase<DerivedB>& b, double abs_tol,
+                                           double rel_tol) {
+  return CompareMatrices(a, b, abs_tol + rel_tol * b.cwiseAbs().maxCoeff(),
+                         MatrixCompareType::absolute);
+}
+
 }  // namespace test
 }  // namespace uvms
