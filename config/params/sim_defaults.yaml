@@ -7,11 +7,6 @@ sim:
   solver_iterations: 20
   lockstep: {retransmit_timeout_s: 0.05, lost_limit_s: 5.0, hello_timeout_s: 30.0, on_lost: abort}
   realtime: {stale_command_limit_s: 0.5}
-current:
-  model: sinusoidal         # the paper: v_cx = 0.3 sin(pi t/15), v_cy = 0.3 cos(pi t/15)
-  amplitude_m_s: [0.3, 0.3, 0.0]
-  half_period_s: [15.0, 15.0, 15.0]
-  phase_rad: [0.0, 1.5707963268, 0.0]
 sensors:
   # navigation fusion output (DVL-aided INS): small white noise on top of a smooth solution
   nav: {rate_hz: 10, position_noise_m: 0.002, rpy_noise_rad: 0.001, velocity_noise_m_s: 0.003, angular_velocity_noise_rad_s: 0.001}

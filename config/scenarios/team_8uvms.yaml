@@ -18,6 +18,11 @@ object:
   quadratic_damping: [180.0, 180.0, 450.0, 40.0, 40.0, 40.0]
   initial_position_m: [0.0, 0.0, 10.0]
   initial_rpy_rad: [0.0, 0.0, 0.0]
+current:                    # the paper (Sec. IV): v_cx = 0.3 sin(pi t/15), v_cy = 0.3 cos(pi t/15)
+  model: sinusoidal
+  amplitude_m_s: [0.3, 0.3, 0.0]
+  half_period_s: [15.0, 15.0, 15.0]
+  phase_rad: [0.0, 1.5707963268, 0.0]
 world:
   resolution_m: 0.1
   bounds_min_m: [-8.0, -12.0, 0.0]

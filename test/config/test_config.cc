@@ -52,6 +52,21 @@ TEST_F(ConfigFiles, IncludesMergeDeeplyAndTheIncludingFileWins) {
   EXPECT_EQ(n["vehicle.volume_m3"].line(), 3);
 }
 
+TEST_F(ConfigFiles, NullInTheIncludingFileRemovesAnIncludedKey) {
+  Write("params/current.yaml",
+        "current:\n  model: sinusoidal\n  amplitude_m_s: [0.3, 0.3, 0]\n  half_period_s: [15, 15, 15]\n");
+  const std::string top = Write("scenario.yaml",
+                                "include: [params/current.yaml]\ncurrent:\n  model: constant\n"
+                                "  velocity_m_s: [0, 0.2, 0]\n  amplitude_m_s: null\n  half_period_s: ~\n"
+                                "  not_there: null\n");
+  const Node n = Node::LoadFile(top);
+  EXPECT_EQ(n["current.model"].AsString(), "constant");
+  EXPECT_FALSE(n.Has("current.amplitude_m_s"));
+  EXPECT_FALSE(n.Has("current.half_period_s"));
+  EXPECT_FALSE(n.Has("current.not_there"));
+  EXPECT_EQ(n["current.velocity_m_s"].AsDoubles().at(1), 0.2);
+}
+
 TEST_F(ConfigFiles, MissingEmptyAndUnparsableFilesAreNamed) {
   EXPECT_NE(ErrorOf([&] { Node::LoadFile((dir_ / "nope.yaml").string()); }).find("no such file"),
             std::string::npos);

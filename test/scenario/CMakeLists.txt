@@ -9,3 +9,8 @@ add_test(NAME scenario.logplayer_replay_into_a_fresh_follower_gives_the_same_com
                  ${CMAKE_CURRENT_BINARY_DIR}/replay)
 set_tests_properties(scenario.logplayer_replay_into_a_fresh_follower_gives_the_same_commands
                      PROPERTIES LABELS scenario TIMEOUT 300)
+add_test(NAME scenario.disturbance_observer_matches_the_current_drag
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/current_observer.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/current_observer)
+set_tests_properties(scenario.disturbance_observer_matches_the_current_drag PROPERTIES LABELS scenario
+                     TIMEOUT 300)

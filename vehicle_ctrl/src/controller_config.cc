@@ -35,7 +35,12 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
   c.CheckKeys({"load_share", "M_dO", "D_dO", "K_dO", "M_d", "D_d", "K_d", "K", "Gamma", "Gamma_d",
                "theta0", "theta_min", "theta_max", "theta_d0", "theta_d_min", "theta_d_max",
                "force_cancellation_gain", "internal_wrench", "K_mu", "estimator", "null_space",
-               "arm_mode", "disturbance_observer_rate"});
+               "arm_mode", "disturbance_observer_rate", "disturbance_observer_model"});
+  if (c.Has("disturbance_observer_model")) {
+    const std::string m = c["disturbance_observer_model"].AsString();
+    if (m != "current" && m != "wrench") c["disturbance_observer_model"].Fail("'current' or 'wrench'");
+    cfg->current_observer = (m == "current");
+  }
   if (c.Has("disturbance_observer_rate")) {
     cfg->disturbance_observer_rate = c["disturbance_observer_rate"].AsNonNegative("[1/s]");
   }
@@ -74,7 +79,8 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
   if (c.Has("estimator")) {
     const Node e = c["estimator"];
     e.CheckKeys({"k", "rho_0", "rho_inf", "lambda", "max_substep_s", "velocity_filter_s", "reacquire",
-                 "max_speed_m_s", "max_rate_rad_s"});
+                 "max_speed_m_s", "max_rate_rad_s", "pose_fusion_time_s"});
+    if (e.Has("pose_fusion_time_s")) cfg->pose_fusion_time_s = e["pose_fusion_time_s"].AsNonNegative("[s]");
     if (e.Has("reacquire")) cfg->estimator.reacquire = e["reacquire"].AsBool();
     if (e.Has("velocity_filter_s")) cfg->estimate_velocity_filter_s = e["velocity_filter_s"].AsNonNegative("[s]");
     if (e.Has("max_speed_m_s")) cfg->estimate_max_speed_m_s = e["max_speed_m_s"].AsPositive("[m/s]");

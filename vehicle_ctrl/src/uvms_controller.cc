@@ -24,6 +24,9 @@ std::vector<ThrusterGeometry> ToGeometry(const std::vector<config::ThrusterSpec>
   return out;
 }
 
+// Bound of the current estimate [m/s]: far above any current a work-class vehicle operates in.
+constexpr double kMaxCurrentEstimate = 3.0;
+
 MomentumObserverConfig ObserverConfig(const ControllerConfig& c) {
   MomentumObserverConfig p;
   p.object = c.object;
@@ -119,7 +122,24 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   } else {
     // eq20 uses the measured orientation eta_2,O.
     const Vector6 xdot_O = math::ObjectRepresentationJacobian(rpy_O) * v_O;
-    const PrescribedPerformanceOutput e = estimator_->Evaluate(x_O, xdot_O);
+    // Complementary filter (departure, docs/CONTROL.md): the pose from nav + joints carries
+    // white noise that eq12's gain 2k/rho_inf turns into a noisy xhat_dot; the velocity
+    // measurement is far cleaner. x_f predicts with xdot_O and is pulled to x_O at 1/T.
+    Vector6 x_in = x_O;
+    if (config_.pose_fusion_time_s > 0.0) {
+      if (!started_) {
+        x_O_fused_ = x_O;
+      } else {
+        x_O_fused_ += dt_prev_ * xdot_prev_;
+        const double a = 1.0 - std::exp(-dt_prev_ / config_.pose_fusion_time_s);
+        Vector6 d = x_O - x_O_fused_;
+        for (int j = 3; j < 6; ++j) d(j) = math::WrapAngle(d(j));
+        x_O_fused_ += a * d;
+      }
+      x_in = x_O_fused_;
+    }
+    xdot_prev_ = xdot_O;
+    const PrescribedPerformanceOutput e = estimator_->Evaluate(x_in, xdot_O);
     out.x_desired = e.xhat;
     out.xdot_desired = e.xhat_dot;
     out.xddot_desired = xddot_estimate_;
@@ -137,14 +157,22 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     const double tau_f = config_.estimate_velocity_filter_s;
     if (!started_ || tau_f <= 0.0) {
       v_d_filtered_ = v_raw;
-      vdot_d = Jinv * xddot_estimate_;
+      a_d_filtered_ = Jinv * xddot_estimate_;
     } else {
-      const double a = 1.0 - std::exp(-dt / tau_f);
-      vdot_d = (v_raw - v_d_filtered_) / tau_f;
-      v_d_filtered_ += a * (v_raw - v_d_filtered_);
+      // Critically damped second-order filter, poles at -w with w = 2 / tau_f (low-frequency
+      // lag tau_f), solved exactly for an input held over dt. Its state a_d is the derivative
+      // of v_d: a desired acceleration without differentiating the noisy estimate.
+      const double w = 2.0 / tau_f, ew = std::exp(-w * dt);
+      for (int j = 0; j < 6; ++j) {
+        const double y0 = v_d_filtered_(j) - v_raw(j), dy0 = a_d_filtered_(j);
+        const double c = dy0 + w * y0;
+        v_d_filtered_(j) = v_raw(j) + (y0 + c * dt) * ew;
+        a_d_filtered_(j) = (dy0 - w * c * dt) * ew;
+      }
     }
+    vdot_d = a_d_filtered_;
     v_d = v_d_filtered_;
-    const PrescribedPerformanceOutput next = estimator_->Step(x_O, xdot_O, dt);
+    const PrescribedPerformanceOutput next = estimator_->Step(x_in, xdot_O, dt);
     xddot_estimate_ = next.xhat_ddot_mean;
   }
 
@@ -241,13 +269,41 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
                                Eigen::Vector3d(0, 0, config_.water_density * config_.gravity * config_.vehicle_volume_m3);
     Vector6 restoring;  // Fossen's g(eta): minus the applied gravity and buoyancy
     restoring << -(fg + fb), -config_.vehicle_cob_m.cross(fb);
+    // The F/T reading of this tick is the mean reaction over the interval that just ended, the
+    // same interval over which tau_thr_prev_ acted and nu changed.
     const Vector6 d_raw = Mdiag.cwiseProduct(nu - nu_prev_) / dt_prev_ - tau_thr_prev_ -
-                          tau_arm_prev_ + coriolis + damping + restoring;
+                          tau_arm + coriolis + damping + restoring;
     const double a = 1.0 - std::exp(-config_.disturbance_observer_rate * dt_prev_);
-    d_hat_ += a * (d_raw - d_hat_);
+    if (config_.current_observer) {
+      // Forces: explained by a water current v_c (W) through the nominal drag, so that the
+      // velocity-dependent part of the compensation is evaluated at the present velocity (a
+      // low-passed force would cancel, with a lag, the extra damping the current gives; that
+      // lag acts as negative damping on the team). One Newton step per body axis on the
+      // residual, scaled by a: v_c moves towards the value that explains d_raw.
+      const Eigen::Vector3d Dl = config_.vehicle_linear_damping.head<3>();
+      const Eigen::Vector3d Dq = config_.vehicle_quadratic_damping.head<3>();
+      const Eigen::Vector3d vr = v - R_WB.transpose() * vc_hat_W_;
+      const Eigen::Vector3d model =
+          (Dl + Dq.cwiseProduct(v.cwiseAbs())).cwiseProduct(v) - (Dl + Dq.cwiseProduct(vr.cwiseAbs())).cwiseProduct(vr);
+      const Eigen::Vector3d slope = (Dl + 2.0 * Dq.cwiseProduct(vr.cwiseAbs())).cwiseMax(1.0);
+      const Eigen::Vector3d step_B = (d_raw.head<3>() - model).cwiseQuotient(slope);
+      vc_hat_W_ += a * (R_WB * step_B);
+      if (vc_hat_W_.norm() > kMaxCurrentEstimate) vc_hat_W_ *= kMaxCurrentEstimate / vc_hat_W_.norm();
+      d_hat_.tail<3>() += a * (d_raw.tail<3>() - d_hat_.tail<3>());
+    } else {
+      d_hat_ += a * (d_raw - d_hat_);
+    }
+  }
+  if (config_.current_observer && started_) {
+    // The force the estimated current exerts beyond the still-water drag, at the present velocity.
+    const Eigen::Vector3d Dl = config_.vehicle_linear_damping.head<3>();
+    const Eigen::Vector3d Dq = config_.vehicle_quadratic_damping.head<3>();
+    const Eigen::Vector3d v = nu.head<3>();
+    const Eigen::Vector3d vr = v - math::RotationFromRpy(in.rpy_WB).transpose() * vc_hat_W_;
+    d_hat_.head<3>() =
+        (Dl + Dq.cwiseProduct(v.cwiseAbs())).cwiseProduct(v) - (Dl + Dq.cwiseProduct(vr.cwiseAbs())).cwiseProduct(vr);
   }
   nu_prev_ = nu;
-  tau_arm_prev_ = tau_arm;
   out.vehicle_disturbance = d_hat_;
 
   if (config_.arm_servo) {

@@ -76,14 +76,19 @@ std::shared_ptr<Value> Merge(const std::shared_ptr<Value>& base, const std::shar
   out->line = top->line;
   for (const auto& [k, v] : top->map) {
     bool found = false;
-    for (auto& [bk, bv] : out->map) {
-      if (bk == k) {
-        bv = Merge(bv, v);
+    for (auto it = out->map.begin(); it != out->map.end(); ++it) {
+      if (it->first == k) {
+        // `key: null` (or `key: ~`) in the including file removes what an include set.
+        if (v->type == Value::Type::kNull) {
+          out->map.erase(it);
+        } else {
+          it->second = Merge(it->second, v);
+        }
         found = true;
         break;
       }
     }
-    if (!found) out->map.emplace_back(k, v);
+    if (!found && v->type != Value::Type::kNull) out->map.emplace_back(k, v);
   }
   return out;
 }

@@ -69,6 +69,12 @@ struct ControllerConfig {
   /// before it enters the impedance law [s] (departure: eq12's output is a high-gain
   /// differentiator, 2k/rho_inf = 80 1/s, that passes sensor noise at 10 Hz), and its bounds.
   double estimate_velocity_filter_s = 0.5;
+  /// Follower: time constant [s] of the complementary filter that fuses the object pose (from
+  /// nav + joints) with its velocity before the estimator (0: off, the raw pose).
+  double pose_fusion_time_s = 0.0;
+  /// Disturbance observer: explain the body forces by a water current through the nominal drag
+  /// (true) or low-pass them as a force (false). Torques are always low-passed.
+  bool current_observer = true;
   double estimate_max_speed_m_s = 1.0;
   double estimate_max_rate_rad_s = 0.5;
   Vector6 K_mu = Vector6::Constant(3.0);  ///< momentum observer gain [1/s]
