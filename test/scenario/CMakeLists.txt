@@ -14,3 +14,8 @@ add_test(NAME scenario.disturbance_observer_matches_the_current_drag
                  ${CMAKE_CURRENT_BINARY_DIR}/current_observer)
 set_tests_properties(scenario.disturbance_observer_matches_the_current_drag PROPERTIES LABELS scenario
                      TIMEOUT 300)
+add_test(NAME scenario.realtime_speed1_latency_median_under_5ms
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/realtime_latency.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/realtime_latency)
+set_tests_properties(scenario.realtime_speed1_latency_median_under_5ms PROPERTIES LABELS scenario
+                     TIMEOUT 300)
