@@ -27,6 +27,13 @@ std::vector<ThrusterGeometry> ToGeometry(const std::vector<config::ThrusterSpec>
 // Bound of the current estimate [m/s]: far above any current a work-class vehicle operates in.
 constexpr double kMaxCurrentEstimate = 3.0;
 
+// The current's force beyond the still-water drag: D(v) v - D(v_r) v_r, per body axis, with
+// D(x) = Dl + Dq |x| (nominal linear + quadratic damping).
+Eigen::Vector3d CurrentForce(const Eigen::Vector3d& Dl, const Eigen::Vector3d& Dq, const Eigen::Vector3d& v,
+                             const Eigen::Vector3d& vr) {
+  return (Dl + Dq.cwiseProduct(v.cwiseAbs())).cwiseProduct(v) - (Dl + Dq.cwiseProduct(vr.cwiseAbs())).cwiseProduct(vr);
+}
+
 MomentumObserverConfig ObserverConfig(const ControllerConfig& c) {
   MomentumObserverConfig p;
   p.object = c.object;
@@ -283,8 +290,7 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
       const Eigen::Vector3d Dl = config_.vehicle_linear_damping.head<3>();
       const Eigen::Vector3d Dq = config_.vehicle_quadratic_damping.head<3>();
       const Eigen::Vector3d vr = v - R_WB.transpose() * vc_hat_W_;
-      const Eigen::Vector3d model =
-          (Dl + Dq.cwiseProduct(v.cwiseAbs())).cwiseProduct(v) - (Dl + Dq.cwiseProduct(vr.cwiseAbs())).cwiseProduct(vr);
+      const Eigen::Vector3d model = CurrentForce(Dl, Dq, v, vr);
       const Eigen::Vector3d slope = (Dl + 2.0 * Dq.cwiseProduct(vr.cwiseAbs())).cwiseMax(1.0);
       const Eigen::Vector3d step_B = (d_raw.head<3>() - model).cwiseQuotient(slope);
       vc_hat_W_ += a * (R_WB * step_B);
@@ -300,8 +306,7 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     const Eigen::Vector3d Dq = config_.vehicle_quadratic_damping.head<3>();
     const Eigen::Vector3d v = nu.head<3>();
     const Eigen::Vector3d vr = v - math::RotationFromRpy(in.rpy_WB).transpose() * vc_hat_W_;
-    d_hat_.head<3>() =
-        (Dl + Dq.cwiseProduct(v.cwiseAbs())).cwiseProduct(v) - (Dl + Dq.cwiseProduct(vr.cwiseAbs())).cwiseProduct(vr);
+    d_hat_.head<3>() = CurrentForce(Dl, Dq, v, vr);
   }
   nu_prev_ = nu;
   out.vehicle_disturbance = d_hat_;
