@@ -18,7 +18,7 @@ logger=$!
   > "$tmp/ctrl.log" 2>&1 &
 ctrl=$!
 sleep 0.5
-lcm-logplayer -s 2 -l "$url" -e "^(SIM_TICK|${v}_NAV|${v}_FT|${v}_JOINTS)\$" "$tmp/rec/run.lcm" \
+lcm-logplayer -s 1 -l "$url" -e "^(SIM_TICK|${v}_NAV|${v}_FT|${v}_JOINTS)\$" "$tmp/rec/run.lcm" \
   > "$tmp/player.log" 2>&1
 wait "$ctrl"; rc=$?
 sleep 0.3; kill -INT "$logger"; wait "$logger" 2>/dev/null
