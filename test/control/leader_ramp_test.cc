@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "control/paper_like_world.h"
 #include "test_utilities/eigen_compare.h"
 #include "uvms/ctrl/navigation_function.h"
 
@@ -21,22 +22,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kRamp = 10.0;  // T [s]
 constexpr double kT0 = 3.0;     // start time, not 0: the ramp is measured from Reset [s]
 
-// The sphere world of navigation_function_test.cc (paper-like: three obstacles between the
-// start and the goal 20 m away), speed limited to 0.3 m/s.
-NavigationFunctionConfig World() {
-  NavigationFunctionConfig c;
-  c.p_W_goal = Eigen::Vector3d(20.0, 0.0, 5.0);
-  c.p_W_workspace_center = Eigen::Vector3d(10.0, 0.0, 5.0);
-  c.workspace_radius = 16.0;
-  c.team_radius = 1.0;
-  c.obstacles = {{Eigen::Vector3d(6.0, -0.8, 5.0), 1.0},
-                 {Eigen::Vector3d(10.0, 2.5, 5.5), 1.0},
-                 {Eigen::Vector3d(13.0, -1.5, 4.5), 1.0}};
-  c.k = 12.0;
-  c.k_nf = 0.5;
-  c.v_max = 0.3;
-  return c;
-}
+using test_world::PaperLikeWorld;
 
 // Start: 20 m from the goal (the field is saturated, |v| = v_max, all the way in these
 // tests), yaw 0.15 rad from the goal yaw (unsaturated orientation law: K_NF 0.15 = 0.075 < 0.1 rad/s).
@@ -77,7 +63,7 @@ std::vector<double> ArcLength(const std::vector<LeaderTrajectorySample>& s) {
 }
 
 TEST(LeaderRampTest, SpeedStartsAtZeroRisesMonotonicallyAndReachesTheFieldAfterT) {
-  const NavigationFunction nf(World());
+  const NavigationFunction nf(PaperLikeWorld());
   LeaderTrajectory ramped(nf, TrajectoryConfig(kRamp), StartPose(), kT0);
   const double dt = 0.1;
   const auto s = Sample(&ramped, dt, 200);  // 20 s: the ramp and 10 s after it
@@ -107,7 +93,7 @@ TEST(LeaderRampTest, SpeedStartsAtZeroRisesMonotonicallyAndReachesTheFieldAfterT
 }
 
 TEST(LeaderRampTest, RampedPathIsTheUnrampedPath) {
-  const NavigationFunction nf(World());
+  const NavigationFunction nf(PaperLikeWorld());
   LeaderTrajectory ramped(nf, TrajectoryConfig(kRamp), StartPose(), kT0);
   LeaderTrajectory plain(nf, TrajectoryConfig(0.0), StartPose(), kT0);
   const double dt = 0.05;
@@ -151,7 +137,7 @@ TEST(LeaderRampTest, RampedPathIsTheUnrampedPath) {
 }
 
 TEST(LeaderRampTest, AccelerationIsTheDerivativeOfVelocityThroughTheRamp) {
-  const NavigationFunction nf(World());
+  const NavigationFunction nf(PaperLikeWorld());
   LeaderTrajectory ramped(nf, TrajectoryConfig(kRamp), StartPose(), kT0);
   const double h = 0.01;
   const auto s = Sample(&ramped, h, static_cast<int>(std::lround((kRamp + 3.0) / h)));

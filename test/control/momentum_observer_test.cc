@@ -14,12 +14,15 @@
 #include <gtest/gtest.h>
 
 #include "test_utilities/eigen_compare.h"
+#include "test_utilities/thrown_message.h"
 #include "uvms/common/grasp.h"
 #include "uvms/common/rotation.h"
 
 namespace uvms {
 namespace ctrl {
 namespace {
+
+using test::ThrownMessage;
 
 using test::CompareMatrices;
 
@@ -204,17 +207,6 @@ MomentumObserverConfig ObserverConfig(double c, double k) {
   cfg.k_mu = Vector6d::Constant(k);
   cfg.sample_period_s = 0.1;
   return cfg;
-}
-
-std::string ThrownMessage(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return std::string("invalid_argument: ") + e.what();
-  } catch (const std::logic_error& e) {
-    return std::string("logic_error: ") + e.what();
-  }
-  return "no throw";
 }
 
 TEST(MomentumObserverTest, WorldFrameModelMatchesBodyFrameNewtonEuler) {

@@ -10,31 +10,20 @@
 
 #include <gtest/gtest.h>
 
+#include "control/paper_like_world.h"
 #include "test_utilities/eigen_compare.h"
+#include "test_utilities/thrown_message.h"
 
 namespace uvms {
 namespace ctrl {
 namespace {
 
+using test::ThrownMessage;
+
 using test::CompareMatrices;
 constexpr double kPi = 3.14159265358979323846;
 
-// A sphere world like the paper's Fig. 2: the team (R = 1 m) starts near the origin at 5 m
-// depth and must reach x_d = (20, 0, 5) past three 1 m obstacles that block the straight line.
-NavigationFunctionConfig PaperLikeWorld() {
-  NavigationFunctionConfig c;
-  c.p_W_goal = Eigen::Vector3d(20.0, 0.0, 5.0);
-  c.p_W_workspace_center = Eigen::Vector3d(10.0, 0.0, 5.0);
-  c.workspace_radius = 16.0;
-  c.team_radius = 1.0;
-  c.obstacles = {{Eigen::Vector3d(6.0, -0.8, 5.0), 1.0},
-                 {Eigen::Vector3d(10.0, 2.5, 5.5), 1.0},
-                 {Eigen::Vector3d(13.0, -1.5, 4.5), 1.0}};
-  c.k = 12.0;
-  c.k_nf = 0.5;
-  c.v_max = 0.3;
-  return c;
-}
+using test_world::PaperLikeWorld;
 
 // Uniform free points of `nf` in the ball B(center, radius) with clearance >= min_clearance.
 std::vector<Eigen::Vector3d> RandomFreePoints(const NavigationFunction& nf,
@@ -50,17 +39,6 @@ std::vector<Eigen::Vector3d> RandomFreePoints(const NavigationFunction& nf,
     if (nf.Clearance(x) >= min_clearance) points.push_back(x);
   }
   return points;
-}
-
-std::string ThrownMessage(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return std::string("invalid_argument: ") + e.what();
-  } catch (const std::domain_error& e) {
-    return std::string("domain_error: ") + e.what();
-  }
-  return "no throw";
 }
 
 TEST(NavigationFunctionTest, PhiAndVelocityVanishAtGoalAndPhiIsInUnitInterval) {

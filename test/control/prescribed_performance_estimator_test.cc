@@ -10,10 +10,13 @@
 #include <gtest/gtest.h>
 
 #include "test_utilities/eigen_compare.h"
+#include "test_utilities/thrown_message.h"
 
 namespace uvms {
 namespace ctrl {
 namespace {
+
+using test::ThrownMessage;
 
 using test::CompareMatrices;
 constexpr double kPi = 3.14159265358979323846;
@@ -128,17 +131,6 @@ RunStats RunOnReference(const PrescribedPerformanceConfig& cfg, const Reference&
   }
   st.clamps = ppe.clamp_count();
   return st;
-}
-
-std::string ThrownMessage(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return std::string("invalid_argument: ") + e.what();
-  } catch (const std::logic_error& e) {
-    return std::string("logic_error: ") + e.what();
-  }
-  return "no throw";
 }
 
 TEST(PrescribedPerformanceEstimatorTest, RhoIsThePerformanceFunction) {

@@ -13,10 +13,13 @@
 #include <gtest/gtest.h>
 
 #include "test_utilities/eigen_compare.h"
+#include "test_utilities/thrown_message.h"
 
 namespace uvms {
 namespace ctrl {
 namespace {
+
+using test::ThrownMessage;
 
 using test::CompareMatrices;
 
@@ -37,15 +40,6 @@ std::vector<ThrusterGeometry> BlueRov2Heavy(double forward_N = 50.0, double reve
   std::vector<ThrusterGeometry> out;
   for (const auto& [r, d] : layout) out.push_back({r, d, forward_N, reverse_N});
   return out;
-}
-
-std::string ThrownMessage(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return std::string("invalid_argument: ") + e.what();
-  }
-  return "no throw";
 }
 
 bool WithinLimits(const ThrusterAllocation& a, const Eigen::VectorXd& t) {

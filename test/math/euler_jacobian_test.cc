@@ -8,33 +8,26 @@
 #include <gtest/gtest.h>
 
 #include "test_utilities/eigen_compare.h"
+#include "test_utilities/random_samples.h"
 #include "uvms/common/rotation.h"
 
 namespace uvms {
 namespace math {
 namespace {
 
+using test::kDeg;
+using test::RandomVector;
+using test::RandomRpy;
+
 using test::CompareMatrices;
 using test::MatrixCompareType;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kMaxPitch = 80.0 * kDeg;  // samples stay 10 deg clear of gimbal lock
 constexpr int kSamples = 100;
 // Central differences: truncation ~ h^2 |f'''| ~ 1e-10 and roundoff ~ 1e-16 |f| / h ~ 1e-11,
 // both far below the relative tolerance of 1e-6 (pitch kept within +-80 deg, 1/cos < 6).
 constexpr double kH = 1e-5;
 constexpr double kFdTol = 1e-6;
-
-Eigen::Vector3d RandomRpy(std::mt19937* gen) {
-  std::uniform_real_distribution<double> angle(-kPi, kPi);
-  std::uniform_real_distribution<double> pitch(-80.0 * kDeg, 80.0 * kDeg);
-  return Eigen::Vector3d(angle(*gen), pitch(*gen), angle(*gen));
-}
-
-Eigen::Vector3d RandomVector(std::mt19937* gen, double scale) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  return Eigen::Vector3d(u(*gen), u(*gen), u(*gen));
-}
 
 // (rpy(+h) - rpy(-h)) / 2h with the difference wrapped (roll/yaw may cross +-pi).
 Eigen::Vector3d RpyRateFd(const Eigen::Matrix3d& R_plus, const Eigen::Matrix3d& R_minus) {
@@ -54,7 +47,7 @@ Eigen::Matrix3d PaperPrintedJprime(const Eigen::Vector3d& rpy) {
 TEST(EulerJacobianTest, BodyJacobianMapsBodyAngularVelocityToEulerRates) {
   std::mt19937 gen(11);
   for (int i = 0; i < kSamples; ++i) {
-    const Eigen::Vector3d rpy = RandomRpy(&gen);
+    const Eigen::Vector3d rpy = RandomRpy(&gen, kMaxPitch);
     const Eigen::Vector3d w_B = RandomVector(&gen, 1.0);
     const Eigen::Matrix3d R = RotationFromRpy(rpy);
     // Body angular velocity: R(t) = R0 Exp(w_B t).
@@ -85,7 +78,7 @@ TEST(EulerJacobianTest, PaperPrintedEntryIsATypo) {
 TEST(EulerJacobianTest, BodyInverseIsInverseAndMapsEulerRatesToBodyRate) {
   std::mt19937 gen(12);
   for (int i = 0; i < kSamples; ++i) {
-    const Eigen::Vector3d rpy = RandomRpy(&gen);
+    const Eigen::Vector3d rpy = RandomRpy(&gen, kMaxPitch);
     const Eigen::Vector3d rpy_dot = RandomVector(&gen, 1.0);
     EXPECT_TRUE(CompareMatrices(EulerRateJacobianBody(rpy) * EulerRateJacobianBodyInverse(rpy),
                                 Eigen::Matrix3d::Identity(), 1e-13));
@@ -101,7 +94,7 @@ TEST(EulerJacobianTest, BodyInverseIsInverseAndMapsEulerRatesToBodyRate) {
 TEST(EulerJacobianTest, WorldJacobianEqualsTRTransposeAndMatchesKinematics) {
   std::mt19937 gen(13);
   for (int i = 0; i < kSamples; ++i) {
-    const Eigen::Vector3d rpy = RandomRpy(&gen);
+    const Eigen::Vector3d rpy = RandomRpy(&gen, kMaxPitch);
     const Eigen::Matrix3d R = RotationFromRpy(rpy);
     EXPECT_TRUE(CompareMatrices(EulerRateJacobianWorld(rpy),
                                 EulerRateJacobianBody(rpy) * R.transpose(), 1e-13,
@@ -120,7 +113,7 @@ TEST(EulerJacobianTest, ObjectJacobianMapsWorldVelocityToPoseRate) {
   std::mt19937 gen(14);
   for (int i = 0; i < kSamples; ++i) {
     const Eigen::Vector3d p = RandomVector(&gen, 10.0);
-    const Eigen::Vector3d rpy = RandomRpy(&gen);
+    const Eigen::Vector3d rpy = RandomRpy(&gen, kMaxPitch);
     Vector6d v;
     v << RandomVector(&gen, 1.0), RandomVector(&gen, 1.0);  // [pdot_W; omega_W]
     const Eigen::Matrix3d R = RotationFromRpy(rpy);
@@ -142,7 +135,7 @@ TEST(EulerJacobianTest, ObjectJacobianMapsWorldVelocityToPoseRate) {
 TEST(EulerJacobianTest, ObjectJacobianInverseIsInverseAndMapsPoseRateToVelocity) {
   std::mt19937 gen(15);
   for (int i = 0; i < kSamples; ++i) {
-    const Eigen::Vector3d rpy = RandomRpy(&gen);
+    const Eigen::Vector3d rpy = RandomRpy(&gen, kMaxPitch);
     const Matrix6d J = ObjectRepresentationJacobian(rpy);
     const Matrix6d Jinv = ObjectRepresentationJacobianInverse(rpy);
     EXPECT_TRUE(CompareMatrices(Jinv * J, Matrix6d::Identity(), 1e-13));
@@ -162,7 +155,7 @@ TEST(EulerJacobianTest, ObjectJacobianInverseIsInverseAndMapsPoseRateToVelocity)
 TEST(EulerJacobianTest, ObjectJacobianDerivativesMatchFiniteDifferences) {
   std::mt19937 gen(16);
   for (int i = 0; i < kSamples; ++i) {
-    const Eigen::Vector3d rpy = RandomRpy(&gen);
+    const Eigen::Vector3d rpy = RandomRpy(&gen, kMaxPitch);
     const Eigen::Vector3d rpy_dot = RandomVector(&gen, 1.0);
     const Eigen::Vector3d rp = rpy + rpy_dot * kH, rm = rpy - rpy_dot * kH;
     const Matrix6d Jdot_fd =

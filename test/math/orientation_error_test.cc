@@ -6,27 +6,21 @@
 #include <gtest/gtest.h>
 
 #include "test_utilities/eigen_compare.h"
+#include "test_utilities/random_samples.h"
 #include "uvms/common/rotation.h"
 
 namespace uvms {
 namespace math {
 namespace {
 
+using test::kPi;
+using test::RandomVector;
+using test::RandomRotation;
+
 using test::CompareMatrices;
 using test::MatrixCompareType;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kSamples = 100;
-
-Eigen::Vector3d RandomVector(std::mt19937* gen, double scale) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  return Eigen::Vector3d(u(*gen), u(*gen), u(*gen));
-}
-
-Eigen::Matrix3d RandomRotation(std::mt19937* gen) {
-  std::uniform_real_distribution<double> u(-kPi, kPi);
-  return RotationFromRpy(Eigen::Vector3d(u(*gen), 0.5 * u(*gen), u(*gen)));
-}
 
 TEST(OrientationErrorTest, ZeroWhenAttitudesAgree) {
   std::mt19937 gen(31);

@@ -8,30 +8,24 @@
 #include <gtest/gtest.h>
 
 #include "test_utilities/eigen_compare.h"
+#include "test_utilities/random_samples.h"
 
 namespace uvms {
 namespace math {
 namespace {
 
+using test::kPi;
+using test::kDeg;
+using test::RandomVector;
+using test::RandomRpy;
+
 using test::CompareMatrices;
 using test::MatrixCompareType;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kMaxPitch = 89.0 * kDeg;  // just outside the 0.5 deg refusal margin
 constexpr int kSamples = 200;
 
 // Random rpy with roll, yaw in (-pi, pi) and pitch at least 1 deg away from +-90 deg.
-Eigen::Vector3d RandomRpy(std::mt19937* gen) {
-  std::uniform_real_distribution<double> angle(-kPi, kPi);
-  std::uniform_real_distribution<double> pitch(-89.0 * kDeg, 89.0 * kDeg);
-  return Eigen::Vector3d(angle(*gen), pitch(*gen), angle(*gen));
-}
-
-Eigen::Vector3d RandomVector(std::mt19937* gen, double scale) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  return Eigen::Vector3d(u(*gen), u(*gen), u(*gen));
-}
-
 TEST(RotationTest, GimbalLockConstantIsSinHalfDegree) {
   EXPECT_NEAR(kGimbalLockCos, std::sin(kGimbalLockMarginDeg * kDeg), 1e-17);
 }
@@ -50,7 +44,7 @@ TEST(RotationTest, MatchesPaperEquationEntryByEntryAndZyxProduct) {
   // R = Rz(psi) Ry(theta) Rx(phi), built independently from Eigen's AngleAxis.
   std::mt19937 gen(2);
   for (int i = 0; i < kSamples; ++i) {
-    const Eigen::Vector3d rpy = RandomRpy(&gen);
+    const Eigen::Vector3d rpy = RandomRpy(&gen, kMaxPitch);
     const Eigen::Matrix3d R_expected =
         (Eigen::AngleAxisd(rpy(2), Eigen::Vector3d::UnitZ()) *
          Eigen::AngleAxisd(rpy(1), Eigen::Vector3d::UnitY()) *
@@ -70,7 +64,7 @@ TEST(RotationTest, MatchesPaperEquationEntryByEntryAndZyxProduct) {
 TEST(RotationTest, RotationIsOrthonormalWithUnitDeterminant) {
   std::mt19937 gen(3);
   for (int i = 0; i < kSamples; ++i) {
-    const Eigen::Matrix3d R = RotationFromRpy(RandomRpy(&gen));
+    const Eigen::Matrix3d R = RotationFromRpy(RandomRpy(&gen, kMaxPitch));
     EXPECT_TRUE(CompareMatrices(R.transpose() * R, Eigen::Matrix3d::Identity(), 1e-14));
     EXPECT_NEAR(R.determinant(), 1.0, 1e-14);
   }
@@ -79,7 +73,7 @@ TEST(RotationTest, RotationIsOrthonormalWithUnitDeterminant) {
 TEST(RotationTest, RpyRotationRoundTrip) {
   std::mt19937 gen(4);
   for (int i = 0; i < kSamples; ++i) {
-    const Eigen::Vector3d rpy = RandomRpy(&gen);
+    const Eigen::Vector3d rpy = RandomRpy(&gen, kMaxPitch);
     const Eigen::Vector3d back = RpyFromRotation(RotationFromRpy(rpy));
     // Within 1 deg of gimbal lock roll/yaw lose ~2 digits: 1e-12 is still far below use.
     EXPECT_TRUE(CompareMatrices(back, rpy, 1e-12)) << "rpy = " << rpy.transpose();
@@ -100,7 +94,7 @@ TEST(RotationTest, RpyFromRotationCanonicalisesAndWrapsMinusPi) {
 TEST(RotationTest, RpyQuaternionRoundTrip) {
   std::mt19937 gen(5);
   for (int i = 0; i < kSamples; ++i) {
-    const Eigen::Vector3d rpy = RandomRpy(&gen);
+    const Eigen::Vector3d rpy = RandomRpy(&gen, kMaxPitch);
     const Eigen::Quaterniond q = QuaternionFromRpy(rpy);
     EXPECT_NEAR(q.norm(), 1.0, 1e-15);
     EXPECT_TRUE(CompareMatrices(q.toRotationMatrix(), RotationFromRpy(rpy), 1e-14));

@@ -10,22 +10,15 @@
 #include <Eigen/LU>
 
 #include "uvms/common/grasp.h"
+#include "error_text.h"
 
 namespace uvms {
 namespace ctrl {
 namespace {
 
-std::string Num(double value) {
-  std::ostringstream os;
-  os.precision(6);
-  os << value;
-  return os.str();
-}
+using detail::Num;
 
-[[noreturn]] void ThrowField(const std::string& who, const std::string& field,
-                             const std::string& what) {
-  throw std::invalid_argument(who + "." + field + ": " + what);
-}
+using detail::ThrowField;
 
 void CheckVector(const Eigen::VectorXd& v, const char* who, const char* field, bool positive) {
   for (Eigen::Index j = 0; j < v.size(); ++j) {

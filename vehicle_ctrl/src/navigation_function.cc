@@ -8,9 +8,13 @@
 #include <string>
 #include <utility>
 
+#include "error_text.h"
+
 namespace uvms {
 namespace ctrl {
 namespace {
+
+using detail::Num;
 
 // Fewest RK4 sub-steps per LeaderTrajectory::Step: a sub-step is at most dt/10.
 constexpr int kMinLeaderSubsteps = 10;
@@ -37,15 +41,8 @@ std::string Str(const Eigen::Vector3d& v) {
   return os.str();
 }
 
-std::string Num(double value) {
-  std::ostringstream os;
-  os.precision(6);
-  os << value;
-  return os.str();
-}
-
 [[noreturn]] void ThrowConfig(const std::string& field, const std::string& what) {
-  throw std::invalid_argument("NavigationFunctionConfig." + field + ": " + what);
+  detail::ThrowField("NavigationFunctionConfig", field, what);
 }
 
 void RequireFinite(const std::string& field, double value) {

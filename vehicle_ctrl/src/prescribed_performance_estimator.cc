@@ -7,9 +7,13 @@
 #include <string>
 #include <utility>
 
+#include "error_text.h"
+
 namespace uvms {
 namespace ctrl {
 namespace {
+
+using detail::Num;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kFirstAngleAxis = 3;  // x = [p (0..2); roll, pitch, yaw (3..5)]
@@ -24,15 +28,8 @@ double WrapAngle(double angle) {
   return r;
 }
 
-std::string Num(double value) {
-  std::ostringstream os;
-  os.precision(6);
-  os << value;
-  return os.str();
-}
-
 [[noreturn]] void ThrowConfig(const std::string& field, const std::string& what) {
-  throw std::invalid_argument("PrescribedPerformanceConfig." + field + ": " + what);
+  detail::ThrowField("PrescribedPerformanceConfig", field, what);
 }
 
 void WrapAngles(Vector6d* x) {

@@ -13,9 +13,13 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
+#include "error_text.h"
+
 namespace uvms {
 namespace ctrl {
 namespace {
+
+using detail::Num;
 
 // A thrust or constraint value counts as within a limit L if it exceeds it by at most
 // kFeasibilityTolerance * (1 + |L|) [N]; results are clamped to the exact limits afterwards.
@@ -29,13 +33,6 @@ constexpr double kScaleTie = 1e-12;
 constexpr double kScaleSnap = 1e-9;
 // A heuristic re-solve "reproduces" w if |B t - w| <= kExactTolerance * (1 + |w|).
 constexpr double kExactTolerance = 1e-9;
-
-std::string Num(double value) {
-  std::ostringstream os;
-  os.precision(6);
-  os << value;
-  return os.str();
-}
 
 std::string VecStr(const Eigen::VectorXd& v) {
   std::ostringstream os;

@@ -241,17 +241,6 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     out.u = u_cmd;
   }
   math::Vector10d tau = J.transpose() * u_cmd;
-  // Null space: keep the vehicle level and the arm near its nominal pose, without disturbing
-  // the end-effector wrench: N = I - J^T (J^+)^T, J^+ = W^-1 J^T (J W^-1 J^T)^-1, W a
-  // diagonal inertia-like weight.
-  math::Vector10d w_diag;
-  w_diag << config_.vehicle_mass_diag, config_.vehicle_inertia_diag, Eigen::Vector4d::Constant(0.05);
-  const math::Vector10d Winv = w_diag.cwiseInverse();
-  const Matrix6 JWJ = J * Winv.asDiagonal() * J.transpose();
-  const Eigen::Matrix<double, 10, 6> Jpinv = Winv.asDiagonal() * J.transpose() * JWJ.inverse();
-  const Eigen::Matrix<double, 10, 10> N =
-      Eigen::Matrix<double, 10, 10>::Identity() - J.transpose() * Jpinv.transpose();
-  math::Vector10d tau0 = math::Vector10d::Zero();
   // Vehicle disturbance observer (departure, docs/CONTROL.md; the role of Delta_i theta_d,i
   // for the vehicle's own unmodelled forces, chiefly the current's drag): from the body
   // momentum balance M nudot + C(nu) nu + D(nu) nu + g = tau_thr + tau_arm + d with the nominal
@@ -260,6 +249,9 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   nu << in.v_WB_B, in.w_WB_B;
   Vector6 tau_arm;  // the arm's reaction on the vehicle: the F/T wrench carried to B (J_v^T lambda)
   tau_arm = J.leftCols<6>().transpose() * lambda;
+  const Eigen::Matrix3d R_WB = math::RotationFromRpy(in.rpy_WB);
+  const Eigen::Vector3d Dl = config_.vehicle_linear_damping.head<3>();
+  const Eigen::Vector3d Dq = config_.vehicle_quadratic_damping.head<3>();
   if (started_ && config_.disturbance_observer_rate > 0.0 && dt_prev_ > 0.0) {
     Vector6 Mdiag;
     Mdiag << config_.vehicle_mass_diag, config_.vehicle_inertia_diag;
@@ -270,7 +262,6 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     const Vector6 damping = (config_.vehicle_linear_damping +
                              config_.vehicle_quadratic_damping.cwiseProduct(nu.cwiseAbs()))
                                 .cwiseProduct(nu);
-    const Eigen::Matrix3d R_WB = math::RotationFromRpy(in.rpy_WB);
     const Eigen::Vector3d fg = R_WB.transpose() * Eigen::Vector3d(0, 0, config_.vehicle_mass_kg * config_.gravity);
     const Eigen::Vector3d fb = -R_WB.transpose() *
                                Eigen::Vector3d(0, 0, config_.water_density * config_.gravity * config_.vehicle_volume_m3);
@@ -287,8 +278,6 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
       // low-passed force would cancel, with a lag, the extra damping the current gives; that
       // lag acts as negative damping on the team). One Newton step per body axis on the
       // residual, scaled by a: v_c moves towards the value that explains d_raw.
-      const Eigen::Vector3d Dl = config_.vehicle_linear_damping.head<3>();
-      const Eigen::Vector3d Dq = config_.vehicle_quadratic_damping.head<3>();
       const Eigen::Vector3d vr = v - R_WB.transpose() * vc_hat_W_;
       const Eigen::Vector3d model = CurrentForce(Dl, Dq, v, vr);
       const Eigen::Vector3d slope = (Dl + 2.0 * Dq.cwiseProduct(vr.cwiseAbs())).cwiseMax(1.0);
@@ -302,11 +291,8 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   }
   if (config_.current_observer && started_) {
     // The force the estimated current exerts beyond the still-water drag, at the present velocity.
-    const Eigen::Vector3d Dl = config_.vehicle_linear_damping.head<3>();
-    const Eigen::Vector3d Dq = config_.vehicle_quadratic_damping.head<3>();
     const Eigen::Vector3d v = nu.head<3>();
-    const Eigen::Vector3d vr = v - math::RotationFromRpy(in.rpy_WB).transpose() * vc_hat_W_;
-    d_hat_.head<3>() = CurrentForce(Dl, Dq, v, vr);
+    d_hat_.head<3>() = CurrentForce(Dl, Dq, v, v - R_WB.transpose() * vc_hat_W_);
   }
   nu_prev_ = nu;
   out.vehicle_disturbance = d_hat_;
@@ -315,26 +301,28 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     // Joint-servo mode: the arm holds its nominal joints (its own loop), so the end-effector
     // wrench comes from the vehicle: J_v^T u (minus the vehicle's own estimated disturbance);
     // the arm part of J^T u is the servo's feed-forward.
-    const ThrusterAllocationResult a = allocation_.Allocate(tau.head<6>() - d_hat_);
-    tau_thr_prev_ = a.achieved_wrench_B;
-    out.thrust = a.thrust_N;
-    out.thrust_saturated = a.saturated;
     out.joint_servo = true;
     out.joint_position_ref = config_.nominal_joints;
-    out.joint_torque = tau.tail<4>()
-                           .cwiseMax(-config_.arm.joint_torque_limit_nm)
-                           .cwiseMin(config_.arm.joint_torque_limit_nm);
-    started_ = true;
-    dt_prev_ = dt;
-    return out;
+  } else {
+    // Null space: keep the vehicle level and the arm near its nominal pose, without disturbing
+    // the end-effector wrench: N = I - J^T (J^+)^T, J^+ = W^-1 J^T (J W^-1 J^T)^-1, W a
+    // diagonal inertia-like weight.
+    math::Vector10d w_diag;
+    w_diag << config_.vehicle_mass_diag, config_.vehicle_inertia_diag, Eigen::Vector4d::Constant(0.05);
+    const math::Vector10d Winv = w_diag.cwiseInverse();
+    const Matrix6 JWJ = J * Winv.asDiagonal() * J.transpose();
+    const Eigen::Matrix<double, 10, 6> Jpinv = Winv.asDiagonal() * J.transpose() * JWJ.inverse();
+    const Eigen::Matrix<double, 10, 10> N =
+        Eigen::Matrix<double, 10, 10>::Identity() - J.transpose() * Jpinv.transpose();
+    math::Vector10d tau0 = math::Vector10d::Zero();
+    const auto& ns = config_.null_space;
+    tau0(3) = -ns.level_stiffness_nm * math::WrapAngle(in.rpy_WB.x()) - ns.level_damping_nms * in.w_WB_B.x();
+    tau0(4) = -ns.level_stiffness_nm * math::WrapAngle(in.rpy_WB.y()) - ns.level_damping_nms * in.w_WB_B.y();
+    tau0.tail<4>() = -ns.joint_stiffness_nm * (in.q_m - config_.nominal_joints) - ns.joint_damping_nms * in.qdot_m;
+    tau += N * tau0;
   }
-  const auto& ns = config_.null_space;
-  tau0(3) = -ns.level_stiffness_nm * math::WrapAngle(in.rpy_WB.x()) - ns.level_damping_nms * in.w_WB_B.x();
-  tau0(4) = -ns.level_stiffness_nm * math::WrapAngle(in.rpy_WB.y()) - ns.level_damping_nms * in.w_WB_B.y();
-  tau0.tail<4>() = -ns.joint_stiffness_nm * (in.q_m - config_.nominal_joints) - ns.joint_damping_nms * in.qdot_m;
-  tau += N * tau0;
 
-  // Body wrench -> 8 thrusters; joint torques within their limits.
+  // Body wrench (minus the estimated disturbance) -> 8 thrusters; joint torques within limits.
   const ThrusterAllocationResult a = allocation_.Allocate(tau.head<6>() - d_hat_);
   tau_thr_prev_ = a.achieved_wrench_B;
   out.thrust = a.thrust_N;

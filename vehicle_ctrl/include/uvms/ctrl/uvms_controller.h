@@ -67,10 +67,10 @@ class UvmsController {
   std::unique_ptr<PrescribedPerformanceEstimator> estimator_;
   Vector6 xddot_estimate_ = Vector6::Zero();
   Vector6 v_d_filtered_ = Vector6::Zero();  // follower: filtered desired velocity (W)
-  Vector6 a_d_filtered_ = Vector6::Zero();
-  Vector6 xdot_prev_ = Vector6::Zero();
+  Vector6 a_d_filtered_ = Vector6::Zero();  // follower: its derivative (second-order filter state)
+  Vector6 xdot_prev_ = Vector6::Zero();     // follower: last measured xdot_O (pose fusion)
   Eigen::Vector3d vc_hat_W_ = Eigen::Vector3d::Zero();  // estimated water current (W) [m/s]
-  Vector6 x_O_fused_ = Vector6::Zero();    // follower: object pose fused with its velocity [m, rad]  // follower: its derivative (second-order filter state)
+  Vector6 x_O_fused_ = Vector6::Zero();    // follower: object pose fused with its velocity [m, rad]
   Vector6 jtl_filtered_ = Vector6::Zero();  // J_iO^T lambda_i through the observer's low-pass
   // Vehicle disturbance observer (body frame): previous body velocity, the body wrench the
   // thrusters were asked for and the arm's reaction, and the filtered disturbance estimate.
