@@ -6,11 +6,15 @@ controller:
   D_dO: [1, 1, 1, 1, 1, 1]
   K_dO: [1, 1, 1, 1, 1, 1]
   # robot impedance (departure: the paper's I, I, I gives F + Y = 1, F Y = 1 with no real
-  # solution, and a 1 N/m stiffness would let a 1 N load move the object by 1 m). F = Y = 1/s.
-  M_d: [200, 200, 200, 50, 50, 50]
-  D_d: [400, 400, 400, 100, 100, 100]
-  K_d: [200, 200, 200, 50, 50, 50]
-  K: [60, 60, 60, 5, 5, 5]             # eq10a: K_i = J_iO^T diag(K) J_iO, K at the end effector (not given in the paper)
+  # solution). The static compliance is e = J^T lambda_d / K_d (eq32 at rest), so K_d is high
+  # in translation (1 mm per N); translation F = 5, Y = 4 (the larger root is F), rotation
+  # F = 1, Y = 5 (the smaller root is F: a soft position gain on the 0.85 m levers, a fast
+  # force filter). docs/CONTROL.md, departure 4.
+  M_d: [100, 100, 100, 50, 50, 50]
+  D_d: [633.3333333333, 633.3333333333, 633.3333333333, 300, 300, 300]
+  K_d: [1000, 1000, 1000, 250, 250, 250]
+  F_root: [larger, larger, larger, smaller, smaller, smaller]
+  K: [120, 120, 120, 40, 40, 40]       # eq10a: K_i = J_iO^T diag(K) J_iO, K at the end effector (not given in the paper)
   Gamma: 10                            # eq10b: Gamma_i = 10 I_10 (paper Table I)
   Gamma_d: 10                          # eq10c: Gamma_d,i = 10 I_6 (paper Table I)
   # theta = [m_x m_y m_z I d_x d_y d_z q_x q_y q_z] of the robot seen at its end effector:
@@ -26,6 +30,7 @@ controller:
   theta_d_max: [60, 60, 60, 20, 20, 20]
   force_cancellation_gain: 0.5         # departure: the paper's 1 integrates sensor noise (DESIGN 6)
   internal_wrench: [0, 0, 0, 0, 0, 0]
+  disturbance_observer_rate: 3.0      # vehicle disturbance observer [1/s] (departure 14)
   K_mu: 3.0                            # momentum observer [1/s]: K_mu T_s = 0.3 < 2
   estimator:                           # paper Table II
     k: 1.2
@@ -33,6 +38,8 @@ controller:
     rho_inf: 0.03
     lambda: 1.0
     max_substep_s: 0.02                # DESIGN section 6: the 0.1 s Euler step leaves the funnel
+    velocity_filter_s: 0.2             # follower v_d filter (departure 7)
+    pose_fusion_time_s: 1.0            # follower pose fusion before eq12 (departure 7)
   null_space:
     level_stiffness_nm: 20.0
     level_damping_nms: 10.0

@@ -10,6 +10,7 @@ include:
   - ../params/controller_defaults.yaml
 name: paper_4uvms
 seed: 20240601
+sim: {duration_s: 240.0}         # the route is about 25 m at up to 0.15 m/s
 object:
   initial_position_m: [0.0, 0.0, 10.0]
   initial_rpy_rad: [0.0, 0.0, 0.0]

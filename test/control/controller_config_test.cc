@@ -146,6 +146,21 @@ TEST(ControllerConfigTest, LoadShareDefaultsToOneOverTeamSize) {
   EXPECT_DOUBLE_EQ(LoadControllerConfig(three, "UVMS0").load_share, 1.0 / 3.0);
 }
 
+TEST(ControllerConfigTest, FRootChoosesTheRootPerAxisAndRefusesOtherWords) {
+  const std::string ok = WriteScenario(
+      "f_root_ok", "controller:\n  F_root: [larger, larger, larger, smaller, smaller, smaller]\n");
+  const ControllerConfig c = LoadControllerConfig(config::Node::LoadFile(ok), "UVMS1");
+  EXPECT_FALSE(c.impedance.F_smaller_root[0]);
+  EXPECT_TRUE(c.impedance.F_smaller_root[5]);
+  const std::string bad = WriteScenario(
+      "f_root_bad", "controller:\n  F_root: [larger, larger, larger, smaller, smaller, small]\n");
+  const std::string what = LoadError(bad, "UVMS1");
+  EXPECT_NE(what.find("controller.F_root[5]"), std::string::npos) << what;
+  EXPECT_NE(what.find("'larger' or 'smaller'"), std::string::npos) << what;
+  const std::string shortlist = WriteScenario("f_root_short", "controller:\n  F_root: [larger]\n");
+  EXPECT_NE(LoadError(shortlist, "UVMS1").find("6 entries"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace ctrl
 }  // namespace uvms

@@ -259,7 +259,9 @@ void PrintRun(const char* name, const RunResult& r) {
 // the wrench for the sample instant and holds it for T_s = 0.1 s, while the wrench the
 // trajectory needs drifts at about d/dt (M a + D v) ~ M A w^3 + D A w^2 ~ 45 kg * 1 m *
 // (2 pi/40 s)^3 + 46 N s/m * 1 m * (2 pi/40 s)^2 ~ 1.3 N/s, so it lags by ~1.3 N/s * T_s/2
-// ~ 0.07 N; divided by K = 60 N s/m that is ~1e-3 m/s in z. Bound: 3e-3.
+// ~ 0.07 N; divided by K (120 N s/m at E) that is ~6e-4 m/s in z. The held position loop
+// adds to it through z = v~ + F e~: measured floors 3e-4 (F = 1 1/s), 1.8e-3 (F = 3, the
+// configured translational F) and 4.2e-3 (F = 5). Bound: 3e-3.
 constexpr double kSamplingFloor = 3e-3;
 
 // With the configured (paper) adaptation gains Gamma = Gamma_d = 10 the estimates of masses and
@@ -290,8 +292,8 @@ TEST(ImpedanceControllerTest, AdaptiveLawDrivesZToZeroFromWrongParametersWithBou
   PrintRun("configured gains, 300 s", r);
   EXPECT_GT(r.z_initial, 0.3);  // the run starts far from z = 0
   EXPECT_LT(r.z_max_late, kAdaptedBound) << "|z| did not decay";
-  // The configured F = Y = 1 1/s and lambda^d = 0 here give f = 0, z = v~ + e~: the pose error
-  // is bounded by the same residual.
+  // lambda^d = 0 here gives f = 0, z = v~ + F e~ with the configured F >= 1 1/s on every axis:
+  // the pose error is bounded by the same residual.
   EXPECT_LT(r.pos_err_max_late, kAdaptedBound);
   EXPECT_LT(r.rot_err_max_late, kAdaptedBound);
   EXPECT_TRUE(r.estimates_in_bounds) << r.first_violation;
@@ -339,6 +341,11 @@ TEST(ImpedanceControllerTest, FAndYSolveTheFactorisation) {
   const ImpedanceController c(g);
   EXPECT_TRUE(CompareMatrices(c.F(), Vector6::Constant(3.0), 1e-12));
   EXPECT_TRUE(CompareMatrices(c.Y(), Vector6::Constant(2.0), 1e-12));
+  // The other root as F on the rotational axes: F = 2, Y = 3 there, the same factorisation.
+  g.F_smaller_root = {false, false, false, true, true, true};
+  const ImpedanceController cs(g);
+  EXPECT_TRUE(CompareMatrices(cs.F(), (Vector6() << 3, 3, 3, 2, 2, 2).finished(), 1e-12));
+  EXPECT_TRUE(CompareMatrices(cs.Y(), (Vector6() << 2, 2, 2, 3, 3, 3).finished(), 1e-12));
 
   // The configured gains, per axis: F + Y = K_g = D_d/M_d and F Y = K_p = K_d/M_d.
   const ImpedanceGains cfg = ConfiguredGains();

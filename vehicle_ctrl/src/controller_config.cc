@@ -32,7 +32,7 @@ Vector6 GetAny6(const Node& parent, const std::string& key, const Vector6& fallb
 }
 
 void LoadGains(const Node& c, ControllerConfig* cfg) {
-  c.CheckKeys({"load_share", "M_dO", "D_dO", "K_dO", "M_d", "D_d", "K_d", "K", "Gamma", "Gamma_d",
+  c.CheckKeys({"load_share", "M_dO", "D_dO", "K_dO", "M_d", "D_d", "K_d", "F_root", "K", "Gamma", "Gamma_d",
                "theta0", "theta_min", "theta_max", "theta_d0", "theta_d_min", "theta_d_max",
                "force_cancellation_gain", "internal_wrench", "K_mu", "estimator", "null_space",
                "arm_mode", "disturbance_observer_rate", "disturbance_observer_model"});
@@ -56,6 +56,15 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
   g.M_d = Get6(c, "M_d", g.M_d);
   g.D_d = Get6(c, "D_d", g.D_d);
   g.K_d = Get6(c, "K_d", g.K_d);
+  if (c.Has("F_root")) {
+    const Node r = c["F_root"];
+    if (r.size() != 6) r.Fail("a sequence of 6 entries, each 'larger' or 'smaller'");
+    for (size_t i = 0; i < 6; ++i) {
+      const std::string v = r[i].AsString();
+      if (v != "larger" && v != "smaller") r[i].Fail("'larger' or 'smaller'");
+      g.F_smaller_root[i] = (v == "smaller");
+    }
+  }
   g.K = Get6(c, "K", g.K);
   if (c.Has("Gamma")) {
     const double s = c["Gamma"].AsPositive();

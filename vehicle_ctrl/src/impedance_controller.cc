@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "uvms/common/grasp.h"
 #include "uvms/common/orientation_error.h"
@@ -58,6 +59,7 @@ ImpedanceController::ImpedanceController(const ImpedanceGains& g) : gains_(g) {
     F_(i) = 0.5 * (Kg + r);
     Y_(i) = 0.5 * (Kg - r);
     if (Y_(i) <= 0.0) Y_(i) = F_(i) = 0.5 * Kg;  // double root
+    if (g.F_smaller_root[static_cast<size_t>(i)]) std::swap(F_(i), Y_(i));
   }
   theta_ = g.theta0.cwiseMax(g.theta_min).cwiseMin(g.theta_max);
   theta_d_ = g.theta_d0.cwiseMax(g.theta_d_min).cwiseMin(g.theta_d_max);

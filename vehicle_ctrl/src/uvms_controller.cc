@@ -26,6 +26,8 @@ std::vector<ThrusterGeometry> ToGeometry(const std::vector<config::ThrusterSpec>
 
 // Bound of the current estimate [m/s]: far above any current a work-class vehicle operates in.
 constexpr double kMaxCurrentEstimate = 3.0;
+// Smallest relative water speed at which the current observer's Newton slope is taken [m/s].
+constexpr double kCurrentSlopeSpeed = 0.1;
 
 // The current's force beyond the still-water drag: D(v) v - D(v_r) v_r, per body axis, with
 // D(x) = Dl + Dq |x| (nominal linear + quadratic damping).
@@ -280,8 +282,12 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
       // residual, scaled by a: v_c moves towards the value that explains d_raw.
       const Eigen::Vector3d vr = v - R_WB.transpose() * vc_hat_W_;
       const Eigen::Vector3d model = CurrentForce(Dl, Dq, v, vr);
-      const Eigen::Vector3d slope = (Dl + 2.0 * Dq.cwiseProduct(vr.cwiseAbs())).cwiseMax(1.0);
-      const Eigen::Vector3d step_B = (d_raw.head<3>() - model).cwiseQuotient(slope);
+      // The slope d(model)/d(v_c) per axis, Dl + 2 Dq |v_r|, taken at |v_r| >= kCurrentSlopeSpeed:
+      // on an axis without linear damping (BlueROV2 sway) the slope at v_r = 0 is 0, and a
+      // Newton step there turns a few newtons of residual into metres per second.
+      const Eigen::Vector3d slope =
+          Dl + 2.0 * Dq.cwiseProduct(vr.cwiseAbs().cwiseMax(kCurrentSlopeSpeed));
+      const Eigen::Vector3d step_B = (d_raw.head<3>() - model).cwiseQuotient(slope.cwiseMax(1.0));
       vc_hat_W_ += a * (R_WB * step_B);
       if (vc_hat_W_.norm() > kMaxCurrentEstimate) vc_hat_W_ *= kMaxCurrentEstimate / vc_hat_W_.norm();
       d_hat_.tail<3>() += a * (d_raw.tail<3>() - d_hat_.tail<3>());

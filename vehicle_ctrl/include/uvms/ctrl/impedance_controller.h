@@ -10,6 +10,8 @@
 /// the paper's eps of eq. err_4); wrenches [force; torque] in W. lambda_i is the F/T reading:
 /// the wrench the OBJECT exerts on end effector i, about the grasp point, in W (eq6). u_i is the
 /// wrench the robot's actuators apply at its end effector (eq. UVMS_task_space).
+#include <array>
+
 #include <Eigen/Core>
 
 #include "uvms/common/eigen_types.h"
@@ -31,6 +33,11 @@ struct ImpedanceGains {
   /// F + Y = K_g, F Y = K_p (needs K_g^2 >= 4 K_p per axis, DESIGN section 6).
   Vector6 M_d = Vector6::Constant(100.0), D_d = Vector6::Constant(283.0),
           K_d = Vector6::Constant(200.0);
+  /// Which root of s^2 - K_g s + K_p is F on each axis (the other is Y): the larger (false,
+  /// the default) or the smaller (true). Both solve the paper's F + Y = K_g, F Y = K_p. F is
+  /// the position gain of v_r (a stiffness K F in eq10a), Y the pole of the force filter f
+  /// (eq34); the static compliance e = J^T lambda_d / K_d is the same either way.
+  std::array<bool, 6> F_smaller_root{};
   /// eq10a gain: K_i = J_iO^T diag(K) J_iO, i.e. K is given at the end effector
   /// [N s/m, N m s/rad] (docs/CONTROL.md).
   Vector6 K = (Vector6() << 60, 60, 60, 5, 5, 5).finished();
