@@ -7,7 +7,7 @@ controller:
   K_dO: [1, 1, 1, 1, 1, 1]
   # robot impedance (departure: the paper's I, I, I gives F + Y = 1, F Y = 1 with no real
   # solution). The static compliance is e = J^T lambda_d / K_d (eq32 at rest), so K_d is high
-  # in translation (1 mm per N); translation F = 5, Y = 4 (the larger root is F), rotation
+  # in translation (1 mm per N); translation F = 3, Y = 3.33 (the larger root is F), rotation
   # F = 1, Y = 5 (the smaller root is F: a soft position gain on the 0.85 m levers, a fast
   # force filter). docs/CONTROL.md, departure 4.
   M_d: [100, 100, 100, 50, 50, 50]
@@ -40,6 +40,8 @@ controller:
     max_substep_s: 0.02                # DESIGN section 6: the 0.1 s Euler step leaves the funnel
     velocity_filter_s: 0.2             # follower v_d filter (departure 7)
     pose_fusion_time_s: 1.0            # follower pose fusion before eq12 (departure 7)
+    angular_feedforward: 0.0           # follower: gain on the estimated rotation in v_d (eq20: 1);
+                                       # 0 = followers damp rotation (departure 7)
   null_space:
     level_stiffness_nm: 20.0
     level_damping_nms: 10.0

@@ -88,7 +88,11 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
   if (c.Has("estimator")) {
     const Node e = c["estimator"];
     e.CheckKeys({"k", "rho_0", "rho_inf", "lambda", "max_substep_s", "velocity_filter_s", "reacquire",
-                 "max_speed_m_s", "max_rate_rad_s", "pose_fusion_time_s"});
+                 "max_speed_m_s", "max_rate_rad_s", "pose_fusion_time_s", "angular_feedforward"});
+    if (e.Has("angular_feedforward")) {
+      cfg->estimate_angular_feedforward =
+          e["angular_feedforward"].AsInRange(0.0, 1.0, "(1: the paper's eq20; 0: followers damp rotation)");
+    }
     if (e.Has("pose_fusion_time_s")) cfg->pose_fusion_time_s = e["pose_fusion_time_s"].AsNonNegative("[s]");
     if (e.Has("reacquire")) cfg->estimator.reacquire = e["reacquire"].AsBool();
     if (e.Has("velocity_filter_s")) cfg->estimate_velocity_filter_s = e["velocity_filter_s"].AsNonNegative("[s]");

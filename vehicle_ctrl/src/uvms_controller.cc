@@ -163,10 +163,14 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     const double vn = v_raw.head<3>().norm(), wn = v_raw.tail<3>().norm();
     if (vn > config_.estimate_max_speed_m_s) v_raw.head<3>() *= config_.estimate_max_speed_m_s / vn;
     if (wn > config_.estimate_max_rate_rad_s) v_raw.tail<3>() *= config_.estimate_max_rate_rad_s / wn;
+    // Departure 7: the estimated rotation is fed forward with a gain (1: eq20 as printed).
+    const double g_w = config_.estimate_angular_feedforward;
+    v_raw.tail<3>() *= g_w;
     const double tau_f = config_.estimate_velocity_filter_s;
     if (!started_ || tau_f <= 0.0) {
       v_d_filtered_ = v_raw;
       a_d_filtered_ = Jinv * xddot_estimate_;
+      a_d_filtered_.tail<3>() *= g_w;
     } else {
       // Critically damped second-order filter, poles at -w with w = 2 / tau_f (low-frequency
       // lag tau_f), solved exactly for an input held over dt. Its state a_d is the derivative
@@ -224,6 +228,7 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   out.pose_error = io.pose_error;
   out.z = io.z;
   out.u = io.u;
+  out.v_desired = v_d;
   out.theta_norm = io.theta_norm;
   out.theta_d_norm = io.theta_d_norm;
 

@@ -77,6 +77,10 @@ struct ControllerConfig {
   bool current_observer = true;
   double estimate_max_speed_m_s = 1.0;
   double estimate_max_rate_rad_s = 0.5;
+  /// Follower: gain in [0, 1] on the estimated angular velocity (and its derivative) in the
+  /// desired velocity of the impedance law. 1 is the paper's eq20. Below 1 the follower damps
+  /// the object's rotation instead of feeding it forward (departure 7, docs/CONTROL.md).
+  double estimate_angular_feedforward = 1.0;
   Vector6 K_mu = Vector6::Constant(3.0);  ///< momentum observer gain [1/s]
   NullSpaceGains null_space;
   double control_period_s = 0.1;

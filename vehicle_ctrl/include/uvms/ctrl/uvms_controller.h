@@ -41,6 +41,7 @@ struct ControllerOutputs {
   Vector6 pose_error = Vector6::Zero(), estimation_error = Vector6::Zero(), rho = Vector6::Zero();
   Vector6 z = Vector6::Zero(), external_wrench = Vector6::Zero(), measured_wrench = Vector6::Zero();
   Vector6 u = Vector6::Zero();
+  Vector6 v_desired = Vector6::Zero();  ///< v_d the impedance law tracks (W) [m/s, rad/s]
   double theta_norm = 0.0, theta_d_norm = 0.0;
   bool thrust_saturated = false;
   Vector6 vehicle_disturbance = Vector6::Zero();  ///< d_hat, body frame [N, N m]

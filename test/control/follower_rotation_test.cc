@@ -1,0 +1,95 @@
+// UvmsController, follower branch: the gain `estimator.angular_feedforward` on the estimated
+// angular velocity in the desired velocity of the impedance law (departure 7 of
+// docs/CONTROL.md). 1 is the paper's eq20: v_d follows the object's rotation. 0: v_d has no
+// angular part, so the follower damps the rotation. The translational part must not change.
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "uvms/config/config.h"
+#include "uvms/ctrl/controller_config.h"
+#include "uvms/ctrl/uvms_controller.h"
+
+namespace uvms::ctrl {
+namespace {
+
+const std::string kPaperScenario = std::string(UVMS_SOURCE_DIR) + "/config/scenarios/paper_4uvms.yaml";
+
+struct SpinResult {
+  Vector6 v_desired = Vector6::Zero();
+  Vector6 v_object = Vector6::Zero();
+};
+
+// The follower UVMS1 on a vehicle that yaws in place at `rate` with its arm at the nominal
+// joints, no F/T load: the object it holds turns at `rate` about z_W and its centre moves on a
+// circle. Returns the last tick's v_d and measured object velocity after `seconds`.
+SpinResult Spin(double feedforward, double rate, double seconds) {
+  ControllerConfig cfg = LoadControllerConfig(config::Node::LoadFile(kPaperScenario), "UVMS1");
+  cfg.estimate_angular_feedforward = feedforward;
+  UvmsController ctrl(cfg);
+  const double dt = cfg.control_period_s;
+  ControllerInputs in;
+  in.p_WB = Eigen::Vector3d(0.0, -1.0, 10.0);
+  in.q_m = cfg.nominal_joints;
+  in.w_WB_B = Eigen::Vector3d(0.0, 0.0, rate);
+  SpinResult r;
+  const int n = static_cast<int>(std::lround(seconds / dt));
+  for (int k = 0; k <= n; ++k) {
+    in.t = k * dt;
+    in.rpy_WB = Eigen::Vector3d(0.0, 0.0, rate * in.t);
+    const ControllerOutputs out = ctrl.Step(in, dt);
+    r.v_desired = out.v_desired;
+    r.v_object = out.v_object;
+  }
+  return r;
+}
+
+TEST(FollowerRotation, FeedforwardOneFollowsTheRotationAsEq20) {
+  const double rate = 0.05;  // rad/s, below the estimator's 0.5 rad/s bound
+  const SpinResult r = Spin(1.0, rate, 10.0);
+  // The measured object rotation is the vehicle's (rigid arm at fixed joints).
+  EXPECT_NEAR(r.v_object(5), rate, 1e-6);
+  // After 10 s (50 filter time constants of 0.2 s), v_d tracks it: steady-state lag of a
+  // constant rate through the filter and the 0.03 rad funnel is below 2% of the rate.
+  EXPECT_NEAR(r.v_desired(5), rate, 0.02 * rate);
+  EXPECT_NEAR((r.v_desired.head<3>() - r.v_object.head<3>()).norm(), 0.0,
+              0.05 * r.v_object.head<3>().norm());
+}
+
+TEST(FollowerRotation, FeedforwardZeroDampsRotationAndKeepsTheTranslation) {
+  const double rate = 0.05;
+  const SpinResult paper = Spin(1.0, rate, 10.0);
+  const SpinResult damp = Spin(0.0, rate, 10.0);
+  EXPECT_EQ(damp.v_desired.tail<3>().norm(), 0.0);
+  // The estimator is the same; only the angular part of v_d is scaled.
+  EXPECT_NEAR((damp.v_desired.head<3>() - paper.v_desired.head<3>()).norm(), 0.0, 1e-12);
+  EXPECT_GT(damp.v_object.head<3>().norm(), 1e-3);  // the test does exercise translation
+  // A half gain halves the angular part.
+  const SpinResult half = Spin(0.5, rate, 10.0);
+  EXPECT_NEAR(half.v_desired(5), 0.5 * paper.v_desired(5), 1e-12);
+}
+
+TEST(FollowerRotation, LoaderRefusesAGainOutsideZeroToOneNamingTheKey) {
+  const std::string path = std::string(UVMS_TEST_TMP_DIR) + "/angular_feedforward_1p5.yaml";
+  {
+    std::ofstream out(path);
+    out << "include:\n  - " << kPaperScenario << "\n"
+        << "controller: {estimator: {angular_feedforward: 1.5}}\n";
+  }
+  std::string what = "no throw";
+  try {
+    LoadControllerConfig(config::Node::LoadFile(path), "UVMS1");
+  } catch (const config::ConfigError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("angular_feedforward"), std::string::npos) << what;
+  EXPECT_NE(what.find(path), std::string::npos) << what;
+  // The shipped default (controller_defaults.yaml) is 0: followers damp rotation.
+  const ControllerConfig cfg = LoadControllerConfig(config::Node::LoadFile(kPaperScenario), "UVMS1");
+  EXPECT_EQ(cfg.estimate_angular_feedforward, 0.0);
+}
+
+}  // namespace
+}  // namespace uvms::ctrl
