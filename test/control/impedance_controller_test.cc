@@ -332,6 +332,41 @@ TEST(ImpedanceControllerTest, EstimatesStayInsideTheProjectionBoxUnderAPersisten
   EXPECT_TRUE(std::isfinite(r.z_max_late));
 }
 
+TEST(ImpedanceControllerTest, WhileTheActuatorsSaturateEstimatesOnlyStepBackTowardsTheirStart) {
+  // Anti-windup (docs/CONTROL.md, departure 9). A body displaced by 0.1 m along x with the
+  // desired pose at rest: z has a constant x part, and eq10c moves theta_d(0) every step.
+  const ImpedanceGains gains = ConfiguredGains();
+  ImpedanceInputs in;
+  in.p_O = Eigen::Vector3d(0.1, 0.0, 0.0);
+  in.p_OE_W = Eigen::Vector3d(0.6, 0.6, 0.0);
+  in.M_Oi = Matrix6::Identity() * 5.0;
+  const double dt = 0.1;
+  ImpedanceController free_run(gains);
+  for (int k = 0; k < 20; ++k) free_run.Step(in, dt);
+  const Vector6 moved = free_run.theta_d_hat() - gains.theta_d0;
+  ASSERT_GT(moved.cwiseAbs().maxCoeff(), 1e-3);  // free: the estimate moves away from theta_d0
+  // Saturated from the start: the same steps all lead away from theta_d0, so none is taken.
+  in.actuators_free = false;
+  ImpedanceController held(gains);
+  for (int k = 0; k < 20; ++k) held.Step(in, dt);
+  EXPECT_TRUE(CompareMatrices(held.theta_d_hat(), gains.theta_d0.cwiseMax(gains.theta_d_min)
+                                                     .cwiseMin(gains.theta_d_max), 0.0));
+  EXPECT_TRUE(CompareMatrices(held.theta_hat(), gains.theta0.cwiseMax(gains.theta_min)
+                                                   .cwiseMin(gains.theta_max), 0.0));
+  // Wound up, then saturated with the error reversed: the steps lead back and are taken, and
+  // every component ends no further from theta_d0 than where it started.
+  in.actuators_free = true;
+  ImpedanceController back(gains);
+  for (int k = 0; k < 20; ++k) back.Step(in, dt);
+  const Vector6 wound = back.theta_d_hat() - gains.theta_d0;
+  in.p_O = -in.p_O;
+  in.actuators_free = false;
+  for (int k = 0; k < 5; ++k) back.Step(in, dt);
+  const Vector6 after = back.theta_d_hat() - gains.theta_d0;
+  EXPECT_LT(after.cwiseAbs().maxCoeff(), wound.cwiseAbs().maxCoeff());
+  for (int j = 0; j < 6; ++j) EXPECT_LE(std::abs(after(j)), std::abs(wound(j)) + 1e-15) << j;
+}
+
 TEST(ImpedanceControllerTest, FAndYSolveTheFactorisation) {
   // A case with distinct roots: M_d = 1, D_d = 5, K_d = 6 -> K_g = 5, K_p = 6: F = 3, Y = 2.
   ImpedanceGains g;

@@ -124,13 +124,23 @@ ImpedanceOutputs ImpedanceController::Step(const ImpedanceInputs& in, double dt)
   const Matrix6 K_i = J.transpose() * g.K.asDiagonal() * J;
   out.u = -g.force_cancellation_gain * in.lambda +
           J_inv_T * (omega * theta_ + delta * theta_d_ - K_i * out.z);
-  // eq10b, eq10c with projection onto the bounds (keeps the estimates bounded).
-  theta_ = (theta_ - dt * g.Gamma.cwiseProduct(omega.transpose() * out.z))
-               .cwiseMax(g.theta_min)
-               .cwiseMin(g.theta_max);
-  theta_d_ = (theta_d_ - dt * g.Gamma_d.cwiseProduct(delta.transpose() * out.z))
-                 .cwiseMax(g.theta_d_min)
-                 .cwiseMin(g.theta_d_max);
+  // eq10b, eq10c with projection onto the bounds (keeps the estimates bounded). Anti-windup
+  // (departure 9): while the actuators are saturated, a component takes its step only if the
+  // step brings it closer to its initial value (conditional integration).
+  Vector10 step = -dt * g.Gamma.cwiseProduct(omega.transpose() * out.z);
+  Vector6 step_d = -dt * g.Gamma_d.cwiseProduct(delta.transpose() * out.z);
+  if (!in.actuators_free) {
+    for (int k = 0; k < step.size(); ++k) {
+      const double from = theta_(k) - g.theta0(k);
+      if (std::abs(from + step(k)) >= std::abs(from)) step(k) = 0.0;
+    }
+    for (int k = 0; k < 6; ++k) {
+      const double from = theta_d_(k) - g.theta_d0(k);
+      if (std::abs(from + step_d(k)) >= std::abs(from)) step_d(k) = 0.0;
+    }
+  }
+  theta_ = (theta_ + step).cwiseMax(g.theta_min).cwiseMin(g.theta_max);
+  theta_d_ = (theta_d_ + step_d).cwiseMax(g.theta_d_min).cwiseMin(g.theta_d_max);
   out.theta_norm = theta_.norm();
   out.theta_d_norm = theta_d_.norm();
   return out;

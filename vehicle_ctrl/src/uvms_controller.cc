@@ -224,6 +224,7 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   out.external_wrench = ii.lambda_ei;
 
   // ---- the impedance law (desired_wrench, eq32-eq38, eq10a-eq10c)
+  ii.actuators_free = actuators_free_;
   const ImpedanceOutputs io = impedance_.Step(ii, dt);
   out.pose_error = io.pose_error;
   out.z = io.z;
@@ -246,6 +247,8 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     }
     u_cmd *= scale;
     out.u = u_cmd;
+    // Anti-windup (departure 9): the next adaptation step knows the arm could not carry u.
+    actuators_free_ = scale >= 1.0;
   }
   math::Vector10d tau = J.transpose() * u_cmd;
   // Vehicle disturbance observer (departure, docs/CONTROL.md; the role of Delta_i theta_d,i
@@ -338,6 +341,7 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   tau_thr_prev_ = a.achieved_wrench_B;
   out.thrust = a.thrust_N;
   out.thrust_saturated = a.saturated;
+  if (a.saturated) actuators_free_ = false;  // anti-windup: the thrusters could not deliver either
   out.joint_torque = tau.tail<4>()
                          .cwiseMax(-config_.arm.joint_torque_limit_nm)
                          .cwiseMin(config_.arm.joint_torque_limit_nm);

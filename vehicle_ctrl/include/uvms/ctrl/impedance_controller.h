@@ -71,6 +71,10 @@ struct ImpedanceInputs {
   Matrix6 M_Oi = Matrix6::Identity();                     ///< c_i M_O (nominal), in W
   Vector6 n_Oi = Vector6::Zero();                         ///< c_i (C_O v + D_O v + g_O), in W
   Vector6 lambda_ei = Vector6::Zero();                    ///< estimate of c_i lambda_e (eq. external_estimate)
+  /// Anti-windup: false when the actuators could not deliver the last u (the caller scaled it
+  /// down). eq10b and eq10c then only take the part of their step that moves each estimate
+  /// towards its initial value (conditional integration), never further out.
+  bool actuators_free = true;
 };
 
 /// Outputs of one control step (also what <V>_CTRL reports).

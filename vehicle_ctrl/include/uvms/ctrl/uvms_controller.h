@@ -80,6 +80,7 @@ class UvmsController {
   Vector6 d_hat_ = Vector6::Zero();
   double dt_prev_ = 0.0;
   bool started_ = false;
+  bool actuators_free_ = true;  // the last u reached the actuators unscaled (anti-windup)
 };
 
 }  // namespace uvms::ctrl
