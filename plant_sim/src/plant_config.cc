@@ -68,6 +68,10 @@ VehicleModel LoadVehicleModel(const Node& n, const HydroEnvironment& /*water*/) 
 
 
 PlantConfig LoadPlantConfig(const Node& root) {
+  // Every top-level key of a scenario (after its includes are merged): a misspelt section
+  // would otherwise be ignored silently and the run would use the defaults.
+  root.CheckKeys({"name", "seed", "sim", "water", "current", "world", "vehicle_model", "arm_model",
+                  "object", "vehicles", "sensors", "controller"});
   PlantConfig c;
   c.source_file = root.file();
   c.name = root.GetString("name", "scenario");

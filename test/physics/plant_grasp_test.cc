@@ -4,6 +4,8 @@
 // btMultiBodyFixedConstraint).
 #include <cstdio>
 
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 #include "uvms/common/placement.h"
@@ -87,6 +89,26 @@ TEST(PlantGrasp, StartErrorsAreConfigErrors) {
       EXPECT_NE(std::string(e.what()).find("servo_damping_nms_rad[3]"), std::string::npos) << e.what();
     }
   }
+}
+
+// A misspelt top-level section (here `arm` for `arm_model`) is an error naming the file, the
+// line and the keys that are known, not a run with the defaults.
+TEST(PlantGrasp, UnknownTopLevelSectionIsRefusedNamingFileAndKey) {
+  const std::string path = ::testing::TempDir() + "/misspelt_section.yaml";
+  {
+    std::ofstream out(path);
+    out << "include:\n  - " << UVMS_SOURCE_DIR << "/config/scenarios/paper_4uvms.yaml\n"
+        << "arm: {joint_torque_limit_nm: [40.0, 40.0, 40.0, 40.0]}\n";
+  }
+  std::string what = "no throw";
+  try {
+    LoadPlantConfig(config::Node::LoadFile(path));
+  } catch (const config::ConfigError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find(path + ":3"), std::string::npos) << what;
+  EXPECT_NE(what.find("'arm'"), std::string::npos) << what;
+  EXPECT_NE(what.find("arm_model"), std::string::npos) << what;  // lists what is known
 }
 
 // Contacts: the paper's team pushed straight at the first sphere obstacle (centre x = 7 m,
