@@ -89,6 +89,21 @@ TEST(FollowerRotation, LoaderRefusesAGainOutsideZeroToOneNamingTheKey) {
   // The shipped default (controller_defaults.yaml) is 0: followers damp rotation.
   const ControllerConfig cfg = LoadControllerConfig(config::Node::LoadFile(kPaperScenario), "UVMS1");
   EXPECT_EQ(cfg.estimate_angular_feedforward, 0.0);
+  // ... and followers carry their share of the current's drag on the object (departure 11).
+  EXPECT_TRUE(cfg.object_current_feedforward);
+  const std::string bad = std::string(UVMS_TEST_TMP_DIR) + "/object_current_feedforward_word.yaml";
+  {
+    std::ofstream out(bad);
+    out << "include:\n  - " << kPaperScenario << "\n"
+        << "controller: {object_current_feedforward: maybe}\n";
+  }
+  what = "no throw";
+  try {
+    LoadControllerConfig(config::Node::LoadFile(bad), "UVMS1");
+  } catch (const config::ConfigError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("object_current_feedforward"), std::string::npos) << what;
 }
 
 }  // namespace

@@ -484,3 +484,33 @@ TEST(MomentumObserverTest, ZetaStartsAtZeroAndAConstantWrenchOnABodyAtRestIsExac
 }  // namespace
 }  // namespace ctrl
 }  // namespace uvms
+
+namespace uvms::ctrl {
+namespace {
+
+TEST(ObjectCurrentWrenchTest, IsTheDragOfTheFlowOnABodyAtRestAndZeroWithoutCurrent) {
+  const ObjectNominalModel m = TestObject();
+  // At rest, attitude yawed by 90 deg: a current of 0.3 m/s along x_W flows along -y_O through
+  // the body frame, so the body's y damping (15 N s/m, 30 N s^2/m^2) applies. The body is
+  // pushed downstream: +x_W, (15 + 30 x 0.3) x 0.3 = 7.2 N. No torque (no rotation, and the
+  // Munk moment of a body at rest in a flow along one principal axis is zero).
+  const Eigen::Matrix3d R = math::RotationFromRpy(Eigen::Vector3d(0.0, 0.0, M_PI / 2));
+  const Vector6d w = ObjectCurrentWrenchW(m, Vector6d::Zero(), R, Eigen::Vector3d(0.3, 0.0, 0.0));
+  Vector6d expected = Vector6d::Zero();
+  expected(0) = (15.0 + 30.0 * 0.3) * 0.3;
+  EXPECT_TRUE(CompareMatrices(w, expected, 1e-12));
+  // No current: nothing, at any velocity and attitude.
+  Vector6d v;
+  v << 0.2, -0.1, 0.05, 0.03, -0.02, 0.1;
+  const Eigen::Matrix3d R2 = math::RotationFromRpy(Eigen::Vector3d(0.1, -0.2, 0.7));
+  EXPECT_TRUE(CompareMatrices(ObjectCurrentWrenchW(m, v, R2, Eigen::Vector3d::Zero()), Vector6d::Zero(), 0.0));
+  // Moving with the water (v = v_c, no rotation): the current cancels the body's own drag, so
+  // the current's wrench is n(v) - n(0) = the drag and Munk terms at v.
+  Vector6d vt = Vector6d::Zero();
+  vt.head<3>() << 0.2, -0.1, 0.05;
+  const Vector6d carried = ObjectCurrentWrenchW(m, vt, R2, vt.head<3>());
+  EXPECT_TRUE(CompareMatrices(carried, ObjectBiasW(m, vt, R2) - ObjectBiasW(m, Vector6d::Zero(), R2), 1e-12));
+}
+
+}  // namespace
+}  // namespace uvms::ctrl

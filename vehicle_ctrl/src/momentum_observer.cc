@@ -149,6 +149,13 @@ Vector6d ObjectBiasW(const ObjectNominalModel& model, const Vector6d& v_O,
   return n + DampingAndRestoringW(model, s, R_WO);
 }
 
+Vector6d ObjectCurrentWrenchW(const ObjectNominalModel& model, const Vector6d& v_O,
+                              const Eigen::Matrix3d& R_WO, const Eigen::Vector3d& v_c_W) {
+  Vector6d v_rel = v_O;
+  v_rel.head<3>() -= v_c_W;
+  return ObjectBiasW(model, v_O, R_WO) - ObjectBiasW(model, v_rel, R_WO);
+}
+
 Vector6d ObjectMomentumRateBiasW(const ObjectNominalModel& model, const Vector6d& v_O,
                                  const Eigen::Matrix3d& R_WO) {
   const BodyState s = ToBody(model, v_O, R_WO);

@@ -238,6 +238,15 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   // hold (departure, docs/CONTROL.md): u is scaled down, direction kept, so that the joint
   // torques J_q^T u stay within 80% of the limits.
   Vector6 u_cmd = io.u;
+  if (!leader_ && observer_ && config_.object_current_feedforward) {
+    // Departure 11: eq. external_estimate is neutral for a follower (it reads its own push back
+    // as the others'), so a follower would never take its share of the current's drag on the
+    // object. It feeds forward c_i of it, from its own current estimate and the nominal model.
+    out.object_current_feedforward = -config_.load_share *
+        math::GraspJacobianInverseTranspose(p_OE_W) *
+        ObjectCurrentWrenchW(config_.object, v_O, R_WO, vc_hat_W_);
+    u_cmd += out.object_current_feedforward;
+  }
   {
     const Eigen::Vector4d tq = J.rightCols<4>().transpose() * u_cmd;
     double scale = 1.0;

@@ -116,6 +116,14 @@ Vector6d ObjectMomentumW(const ObjectNominalModel& model, const Vector6d& v_O,
 Vector6d ObjectBiasW(const ObjectNominalModel& model, const Vector6d& v_O,
                      const Eigen::Matrix3d& R_WO);
 
+/// The wrench of a uniform water current @p v_c_W (W) [m/s] on the object, in W about the CoM
+/// [N; N m]: n_O(v_O) - n_O(v_O - [v_c; 0]), the difference between the hydrodynamic bias at
+/// the velocity through the water and at the velocity over ground (the restoring part cancels).
+/// Zero for v_c = 0. A follower carries c_i of its negative as a feed-forward (docs/CONTROL.md,
+/// departure 11).
+Vector6d ObjectCurrentWrenchW(const ObjectNominalModel& model, const Vector6d& v_O,
+                              const Eigen::Matrix3d& R_WO, const Eigen::Vector3d& v_c_W);
+
 /// h = n_O - Mdot_O v_O in W [N; N m]: d/dt (M_O v_O) = tau_W - h (file comment). The
 /// observer's integrand.
 Vector6d ObjectMomentumRateBiasW(const ObjectNominalModel& model, const Vector6d& v_O,
