@@ -43,6 +43,7 @@ controller:
     pose_fusion_time_s: 1.0            # follower pose fusion before eq12 (departure 7)
     angular_feedforward: 0.0           # follower: gain on the estimated rotation in v_d (eq20: 1);
                                        # 0 = followers damp rotation (departure 7)
+    hold_roll_pitch: true              # followers hold the object's start roll and pitch (departure 7)
   null_space:
     level_stiffness_nm: 20.0
     level_damping_nms: 10.0

@@ -20,28 +20,33 @@ const std::string kPaperScenario = std::string(UVMS_SOURCE_DIR) + "/config/scena
 struct SpinResult {
   Vector6 v_desired = Vector6::Zero();
   Vector6 v_object = Vector6::Zero();
+  Vector6 pose_error = Vector6::Zero();
 };
 
 // The follower UVMS1 on a vehicle that yaws in place at `rate` with its arm at the nominal
 // joints, no F/T load: the object it holds turns at `rate` about z_W and its centre moves on a
 // circle. Returns the last tick's v_d and measured object velocity after `seconds`.
-SpinResult Spin(double feedforward, double rate, double seconds) {
+SpinResult Spin(double feedforward, double rate, double seconds, int axis = 2, bool hold = false) {
   ControllerConfig cfg = LoadControllerConfig(config::Node::LoadFile(kPaperScenario), "UVMS1");
   cfg.estimate_angular_feedforward = feedforward;
+  cfg.hold_roll_pitch = hold;
   UvmsController ctrl(cfg);
   const double dt = cfg.control_period_s;
   ControllerInputs in;
   in.p_WB = Eigen::Vector3d(0.0, -1.0, 10.0);
   in.q_m = cfg.nominal_joints;
-  in.w_WB_B = Eigen::Vector3d(0.0, 0.0, rate);
+  in.w_WB_B = Eigen::Vector3d::Zero();
+  in.w_WB_B(axis) = rate;  // about one body axis; only that Euler angle changes
   SpinResult r;
   const int n = static_cast<int>(std::lround(seconds / dt));
   for (int k = 0; k <= n; ++k) {
     in.t = k * dt;
-    in.rpy_WB = Eigen::Vector3d(0.0, 0.0, rate * in.t);
+    in.rpy_WB = Eigen::Vector3d::Zero();
+    in.rpy_WB(axis) = rate * in.t;
     const ControllerOutputs out = ctrl.Step(in, dt);
     r.v_desired = out.v_desired;
     r.v_object = out.v_object;
+    r.pose_error = out.pose_error;
   }
   return r;
 }
@@ -69,6 +74,23 @@ TEST(FollowerRotation, FeedforwardZeroDampsRotationAndKeepsTheTranslation) {
   // A half gain halves the angular part.
   const SpinResult half = Spin(0.5, rate, 10.0);
   EXPECT_NEAR(half.v_desired(5), 0.5 * paper.v_desired(5), 1e-12);
+}
+
+TEST(FollowerRotation, HoldRollPitchResistsARollTheEstimateFollows) {
+  // The vehicle (and with it the object) rolls by 0.02 rad/s for 5 s: 0.1 rad. The estimate
+  // follows within its funnel (rho_inf = 0.03 rad); with hold_roll_pitch the follower's
+  // desired roll stays at the first tick's, so its pose error is the whole roll.
+  const double rate = 0.02, seconds = 5.0;
+  const SpinResult follow = Spin(0.0, rate, seconds, 0, false);
+  const SpinResult hold = Spin(0.0, rate, seconds, 0, true);
+  EXPECT_LT(std::abs(follow.pose_error(3)), 0.03);
+  // The object's attitude is the vehicle's times a constant rotation, so the object turns by
+  // 0.1 rad about x_W too, and the held pose error is a rotation of about 0.1 rad.
+  EXPECT_GT(hold.pose_error.tail<3>().norm(), 0.09);
+  EXPECT_LT(hold.pose_error.tail<3>().norm(), 0.11);
+  // A yaw is still followed with the hold on.
+  const SpinResult yaw = Spin(0.0, 0.05, 10.0, 2, true);
+  EXPECT_LT(yaw.pose_error.tail<3>().norm(), 0.03);
 }
 
 TEST(FollowerRotation, LoaderRefusesAGainOutsideZeroToOneNamingTheKey) {
@@ -104,6 +126,27 @@ TEST(FollowerRotation, LoaderRefusesAGainOutsideZeroToOneNamingTheKey) {
     what = e.what();
   }
   EXPECT_NE(what.find("object_current_feedforward"), std::string::npos) << what;
+  EXPECT_TRUE(cfg.hold_roll_pitch);
+  // A leader whose goal rolls the object, while the followers hold roll and pitch: refused,
+  // naming the key and the remedy.
+  const std::string roll = std::string(UVMS_TEST_TMP_DIR) + "/goal_rolls_the_object.yaml";
+  {
+    std::ofstream out(roll);
+    out << "include:\n  - " << kPaperScenario << "\n"
+        << "vehicles:\n"
+        << "  - name: UVMS0\n    role: leader\n    grasp_point_m: [0.6, 0.6, 0.0]\n"
+        << "    mission: {goal_position_m: [20.0, 0.0, 10.0], goal_rpy_rad: [0.2, 0.0, 0.0],\n"
+        << "              workspace: {center_m: [10.0, 0.0, 10.0], radius_m: 16.0}}\n"
+        << "  - {name: UVMS1, role: follower, grasp_point_m: [0.6, -0.6, 0.0]}\n";
+  }
+  what = "no throw";
+  try {
+    LoadControllerConfig(config::Node::LoadFile(roll), "UVMS0");
+  } catch (const config::ConfigError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("goal_rpy_rad"), std::string::npos) << what;
+  EXPECT_NE(what.find("hold_roll_pitch"), std::string::npos) << what;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include "uvms/common/placement.h"
 #include "uvms/common/rotation.h"
+#include "error_text.h"
 
 namespace uvms::ctrl {
 namespace {
@@ -91,7 +92,9 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
   if (c.Has("estimator")) {
     const Node e = c["estimator"];
     e.CheckKeys({"k", "rho_0", "rho_inf", "lambda", "max_substep_s", "velocity_filter_s", "reacquire",
-                 "max_speed_m_s", "max_rate_rad_s", "pose_fusion_time_s", "angular_feedforward"});
+                 "max_speed_m_s", "max_rate_rad_s", "pose_fusion_time_s", "angular_feedforward",
+                 "hold_roll_pitch"});
+    if (e.Has("hold_roll_pitch")) cfg->hold_roll_pitch = e["hold_roll_pitch"].AsBool();
     if (e.Has("angular_feedforward")) {
       cfg->estimate_angular_feedforward =
           e["angular_feedforward"].AsInRange(0.0, 1.0, "(1: the paper's eq20; 0: followers damp rotation)");
@@ -236,6 +239,19 @@ ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehic
     nav.p_W_goal = m["goal_position_m"].AsVector3();
     mission.trajectory.rpy_goal =
         m.Has("goal_rpy_rad") ? m["goal_rpy_rad"].AsVector3() : Eigen::Vector3d::Zero();
+    if (cfg.hold_roll_pitch && cfg.has_object) {
+      // The followers hold the object's start roll and pitch (departure 7): a goal that
+      // changes them would be fought by every follower.
+      const Eigen::Vector3d rpy0 = math::RpyFromRotation(cfg.X_WO0.linear());
+      const Eigen::Vector3d& g = mission.trajectory.rpy_goal;
+      if (std::abs(math::WrapAngle(g.x() - rpy0.x())) > 1e-3 ||
+          std::abs(math::WrapAngle(g.y() - rpy0.y())) > 1e-3) {
+        m["goal_rpy_rad"].Fail("the object's start roll and pitch (" + detail::Num(rpy0.x()) + ", " +
+                               detail::Num(rpy0.y()) + " rad), because controller.estimator.hold_roll_pitch "
+                               "is true: the followers hold them. Set it to false for a mission "
+                               "that rolls or pitches the object");
+      }
+    }
     const Node ws = m["workspace"];
     ws.CheckKeys({"center_m", "radius_m"});
     nav.p_W_workspace_center = ws["center_m"].AsVector3();

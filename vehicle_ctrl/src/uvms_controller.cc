@@ -155,7 +155,12 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     out.estimation_error = e.e;
     out.rho = e.rho;
     p_d = e.xhat.head<3>();
-    R_d = math::RotationFromRpy(e.xhat.tail<3>());
+    if (config_.hold_roll_pitch) {
+      // Departure 7: the follower holds the object's roll and pitch of its first tick.
+      if (!started_) roll_pitch_hold_ = x_O.segment<2>(3);
+      out.x_desired.segment<2>(3) = roll_pitch_hold_;
+    }
+    R_d = math::RotationFromRpy(out.x_desired.tail<3>());
     // eq20: v_d = J_O^-1(eta_2,O) xhat_dot, then (departure) a first-order filter and bounds;
     // vdot_d is the filter's own derivative, consistent with the filtered v_d.
     const Matrix6 Jinv = math::ObjectRepresentationJacobianInverse(rpy_O);

@@ -81,6 +81,9 @@ struct ControllerConfig {
   /// desired velocity of the impedance law. 1 is the paper's eq20. Below 1 the follower damps
   /// the object's rotation instead of feeding it forward (departure 7, docs/CONTROL.md).
   double estimate_angular_feedforward = 1.0;
+  /// Follower: hold the object's roll and pitch at their values of the first tick instead of
+  /// the estimate's (the estimate's yaw is still followed). false: the paper (departure 7).
+  bool hold_roll_pitch = false;
   /// Follower: add c_i of the current's wrench on the object (at the vehicle's own current
   /// estimate, ObjectCurrentWrenchW) to u as a feed-forward (departure 11). false: the paper.
   bool object_current_feedforward = false;
