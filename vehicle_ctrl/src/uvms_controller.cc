@@ -262,7 +262,8 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     u_cmd *= scale;
     out.u = u_cmd;
     // Anti-windup (departure 9): the next adaptation step knows the arm could not carry u.
-    actuators_free_ = scale >= 1.0;
+    // Without an object the arm carries no load, so its cap is not a saturation of the law.
+    actuators_free_ = scale >= 1.0 || !config_.has_object;
   }
   math::Vector10d tau = J.transpose() * u_cmd;
   // Vehicle disturbance observer (departure, docs/CONTROL.md; the role of Delta_i theta_d,i
