@@ -13,6 +13,9 @@ config.
 
 Keys of summary.json (SI units, angles in rad):
   reached_goal                    final position error < 0.05 m and orientation error < 0.05 rad
+  controlled                      "object", or without an object the leader's end effector
+                                  (its pose from <V>_CTRL x_object): what the final_object_*
+                                  figures below measure
   final_object_position_error_m   |p_WO(t_end) - p_goal|
   final_object_orientation_error_rad  angle of R_final^T R_goal (rpy ZYX)
   min_obstacle_clearance_m        {team_ball: min over t and spheres of |p_WO - c| - r - R
@@ -291,8 +294,21 @@ def summarize(run_dir, config_path, lcm_url, wall_time):
     def tcol(name):
         return column(truth, name, truth_path)
 
-    p_WO = np.stack([tcol(f"object_position_{i}") for i in range(3)], axis=1)
-    rpy_WO = np.stack([tcol(f"object_rpy_{i}") for i in range(3)], axis=1)
+    has_object = bool(get(cfg, "object", required=False))
+    if has_object:
+        controlled = "object"
+        p_WO = np.stack([tcol(f"object_position_{i}") for i in range(3)], axis=1)
+        rpy_WO = np.stack([tcol(f"object_rpy_{i}") for i in range(3)], axis=1)
+    else:
+        # No object: the leader's controller steers its own end effector (docs/CONTROL.md), and
+        # SIM_TRUTH carries no end-effector pose; its pose as the controller measured it (nav +
+        # joints) is <V>_CTRL x_object.
+        name = leaders[0][0]
+        controlled = f"{name} end effector ({name}_CTRL x_object)"
+        lpath = os.path.join(csv_dir, f"{name}_CTRL.csv")
+        lctrl = need_csv(csv_dir, f"{name}_CTRL", "the end-effector path of a run without object")
+        p_WO = np.stack([column(lctrl, f"x_object_{i}", lpath) for i in range(3)], axis=1)
+        rpy_WO = np.stack([column(lctrl, f"x_object_{i}", lpath) for i in range(3, 6)], axis=1)
     pos_err = float(np.linalg.norm(p_WO[-1] - goal_p))
     ori_err = rotation_angle(rot_rpy(rpy_WO[-1]).T @ rot_rpy(goal_rpy))
 
@@ -301,7 +317,7 @@ def summarize(run_dir, config_path, lcm_url, wall_time):
         d = np.linalg.norm(p_WO - np.array(ob["center"]), axis=1) - ob["radius"] - R_team
         m = float(np.min(d))
         team_ball = m if team_ball is None else min(team_ball, m)
-    per_body = {"object": finite(np.min(tcol("object_clearance")))}
+    per_body = {"object": finite(np.min(tcol("object_clearance")))} if has_object else {}
     n_truth = int(tcol("num_vehicles")[0])
     truth_names = [tcol(f"vehicle_name_{i}")[0] for i in range(n_truth)]
     for i, name in enumerate(truth_names):
@@ -345,6 +361,7 @@ def summarize(run_dir, config_path, lcm_url, wall_time):
     return {
         "scenario": cfg.get("name", os.path.splitext(os.path.basename(config_path))[0]),
         "config": os.path.abspath(config_path),
+        "controlled": controlled,
         "reached_goal": bool(pos_err < POSITION_TOLERANCE_M and
                              ori_err < ORIENTATION_TOLERANCE_RAD),
         "goal_tolerance": {"position_m": POSITION_TOLERANCE_M,
@@ -432,7 +449,8 @@ def self_test():
     # A tiny run in uvms_log2csv's format: 2 vehicles, the object moving along x past a sphere.
     with tempfile.TemporaryDirectory() as tmp:
         with open(os.path.join(tmp, "s.yaml"), "w") as f:
-            f.write("world:\n  spheres:\n    - {center_m: [1.0, 3.0, 0.0], radius_m: 0.5}\n"
+            f.write("object: {size_m: [1.0, 1.0, 0.2]}\n"
+                    "world:\n  spheres:\n    - {center_m: [1.0, 3.0, 0.0], radius_m: 0.5}\n"
                     "vehicles:\n  - name: A\n    mission: {goal_position_m: [2.0, 0.0, 0.0], "
                     "goal_rpy_rad: [0, 0, 0.01], team_radius_m: 1.0}\n"
                     "  - {name: B, role: follower}\n")
@@ -475,6 +493,21 @@ def self_test():
         check(s["vehicles"] == ["A", "B"] and s["goal"]["rpy"] == [0.0, 0.0, 0.01],
               "vehicles, goal")
         json.loads(to_json(s))
+        # Without an object (the config has none): the leader's end effector from A_CTRL.
+        with open(os.path.join(tmp, "s1.yaml"), "w") as f:
+            f.write("vehicles:\n  - name: A\n    mission: {goal_position_m: [1.0, 2.0, 3.0], "
+                    "team_radius_m: 1.0}\n")
+        with open(os.path.join(tmp, "csv", "A_CTRL.csv"), "w") as f:
+            f.write("utime,role," + ",".join(f"x_object_{j}" for j in range(6)) + "\n"
+                    "0,0,0,0,0,0,0,0\n100000,0,1.0,2.0,3.03,0,0,0.02\n")
+        s1 = summarize(tmp, os.path.join(tmp, "s1.yaml"), "udpm://x", 4.0)
+        check(abs(s1["final_object_position_error_m"] - 0.03) < 1e-12 and
+              abs(s1["final_object_orientation_error_rad"] - 0.02) < 1e-12 and
+              s1["reached_goal"] is True, "no object: the leader's end effector is the goal point")
+        check(s1["controlled"].startswith("A end effector") and
+              "object" not in s1["min_obstacle_clearance_m"]["per_body"],
+              "no object: named, and no object clearance")
+        check(s["controlled"] == "object", "with an object: the object")
         os.remove(os.path.join(tmp, "csv", "B_CTRL.csv"))
         try:
             summarize(tmp, os.path.join(tmp, "s.yaml"), "udpm://x", 4.0)
