@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The paper's claims for one scenario, in lockstep through the real processes on loopback:
+# the object reaches the goal (position error < 5 cm, orientation < 0.05 rad at the end of the
+# run) and stays there over the final 30 s (one period of the paper's current), it never
+# collides, the team's covering ball keeps clearance > 0 the whole way, and every follower's
+# estimation error stays inside its envelope (max |e|/rho < 1).
+# Usage: goal_claims.sh SOURCE BUILD TMP SCENARIO (a file of config/scenarios, without .yaml)
+set -u
+src="$1"; build="$2"; tmp="$3"; scenario="$4"
+rm -rf "$tmp"; mkdir -p "$tmp"
+"$src/scripts/run_scenario.sh" "$src/config/scenarios/$scenario.yaml" --out "$tmp/run" --no-video \
+  --build-dir "$build" > "$tmp/run.log" 2>&1 || { echo "FAIL: run failed:"; tail -n 20 "$tmp/run.log"; exit 1; }
+exec /usr/bin/python3 - "$tmp/run" <<'PY'
+import csv, json, math, sys
+run = sys.argv[1]
+s = json.load(open(run + '/summary.json'))
+TOL_P, TOL_R, WINDOW = 0.05, 0.05, 30.0
+def rot(r, p, y):
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    return [[cy*cp, cy*sp*sr - sy*cr, cy*sp*cr + sy*sr], [sy*cp, sy*sp*sr + cy*cr, sy*sp*cr - cy*sr], [-sp, cp*sr, cp*cr]]
+def angle(A, B):  # rotation angle of A^T B
+    tr = sum(A[k][j] * B[k][j] for j in range(3) for k in range(3))
+    return math.acos(max(-1.0, min(1.0, (tr - 1.0) / 2.0)))
+gp, Rg = s['goal']['position'], rot(*s['goal']['rpy'])
+truth = list(csv.DictReader(open(run + '/csv/SIM_TRUTH.csv')))
+t_end = float(truth[-1]['utime']) * 1e-6
+wp = wr = 0.0; n = 0
+for x in truth:
+    if float(x['utime']) * 1e-6 < t_end - WINDOW: continue
+    p = [float(x['object_position_%d' % j]) for j in range(3)]
+    wp = max(wp, math.dist(p, gp))
+    wr = max(wr, angle(rot(*[float(x['object_rpy_%d' % j]) for j in range(3)]), Rg))
+    n += 1
+clear = s['min_obstacle_clearance_m']['team_ball']
+ratio = s['max_estimation_error_ratio']
+print('%s: final %.4f m / %.4f rad; final %.0f s (%d samples): max %.4f m / %.4f rad; '
+      'team-ball clearance %.3f m; collisions %d; max |e|/rho %.3f; grasp error %.2e m; RTF %.1f'
+      % (s['scenario'], s['final_object_position_error_m'], s['final_object_orientation_error_rad'],
+         WINDOW, n, wp, wr, clear, s['collisions'], ratio, s['max_grasp_constraint_error_m'],
+         s['real_time_factor']))
+fails = []
+if not s['reached_goal']: fails.append('the final error is outside 5 cm / 0.05 rad')
+if n < 100: fails.append('fewer than 100 truth samples in the final window')
+if wp >= TOL_P: fails.append('position error %.4f m >= 5 cm within the final %.0f s' % (wp, WINDOW))
+if wr >= TOL_R: fails.append('orientation error %.4f rad >= 0.05 within the final %.0f s' % (wr, WINDOW))
+if s['collisions'] != 0: fails.append('%d collisions' % s['collisions'])
+if clear is None or clear <= 0.0: fails.append('team-ball clearance %s <= 0' % clear)
+if ratio is None or ratio >= 1.0: fails.append('a follower left its envelope (max |e|/rho %s)' % ratio)
+for f in fails: print('FAIL: ' + f)
+sys.exit(1 if fails else 0)
+PY
