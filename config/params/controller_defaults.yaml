@@ -30,7 +30,7 @@ controller:
   theta_d_max: [60, 60, 60, 20, 20, 20]
   force_cancellation_gain: 0.5         # departure: the paper's 1 integrates sensor noise (DESIGN 6)
   internal_wrench: [0, 0, 0, 0, 0, 0]
-  object_current_feedforward: true     # followers carry c_i of the current's drag on the object (departure 11)
+  object_load_feedforward: true        # followers carry c_i of the object's weight and current drag (departure 11)
   disturbance_observer_rate: 3.0      # vehicle disturbance observer [1/s] (departure 14)
   K_mu: 3.0                            # momentum observer [1/s]: K_mu T_s = 0.3 < 2
   estimator:                           # paper Table II

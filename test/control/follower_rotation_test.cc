@@ -8,8 +8,11 @@
 
 #include <gtest/gtest.h>
 
+#include "uvms/common/grasp.h"
+#include "uvms/common/rotation.h"
 #include "uvms/config/config.h"
 #include "uvms/ctrl/controller_config.h"
+#include "uvms/ctrl/momentum_observer.h"
 #include "uvms/ctrl/uvms_controller.h"
 
 namespace uvms::ctrl {
@@ -93,6 +96,31 @@ TEST(FollowerRotation, HoldRollPitchResistsARollTheEstimateFollows) {
   EXPECT_LT(yaw.pose_error.tail<3>().norm(), 0.03);
 }
 
+TEST(FollowerLoad, FeedsForwardItsShareOfTheObjectsNetWeightAtTheGrasp) {
+  // Departure 11. A follower on a vehicle at rest, first tick: its current estimate is still
+  // 0, so the feed-forward is c_i J_iO^-T n_O(0): its share of the object's net weight (4.9 N
+  // for the paper's frame), moved from the CoM to its grasp point (the lever adds a torque).
+  ControllerConfig cfg = LoadControllerConfig(config::Node::LoadFile(kPaperScenario), "UVMS1");
+  ASSERT_TRUE(cfg.object_load_feedforward);
+  UvmsController ctrl(cfg);
+  ControllerInputs in;
+  in.p_WB = Eigen::Vector3d(0.0, -1.0, 10.0);
+  in.q_m = cfg.nominal_joints;
+  const ControllerOutputs out = ctrl.Step(in, cfg.control_period_s);
+  const Eigen::Matrix3d R_WO = math::RotationFromRpy(out.x_object.tail<3>());
+  // X_EO is O seen from E: E's origin from O is -t_EO in E, i.e. -R_WE t_EO in W.
+  const Eigen::Matrix3d R_WE = R_WO * cfg.X_EO.linear().transpose();
+  const Eigen::Vector3d p_OE_W = -(R_WE * cfg.X_EO.translation());
+  const Vector6 expected = cfg.load_share * math::GraspJacobianInverseTranspose(p_OE_W) *
+                           ObjectBiasW(cfg.object, Vector6::Zero(), R_WO);
+  EXPECT_NEAR((out.object_load_feedforward - expected).norm(), 0.0, 1e-9);
+  // Upward (NED: -z) by c_i times the net weight.
+  EXPECT_NEAR(out.object_load_feedforward(2), -cfg.load_share * cfg.object.net_weight_N, 1e-9);
+  cfg.object_load_feedforward = false;
+  UvmsController off(cfg);
+  EXPECT_EQ(off.Step(in, cfg.control_period_s).object_load_feedforward.norm(), 0.0);
+}
+
 TEST(FollowerRotation, LoaderRefusesAGainOutsideZeroToOneNamingTheKey) {
   const std::string path = std::string(UVMS_TEST_TMP_DIR) + "/angular_feedforward_1p5.yaml";
   {
@@ -111,13 +139,13 @@ TEST(FollowerRotation, LoaderRefusesAGainOutsideZeroToOneNamingTheKey) {
   // The shipped default (controller_defaults.yaml) is 0: followers damp rotation.
   const ControllerConfig cfg = LoadControllerConfig(config::Node::LoadFile(kPaperScenario), "UVMS1");
   EXPECT_EQ(cfg.estimate_angular_feedforward, 0.0);
-  // ... and followers carry their share of the current's drag on the object (departure 11).
-  EXPECT_TRUE(cfg.object_current_feedforward);
-  const std::string bad = std::string(UVMS_TEST_TMP_DIR) + "/object_current_feedforward_word.yaml";
+  // ... and followers carry their share of the object's weight and current drag (departure 11).
+  EXPECT_TRUE(cfg.object_load_feedforward);
+  const std::string bad = std::string(UVMS_TEST_TMP_DIR) + "/object_load_feedforward_word.yaml";
   {
     std::ofstream out(bad);
     out << "include:\n  - " << kPaperScenario << "\n"
-        << "controller: {object_current_feedforward: maybe}\n";
+        << "controller: {object_load_feedforward: maybe}\n";
   }
   what = "no throw";
   try {
@@ -125,7 +153,7 @@ TEST(FollowerRotation, LoaderRefusesAGainOutsideZeroToOneNamingTheKey) {
   } catch (const config::ConfigError& e) {
     what = e.what();
   }
-  EXPECT_NE(what.find("object_current_feedforward"), std::string::npos) << what;
+  EXPECT_NE(what.find("object_load_feedforward"), std::string::npos) << what;
   EXPECT_TRUE(cfg.hold_roll_pitch);
   // A leader whose goal rolls the object, while the followers hold roll and pitch: refused,
   // naming the key and the remedy.

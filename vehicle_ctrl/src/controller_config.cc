@@ -35,7 +35,7 @@ Vector6 GetAny6(const Node& parent, const std::string& key, const Vector6& fallb
 void LoadGains(const Node& c, ControllerConfig* cfg) {
   c.CheckKeys({"load_share", "M_dO", "D_dO", "K_dO", "M_d", "D_d", "K_d", "F_root", "K", "Gamma", "Gamma_d",
                "theta0", "theta_min", "theta_max", "theta_d0", "theta_d_min", "theta_d_max",
-               "force_cancellation_gain", "internal_wrench", "K_mu", "object_current_feedforward", "estimator", "null_space",
+               "force_cancellation_gain", "internal_wrench", "K_mu", "object_load_feedforward", "estimator", "null_space",
                "arm_mode", "disturbance_observer_rate", "disturbance_observer_model"});
   if (c.Has("disturbance_observer_model")) {
     const std::string m = c["disturbance_observer_model"].AsString();
@@ -82,8 +82,8 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
     g.force_cancellation_gain = c["force_cancellation_gain"].AsInRange(0.0, 1.0);
   }
   g.lambda_int = GetAny6(c, "internal_wrench", g.lambda_int);
-  if (c.Has("object_current_feedforward")) {
-    cfg->object_current_feedforward = c["object_current_feedforward"].AsBool();
+  if (c.Has("object_load_feedforward")) {
+    cfg->object_load_feedforward = c["object_load_feedforward"].AsBool();
   }
   if (c.Has("K_mu")) cfg->K_mu = Vector6::Constant(c["K_mu"].AsPositive("[1/s]"));
   if (cfg->K_mu.maxCoeff() * cfg->control_period_s >= 1.0) {

@@ -243,14 +243,17 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   // hold (departure, docs/CONTROL.md): u is scaled down, direction kept, so that the joint
   // torques J_q^T u stay within 80% of the limits.
   Vector6 u_cmd = io.u;
-  if (!leader_ && observer_ && config_.object_current_feedforward) {
+  if (!leader_ && observer_ && config_.object_load_feedforward) {
     // Departure 11: eq. external_estimate is neutral for a follower (it reads its own push back
-    // as the others'), so a follower would never take its share of the current's drag on the
-    // object. It feeds forward c_i of it, from its own current estimate and the nominal model.
-    out.object_current_feedforward = -config_.load_share *
-        math::GraspJacobianInverseTranspose(p_OE_W) *
-        ObjectCurrentWrenchW(config_.object, v_O, R_WO, vc_hat_W_);
-    u_cmd += out.object_current_feedforward;
+    // as the others'), so a follower would never take its share of a load that arrives or
+    // changes after its first tick. It feeds forward c_i of the object's static load: its net
+    // weight (the restoring part of n_O) and the current's wrench on it, from its own current
+    // estimate and the nominal model.
+    const Vector6 load = ObjectBiasW(config_.object, Vector6::Zero(), R_WO) -
+                         ObjectCurrentWrenchW(config_.object, v_O, R_WO, vc_hat_W_);
+    out.object_load_feedforward =
+        config_.load_share * math::GraspJacobianInverseTranspose(p_OE_W) * load;
+    u_cmd += out.object_load_feedforward;
   }
   {
     const Eigen::Vector4d tq = J.rightCols<4>().transpose() * u_cmd;

@@ -84,9 +84,10 @@ struct ControllerConfig {
   /// Follower: hold the object's roll and pitch at their values of the first tick instead of
   /// the estimate's (the estimate's yaw is still followed). false: the paper (departure 7).
   bool hold_roll_pitch = false;
-  /// Follower: add c_i of the current's wrench on the object (at the vehicle's own current
-  /// estimate, ObjectCurrentWrenchW) to u as a feed-forward (departure 11). false: the paper.
-  bool object_current_feedforward = false;
+  /// Follower: add c_i of the object's static load (its net weight and the current's wrench on
+  /// it at the vehicle's own current estimate, ObjectCurrentWrenchW) to u as a feed-forward
+  /// (departure 11). false: the paper.
+  bool object_load_feedforward = false;
   Vector6 K_mu = Vector6::Constant(3.0);  ///< momentum observer gain [1/s]
   NullSpaceGains null_space;
   double control_period_s = 0.1;

@@ -42,8 +42,9 @@ struct ControllerOutputs {
   Vector6 z = Vector6::Zero(), external_wrench = Vector6::Zero(), measured_wrench = Vector6::Zero();
   Vector6 u = Vector6::Zero();
   Vector6 v_desired = Vector6::Zero();  ///< v_d the impedance law tracks (W) [m/s, rad/s]
-  /// Follower: the share of the current's wrench on the object added to u (at E, W) [N, N m].
-  Vector6 object_current_feedforward = Vector6::Zero();
+  /// Follower: its share of the object's static load (net weight, current) added to u (at E,
+  /// W) [N, N m] (departure 11).
+  Vector6 object_load_feedforward = Vector6::Zero();
   double theta_norm = 0.0, theta_d_norm = 0.0;
   bool thrust_saturated = false;
   Vector6 vehicle_disturbance = Vector6::Zero();  ///< d_hat, body frame [N, N m]
