@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "controller_load_error.h"
 #include "uvms/config/config.h"
 
 namespace uvms {
@@ -35,14 +36,7 @@ const char* kLeaderMission =
     "      obstacles:\n"
     "        - {center_m: [7.0, 0.0, 10.0], radius_m: 1.0}\n";
 
-std::string LoadError(const std::string& path, const std::string& vehicle) {
-  try {
-    LoadControllerConfig(config::Node::LoadFile(path), vehicle);
-  } catch (const config::ConfigError& e) {
-    return e.what();
-  }
-  return "no throw";
-}
+using test::LoadError;
 
 TEST(ControllerConfigTest, PaperScenarioLeaderHasItsMissionFollowerHasNone) {
   const auto root = config::Node::LoadFile(kPaperScenario);

@@ -10,6 +10,7 @@
 
 #include "uvms/common/grasp.h"
 #include "uvms/common/rotation.h"
+#include "controller_load_error.h"
 #include "uvms/config/config.h"
 #include "uvms/ctrl/controller_config.h"
 #include "uvms/ctrl/momentum_observer.h"
@@ -121,58 +122,43 @@ TEST(FollowerLoad, FeedsForwardItsShareOfTheObjectsNetWeightAtTheGrasp) {
   EXPECT_EQ(off.Step(in, cfg.control_period_s).object_load_feedforward.norm(), 0.0);
 }
 
+// Writes `body` after an include of the paper scenario into the build directory; returns the
+// path.
+std::string WriteOverPaper(const std::string& name, const std::string& body) {
+  const std::string path = std::string(UVMS_TEST_TMP_DIR) + "/" + name + ".yaml";
+  std::ofstream out(path);
+  out << "include:\n  - " << kPaperScenario << "\n" << body;
+  return path;
+}
+
+using test::LoadError;
+
 TEST(FollowerRotation, LoaderRefusesAGainOutsideZeroToOneNamingTheKey) {
-  const std::string path = std::string(UVMS_TEST_TMP_DIR) + "/angular_feedforward_1p5.yaml";
-  {
-    std::ofstream out(path);
-    out << "include:\n  - " << kPaperScenario << "\n"
-        << "controller: {estimator: {angular_feedforward: 1.5}}\n";
-  }
-  std::string what = "no throw";
-  try {
-    LoadControllerConfig(config::Node::LoadFile(path), "UVMS1");
-  } catch (const config::ConfigError& e) {
-    what = e.what();
-  }
+  const std::string path = WriteOverPaper("angular_feedforward_1p5",
+                                          "controller: {estimator: {angular_feedforward: 1.5}}\n");
+  std::string what = LoadError(path, "UVMS1");
   EXPECT_NE(what.find("angular_feedforward"), std::string::npos) << what;
   EXPECT_NE(what.find(path), std::string::npos) << what;
-  // The shipped default (controller_defaults.yaml) is 0: followers damp rotation.
+  // The shipped defaults (controller_defaults.yaml): followers damp rotation, hold roll and
+  // pitch, and carry their share of the object's weight and current drag (departures 7, 11).
   const ControllerConfig cfg = LoadControllerConfig(config::Node::LoadFile(kPaperScenario), "UVMS1");
   EXPECT_EQ(cfg.estimate_angular_feedforward, 0.0);
-  // ... and followers carry their share of the object's weight and current drag (departure 11).
-  EXPECT_TRUE(cfg.object_load_feedforward);
-  const std::string bad = std::string(UVMS_TEST_TMP_DIR) + "/object_load_feedforward_word.yaml";
-  {
-    std::ofstream out(bad);
-    out << "include:\n  - " << kPaperScenario << "\n"
-        << "controller: {object_load_feedforward: maybe}\n";
-  }
-  what = "no throw";
-  try {
-    LoadControllerConfig(config::Node::LoadFile(bad), "UVMS1");
-  } catch (const config::ConfigError& e) {
-    what = e.what();
-  }
-  EXPECT_NE(what.find("object_load_feedforward"), std::string::npos) << what;
   EXPECT_TRUE(cfg.hold_roll_pitch);
+  EXPECT_TRUE(cfg.object_load_feedforward);
+  what = LoadError(WriteOverPaper("object_load_feedforward_word",
+                                  "controller: {object_load_feedforward: maybe}\n"),
+                   "UVMS1");
+  EXPECT_NE(what.find("object_load_feedforward"), std::string::npos) << what;
   // A leader whose goal rolls the object, while the followers hold roll and pitch: refused,
   // naming the key and the remedy.
-  const std::string roll = std::string(UVMS_TEST_TMP_DIR) + "/goal_rolls_the_object.yaml";
-  {
-    std::ofstream out(roll);
-    out << "include:\n  - " << kPaperScenario << "\n"
-        << "vehicles:\n"
-        << "  - name: UVMS0\n    role: leader\n    grasp_point_m: [0.6, 0.6, 0.0]\n"
-        << "    mission: {goal_position_m: [20.0, 0.0, 10.0], goal_rpy_rad: [0.2, 0.0, 0.0],\n"
-        << "              workspace: {center_m: [10.0, 0.0, 10.0], radius_m: 16.0}}\n"
-        << "  - {name: UVMS1, role: follower, grasp_point_m: [0.6, -0.6, 0.0]}\n";
-  }
-  what = "no throw";
-  try {
-    LoadControllerConfig(config::Node::LoadFile(roll), "UVMS0");
-  } catch (const config::ConfigError& e) {
-    what = e.what();
-  }
+  what = LoadError(
+      WriteOverPaper("goal_rolls_the_object",
+                     "vehicles:\n"
+                     "  - name: UVMS0\n    role: leader\n    grasp_point_m: [0.6, 0.6, 0.0]\n"
+                     "    mission: {goal_position_m: [20.0, 0.0, 10.0], goal_rpy_rad: [0.2, 0.0, 0.0],\n"
+                     "              workspace: {center_m: [10.0, 0.0, 10.0], radius_m: 16.0}}\n"
+                     "  - {name: UVMS1, role: follower, grasp_point_m: [0.6, -0.6, 0.0]}\n"),
+      "UVMS0");
   EXPECT_NE(what.find("goal_rpy_rad"), std::string::npos) << what;
   EXPECT_NE(what.find("hold_roll_pitch"), std::string::npos) << what;
 }
