@@ -16,27 +16,24 @@ current: {model: constant, velocity_m_s: [0.2, 0.1, 0.0], amplitude_m_s: null, h
 YAML
 "$src/scripts/run_scenario.sh" "$tmp/cfg.yaml" --out "$tmp/run" --duration 40 --no-video --build-dir "$build" \
   > "$tmp/run.log" 2>&1 || { echo "FAIL: run failed:"; tail -n 20 "$tmp/run.log"; exit 1; }
-exec /usr/bin/python3 - "$tmp/run/csv" "$src/config/params/bluerov2_heavy.yaml" <<'PY'
+exec /usr/bin/python3 - "$tmp/run/csv" "$src/config/params/bluerov2_heavy.yaml" "$src/tools" <<'PY'
 import csv, math, sys, bisect
+sys.path.insert(0, sys.argv[3])
+from uvms_summary import load_config, rot_rpy  # the summary's config reader and ZYX rotation
 d, veh = sys.argv[1], sys.argv[2]
-Dl = Dq = None
-for line in open(veh):
-    s = line.split('#')[0]
-    if 'linear_damping' in s: Dl = [float(x) for x in s.split('[')[1].split(']')[0].split(',')][:3]
-    if 'quadratic_damping' in s: Dq = [float(x) for x in s.split('[')[1].split(']')[0].split(',')][:3]
+vm = load_config(veh)['vehicle_model']
+Dl = [float(x) for x in vm['linear_damping'][:3]]
+Dq = [float(x) for x in vm['quadratic_damping'][:3]]
 truth = list(csv.DictReader(open(d + '/SIM_TRUTH.csv')))
 ctrl = list(csv.DictReader(open(d + '/UVMS0_CTRL.csv')))
 tt = [float(r['utime']) for r in truth]
-def R(r, p, y):
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    return [[cy*cp, cy*sp*sr - sy*cr, cy*sp*cr + sy*sr], [sy*cp, sy*sp*sr + cy*cr, sy*sp*cr - cy*sr], [-sp, cp*sr, cp*cr]]
 worst, n = 0.0, 0
 for c in ctrl:
     t = float(c['utime'])
     if t < 25e6: continue
     i = min(bisect.bisect_left(tt, t), len(tt) - 1)
     x = truth[i]
-    Rw = R(*[float(x['vehicle_rpy_0_%d' % j]) for j in range(3)])
+    Rw = rot_rpy([float(x['vehicle_rpy_0_%d' % j]) for j in range(3)])
     v = [float(x['vehicle_velocity_0_%d' % j]) for j in range(3)]
     vc = [float(x['current_velocity_%d' % j]) for j in range(3)]
     vcb = [sum(Rw[k][j] * vc[k] for k in range(3)) for j in range(3)]

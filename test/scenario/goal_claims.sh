@@ -10,18 +10,14 @@ src="$1"; build="$2"; tmp="$3"; scenario="$4"
 rm -rf "$tmp"; mkdir -p "$tmp"
 "$src/scripts/run_scenario.sh" "$src/config/scenarios/$scenario.yaml" --out "$tmp/run" --no-video \
   --build-dir "$build" > "$tmp/run.log" 2>&1 || { echo "FAIL: run failed:"; tail -n 20 "$tmp/run.log"; exit 1; }
-exec /usr/bin/python3 - "$tmp/run" <<'PY'
+exec /usr/bin/python3 - "$tmp/run" "$src/tools" <<'PY'
 import csv, json, math, sys
 run = sys.argv[1]
+sys.path.insert(0, sys.argv[2])
+from uvms_summary import rot_rpy, rotation_angle  # the summary's own ZYX rotation and angle
 s = json.load(open(run + '/summary.json'))
 TOL_P, TOL_R, WINDOW = 0.05, 0.05, 30.0
-def rot(r, p, y):
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    return [[cy*cp, cy*sp*sr - sy*cr, cy*sp*cr + sy*sr], [sy*cp, sy*sp*sr + cy*cr, sy*sp*cr - cy*sr], [-sp, cp*sr, cp*cr]]
-def angle(A, B):  # rotation angle of A^T B
-    tr = sum(A[k][j] * B[k][j] for j in range(3) for k in range(3))
-    return math.acos(max(-1.0, min(1.0, (tr - 1.0) / 2.0)))
-gp, Rg = s['goal']['position'], rot(*s['goal']['rpy'])
+gp, Rg = s['goal']['position'], rot_rpy(s['goal']['rpy'])
 truth = list(csv.DictReader(open(run + '/csv/SIM_TRUTH.csv')))
 t_end = float(truth[-1]['utime']) * 1e-6
 wp = wr = 0.0; n = 0
@@ -29,7 +25,7 @@ for x in truth:
     if float(x['utime']) * 1e-6 < t_end - WINDOW: continue
     p = [float(x['object_position_%d' % j]) for j in range(3)]
     wp = max(wp, math.dist(p, gp))
-    wr = max(wr, angle(rot(*[float(x['object_rpy_%d' % j]) for j in range(3)]), Rg))
+    wr = max(wr, rotation_angle(rot_rpy([float(x['object_rpy_%d' % j]) for j in range(3)]).T @ Rg))
     n += 1
 clear = s['min_obstacle_clearance_m']['team_ball']
 ratio = s['max_estimation_error_ratio']

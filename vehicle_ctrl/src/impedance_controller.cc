@@ -21,6 +21,16 @@ void RequirePositive(const Vector6& v, const char* name) {
   }
 }
 
+// Conditional integration: zero every component of *step that would not bring value closer to
+// start (anti-windup, departure 9).
+template <typename V>
+void KeepStepsTowards(const V& start, const V& value, V* step) {
+  for (Eigen::Index k = 0; k < step->size(); ++k) {
+    const double from = value(k) - start(k);
+    if (std::abs(from + (*step)(k)) >= std::abs(from)) (*step)(k) = 0.0;
+  }
+}
+
 }  // namespace
 
 ImpedanceController::ImpedanceController(const ImpedanceGains& g) : gains_(g) {
@@ -130,14 +140,8 @@ ImpedanceOutputs ImpedanceController::Step(const ImpedanceInputs& in, double dt)
   Vector10 step = -dt * g.Gamma.cwiseProduct(omega.transpose() * out.z);
   Vector6 step_d = -dt * g.Gamma_d.cwiseProduct(delta.transpose() * out.z);
   if (!in.actuators_free) {
-    for (int k = 0; k < step.size(); ++k) {
-      const double from = theta_(k) - g.theta0(k);
-      if (std::abs(from + step(k)) >= std::abs(from)) step(k) = 0.0;
-    }
-    for (int k = 0; k < 6; ++k) {
-      const double from = theta_d_(k) - g.theta_d0(k);
-      if (std::abs(from + step_d(k)) >= std::abs(from)) step_d(k) = 0.0;
-    }
+    KeepStepsTowards(g.theta0, theta_, &step);
+    KeepStepsTowards(g.theta_d0, theta_d_, &step_d);
   }
   theta_ = (theta_ + step).cwiseMax(g.theta_min).cwiseMin(g.theta_max);
   theta_d_ = (theta_d_ + step_d).cwiseMax(g.theta_d_min).cwiseMin(g.theta_d_max);

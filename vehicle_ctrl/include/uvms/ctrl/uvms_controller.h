@@ -83,8 +83,8 @@ class UvmsController {
   Vector6 d_hat_ = Vector6::Zero();
   double dt_prev_ = 0.0;
   bool started_ = false;
-  bool actuators_free_ = true;
-  Eigen::Vector2d roll_pitch_hold_ = Eigen::Vector2d::Zero();  // follower: held object roll, pitch  // the last u reached the actuators unscaled (anti-windup)
+  bool actuators_free_ = true;  // the last u reached the actuators unscaled (anti-windup)
+  Eigen::Vector2d roll_pitch_hold_ = Eigen::Vector2d::Zero();  // follower: held object roll, pitch
 };
 
 }  // namespace uvms::ctrl
