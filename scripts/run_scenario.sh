@@ -4,8 +4,9 @@
 #
 # Usage: scripts/run_scenario.sh CONFIG --out DIR [--realtime [--speed X]] [--no-video]
 #                                [--duration S] [--lcm-url URL] [--build-dir DIR]
-# Leaves in DIR: run.lcm, logs/*.log, config.yaml (the merged config it ran with), world.bt,
-# csv/, plots/, video.mp4, summary.json. Exit code: 0 on success, 2 bad config or arguments,
+# Leaves in DIR: run.lcm, logs/*.log (the last lines of plant.log and <V>.log give CPU seconds,
+# lcm-logger.cpu_s the logger's), config.yaml (the merged config it ran with), world.bt, csv/,
+# plots/, video.mp4, summary.json. Exit code: 0 on success, 2 bad config or arguments,
 # otherwise the failing process's code (named on stderr with its last log lines).
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -102,6 +103,9 @@ for i in "${!pids[@]}"; do
   fi
 done
 sleep 0.2
+# lcm-logger's CPU seconds (user + system, from /proc; it only idles from here on).
+awk -v hz="$(getconf CLK_TCK)" '{ printf "%.2f\n", ($14 + $15) / hz }' "/proc/$logger_pid/stat" \
+  > "$out/logs/lcm-logger.cpu_s" 2>/dev/null
 kill -INT "$logger_pid" 2>/dev/null; wait "$logger_pid" 2>/dev/null
 trap - INT TERM
 wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')

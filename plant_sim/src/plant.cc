@@ -182,13 +182,18 @@ class SmallCholesky {
       }
     }
   }
-  Vector Solve(const Vector& b) const {
+  /// y = L^-1 b.
+  Vector ForwardSolve(const Vector& b) const {
     Vector y;
     for (int i = 0; i < N; ++i) {
       double v = b(i);
       for (int k = 0; k < i; ++k) v -= L_(i, k) * y(k);
       y(i) = v * inv_diag_(i);
     }
+    return y;
+  }
+  /// x = L^-T y.
+  Vector BackSolve(const Vector& y) const {
     Vector x;
     for (int i = N - 1; i >= 0; --i) {
       double v = y(i);
@@ -197,11 +202,38 @@ class SmallCholesky {
     }
     return x;
   }
-  Matrix Inverse() const {
-    Matrix inv;
-    for (int c = 0; c < N; ++c) inv.col(c) = Solve(Vector::Unit(c));
-    return inv;
+  /// x = A^-1 b.
+  Vector Solve(const Vector& b) const { return BackSolve(ForwardSolve(b)); }
+
+  // Many right-hand sides at once, stored transposed (C x N, one right-hand side per row), so
+  // that each substitution step updates C independent lanes (a column of C contiguous values)
+  // instead of C serial dependency chains.
+  template <int C>
+  using Rows = Eigen::Matrix<double, C, N>;
+  /// (L^-1 B)^T from B^T.
+  template <int C>
+  Rows<C> ForwardSolveT(const Rows<C>& Bt) const {
+    Rows<C> Yt;
+    for (int i = 0; i < N; ++i) {
+      Eigen::Matrix<double, C, 1> v = Bt.col(i);
+      for (int k = 0; k < i; ++k) v -= L_(i, k) * Yt.col(k);
+      Yt.col(i) = v * inv_diag_(i);
+    }
+    return Yt;
   }
+  /// (L^-T Y)^T from Y^T.
+  template <int C>
+  Rows<C> BackSolveT(const Rows<C>& Yt) const {
+    Rows<C> Xt;
+    for (int i = N - 1; i >= 0; --i) {
+      Eigen::Matrix<double, C, 1> v = Yt.col(i);
+      for (int k = i + 1; k < N; ++k) v -= L_(k, i) * Xt.col(k);
+      Xt.col(i) = v * inv_diag_(i);
+    }
+    return Xt;
+  }
+  /// A^-1 (symmetric, so its transpose).
+  Matrix Inverse() const { return BackSolveT<N>(ForwardSolveT<N>(Matrix::Identity())); }
 
  private:
   Matrix L_ = Matrix::Zero();
@@ -307,7 +339,7 @@ class GraspSolver {
     const int n = static_cast<int>(grasps_.size());
     if (n == 0) return;
     jac_.resize(n);
-    minv_jt_.resize(n);
+    l_jt_.resize(n);
     kinv_.resize(n);
     jb_.resize(n);
     y_.resize(n);
@@ -346,7 +378,6 @@ class GraspSolver {
       const auto& a = d.axis_W;
       const auto& o = d.pivot_W;
       JacobianA& J = jac_[g];
-      MinvJtA& MJ = minv_jt_[g];
       J.setZero();
       J.block<3, 3>(0, 0) = -Skew(p_A - p_0);
       J.block<3, 3>(0, 3).setIdentity();
@@ -355,7 +386,9 @@ class GraspSolver {
         J.block<3, 1>(0, 6 + j) = a[j].cross(p_A - o[j]);
         J.block<3, 1>(3, 6 + j) = a[j];
       }
-      for (int r = 0; r < 6; ++r) MJ.col(r) = d.M_chol.Solve(J.row(r).transpose());
+      // With M = L L^T: X = L^-1 J^T, so K = J M^-1 J^T = X^T X and M^-1 J^T lambda = L^-T (X lambda)
+      // (the 6 rows forward-substituted together here, one back substitution per grasp below).
+      const JacobianA& Xt = l_jt_[g] = d.M_chol.ForwardSolveT<6>(J);
       // Body B (the object): v(p) = v + w x (p - p_O)  =>  J_B = [[-S(r), I]; [I, 0]].
       Matrix6d JB = Matrix6d::Zero();
       const Eigen::Vector3d r_B = p_B - p_O;
@@ -363,7 +396,7 @@ class GraspSolver {
       JB.topRightCorner<3, 3>() = Eigen::Matrix3d::Identity();
       JB.bottomLeftCorner<3, 3>() = Eigen::Matrix3d::Identity();
       jb_[g] = JB;
-      const Matrix6d K = J.lazyProduct(MJ);
+      const Matrix6d K = Xt.lazyProduct(Xt.transpose());
       kinv_[g] = SmallCholesky<6>(K).Inverse();
       const Eigen::Map<const Eigen::Matrix<double, kDof, 1>> u_A(mb->getVelocityVector());
       const Vector6d b = -(kGraspErp / h) * err - (J.lazyProduct(u_A) - JB.lazyProduct(u_B));
@@ -378,7 +411,8 @@ class GraspSolver {
       GraspRow& gr = grasps_[g];
       const Vector6d lambda = y_[g] - kinv_[g].lazyProduct(jb_[g].lazyProduct(z));
       gr.impulse_W = lambda;
-      const Eigen::Matrix<double, kDof, 1> du_A = minv_jt_[g].lazyProduct(lambda);
+      const Eigen::Matrix<double, kDof, 1> du_A =
+          grasps_[g].dyn->M_chol.BackSolve(l_jt_[g].transpose().lazyProduct(lambda));
       gr.mb->applyDeltaVeeMultiDof(du_A.data(), 1.0);
       jt_lambda_B.noalias() += jb_[g].transpose().lazyProduct(lambda);
     }
@@ -395,9 +429,8 @@ class GraspSolver {
   // velocities.
   static constexpr int kDof = 10;
   using JacobianA = Eigen::Matrix<double, 6, kDof>;
-  using MinvJtA = Eigen::Matrix<double, kDof, 6>;
   std::vector<JacobianA> jac_;
-  std::vector<MinvJtA> minv_jt_;
+  std::vector<JacobianA> l_jt_;  // (L^-1 J^T)^T, M = L L^T
   std::vector<Matrix6d> kinv_;  // K_g^-1
   std::vector<Matrix6d> jb_;
   std::vector<Vector6d> y_;
@@ -594,9 +627,15 @@ struct Plant::Impl {
     }
   }
 
-  double Clearance(const Body& b) const {
-    double c = 1e9;
-    for (const auto& s : b.cover) c = std::min(c, world->SphereClearance(b.p + b.R * s.c_B, s.r));
+  // min(bound, clearance of b) [m]. Each sphere's query is bounded by the best clearance so far
+  // (the same minimum, fewer BVH nodes visited).
+  double Clearance(const Body& b, double bound = 1e9) const {
+    double c = bound;
+    for (const auto& s : b.cover) {
+      const double cap = c + s.r;
+      const double d = world->Distance(b.p + b.R * s.c_B, cap);
+      if (d < cap) c = std::min(c, d - s.r);
+    }
     return c;
   }
 };
@@ -1262,7 +1301,7 @@ TruthSample Plant::Truth() const {
     t.q_m.push_back(q);
     t.thrust.push_back(veh.thrusters->Thrust());
     double c = 1e9;
-    for (int bi : veh.bodies) c = std::min(c, m.Clearance(m.bodies[bi]));
+    for (int bi : veh.bodies) c = m.Clearance(m.bodies[bi], c);
     t.vehicle_clearance.push_back(c);
     t.min_clearance = std::min(t.min_clearance, c);
     if (veh.has_grasp()) {

@@ -1,6 +1,9 @@
 // uvms_plant: the ocean and the hardware on the LCM bus. A thin front end around
 // uvms::plant::Plant: parse flags, load the scenario, run the lockstep (or real-time) loop,
 // convert readings and commands to and from the bus types (docs/ICD.md).
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <csignal>
 #include <chrono>
 #include <cmath>
@@ -10,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "cmd_script.h"
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
@@ -27,17 +31,36 @@ void OnSignal(int sig) { g_stop = sig; }
 
 constexpr const char* kUsage =
     "usage: uvms_plant --config SCENARIO.yaml [--realtime [--speed X]] [--duration S]\n"
-    "                  [--lcm-url URL] [--world-out FILE.bt]\n"
+    "                  [--lcm-url URL] [--world-out FILE.bt] [--commands-from RUN.lcm]\n"
     "  --config     scenario file (config/scenarios/*.yaml)\n"
     "  --realtime   pace ticks to the wall clock and use the newest commands (default: lockstep)\n"
     "  --speed X    real-time factor target in --realtime mode (default 1)\n"
     "  --duration S simulated seconds (default: sim.duration_s of the scenario)\n"
     "  --lcm-url    LCM URL (default $UVMS_LCM_URL or udpm://239.255.76.67:7667?ttl=0)\n"
     "  --world-out  where to save the rasterised OctoMap (default world.bt; '' = do not save)\n"
+    "  --commands-from RUN.lcm  play the <V>_CMD of a recorded run instead of waiting for\n"
+    "               controllers (tick k gets the command recorded for tick k); everything is\n"
+    "               published as in lockstep, nothing is awaited (benchmarks: the plant alone)\n"
     "  --check      load the scenario, build the world and the start, then exit (0 = valid)\n"
     "  --list-vehicles  print 'NAME ROLE' per vehicle and exit\n"
     "exit codes: 0 done, 2 bad config or arguments, 3 LCM unusable, 4 a controller never said\n"
     "hello, 5 a controller was lost (on_lost: abort), 130/143 interrupted\n";
+
+double CpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// "median X us, p99 Y us" of the lockstep round trips (empty if none).
+std::string RoundTripSummary(std::vector<double> s) {
+  if (s.empty()) return "";
+  std::sort(s.begin(), s.end());
+  auto at = [&](double q) { return s[std::min(s.size() - 1, static_cast<size_t>(q * s.size()))]; };
+  return ", lockstep round trip median " + std::to_string(at(0.5) * 1e6) + " us, p99 " +
+         std::to_string(at(0.99) * 1e6) + " us";
+}
 
 int64_t ToUtime(double t) { return static_cast<int64_t>(std::llround(t * 1e6)); }
 
@@ -52,6 +75,7 @@ struct Options {
   double duration = -1.0;
   std::string lcm_url = uvms::bus::DefaultLcmUrl();
   std::string world_out = "world.bt";
+  std::string commands_from;
   bool check = false;
   bool list_vehicles = false;
 };
@@ -82,6 +106,7 @@ bool ParseArgs(int argc, char** argv, Options* o) {
     else if (a == "--duration") o->duration = number("--duration");
     else if (a == "--lcm-url") o->lcm_url = value("--lcm-url");
     else if (a == "--world-out") o->world_out = value("--world-out");
+    else if (a == "--commands-from") o->commands_from = value("--commands-from");
     else if (a == "--check") o->check = true;
     else if (a == "--list-vehicles") o->list_vehicles = true;
     else if (a == "-h" || a == "--help") { std::cout << kUsage; std::exit(0); }
@@ -89,6 +114,10 @@ bool ParseArgs(int argc, char** argv, Options* o) {
       std::cerr << "uvms_plant: error: unknown argument '" << a << "'\n" << kUsage;
       return false;
     }
+  }
+  if (!o->commands_from.empty() && o->realtime) {
+    std::cerr << "uvms_plant: error: --commands-from and --realtime exclude each other\n";
+    return false;
   }
   if (o->config.empty()) {
     std::cerr << "uvms_plant: error: --config SCENARIO.yaml is required\n" << kUsage;
@@ -202,6 +231,19 @@ int main(int argc, char** argv) {
     }
   }
 
+  std::unique_ptr<uvms::tools::LoggedCommands> replay;
+  if (!opt.commands_from.empty()) {
+    std::vector<std::string> names;
+    for (const auto& v : cfg.vehicles) names.push_back(v.name);
+    try {
+      replay = std::make_unique<uvms::tools::LoggedCommands>(
+          uvms::tools::LoggedCommands::Load(opt.commands_from, names));
+    } catch (const std::exception& e) {
+      std::cerr << "uvms_plant: error: --commands-from: " << e.what() << std::endl;
+      return 2;
+    }
+  }
+
   // 2. The bus.
   auto lcm = uvms::bus::OpenLcmOrExit(opt.lcm_url, "uvms_plant");
   std::signal(SIGINT, OnSignal);
@@ -210,7 +252,7 @@ int main(int argc, char** argv) {
   uvms::bus::LockstepServerConfig lcfg;
   for (const auto& v : cfg.vehicles) lcfg.vehicles.push_back(v.name);
   lcfg.dt = cfg.sim.control_period_s;
-  lcfg.lockstep = !opt.realtime;
+  lcfg.lockstep = !opt.realtime && !replay;  // a replay awaits nothing
   lcfg.retransmit_timeout_s = cfg.sim.retransmit_timeout_s;
   lcfg.lost_limit_s = cfg.sim.lost_limit_s;
   lcfg.hello_timeout_s = cfg.sim.hello_timeout_s;
@@ -221,7 +263,7 @@ int main(int argc, char** argv) {
   std::cerr << "uvms_plant: " << cfg.name << ": " << cfg.vehicles.size() << " vehicle(s), "
             << (opt.realtime ? "real time" : "lockstep") << ", waiting for controllers on "
             << opt.lcm_url << std::endl;
-  const auto missing = server.WaitForHellos();
+  const auto missing = replay ? std::vector<std::string>{} : server.WaitForHellos();
   if (!missing.empty()) {
     std::cerr << "uvms_plant: error: no hello from";
     for (const auto& v : missing) std::cerr << " " << v;
@@ -240,6 +282,7 @@ int main(int argc, char** argv) {
     return k % every == 0;
   };
   int rejected = 0;
+  int replay_missing = 0;  // --commands-from: ticks without a recorded command (held)
   std::vector<bool> failsafe(n, false);
   auto publish_truth = [&](const uvms::plant::TruthSample& s, int64_t k) {
     const uvms::truth_t m = ToMessage(s, cfg, k, rejected);
@@ -301,7 +344,15 @@ int main(int argc, char** argv) {
           std::chrono::duration<double>(target - std::chrono::steady_clock::now()).count();
       if (wait > 0) server.Pump(wait);
     }
-    const TickResult r = server.RunTick(k, utime, false, publish_sensors);
+    TickResult r = server.RunTick(k, utime, false, publish_sensors);
+    if (replay) {
+      for (const auto& v : cfg.vehicles) {
+        const auto c = replay->CommandFor(v.name, k, utime);
+        r.commands[v.name] = c.cmd;
+        replay_missing += c.missing ? 1 : 0;
+      }
+      r.missing.clear();
+    }
     for (const auto& u : server.TakeUnknownTickCommands()) {
       ++rejected;
       server.PublishEvent(utime, uvms::event_t::SEVERITY_WARNING, "CMD_REJECTED", u.vehicle,
@@ -366,7 +417,10 @@ int main(int argc, char** argv) {
   std::cerr << "uvms_plant: " << (g_stop ? "interrupted" : "finished") << " at t = "
             << plant->time() << " s (" << k << " ticks) in " << wall << " s wall, real-time factor "
             << (wall > 0 ? plant->time() / wall : 0.0) << ", " << rejected
-            << " command(s) rejected" << std::endl;
+            << " command(s) rejected, cpu " << CpuSeconds() << " s"
+            << RoundTripSummary(server.round_trips_s());
+  if (replay) std::cerr << ", " << replay_missing << " command(s) missing from the log (held)";
+  std::cerr << std::endl;
   if (g_stop != 0) return 128 + g_stop;
   return exit_code;
 }

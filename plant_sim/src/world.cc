@@ -670,10 +670,12 @@ std::size_t World::MemoryUsageBytes() const {
          index_->MemoryUsageBytes();
 }
 
-double World::Distance(const Eigen::Vector3d& p_W) const {
+double World::Distance(const Eigen::Vector3d& p_W) const { return Distance(p_W, max_distance_m_); }
+
+double World::Distance(const Eigen::Vector3d& p_W, double cap_m) const {
   if (!p_W.allFinite()) Invalid("World::Distance p_W", "must be finite", Fmt(p_W));
-  const double cap2 = max_distance_m_ * max_distance_m_;
-  return std::min(max_distance_m_, std::sqrt(index_->SquaredDistance(p_W, cap2)));
+  const double cap = std::max(0.0, std::min(cap_m, max_distance_m_));
+  return std::min(cap, std::sqrt(index_->SquaredDistance(p_W, cap * cap)));
 }
 
 double World::SphereClearance(const Eigen::Vector3d& c_W, double r_m) const {

@@ -1,6 +1,8 @@
 // uvms_ctrl: one vehicle's controller on the LCM bus. A thin front end around
 // uvms::ctrl::UvmsController: it hears SIM_TICK and its own <V>_NAV, <V>_FT, <V>_JOINTS only,
 // answers every tick with <V>_CMD and reports <V>_CTRL. Time comes from the messages.
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -183,7 +185,11 @@ int main(int argc, char** argv) {
   }
   std::cerr << who << ": " << (leader ? "leader" : "follower") << " ready on " << url << std::endl;
   const int rc = client.Run(idle_timeout);
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const double cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                       1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   std::cerr << who << ": " << (rc == 0 ? "end of run" : "stopped") << " after " << client.steps()
-            << " ticks" << std::endl;
+            << " ticks, cpu " << cpu_s << " s" << std::endl;
   return rc;
 }

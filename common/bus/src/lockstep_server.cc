@@ -165,7 +165,10 @@ TickResult LockstepServer::RunTick(int64_t k, int64_t utime, bool end,
       if (std::find(lost_.begin(), lost_.end(), v) != lost_.end()) continue;
       if (newest_.count(v) == 0) pending.push_back(v);
     }
-    if (pending.empty()) break;
+    if (pending.empty()) {
+      round_trips_s_.push_back(SecondsSince(first_pub));
+      break;
+    }
 
     const double since_first = SecondsSince(first_pub);
     if (since_first >= config_.lost_limit_s) {

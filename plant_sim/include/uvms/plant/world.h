@@ -151,6 +151,10 @@ class World {
   /// Cost: a few microseconds (see the timing test in test/physics_world).
   /// @throws std::invalid_argument if p_W is not finite.
   double Distance(const Eigen::Vector3d& p_W) const;
+  /// min(cap_m, Distance(p_W)) [m]: the same value where it is below cap_m, found faster
+  /// (branch and bound from the cap), e.g. when only a minimum over several points matters.
+  /// @throws std::invalid_argument if p_W is not finite.
+  double Distance(const Eigen::Vector3d& p_W, double cap_m) const;
 
   /// Clearance of a sphere (centre c_W [m], radius r_m [m] >= 0): Distance(c_W) - r_m [m].
   /// Negative means the sphere overlaps an obstacle (by at most r_m).

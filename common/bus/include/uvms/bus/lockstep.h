@@ -97,6 +97,9 @@ class LockstepServer {
   const std::vector<std::string>& lost() const { return lost_; }
   /// Number of datagrams received with a tick other than the awaited one (stale duplicates).
   int stale_commands() const { return stale_commands_; }
+  /// Lockstep round trip of every tick answered so far: wall time from the first publication of
+  /// SIM_TICK k to the arrival of its last awaited command [s] (benchmarks; not for control).
+  const std::vector<double>& round_trips_s() const { return round_trips_s_; }
 
   /// A command whose tick is neither the awaited one nor an earlier one (so not a late
   /// duplicate): a controller confused about time. Collected for the plant to reject and report.
@@ -122,6 +125,7 @@ class LockstepServer {
   std::vector<std::string> lost_;
   int64_t awaited_tick_ = -1;
   int stale_commands_ = 0;
+  std::vector<double> round_trips_s_;
   std::vector<UnknownTick> unknown_ticks_;
 };
 
