@@ -165,9 +165,15 @@ class SmallCholesky {
   using Matrix = Eigen::Matrix<double, N, N>;
   using Vector = Eigen::Matrix<double, N, 1>;
   explicit SmallCholesky(const Matrix& A) {
+    // Column by column; the updates of a column by the earlier ones run down contiguous memory
+    // (independent lanes) instead of one dot-product chain per entry.
     for (int j = 0; j < N; ++j) {
-      double d = A(j, j);
-      for (int k = 0; k < j; ++k) d -= L_(j, k) * L_(j, k);
+      Vector col = A.col(j);
+      for (int k = 0; k < j; ++k) {
+        const double ljk = L_(j, k);
+        for (int i = j; i < N; ++i) col(i) -= L_(i, k) * ljk;
+      }
+      const double d = col(j);
       if (!(d > 0.0)) {
         throw std::runtime_error("plant: a mass or constraint matrix is not positive definite (a "
                                  "degenerate body or grasp; check the masses and inertias in the config)");
@@ -175,11 +181,7 @@ class SmallCholesky {
       L_(j, j) = std::sqrt(d);
       const double inv = 1.0 / L_(j, j);
       inv_diag_(j) = inv;
-      for (int i = j + 1; i < N; ++i) {
-        double v = A(i, j);
-        for (int k = 0; k < j; ++k) v -= L_(i, k) * L_(j, k);
-        L_(i, j) = v * inv;
-      }
+      for (int i = j + 1; i < N; ++i) L_(i, j) = col(i) * inv;
     }
   }
   /// y = L^-1 b.

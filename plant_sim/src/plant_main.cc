@@ -239,7 +239,11 @@ int main(int argc, char** argv) {
       replay = std::make_unique<uvms::tools::LoggedCommands>(
           uvms::tools::LoggedCommands::Load(opt.commands_from, names));
     } catch (const std::exception& e) {
-      std::cerr << "uvms_plant: error: --commands-from: " << e.what() << std::endl;
+      // The loader is uvms_cmd_player's, whose option is --log.
+      std::string what = e.what();
+      const auto at = what.find("--log FILE");
+      if (at != std::string::npos) what.replace(at, 10, "--commands-from FILE");
+      std::cerr << "uvms_plant: error: --commands-from: " << what << std::endl;
       return 2;
     }
   }

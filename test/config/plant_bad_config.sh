@@ -33,4 +33,12 @@ expect unknown_current "$(variant unknown_current 'current: {model: tidal}')" "k
 expect unreachable_grasp "$(variant unreachable_grasp 'vehicles:
   - {name: UVMS0, role: leader, grasp_point_m: [0.0, 0.0, 0.0]}')" "grasp_point_m" "unreachable"
 expect obstacle_at_start "$(variant obstacle_at_start 'world: {spheres: [{center_m: [0.0, 0.0, 10.0], radius_m: 1.0}]}')" "obstacle overlaps"
+# --commands-from (the plant alone, bench/run_benchmarks.sh): a log that cannot be read is
+# refused before the bus opens.
+err=$("$plant" --config "$good" --world-out '' --commands-from "$tmp/no_such_run.lcm" 2>&1 >/dev/null); rc=$?
+if [ "$rc" -eq 2 ] && grep -qF -- "--commands-from" <<<"$err" && grep -qF -- "no_such_run.lcm" <<<"$err"; then
+  echo "ok   commands_from_missing: $err"
+else
+  echo "FAIL commands_from_missing: exit code $rc, expected 2 naming the option and the file ($err)"; fails=$((fails+1))
+fi
 [ "$fails" -eq 0 ] && echo "all bad configs refused with exit 2" || exit 1
