@@ -100,12 +100,20 @@ void ThrusterBank::Step(const Eigen::VectorXd& setpoints_N, double dt_s) {
     throw std::invalid_argument("ThrusterBank::Step: dt_s = " + std::to_string(dt_s) +
                                 " s must be finite and >= 0");
   }
-  const Eigen::VectorXd u = Saturate(setpoints_N);
+  CheckSetpoints(setpoints_N, "Step");
+  if (dt_s != gain_dt_s_) {  // the plant steps with one h: the gains are computed once
+    gain_.resize(size());
+    for (int i = 0; i < size(); ++i) {
+      const double tau = configs_[static_cast<std::size_t>(i)].time_constant_s;
+      // Exact zero-order-hold solution of tau Tdot = u - T: gain 1 - exp(-dt/tau) = -expm1(-dt/tau).
+      gain_[i] = (tau == 0.0) ? 1.0 : -std::expm1(-dt_s / tau);
+    }
+    gain_dt_s_ = dt_s;
+  }
   for (int i = 0; i < size(); ++i) {
-    const double tau = configs_[static_cast<std::size_t>(i)].time_constant_s;
-    // Exact zero-order-hold solution of tau Tdot = u - T: gain 1 - exp(-dt/tau) = -expm1(-dt/tau).
-    const double gain = (tau == 0.0) ? 1.0 : -std::expm1(-dt_s / tau);
-    thrust_N_[i] += gain * (u[i] - thrust_N_[i]);
+    const ThrusterConfig& c = configs_[static_cast<std::size_t>(i)];
+    const double u = std::clamp(setpoints_N[i], -c.max_reverse_N, c.max_forward_N);  // Saturate
+    thrust_N_[i] += gain_[i] * (u - thrust_N_[i]);
   }
 }
 

@@ -80,6 +80,8 @@ class ThrusterBank {
   std::vector<ThrusterConfig> configs_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> allocation_;
   Eigen::VectorXd thrust_N_;
+  Eigen::VectorXd gain_;     // 1 - exp(-dt / tau) of each thruster for dt = gain_dt_s_
+  double gain_dt_s_ = -1.0;  // the dt the gains are for (-1: none yet)
 };
 
 /// BlueROV2 Heavy layout (8 x T200; ArduSub/PX4 "vectored 6DOF" frame), APPROXIMATE geometry
