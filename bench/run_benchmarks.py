@@ -150,6 +150,7 @@ def main():
     ap.add_argument("--out", default="/tmp/uvms_bench", help="run directories (default /tmp/uvms_bench)")
     ap.add_argument("--build-dir", default=os.path.join(ROOT, "build"))
     ap.add_argument("--json", default=os.path.join(HERE, "results.json"))
+    ap.add_argument("--repeat", type=int, default=1, help="pairs of runs 1 and 2 (median reported)")
     ap.add_argument("--teams", default="2,4,8,16")
     ap.add_argument("--team-duration", type=float, default=120.0, help="simulated s per team run")
     ap.add_argument("--resolutions", default="0.2,0.1,0.05")
@@ -166,12 +167,25 @@ def main():
     res["physics_step_s"] = h
 
     if "stack" not in skip:
-        print("1. paper scenario through the stack ...", flush=True)
-        res["stack"] = stack_run(PAPER, os.path.join(out, "paper_stack"), build)
-    if "alone" not in skip and "stack" in res:
-        print("2. the plant alone with the commands of run 1 ...", flush=True)
-        res["plant_alone"] = plant_alone(PAPER, os.path.join(out, "paper_stack", "run.lcm"), out, build)
-        res["stack_overhead"] = res["stack"]["loop_wall_s"] / res["plant_alone"]["loop_wall_s"]
+        # Runs 1 and 2 alternate (--repeat times), so that both see the same load; the figures
+        # are those of the pair with the median overhead.
+        pairs = []
+        for i in range(a.repeat):
+            print(f"1. paper scenario through the stack ({i + 1}/{a.repeat}) ...", flush=True)
+            d = os.path.join(out, f"paper_stack_{i}")
+            s1 = stack_run(PAPER, d, build)
+            s2 = None
+            if "alone" not in skip:
+                print(f"2. the plant alone with the commands of run 1 ({i + 1}/{a.repeat}) ...", flush=True)
+                s2 = plant_alone(PAPER, os.path.join(d, "run.lcm"), d, build)
+            pairs.append((s1["loop_wall_s"] / s2["loop_wall_s"] if s2 else s1["loop_wall_s"], s1, s2))
+        pairs.sort(key=lambda p: p[0])
+        _, res["stack"], alone = pairs[len(pairs) // 2]
+        res["stack"]["repeats_wall_s"] = sorted(p[1]["wall_s"] for p in pairs)
+        if alone:
+            res["plant_alone"] = alone
+            res["stack_overhead"] = res["stack"]["loop_wall_s"] / alone["loop_wall_s"]
+            res["stack_overhead_repeats"] = [p[0] for p in pairs]
     if "teams" not in skip:
         res["teams"] = {}
         for n in [int(x) for x in a.teams.split(",")]:
@@ -238,7 +252,7 @@ def print_table(res):
               f"{'':8s}  {b['load_before']:.1f}/{b['load_after']:.1f}")
     if "accuracy" in res:
         c = res["accuracy"]
-        print(f"{'6. max |p_O(h) - p_O(h/4)| [m] over the run':44s} {c['max_object_position_diff_m']:8.4f}")
+        print(f"{'accuracy: max |p_O(h) - p_O(h/4)| [m]':44s} {c['max_object_position_diff_m']:8.4f}")
 
 
 if __name__ == "__main__":
