@@ -412,9 +412,13 @@ int main(int argc, char** argv) {
         plant->ClearJointServo(v);
       }
     }
-    truth.clear();
-    plant->Advance(substeps, &truth);
-    for (const auto& s : truth) publish_truth(s, k + 1);
+    // Step by step, so that each truth sample goes on the bus while the physics goes on: the
+    // other processes handle it then, on the other core, not in the next lockstep round trip.
+    for (int i = 0; i < substeps; ++i) {
+      truth.clear();
+      plant->Advance(1, &truth);
+      for (const auto& s : truth) publish_truth(s, k + 1);
+    }
   }
   server.RunTick(k, ToUtime(plant->time()), true, nullptr);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

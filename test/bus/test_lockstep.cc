@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <set>
 #include <string>
@@ -63,6 +64,7 @@ struct MemqRun {
   std::vector<std::vector<int64_t>> stepped;  // per vehicle: ticks seen by the step function
   int republications = 0;
   int client_republished = 0;
+  std::vector<double> round_trips_s;  // LockstepServer::round_trips_s()
 };
 
 MemqRun RunMemq(int ticks, const std::set<int64_t>& drop_ticks,
@@ -114,6 +116,7 @@ MemqRun RunMemq(int ticks, const std::set<int64_t>& drop_ticks,
   EXPECT_TRUE(b.finished());
   out.stepped = {rec[0].ticks, rec[1].ticks};
   out.client_republished = b.republished_commands();
+  out.round_trips_s = server.round_trips_s();
   return out;
 }
 
@@ -127,6 +130,9 @@ TEST(LockstepMemq, EveryTickReachesTheStepFunctionOnceInOrder) {
   const MemqRun run = RunMemq(ticks, {}, {});
   for (const auto& s : run.stepped) ExpectEveryTickOnceInOrder(s, ticks);
   EXPECT_EQ(run.republications, 0);
+  // One round trip per answered tick (the end tick awaits nothing).
+  ASSERT_EQ(static_cast<int>(run.round_trips_s.size()), ticks);
+  for (double rt : run.round_trips_s) EXPECT_TRUE(std::isfinite(rt) && rt >= 0.0) << rt;
   for (int k = 0; k < ticks; ++k) {
     // Vehicle 0: [k, nav x = k, steps = k+1]; vehicle 1: [k, k + 0.25, k+1].
     EXPECT_EQ(run.commands[k][0], k);
@@ -146,6 +152,10 @@ TEST(LockstepMemq, DroppedTicksAndCommandsCompleteIdentically) {
   EXPECT_EQ(lossy.republications, 8);
   // Vehicle 1 answered the re-published ticks 5 and 11 (and 20) with its cached command.
   EXPECT_GE(lossy.client_republished, 3);
+  // A round trip counts from the tick's first publication: a tick answered only after its
+  // re-publication took at least the re-transmit timeout (0.02 s).
+  ASSERT_EQ(lossy.round_trips_s.size(), static_cast<size_t>(ticks));
+  for (int k : {0, 3, 5, 7, 11, 20, 59}) EXPECT_GE(lossy.round_trips_s[k], 0.02) << "tick " << k;
 }
 
 TEST(LockstepMemq, SilentControllerIsDeclaredLostWithinTheLimit) {
