@@ -43,6 +43,20 @@ find_program(UVMS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
 enable_testing()
 
+# ---- the fuzz build (scripts/run_fuzz.sh): clang, libFuzzer + ASan, only what the targets need
+option(UVMS_FUZZ "Build only the fuzz targets of test/fuzz (clang; scripts/run_fuzz.sh)" OFF)
+if(UVMS_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
+  add_subdirectory(lcmtypes)
+  add_subdirectory(common)
+  add_subdirectory(common/bus)
+  add_subdirectory(common/config)
+  add_subdirectory(vehicle_ctrl)
+  add_subdirectory(test/fuzz)
+  return()
+endif()
+
 # ---- the project -----------------------------------------------------------------------
 add_subdirectory(lcmtypes)      # uvms_lcmtypes (C++ headers), uvms_types.jar
 add_subdirectory(common)        # uvms_common: Eigen-only math and kinematics

@@ -27,7 +27,8 @@ target_include_directories(uvms_lcmtypes SYSTEM INTERFACE ${gen_dir})
 target_link_libraries(uvms_lcmtypes INTERFACE PkgConfig::LCM)
 # GCC 12 at -O3 reports a false -Warray-bounds inside LCM 1.3.1's inlined
 # __int64_t_encode_array (lcm_coretypes.h) for generated types; silence only that family.
-target_compile_options(uvms_lcmtypes INTERFACE -Wno-array-bounds -Wno-stringop-overflow)
+target_compile_options(uvms_lcmtypes INTERFACE
+                       "$<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds;-Wno-stringop-overflow>")
 
 # Java classes and the jar that lets lcm-spy decode our messages (tools/lcm_spy.sh).
 if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)

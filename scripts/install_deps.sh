@@ -17,8 +17,10 @@ PACKAGES=(
   libyaml-cpp-dev libgtest-dev
   # rendering and plots
   libopencv-dev libosmesa6-dev libglu1-mesa-dev python3 python3-matplotlib python3-numpy
-  # scripts: multicast route, JSON checks
+  # scripts: multicast route, network namespaces (run_netns.sh), JSON checks
   iproute2 python3-yaml
+  # fuzzing (scripts/run_fuzz.sh): clang 14 and its libFuzzer/ASan runtimes
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -3,7 +3,9 @@
 # vehicle (each its own process and log), then the exports (CSV, plots, video, summary.json).
 #
 # Usage: scripts/run_scenario.sh CONFIG --out DIR [--realtime [--speed X]] [--no-video]
-#                                [--duration S] [--lcm-url URL] [--build-dir DIR]
+#                                [--duration S] [--lcm-url URL] [--build-dir DIR] [--launcher L]
+# --launcher L: start each process as `L ROLE PROGRAM ARGS...` (ROLE: logger, plant or the
+# vehicle name), e.g. in a network namespace of its own (scripts/run_netns.sh).
 # Leaves in DIR: run.lcm, logs/*.log, config.yaml (the merged config it ran with), world.bt,
 # csv/, plots/, video.mp4, summary.json. Exit code: 0 on success, 2 bad config or arguments,
 # otherwise the failing process's code (named on stderr with its last log lines).
@@ -11,8 +13,8 @@ set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 build="$root/build"
-config="" out="" realtime=() video=1 duration=() url=""
-usage() { sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; }
+config="" out="" realtime=() video=1 duration=() url="" launcher=""
+usage() { sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
@@ -22,6 +24,7 @@ while [ $# -gt 0 ]; do
     --duration) duration=(--duration "$2"); shift 2 ;;
     --lcm-url) url="$2"; shift 2 ;;
     --build-dir) build="$2"; shift 2 ;;
+    --launcher) launcher="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "run_scenario.sh: error: unknown option '$1'" >&2; usage >&2; exit 2 ;;
     *) if [ -z "$config" ]; then config="$1"; shift; else
@@ -70,15 +73,19 @@ on_signal() {
 }
 trap on_signal INT TERM
 
-lcm-logger --lcm-url="$url" --quiet "$out/run.lcm" > "$out/logs/lcm-logger.log" 2>&1 &
+via() { [ -n "$launcher" ] && printf '%s\n' "$launcher" "$1"; }  # the launcher prefix for ROLE
+mapfile -t pre < <(via logger)
+"${pre[@]}" lcm-logger --lcm-url="$url" --quiet "$out/run.lcm" > "$out/logs/lcm-logger.log" 2>&1 &
 logger_pid=$!
 sleep 0.3
 for v in "${vehicles[@]}"; do
-  "$ctrl" --config "$config" --vehicle "$v" --lcm-url "$url" > "$out/logs/$v.log" 2>&1 &
+  mapfile -t pre < <(via "$v")
+  "${pre[@]}" "$ctrl" --config "$config" --vehicle "$v" --lcm-url "$url" > "$out/logs/$v.log" 2>&1 &
   pids+=($!); names+=("uvms_ctrl --vehicle $v")
 done
 t0=$(date +%s.%N)
-"$plant" --config "$config" --lcm-url "$url" --world-out "$out/world.bt" "${realtime[@]}" "${duration[@]}" \
+mapfile -t pre < <(via plant)
+"${pre[@]}" "$plant" --config "$config" --lcm-url "$url" --world-out "$out/world.bt" "${realtime[@]}" "${duration[@]}" \
   > "$out/logs/plant.log" 2>&1 &
 plant_pid=$!
 wait "$plant_pid"; plant_rc=$?

@@ -1,11 +1,15 @@
 # Tools: one block per tool. Python and shell tools (icd.py, lcm_spy.sh) need no build.
 
+# uvms_log_reader: the strict LCM log reader of every tool that reads a log (log_reader.h).
+add_library(uvms_log_reader STATIC log_reader.cc)
+target_include_directories(uvms_log_reader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 # uvms_cmd_player: plays <V>_CMD in lockstep in place of the controllers (CSV script or LCM
 # log; format in `uvms_cmd_player --help`). The parsing is its own library, unit-tested
 # without LCM processes (test/tools/).
 add_library(uvms_cmd_script STATIC cmd_script.cc)
 target_include_directories(uvms_cmd_script PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(uvms_cmd_script PUBLIC uvms_bus uvms_lcmtypes PkgConfig::LCM)
+target_link_libraries(uvms_cmd_script PUBLIC uvms_bus uvms_lcmtypes PkgConfig::LCM PRIVATE uvms_log_reader)
 add_executable(uvms_cmd_player uvms_cmd_player.cc)
 target_link_libraries(uvms_cmd_player PRIVATE uvms_cmd_script uvms_bus)
 
@@ -25,7 +29,7 @@ add_custom_command(
   VERBATIM)
 add_executable(uvms_log2csv uvms_log2csv.cc ${UVMS_CSV_WRITERS_H})
 target_include_directories(uvms_log2csv PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(uvms_log2csv PRIVATE uvms_lcmtypes PkgConfig::LCM)
+target_link_libraries(uvms_log2csv PRIVATE uvms_log_reader uvms_lcmtypes PkgConfig::LCM)
 
 # uvms_render: the SIM_TRUTH of a log (or of the live bus, --live) -> an MP4 video, off-screen:
 # OpenGL through OSMesa (no display, no GPU), HUD and H.264 through OpenCV (FFmpeg backend).
@@ -37,5 +41,5 @@ add_library(uvms_render_scene STATIC render_scene.cc)
 target_include_directories(uvms_render_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(uvms_render_scene PUBLIC uvms_common uvms_config octomap)
 add_executable(uvms_render uvms_render.cc render_gl.cc render_video.cc)
-target_link_libraries(uvms_render PRIVATE uvms_render_scene uvms_bus uvms_lcmtypes
+target_link_libraries(uvms_render PRIVATE uvms_render_scene uvms_log_reader uvms_bus uvms_lcmtypes
                       PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)

@@ -11,6 +11,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "log_reader.h"
 #include "uvms/bus/channels.h"
 
 namespace uvms::tools {
@@ -243,19 +244,8 @@ ScriptedCommand CsvCommandScript::CommandFor(const std::string& vehicle, int64_t
 LoggedCommands LoggedCommands::Load(const std::string& path,
                                     const std::vector<std::string>& vehicles) {
   CheckVehicleList(vehicles, "LoggedCommands");
-  {
-    // lcm::LogFile reports no cause; check that the file opens to say why it does not.
-    errno = 0;
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) {
-      throw CmdScriptError(path + ": cannot open the LCM log (" + ErrnoText() +
-                           "); give an existing lcm-logger file with --log FILE");
-    }
-  }
-  lcm::LogFile log(path, "r");
-  if (!log.good()) {
-    throw CmdScriptError(path + ": cannot open as an LCM log; give a file written by lcm-logger");
-  }
+  LogReader log(path);
+  if (!log.error().empty()) throw CmdScriptError(log.error() + " (--log FILE)");
   LoggedCommands out;
   out.vehicles_ = vehicles;
   std::map<std::string, std::string> vehicle_of_channel;
@@ -265,7 +255,7 @@ LoggedCommands LoggedCommands::Load(const std::string& path,
   }
   std::set<std::string> cmd_channels_seen;
   int64_t events = 0;
-  for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
+  for (const LogEvent* ev = log.Next(); ev != nullptr; ev = log.Next()) {
     ++events;
     const std::string& channel = ev->channel;
     if (channel.size() > 4 && channel.compare(channel.size() - 4, 4, "_CMD") == 0) {
@@ -283,6 +273,7 @@ LoggedCommands LoggedCommands::Load(const std::string& path,
     if (cmd.tick < 0) continue;  // hello
     out.commands_[it->second].emplace(cmd.tick, std::move(cmd));  // keeps the first per tick
   }
+  if (!log.error().empty()) throw CmdScriptError(log.error() + " (--log FILE)");
   for (const auto& v : vehicles) {
     if (out.commands_.at(v).empty()) {
       const std::vector<std::string> seen(cmd_channels_seen.begin(), cmd_channels_seen.end());

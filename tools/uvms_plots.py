@@ -17,7 +17,8 @@
 
 Obstacles, goal and team radius come from DIR/summary.json (uvms_summary.py), else from
 --config (computed the same way), else the paths are drawn without them. Needs SIM_TRUTH.csv
-(exit 1 without it); a plot whose CSVs are missing is skipped with a note on stderr. Uses
+(exit 2 without it, or with a truncated or corrupted CSV: the message names the file); a plot
+whose CSVs are missing is skipped with a note on stderr. Uses
 Debian's python3-matplotlib (Agg backend, no display needed).
 """
 import argparse
@@ -358,7 +359,15 @@ def main():
     if not a.run:
         print("uvms_plots: error: --run DIR is required (see --help)", file=sys.stderr)
         return 2
-    return run(a.run, a.config)
+    try:
+        return run(a.run, a.config)
+    except uvms_summary.SummaryError as e:
+        print(f"uvms_plots: error: {e}", file=sys.stderr)
+        return 2
+    except (KeyError, IndexError, ValueError) as e:  # a CSV without the columns or rows it needs
+        print(f"uvms_plots: error: {a.run}/csv: a CSV lacks what the plots need ({e!r}): "
+              "truncated or corrupted? export it again with uvms_log2csv", file=sys.stderr)
+        return 2
 
 
 def run(run_dir, config):
@@ -367,7 +376,7 @@ def run(run_dir, config):
     if truth is None:
         print(f"uvms_plots: error: {os.path.join(csv_dir, 'SIM_TRUTH.csv')} missing or empty; "
               "run `uvms_log2csv RUN/run.lcm RUN/csv` first", file=sys.stderr)
-        return 1
+        return 2
     try:
         obstacles, goal, R = scene(run_dir, config)
     except uvms_summary.ConfigProblem as e:

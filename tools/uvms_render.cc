@@ -35,6 +35,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "log_reader.h"
 #include "render_gl.h"
 #include "render_scene.h"
 #include "render_video.h"
@@ -529,20 +530,11 @@ std::unique_ptr<render::VoxelWorld> LoadWorld(const Options& opt) {
 }
 
 int RunLog(const Options& opt) {
-  std::error_code ec;
-  if (!fs::is_regular_file(opt.log, ec)) {
-    std::cerr << kProcess << ": error: log " << opt.log << ": no such file" << std::endl;
-    return 2;
-  }
-  lcm::LogFile log(opt.log, "r");
-  if (!log.good()) {
-    std::cerr << kProcess << ": error: cannot open log " << opt.log << std::endl;
-    return 2;
-  }
+  uvms::tools::LogReader log(opt.log);
   std::vector<TruthSample> samples;
   std::map<std::string, long> channels;
   long bad = 0;
-  for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
+  for (const uvms::tools::LogEvent* ev = log.Next(); ev != nullptr; ev = log.Next()) {
     ++channels[ev->channel];
     if (ev->channel != opt.channel) continue;
     uvms::truth_t msg;
@@ -552,9 +544,15 @@ int RunLog(const Options& opt) {
     }
     samples.push_back(FromMessage(msg));
   }
+  if (!log.error().empty()) {
+    std::cerr << kProcess << ": error: log " << log.error() << std::endl;
+    return 2;
+  }
   if (bad > 0) {
-    std::cerr << kProcess << ": warning: " << bad << " " << opt.channel
-              << " messages did not decode as uvms::truth_t (skipped)" << std::endl;
+    std::cerr << kProcess << ": error: log " << opt.log << ": " << bad << " " << opt.channel
+              << " message(s) do not decode as uvms::truth_t: the log is corrupted or was "
+                 "recorded with another version of lcmtypes/truth_t.lcm" << std::endl;
+    return 2;
   }
   if (samples.empty()) {
     std::cerr << kProcess << ": error: no " << opt.channel << " (uvms::truth_t) messages in "

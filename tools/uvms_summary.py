@@ -8,8 +8,8 @@ DIR/csv/ is what `uvms_log2csv DIR/run.lcm DIR/csv` wrote (one CSV per channel);
 scenario the run used (its `include:` files are merged as common/config does: included files
 first, in order, the including file on top, maps merged key by key, anything else replaced).
 Needs SIM_TRUTH.csv and every follower's <V>_CTRL.csv; SIM_TICK.csv and SIM_EVENT.csv are used
-when present. Exit codes: 0 written, 1 a CSV it needs is missing or empty, 2 bad arguments or
-config.
+when present. Exit codes: 0 written, 2 bad arguments or config, or a CSV it needs missing,
+empty, truncated or corrupted (the message names the file).
 
 Keys of summary.json (SI units, angles in rad):
   reached_goal                    final position error < 0.05 m and orientation error < 0.05 rad
@@ -230,16 +230,24 @@ def read_csv(path):
 
     uvms_log2csv quotes strings and nothing else, so QUOTE_NONNUMERIC gives floats for numbers
     (nan and inf included) and str for strings."""
-    with open(path, newline="", encoding="utf-8") as f:
-        header = f.readline().rstrip("\r\n").split(",")
-        rows = list(csv.reader(f, quoting=csv.QUOTE_NONNUMERIC))
-    cols = {}
-    for k, name in enumerate(header):
-        values = [r[k] for r in rows if k < len(r)]
-        if values and isinstance(values[0], str):
-            cols[name] = [str(v) for v in values]
-        else:
-            cols[name] = np.array(values, dtype=float)
+    broken = (f"{path}: truncated or corrupted (not as uvms_log2csv writes it); export it again: "
+              "uvms_log2csv RUN/run.lcm RUN/csv")
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            header = f.readline().rstrip("\r\n").split(",")
+            rows = list(csv.reader(f, quoting=csv.QUOTE_NONNUMERIC))
+        for i, r in enumerate(rows):
+            if len(r) != len(header):
+                raise ValueError(f"line {i + 2} has {len(r)} cells, the header {len(header)}")
+        cols = {}
+        for k, name in enumerate(header):
+            values = [r[k] for r in rows]
+            if values and isinstance(values[0], str):
+                cols[name] = [str(v) for v in values]
+            else:
+                cols[name] = np.array(values, dtype=float)
+    except (csv.Error, ValueError, UnicodeDecodeError) as e:
+        raise SummaryError(f"{broken} ({e})") from e
     return cols, len(rows)
 
 
@@ -558,7 +566,11 @@ def main():
         return 2
     except SummaryError as e:
         print(f"uvms_summary: error: {e}", file=sys.stderr)
-        return 1
+        return 2
+    except (KeyError, IndexError, ValueError) as e:  # a CSV without the columns or rows it needs
+        print(f"uvms_summary: error: {a.run}/csv: a CSV lacks what the summary needs ({e!r}): "
+              "truncated or corrupted? export it again with uvms_log2csv", file=sys.stderr)
+        return 2
     out = os.path.join(a.run, "summary.json")
     tmp = out + ".tmp"
     with open(tmp, "w", encoding="utf-8") as f:

@@ -36,6 +36,7 @@ constexpr const char* kUsage =
     "  --world-out  where to save the rasterised OctoMap (default world.bt; '' = do not save)\n"
     "  --check      load the scenario, build the world and the start, then exit (0 = valid)\n"
     "  --list-vehicles  print 'NAME ROLE' per vehicle and exit\n"
+    "  --key-report F   with --check: write how the loader used each key to F (test/faults_input)\n"
     "exit codes: 0 done, 2 bad config or arguments, 3 LCM unusable, 4 a controller never said\n"
     "hello, 5 a controller was lost (on_lost: abort), 130/143 interrupted\n";
 
@@ -54,6 +55,7 @@ struct Options {
   std::string world_out = "world.bt";
   bool check = false;
   bool list_vehicles = false;
+  std::string key_report;
 };
 
 bool ParseArgs(int argc, char** argv, Options* o) {
@@ -84,6 +86,7 @@ bool ParseArgs(int argc, char** argv, Options* o) {
     else if (a == "--world-out") o->world_out = value("--world-out");
     else if (a == "--check") o->check = true;
     else if (a == "--list-vehicles") o->list_vehicles = true;
+    else if (a == "--key-report") o->key_report = value("--key-report");
     else if (a == "-h" || a == "--help") { std::cout << kUsage; std::exit(0); }
     else {
       std::cerr << "uvms_plant: error: unknown argument '" << a << "'\n" << kUsage;
@@ -95,39 +98,6 @@ bool ParseArgs(int argc, char** argv, Options* o) {
     return false;
   }
   return true;
-}
-
-// Checks a command's arrays; returns an empty string if valid, else what is wrong.
-std::string CheckCommand(const uvms::actuator_cmd_t& c, const std::string& channel) {
-  if (c.num_thrusters != 8 || static_cast<int>(c.thrust.size()) != c.num_thrusters) {
-    return channel + ": field 'num_thrusters' is " + std::to_string(c.num_thrusters) +
-           ", expected 8 thruster setpoints";
-  }
-  if (c.num_joints != 4 || static_cast<int>(c.joint_torque.size()) != c.num_joints) {
-    return channel + ": field 'num_joints' is " + std::to_string(c.num_joints) +
-           ", expected 4 joint torques";
-  }
-  if (!(c.num_joint_refs == 0 || c.num_joint_refs == 4) ||
-      static_cast<int>(c.joint_position.size()) != c.num_joint_refs) {
-    return channel + ": field 'num_joint_refs' is " + std::to_string(c.num_joint_refs) +
-           ", expected 0 (torque mode) or 4 (joint-servo mode)";
-  }
-  for (int i = 0; i < c.num_joint_refs; ++i) {
-    if (!std::isfinite(c.joint_position[i])) {
-      return channel + ": field 'joint_position[" + std::to_string(i) + "]' is not finite";
-    }
-  }
-  for (int i = 0; i < 8; ++i) {
-    if (!std::isfinite(c.thrust[i])) {
-      return channel + ": field 'thrust[" + std::to_string(i) + "]' is not finite";
-    }
-  }
-  for (int i = 0; i < 4; ++i) {
-    if (!std::isfinite(c.joint_torque[i])) {
-      return channel + ": field 'joint_torque[" + std::to_string(i) + "]' is not finite";
-    }
-  }
-  return "";
 }
 
 uvms::truth_t ToMessage(const uvms::plant::TruthSample& s, const uvms::plant::PlantConfig& cfg,
@@ -171,6 +141,7 @@ int main(int argc, char** argv) {
   // 1. Config and plant: every error here ends with exit code 2, before anything starts.
   uvms::plant::PlantConfig cfg;
   std::unique_ptr<uvms::plant::Plant> plant;
+  if (!opt.key_report.empty()) uvms::config::StartKeyUseLog();
   try {
     const auto root = uvms::config::Node::LoadFile(opt.config);
     cfg = uvms::plant::LoadPlantConfig(root);
@@ -188,6 +159,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (opt.check) {
+    if (!opt.key_report.empty()) uvms::config::WriteKeyUses(opt.key_report);
     std::cout << "uvms_plant: " << opt.config << ": valid (" << cfg.vehicles.size()
               << " vehicles, " << plant->world().OccupiedLeaves().size() << " occupied leaves)\n";
     return 0;
@@ -302,12 +274,12 @@ int main(int argc, char** argv) {
       if (wait > 0) server.Pump(wait);
     }
     const TickResult r = server.RunTick(k, utime, false, publish_sensors);
-    for (const auto& u : server.TakeUnknownTickCommands()) {
+    for (const auto& u : server.TakeRejectedCommands()) {
       ++rejected;
       server.PublishEvent(utime, uvms::event_t::SEVERITY_WARNING, "CMD_REJECTED", u.vehicle,
-                          uvms::bus::CmdChannel(u.vehicle) + ": field 'tick' is " +
-                              std::to_string(u.tick) + " while tick " + std::to_string(u.awaited) +
-                              " is being served; command rejected, the last valid one is held");
+                          u.reason + "; command rejected" +
+                              (opt.realtime ? ", the last valid one is held"
+                                            : ", waiting for a valid one for this tick"));
     }
     if (r.status == TickResult::Status::kLost) {
       std::cerr << "uvms_plant: error: controller(s) lost at tick " << k << ":";
@@ -336,13 +308,6 @@ int main(int argc, char** argv) {
         failsafe[v] = false;
         server.PublishEvent(utime, uvms::event_t::SEVERITY_INFO, "FAILSAFE_CLEARED", name,
                             name + ": fresh commands again");
-      }
-      const std::string problem = CheckCommand(it->second, uvms::bus::CmdChannel(name));
-      if (!problem.empty()) {
-        ++rejected;
-        server.PublishEvent(utime, uvms::event_t::SEVERITY_WARNING, "CMD_REJECTED", name,
-                            problem + "; command rejected, the last valid one is held");
-        continue;
       }
       Eigen::VectorXd thrust(8);
       for (int i = 0; i < 8; ++i) thrust(i) = it->second.thrust[i];

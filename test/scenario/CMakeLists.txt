@@ -1,17 +1,20 @@
 # End-to-end regression through the real processes on loopback (label scenario).
-# uvms_scenario_test(NAME SCRIPT [SERIAL] [ARGS...]): SCRIPT SOURCE BUILD TMP ARGS..., TMP its own
-# directory (named after NAME).
+# uvms_scenario_test(NAME SCRIPT [SERIAL] [LABEL L] [ARGS...]): SCRIPT SOURCE BUILD TMP ARGS...,
+# TMP its own directory (named after NAME); the test is L.NAME with label L (default scenario;
+# other directories of test/ call this function too, e.g. with LABEL faults).
 # SERIAL: the test times messages on the wire (lcm-logplayer pacing, real-time latency), so it
 # runs alone: under `ctest -j` a descheduled receiver can overflow its UDP socket buffer.
 function(uvms_scenario_test name script)
-  set(extra ${ARGN})
-  list(REMOVE_ITEM extra SERIAL)
-  add_test(NAME scenario.${name}
+  cmake_parse_arguments(PARSE_ARGV 2 opt "SERIAL" "LABEL" "")
+  if(NOT opt_LABEL)
+    set(opt_LABEL scenario)
+  endif()
+  add_test(NAME ${opt_LABEL}.${name}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
-                   ${CMAKE_CURRENT_BINARY_DIR}/${name} ${extra})
-  set_tests_properties(scenario.${name} PROPERTIES LABELS scenario TIMEOUT 300)
-  if("SERIAL" IN_LIST ARGN)
-    set_tests_properties(scenario.${name} PROPERTIES RUN_SERIAL TRUE)
+                   ${CMAKE_CURRENT_BINARY_DIR}/${name} ${opt_UNPARSED_ARGUMENTS})
+  set_tests_properties(${opt_LABEL}.${name} PROPERTIES LABELS ${opt_LABEL} TIMEOUT 300)
+  if(opt_SERIAL)
+    set_tests_properties(${opt_LABEL}.${name} PROPERTIES RUN_SERIAL TRUE)
   endif()
 endfunction()
 

@@ -5,10 +5,12 @@
 # collides, the team's covering ball keeps clearance > 0 the whole way, and every follower's
 # estimation error stays inside its envelope (max |e|/rho < 1).
 # Usage: goal_claims.sh SOURCE BUILD TMP SCENARIO (a file of config/scenarios, without .yaml)
+# $UVMS_RUN_SCENARIO: the launcher (default scripts/run_scenario.sh; test/faults_hosts gives
+# scripts/run_netns.sh, the same claims with every process in a network namespace of its own).
 set -u
 src="$1"; build="$2"; tmp="$3"; scenario="$4"
 rm -rf "$tmp"; mkdir -p "$tmp"
-"$src/scripts/run_scenario.sh" "$src/config/scenarios/$scenario.yaml" --out "$tmp/run" --no-video \
+"${UVMS_RUN_SCENARIO:-$src/scripts/run_scenario.sh}" "$src/config/scenarios/$scenario.yaml" --out "$tmp/run" --no-video \
   --build-dir "$build" > "$tmp/run.log" 2>&1 || { echo "FAIL: run failed:"; tail -n 20 "$tmp/run.log"; exit 1; }
 exec /usr/bin/python3 - "$tmp/run" "$src/tools" <<'PY'
 import csv, json, math, sys

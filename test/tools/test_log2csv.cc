@@ -1,11 +1,11 @@
 // The real uvms_log2csv binary on small logs written here with lcm::LogFile (no network):
 // one CSV per known channel with headers from the field names (arrays flattened, 2-D arrays
 // name_i_j), values that round-trip to 1e-15, CSV-quoted strings, unknown channels skipped
-// with a note, a missing log (exit 2, path named), a truncated last event (warning, the rest
+// with a note, a missing log (exit 2, path named), a truncated last event (exit 2, the rest
 // written); variable-length arrays: the header from the largest sizes of the channel (two
 // passes), empty cells where a message has fewer elements (a controller's hello <V>_CMD with
 // empty arrays before the full commands, torque mode without joint references, a vehicle that
-// appears), exit 0; a message that does not decode is reported (exit 1, channel and event named).
+// appears), exit 0; a message that does not decode is reported (exit 2, channel and event named).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -404,7 +404,7 @@ TEST(Log2Csv, WrongArgumentCountExits2WithUsage) {
   if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
 }
 
-TEST(Log2Csv, TruncatedLastEventIsReportedAndTheRestWritten) {
+TEST(Log2Csv, TruncatedLastEventExits2AndTheRestIsWritten) {
   const std::string dir = ScratchDir("truncated");
   const std::string log_path = dir + "/run.lcm", out = dir + "/csv";
   {
@@ -414,8 +414,9 @@ TEST(Log2Csv, TruncatedLastEventIsReportedAndTheRestWritten) {
   }
   fs::resize_file(log_path, fs::file_size(log_path) - 7);  // cut into the last event
   const RunResult r = RunTool(log_path, out, dir);
-  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("after 4 whole event(s)"), std::string::npos) << r.err;
   const Csv tick = LoadCsv(out + "/SIM_TICK.csv");
   ASSERT_EQ(tick.rows.size(), 4u);
   EXPECT_EQ(Num(tick.rows[3], "tick"), 3);
@@ -611,7 +612,7 @@ TEST(Log2Csv, MessagesThatDoNotDecodeAreReportedAndTheRestWritten) {
     WriteRaw(&log, "UVMS1_CMD", cut, 5);
   }
   const RunResult r = RunTool(log_path, out, dir);
-  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(r.code, 2) << r.err;
   for (const char* event : {"event #0", "event #2", "event #4", "event #5"}) {
     EXPECT_NE(r.err.find("channel 'UVMS1_CMD', " + std::string(event)), std::string::npos)
         << event << "\n" << r.err;

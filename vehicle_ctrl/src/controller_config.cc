@@ -124,6 +124,16 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
 
 }  // namespace
 
+std::vector<std::string> VehicleNames(const Node& root) {
+  const Node vs = root["vehicles"];
+  if (!vs.IsSequence() || vs.size() == 0) vs.Fail("a list of vehicles");
+  std::vector<std::string> names;
+  for (size_t i = 0; i < vs.size(); ++i) {
+    names.push_back(vs[i].GetString("name", "UVMS" + std::to_string(i)));
+  }
+  return names;
+}
+
 ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehicle) {
   ControllerConfig cfg;
   cfg.source_file = root.file();
@@ -134,8 +144,9 @@ ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehic
   const Node vs = root["vehicles"];
   if (!vs.IsSequence() || vs.size() == 0) vs.Fail("a list of vehicles");
   int index = -1;
-  for (size_t i = 0; i < vs.size(); ++i) {
-    if (vs[i].GetString("name", "UVMS" + std::to_string(i)) == vehicle) index = static_cast<int>(i);
+  const std::vector<std::string> names = VehicleNames(root);
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == vehicle) index = static_cast<int>(i);
   }
   if (index < 0) {
     vs.Fail("a vehicle named '" + vehicle + "' (the --vehicle argument)");

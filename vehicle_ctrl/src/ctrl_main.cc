@@ -6,10 +6,12 @@
 #include <cstdlib>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
+#include "uvms/bus/validate.h"
 #include "uvms/config/config.h"
 #include "uvms/ctrl/controller_config.h"
 #include "uvms/ctrl/uvms_controller.h"
@@ -21,11 +23,14 @@ namespace {
 constexpr const char* kUsage =
     "usage: uvms_ctrl --config SCENARIO.yaml --vehicle NAME [--lcm-url URL]\n"
     "                 [--idle-timeout S] [--print-subscriptions] [--report-compute-time]\n"
+    "       uvms_ctrl --config SCENARIO.yaml [--vehicle NAME] --check [--key-report FILE]\n"
     "  --config               scenario file; the vehicle's role (leader/follower) comes from it\n"
     "  --vehicle              vehicle name, e.g. UVMS1 (channel prefix)\n"
     "  --lcm-url              LCM URL (default $UVMS_LCM_URL or udpm://239.255.76.67:7667?ttl=0)\n"
     "  --idle-timeout S       exit with code 4 when no SIM_TICK arrives for S wall seconds (60)\n"
     "  --print-subscriptions  print the channels this controller listens to and exit\n"
+    "  --check                load the controller config (of NAME, or of every vehicle) and exit\n"
+    "  --key-report FILE      with --check: write how the loader used each key to FILE\n"
     "  --report-compute-time  fill ctrl_status_t.step_compute_time (wall clock; makes <V>_CTRL\n"
     "                         differ between runs)\n"
     "exit codes: 0 end of run, 2 bad config or arguments, 3 LCM unusable, 4 idle timeout\n";
@@ -34,12 +39,39 @@ void Copy6(double* dst, const uvms::ctrl::Vector6& v) {
   for (int i = 0; i < 6; ++i) dst[i] = v(i);
 }
 
+// --check: loads the controller configuration of `vehicle` (every vehicle if empty) as a
+// controller process would, without the bus. Exit 0 valid, 2 bad config.
+int CheckConfig(const std::string& path, const std::string& vehicle, const std::string& key_report) {
+  if (!key_report.empty()) uvms::config::StartKeyUseLog();
+  std::string who = "uvms_ctrl";
+  try {
+    const auto root = uvms::config::Node::LoadFile(path);
+    const std::vector<std::string> names =
+        vehicle.empty() ? uvms::ctrl::VehicleNames(root) : std::vector<std::string>{vehicle};
+    for (const auto& v : names) {
+      who = "uvms_ctrl[" + v + "]";
+      uvms::ctrl::UvmsController check(uvms::ctrl::LoadControllerConfig(root, v));
+    }
+    if (!key_report.empty()) uvms::config::WriteKeyUses(key_report);
+  } catch (const uvms::config::ConfigError& e) {
+    std::cerr << who << ": config error: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << who << ": config error: " << path << ": " << e.what() << std::endl;
+    return 2;
+  }
+  std::cout << "uvms_ctrl: " << path << ": valid controller config for "
+            << (vehicle.empty() ? "every vehicle" : vehicle) << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string config_path, vehicle, url = uvms::bus::DefaultLcmUrl();
   double idle_timeout = 60.0;
-  bool print_subscriptions = false, report_compute = false;
+  bool print_subscriptions = false, report_compute = false, check = false;
+  std::string key_report;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -62,16 +94,19 @@ int main(int argc, char** argv) {
       }
     } else if (a == "--print-subscriptions") print_subscriptions = true;
     else if (a == "--report-compute-time") report_compute = true;
+    else if (a == "--check") check = true;
+    else if (a == "--key-report") key_report = value();
     else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
     else {
       std::cerr << "uvms_ctrl: error: unknown argument '" << a << "'\n" << kUsage;
       return 2;
     }
   }
-  if (config_path.empty() || vehicle.empty()) {
+  if (config_path.empty() || (vehicle.empty() && !check)) {
     std::cerr << "uvms_ctrl: error: --config and --vehicle are required\n" << kUsage;
     return 2;
   }
+  if (check) return CheckConfig(config_path, vehicle, key_report);
   const std::string who = "uvms_ctrl[" + vehicle + "]";
 
   std::unique_ptr<uvms::ctrl::UvmsController> controller;
@@ -98,6 +133,19 @@ int main(int argc, char** argv) {
   uvms::ctrl::ControllerOutputs last;
   int64_t last_utime = 0;
   double compute_s = 0.0;
+  // A fault of the control step: report it once, zero the actuators for the rest of the run.
+  auto fault = [&](const uvms::tick_t& tick, const std::string& what) {
+    failed = true;
+    uvms::event_t ev{};
+    ev.utime = tick.utime;
+    ev.severity = uvms::event_t::SEVERITY_FATAL;
+    ev.source = who;
+    ev.code = "CONTROLLER_FAULT";
+    ev.vehicle = vehicle;
+    ev.text = what + "; actuators zeroed";
+    lcm->publish(uvms::bus::kEventChannel, &ev);
+    std::cerr << who << ": error: " << ev.text << std::endl;
+  };
   uvms::bus::LockstepClient client(
       lcm.get(), vehicle, [&](const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s) {
         uvms::actuator_cmd_t cmd{};
@@ -131,27 +179,25 @@ int main(int argc, char** argv) {
         try {
           last = controller->Step(in, tick.dt);
         } catch (const std::exception& e) {
-          failed = true;
-          uvms::event_t ev{};
-          ev.utime = tick.utime;
-          ev.severity = uvms::event_t::SEVERITY_FATAL;
-          ev.source = who;
-          ev.code = "CONTROLLER_FAULT";
-          ev.vehicle = vehicle;
-          ev.text = std::string("controller step failed: ") + e.what() + "; actuators zeroed";
-          lcm->publish(uvms::bus::kEventChannel, &ev);
-          std::cerr << who << ": error: " << ev.text << std::endl;
+          fault(tick, std::string("controller step failed: ") + e.what());
           return cmd;
         }
         compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        for (int i = 0; i < 8; ++i) cmd.thrust[i] = last.thrust(i);
-        for (int i = 0; i < 4; ++i) cmd.joint_torque[i] = last.joint_torque(i);
+        uvms::actuator_cmd_t out = cmd;
+        for (int i = 0; i < 8; ++i) out.thrust[i] = last.thrust(i);
+        for (int i = 0; i < 4; ++i) out.joint_torque[i] = last.joint_torque(i);
         if (last.joint_servo) {
-          cmd.num_joint_refs = 4;
-          cmd.joint_position.assign(last.joint_position_ref.data(), last.joint_position_ref.data() + 4);
+          out.num_joint_refs = 4;
+          out.joint_position.assign(last.joint_position_ref.data(), last.joint_position_ref.data() + 4);
+        }
+        // Never publish what the plant would reject (a NaN from the control law).
+        const std::string bad = uvms::bus::CheckCommand(out, uvms::bus::CmdChannel(vehicle));
+        if (!bad.empty()) {
+          fault(tick, "the control step produced an invalid command (" + bad + ")");
+          return cmd;
         }
         last_utime = tick.utime;
-        return cmd;
+        return out;
       });
   client.after_command = [&](const uvms::tick_t& tick) {
     if (last_utime != tick.utime) return;
@@ -175,6 +221,7 @@ int main(int argc, char** argv) {
     Copy6(st.u, last.u);
     Copy6(st.vehicle_disturbance, last.vehicle_disturbance);
     st.step_compute_time = report_compute ? compute_s : 0.0;
+    st.rejected_msg_count = client.rejected_messages();
     lcm->publish(uvms::bus::CtrlChannel(vehicle), &st);
   };
   if (print_subscriptions) {

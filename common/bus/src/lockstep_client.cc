@@ -3,6 +3,7 @@
 
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lockstep.h"
+#include "uvms/bus/validate.h"
 
 namespace uvms::bus {
 
@@ -34,15 +35,29 @@ void LockstepClient::SendHello() {
   lcm_->publish(cmd_channel_, &hello);
 }
 
-void LockstepClient::OnNav(const lcm::ReceiveBuffer*, const std::string&, const nav_t* msg) {
-  sensors_.nav = *msg;
+bool LockstepClient::Reject(const std::string& problem) {
+  if (problem.empty()) return false;
+  ++rejected_;
+  // Every rejection is counted; the log names the first ten and then every hundredth.
+  if (rejected_ <= 10 || rejected_ % 100 == 0) {
+    std::cerr << "uvms_ctrl[" << vehicle_ << "]: warning: " << problem
+              << "; message ignored, the last valid one is kept (" << rejected_
+              << " rejected so far)" << std::endl;
+  }
+  return true;
 }
-void LockstepClient::OnFt(const lcm::ReceiveBuffer*, const std::string&, const wrench_t* msg) {
-  sensors_.ft = *msg;
+
+void LockstepClient::OnNav(const lcm::ReceiveBuffer*, const std::string& channel,
+                           const nav_t* msg) {
+  if (!Reject(CheckNav(*msg, channel))) sensors_.nav = *msg;
 }
-void LockstepClient::OnJoints(const lcm::ReceiveBuffer*, const std::string&,
+void LockstepClient::OnFt(const lcm::ReceiveBuffer*, const std::string& channel,
+                          const wrench_t* msg) {
+  if (!Reject(CheckWrench(*msg, channel))) sensors_.ft = *msg;
+}
+void LockstepClient::OnJoints(const lcm::ReceiveBuffer*, const std::string& channel,
                               const joint_state_t* msg) {
-  sensors_.joints = *msg;
+  if (!Reject(CheckJoints(*msg, channel))) sensors_.joints = *msg;
 }
 
 void LockstepClient::Publish(int64_t tick, int attempt) {
@@ -50,8 +65,9 @@ void LockstepClient::Publish(int64_t tick, int attempt) {
   lcm_->publish(cmd_channel_, &last_cmd_);
 }
 
-void LockstepClient::OnTick(const lcm::ReceiveBuffer*, const std::string&, const tick_t* msg) {
-  if (finished_) return;
+void LockstepClient::OnTick(const lcm::ReceiveBuffer*, const std::string& channel,
+                            const tick_t* msg) {
+  if (finished_ || Reject(CheckTick(*msg, channel))) return;
   got_tick_ = true;
   last_tick_wall_ = std::chrono::steady_clock::now();
   if (msg->end) {

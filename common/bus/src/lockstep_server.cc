@@ -6,6 +6,7 @@
 
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lockstep.h"
+#include "uvms/bus/validate.h"
 
 namespace uvms::bus {
 namespace {
@@ -58,23 +59,35 @@ void LockstepServer::OnCommand(const lcm::ReceiveBuffer*, const std::string& cha
     hello_[v] = true;
     return;
   }
+  // A bad command is reported whatever its tick and is not an answer: in lockstep the tick
+  // waits for a valid one (re-published after retransmit_timeout_s, the sender lost after
+  // lost_limit_s); in real time the newest valid command stays in force.
+  std::string problem = CheckCommand(*msg, channel);
+  if (!problem.empty()) {
+    rejected_.push_back({v, msg->tick, std::move(problem)});
+    return;
+  }
+  if (config_.lockstep && msg->tick < awaited_tick_) {
+    ++stale_commands_;
+    return;
+  }
+  if (config_.lockstep && msg->tick > awaited_tick_) {
+    rejected_.push_back({v, msg->tick,
+                         channel + ": field 'tick' is " + std::to_string(msg->tick) + " while tick " +
+                             std::to_string(awaited_tick_) + " is being served"});
+    return;
+  }
   if (config_.lockstep) {
-    if (msg->tick == awaited_tick_) {
-      newest_[v] = *msg;
-    } else if (msg->tick > awaited_tick_) {
-      unknown_ticks_.push_back({v, msg->tick, awaited_tick_});
-    } else {
-      ++stale_commands_;
-    }
+    newest_[v] = *msg;
   } else {
     const auto n = newest_.find(v);
     if (n == newest_.end() || msg->tick >= n->second.tick) newest_[v] = *msg;
   }
 }
 
-std::vector<LockstepServer::UnknownTick> LockstepServer::TakeUnknownTickCommands() {
-  std::vector<UnknownTick> out;
-  out.swap(unknown_ticks_);
+std::vector<LockstepServer::RejectedCommand> LockstepServer::TakeRejectedCommands() {
+  std::vector<RejectedCommand> out;
+  out.swap(rejected_);
   return out;
 }
 

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -205,7 +206,65 @@ void EmitYaml(const Value& v, YAML::Emitter& out) {
   }
 }
 
+// ---- key-use log (StartKeyUseLog)
+bool g_log_on = false;
+std::map<std::string, KeyUse>& Log() {
+  static std::map<std::string, KeyUse> log;
+  return log;
+}
+KeyUse* LogEntry(const std::string& path) {
+  if (!g_log_on) return nullptr;
+  KeyUse& u = Log()[path];
+  u.path = path;
+  return &u;
+}
+int Rank(const std::string& check) {
+  if (check.empty()) return 0;
+  if (check == "nonnegative") return 2;
+  if (check == "positive") return 3;
+  if (check == "range") return 4;
+  return 1;
+}
+void LogCheck(const std::string& path, const std::string& check, double lo = 0.0, double hi = 0.0) {
+  if (KeyUse* u = LogEntry(path)) {
+    u->used = true;
+    if (Rank(check) > Rank(u->check)) {
+      u->check = check;
+      u->lo = lo;
+      u->hi = hi;
+    }
+  }
+}
+std::string ChildPath(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+bool HasPath(const Value& v, const std::string& key) {
+  if (v.type != Value::Type::kMap) return false;
+  const auto dot = key.find('.');
+  auto child = v.Find(key.substr(0, dot));
+  if (!child) return false;
+  return dot == std::string::npos || HasPath(*child, key.substr(dot + 1));
+}
+
 }  // namespace
+
+void StartKeyUseLog() { g_log_on = true; }
+
+std::vector<KeyUse> KeyUses() {
+  std::vector<KeyUse> out;
+  for (const auto& [path, u] : Log()) out.push_back(u);
+  return out;
+}
+
+void WriteKeyUses(const std::string& file) {
+  std::ofstream out(file);
+  for (const auto& u : KeyUses()) {
+    out << u.path << '\t' << u.probed << '\t' << u.used << '\t' << u.check << '\t' << u.lo << '\t'
+        << u.hi << '\n';
+  }
+  if (!out) throw ConfigError(file + ": cannot write the key-use report");
+}
 
 Node::Node(std::shared_ptr<const Value> v, std::string path, std::shared_ptr<const Value> root)
     : value_(std::move(v)), path_(std::move(path)), root_(std::move(root)) {}
@@ -229,18 +288,15 @@ std::string Node::file() const { return value_->file; }
 int Node::line() const { return value_->line; }
 
 bool Node::Has(const std::string& key) const {
-  const auto dot = key.find('.');
-  if (!IsMap()) return false;
-  auto child = value_->Find(key.substr(0, dot));
-  if (!child) return false;
-  if (dot == std::string::npos) return true;
-  return Node(child, "", root_).Has(key.substr(dot + 1));
+  if (KeyUse* u = LogEntry(ChildPath(path_, key))) u->probed = true;
+  return HasPath(*value_, key);
 }
 
 Node Node::operator[](const std::string& key) const {
   const auto dot = key.find('.');
   const std::string head = key.substr(0, dot);
-  const std::string child_path = path_.empty() ? head : path_ + "." + head;
+  const std::string child_path = ChildPath(path_, head);
+  if (KeyUse* u = LogEntry(child_path)) u->used = true;
   if (!IsMap()) Fail("a map with key '" + head + "'");
   auto child = value_->Find(head);
   if (!child) {
@@ -254,6 +310,7 @@ Node Node::operator[](const std::string& key) const {
 }
 
 Node Node::operator[](size_t i) const {
+  if (KeyUse* u = LogEntry(path_ + "[" + std::to_string(i) + "]")) u->used = true;
   if (!IsSequence()) Fail("a list");
   if (i >= value_->seq.size()) {
     Fail("a list with at least " + std::to_string(i + 1) + " elements");
@@ -291,12 +348,15 @@ void Node::Fail(const std::string& expected) const {
 }
 
 double Node::AsDouble() const {
+  LogCheck(path_, "number");
   double d = 0.0;
   if (!IsScalar() || !ParseDouble(value_->scalar, &d) || std::isnan(d)) Fail("a number");
+  if (!std::isfinite(d)) Fail("a finite number");
   return d;
 }
 
 int64_t Node::AsInt() const {
+  LogCheck(path_, "integer");
   if (!IsScalar()) Fail("an integer");
   errno = 0;
   char* end = nullptr;
@@ -306,6 +366,7 @@ int64_t Node::AsInt() const {
 }
 
 bool Node::AsBool() const {
+  LogCheck(path_, "bool");
   if (IsScalar()) {
     const std::string& s = value_->scalar;
     if (s == "true" || s == "True" || s == "yes" || s == "on") return true;
@@ -315,6 +376,7 @@ bool Node::AsBool() const {
 }
 
 std::string Node::AsString() const {
+  LogCheck(path_, "string");
   if (!IsScalar()) Fail("a string");
   return value_->scalar;
 }
@@ -338,18 +400,21 @@ Eigen::Vector3d Node::AsVector3() const {
 }
 
 double Node::AsPositive(const std::string& what) const {
+  LogCheck(path_, "positive");
   const double d = AsDouble();
   if (!(d > 0.0) || !std::isfinite(d)) Fail("a finite number > 0" + (what.empty() ? "" : " " + what));
   return d;
 }
 
 double Node::AsNonNegative(const std::string& what) const {
+  LogCheck(path_, "nonnegative");
   const double d = AsDouble();
   if (!(d >= 0.0) || !std::isfinite(d)) Fail("a finite number >= 0" + (what.empty() ? "" : " " + what));
   return d;
 }
 
 double Node::AsInRange(double lo, double hi, const std::string& what) const {
+  LogCheck(path_, "range", lo, hi);
   const double d = AsDouble();
   if (!(d >= lo && d <= hi)) {
     std::ostringstream os;

@@ -101,5 +101,8 @@ struct ControllerConfig {
 /// @throws config::ConfigError naming file, key and what is expected (e.g. a follower entry with
 ///         a mission, a leader without one, an unknown vehicle name).
 ControllerConfig LoadControllerConfig(const config::Node& root, const std::string& vehicle);
+/// The names of the scenario's vehicles, in order, defaulted as LoadControllerConfig does
+/// (vehicles[i].name, else "UVMS<i>"). @throws ConfigError if `vehicles` is not a list.
+std::vector<std::string> VehicleNames(const config::Node& root);
 
 }  // namespace uvms::ctrl

@@ -12,7 +12,9 @@
 /// Controller side (LockstepClient): subscribes to SIM_TICK and its own <V>_NAV, <V>_FT,
 /// <V>_JOINTS only; on each new tick calls the step function once with the newest sensor
 /// messages, publishes the command with the tick echoed; answers a re-published tick with the
-/// command it already computed (the step function runs exactly once per tick).
+/// command it already computed (the step function runs exactly once per tick). A received
+/// message that fails validation (validate.h) is ignored: the last valid one is kept, the
+/// rejection is counted (rejected_messages()) and logged to stderr.
 ///
 /// Wall-clock time is used only for the protocol's timeouts, never for control.
 #include <chrono>
@@ -98,15 +100,17 @@ class LockstepServer {
   /// Number of datagrams received with a tick other than the awaited one (stale duplicates).
   int stale_commands() const { return stale_commands_; }
 
-  /// A command whose tick is neither the awaited one nor an earlier one (so not a late
-  /// duplicate): a controller confused about time. Collected for the plant to reject and report.
-  struct UnknownTick {
+  /// A command refused on arrival and not taken as an answer: one that fails CheckCommand
+  /// (validate.h: wrong array lengths, non-finite numbers), or whose tick is neither the awaited
+  /// one nor an earlier one (a controller confused about time; an earlier one is a late
+  /// duplicate and only counted in stale_commands()). Collected for the plant to report.
+  struct RejectedCommand {
     std::string vehicle;
     int64_t tick = 0;
-    int64_t awaited = 0;
+    std::string reason;  ///< names the channel and the field
   };
-  /// Returns and forgets the unknown-tick commands received so far.
-  std::vector<UnknownTick> TakeUnknownTickCommands();
+  /// Returns and forgets the commands rejected so far.
+  std::vector<RejectedCommand> TakeRejectedCommands();
 
  private:
   void OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
@@ -122,7 +126,7 @@ class LockstepServer {
   std::vector<std::string> lost_;
   int64_t awaited_tick_ = -1;
   int stale_commands_ = 0;
-  std::vector<UnknownTick> unknown_ticks_;
+  std::vector<RejectedCommand> rejected_;
 };
 
 /// The newest sensor messages of one vehicle at the time a tick arrives.
@@ -160,6 +164,8 @@ class LockstepClient {
   int64_t last_tick() const { return last_tick_; }
   int steps() const { return steps_; }
   int republished_commands() const { return republished_; }
+  /// SIM_TICK / sensor messages ignored so far because they failed validation.
+  int rejected_messages() const { return rejected_; }
 
   /// Test hook: return true to drop (not publish) the command for `tick`, `attempt` 0 first.
   std::function<bool(int64_t tick, int attempt)> drop_command_filter;
@@ -174,6 +180,7 @@ class LockstepClient {
   void OnFt(const lcm::ReceiveBuffer*, const std::string&, const wrench_t* msg);
   void OnJoints(const lcm::ReceiveBuffer*, const std::string&, const joint_state_t* msg);
   void Publish(int64_t tick, int attempt);
+  bool Reject(const std::string& problem);  // true (and counted, logged) if problem is non-empty
 
   lcm::LCM* lcm_;
   std::string vehicle_;
@@ -187,6 +194,7 @@ class LockstepClient {
   int last_attempt_ = 0;
   int steps_ = 0;
   int republished_ = 0;
+  int rejected_ = 0;
   bool got_tick_ = false;
   bool finished_ = false;
   std::chrono::steady_clock::time_point last_tick_wall_{};

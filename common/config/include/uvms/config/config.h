@@ -24,6 +24,25 @@ class ConfigError : public std::runtime_error {
 
 struct Value;  // the parsed tree (config.cc)
 
+/// How the loaders of a process used one key (the report of `--check --key-report FILE`, from
+/// which test/faults_input derives its bad-config cases instead of a hand-written list).
+struct KeyUse {
+  std::string path;      ///< key path, e.g. "sim.duration_s", "vehicles[1].grasp_point_m[0]"
+  bool probed = false;   ///< a loader asked Has() (or Get*(key, fallback)): absence is handled
+  bool used = false;     ///< a loader looked the key up (operator[]) or read its value
+  /// The strictest check a read applied: "" (not read as a value), "number", "integer", "bool",
+  /// "string", "positive", "nonnegative", "range" (then lo and hi).
+  std::string check;
+  double lo = 0.0, hi = 0.0;
+};
+/// Starts recording key uses of every Node in this process (off by default; single-threaded).
+void StartKeyUseLog();
+/// The uses recorded so far, sorted by path.
+std::vector<KeyUse> KeyUses();
+/// Writes KeyUses() to `file`, one line per key: PATH TAB probed TAB used TAB check TAB lo TAB hi.
+/// @throws ConfigError if the file cannot be written.
+void WriteKeyUses(const std::string& file);
+
 /// A read-only view of one value in a loaded configuration, with its key path.
 class Node {
  public:
@@ -47,7 +66,8 @@ class Node {
   size_t size() const;  ///< elements of a sequence or entries of a map; 0 for a scalar
   std::vector<std::string> Keys() const;  ///< keys of a map in file order
 
-  /// Typed scalars. @throws ConfigError ("expected a number", ...) on a wrong type.
+  /// Typed scalars. @throws ConfigError ("expected a number", ...) on a wrong type; a number
+  /// must be finite (a NaN or an infinity in a scenario is always a mistake).
   double AsDouble() const;
   int64_t AsInt() const;
   bool AsBool() const;

@@ -1,0 +1,35 @@
+#pragma once
+/// Validation of the bus messages as the plant and the controllers receive them: array lengths
+/// against their count fields and the sizes this stack uses, finite numbers, sane times. The one
+/// place that decides what a bad message is; the lockstep server (<V>_CMD), the lockstep client
+/// (SIM_TICK, <V>_NAV, <V>_FT, <V>_JOINTS) and the fuzz targets (test/fuzz) call it.
+///
+/// Every function returns "" for a valid message, else one line naming the channel and the field
+/// and what is wrong, e.g. "UVMS1_NAV: field 'rpy[2]' is not finite (nan)".
+#include <string>
+
+#include "uvms/actuator_cmd_t.hpp"
+#include "uvms/joint_state_t.hpp"
+#include "uvms/nav_t.hpp"
+#include "uvms/tick_t.hpp"
+#include "uvms/wrench_t.hpp"
+
+namespace uvms::bus {
+
+/// The sizes of the stack's vehicles (BlueROV2 Heavy, Alpha 5 class arm).
+inline constexpr int kNumThrusters = 8;
+inline constexpr int kNumJoints = 4;
+
+/// A command answering a tick (tick >= 0): 8 thrust setpoints, 4 joint torques, 0 or 4 joint
+/// references, every number finite. (A hello, tick -1, carries nothing and is not checked.)
+std::string CheckCommand(const actuator_cmd_t& c, const std::string& channel);
+/// SIM_TICK: tick >= 0, utime >= 0, dt finite and > 0, attempt >= 0.
+std::string CheckTick(const tick_t& t, const std::string& channel);
+/// <V>_NAV: utime >= 0, every field finite (altitude: finite, -1 when out of range).
+std::string CheckNav(const nav_t& n, const std::string& channel);
+/// <V>_FT: utime >= 0, force and torque finite.
+std::string CheckWrench(const wrench_t& w, const std::string& channel);
+/// <V>_JOINTS: utime >= 0, num_joints 4 with arrays of that length, every number finite.
+std::string CheckJoints(const joint_state_t& j, const std::string& channel);
+
+}  // namespace uvms::bus

@@ -1,0 +1,97 @@
+#include "uvms/bus/validate.h"
+
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+namespace uvms::bus {
+namespace {
+
+std::string NotFinite(const std::string& channel, const std::string& field, int i, double v) {
+  std::ostringstream os;
+  os << channel << ": field '" << field;
+  if (i >= 0) os << "[" << i << "]";
+  os << "' is not finite (" << v << ")";
+  return os.str();
+}
+
+// The first non-finite element of `v[0..n)`, as a message; "" if all are finite.
+std::string Finite(const double* v, int n, const std::string& channel, const std::string& field) {
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(v[i])) return NotFinite(channel, field, i, v[i]);
+  }
+  return "";
+}
+std::string Finite(const std::vector<double>& v, const std::string& channel,
+                   const std::string& field) {
+  return Finite(v.data(), static_cast<int>(v.size()), channel, field);
+}
+
+std::string Count(const std::string& channel, const std::string& field, int64_t got,
+                  const std::string& expected) {
+  return channel + ": field '" + field + "' is " + std::to_string(got) + ", expected " + expected;
+}
+
+std::string Utime(int64_t utime, const std::string& channel) {
+  return utime < 0 ? Count(channel, "utime", utime, "a simulation time >= 0 [us]") : "";
+}
+
+// The first non-empty message of a list.
+std::string First(std::initializer_list<std::string> problems) {
+  for (const auto& p : problems) {
+    if (!p.empty()) return p;
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string CheckCommand(const actuator_cmd_t& c, const std::string& channel) {
+  if (c.num_thrusters != kNumThrusters || static_cast<int>(c.thrust.size()) != c.num_thrusters) {
+    return Count(channel, "num_thrusters", c.num_thrusters, "8 thruster setpoints");
+  }
+  if (c.num_joints != kNumJoints || static_cast<int>(c.joint_torque.size()) != c.num_joints) {
+    return Count(channel, "num_joints", c.num_joints, "4 joint torques");
+  }
+  if (!(c.num_joint_refs == 0 || c.num_joint_refs == kNumJoints) ||
+      static_cast<int>(c.joint_position.size()) != c.num_joint_refs) {
+    return Count(channel, "num_joint_refs", c.num_joint_refs,
+                 "0 (torque mode) or 4 (joint-servo mode)");
+  }
+  return First({Utime(c.utime, channel), Finite(c.thrust, channel, "thrust"),
+                Finite(c.joint_torque, channel, "joint_torque"),
+                Finite(c.joint_position, channel, "joint_position")});
+}
+
+std::string CheckTick(const tick_t& t, const std::string& channel) {
+  if (t.tick < 0) return Count(channel, "tick", t.tick, "a tick number >= 0");
+  if (!std::isfinite(t.dt)) return NotFinite(channel, "dt", -1, t.dt);
+  if (!(t.dt > 0.0)) return channel + ": field 'dt' is " + std::to_string(t.dt) + ", expected > 0 [s]";
+  if (t.attempt < 0) return Count(channel, "attempt", t.attempt, "0 or a re-publication count > 0");
+  return Utime(t.utime, channel);
+}
+
+std::string CheckNav(const nav_t& n, const std::string& channel) {
+  return First({Utime(n.utime, channel), Finite(n.position, 3, channel, "position"),
+                Finite(n.rpy, 3, channel, "rpy"),
+                Finite(n.linear_velocity, 3, channel, "linear_velocity"),
+                Finite(n.angular_velocity, 3, channel, "angular_velocity"),
+                std::isfinite(n.altitude) ? "" : NotFinite(channel, "altitude", -1, n.altitude)});
+}
+
+std::string CheckWrench(const wrench_t& w, const std::string& channel) {
+  return First({Utime(w.utime, channel), Finite(w.force, 3, channel, "force"),
+                Finite(w.torque, 3, channel, "torque")});
+}
+
+std::string CheckJoints(const joint_state_t& j, const std::string& channel) {
+  if (j.num_joints != kNumJoints || static_cast<int>(j.position.size()) != j.num_joints ||
+      static_cast<int>(j.velocity.size()) != j.num_joints ||
+      static_cast<int>(j.effort.size()) != j.num_joints) {
+    return Count(channel, "num_joints", j.num_joints, "4 joints (position, velocity, effort)");
+  }
+  return First({Utime(j.utime, channel), Finite(j.position, channel, "position"),
+                Finite(j.velocity, channel, "velocity"), Finite(j.effort, channel, "effort")});
+}
+
+}  // namespace uvms::bus

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Runs a scenario as if across the hosts of a LAN: the plant, each controller and the logger in
+# a network namespace of its own, each with one veth link to a bridge that lives in a namespace
+# of its own too (the host's network, where other tests use loopback, is not touched), one
+# subnet 10.213.0.0/24, a multicast route 224.0.0.0/4 on the link, and LCM over UDP multicast
+# with ttl=1. The processes and the exports are those of scripts/run_scenario.sh (which this
+# script calls with --launcher); everything it creates is removed on exit (trap), also on
+# Ctrl-C or failure.
+#
+# Usage: scripts/run_netns.sh CONFIG --out DIR [--port P] [run_scenario.sh options...]
+#   --port P   UDP port of the multicast group 239.255.76.67 (default 17840)
+# Needs root (ip netns). Exit code: that of run_scenario.sh; 2 bad arguments; 3 not root or the
+# namespaces cannot be set up.
+set -uo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+
+# Launcher mode (called by run_scenario.sh): --exec ROLE PROGRAM ARGS... runs PROGRAM in the
+# namespace of ROLE (plant, logger or a vehicle name).
+if [ "${1:-}" = "--exec" ]; then
+  role="$2"; shift 2
+  exec ip netns exec "${UVMS_NETNS_PREFIX:?}-$role" "$@"
+fi
+
+config="" port=17840 pass=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --port) port="$2"; shift 2 ;;
+    --lcm-url|--launcher) echo "run_netns.sh: error: $1 is set by this script" >&2; exit 2 ;;
+    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --out|--speed|--duration|--build-dir) pass+=("$1" "$2"); shift 2 ;;
+    -*) pass+=("$1"); shift ;;
+    *) if [ -z "$config" ]; then config="$1"; shift; else
+         echo "run_netns.sh: error: unexpected argument '$1'" >&2; exit 2; fi ;;
+  esac
+done
+[ -n "$config" ] || { echo "run_netns.sh: error: give a scenario file" >&2; exit 2; }
+[ "$(id -u)" -eq 0 ] || { echo "run_netns.sh: error: network namespaces need root" >&2; exit 3; }
+command -v ip >/dev/null || { echo "run_netns.sh: error: 'ip' not found (package iproute2); run scripts/install_deps.sh" >&2; exit 3; }
+build="$(cd "$here/.." && pwd)/build"
+for ((i = 0; i < ${#pass[@]}; i++)); do [ "${pass[$i]}" = --build-dir ] && build="${pass[$((i + 1))]}"; done
+mapfile -t vehicles < <("$build/plant_sim/uvms_plant" --config "$config" --list-vehicles | awk '{print $1}')
+[ ${#vehicles[@]} -gt 0 ] || { echo "run_netns.sh: error: no vehicles in $config (see uvms_plant --check)" >&2; exit 2; }
+
+prefix="uvms$$"
+export UVMS_NETNS_PREFIX="$prefix"
+bridge="$prefix-br"
+nodes=(logger plant "${vehicles[@]}")
+created=()
+teardown() {
+  for ns in "${created[@]}"; do ip netns del "$ns" 2>/dev/null; done
+}
+trap teardown EXIT
+trap 'exit 130' INT TERM
+setup() {
+  ip netns add "$bridge" && created+=("$bridge") || return 1
+  ip -n "$bridge" link set lo up || return 1
+  ip -n "$bridge" link add br0 type bridge || return 1
+  # No IGMP snooping: the bridge floods multicast to every port (a switch without querier).
+  ip -n "$bridge" link set br0 type bridge mcast_snooping 0 || return 1
+  ip -n "$bridge" link set br0 up || return 1
+  local i=0 ns
+  for n in "${nodes[@]}"; do
+    i=$((i + 1)); ns="$prefix-$n"
+    ip netns add "$ns" && created+=("$ns") || return 1
+    ip -n "$bridge" link add "p$i" type veth peer name eth0 netns "$ns" || return 1
+    ip -n "$bridge" link set "p$i" master br0 up || return 1
+    ip -n "$ns" link set lo up || return 1
+    ip -n "$ns" addr add "10.213.0.$i/24" dev eth0 || return 1
+    ip -n "$ns" link set eth0 up || return 1
+    ip -n "$ns" route add 224.0.0.0/4 dev eth0 || return 1
+  done
+}
+if ! setup; then
+  echo "run_netns.sh: error: cannot set up the network namespaces (see above)" >&2
+  exit 3
+fi
+echo "run_netns.sh: ${#nodes[@]} hosts (${nodes[*]}) on bridge br0 in netns $bridge, 10.213.0.0/24" >&2
+"$here/run_scenario.sh" "$config" "${pass[@]}" --lcm-url "udpm://239.255.76.67:$port?ttl=1" \
+  --launcher "$here/run_netns.sh"

@@ -1,0 +1,193 @@
+#!/usr/bin/python3
+"""Every key of a shipped scenario missing, of the wrong type and out of range, through the real
+loaders: `uvms_plant --check` and `uvms_ctrl --check` (every vehicle's controller config).
+
+The cases are generated, not listed: the scenario is merged with its includes (the summary's
+own loader), every key of the merged tree is visited, and each case writes one mutated copy.
+Which keys are optional and which range a number must keep comes from the loaders themselves:
+both binaries are first run on the valid scenario with `--key-report`, which records, per key,
+whether a loader probed it with Has() (it handles the key's absence), whether it read it, and
+the strictest check it applied (positive, nonnegative, range lo..hi, number, integer, ...).
+
+Per case: no process may die of a signal or exit with anything but 0 or 2; where the case must
+be refused (a required key missing, a read key of the wrong type or out of its range), at least
+one process exits 2 and its message names the mutated file and the key (or a map above it).
+Usage: config_cases.py SOURCE BUILD TMP SCENARIO
+"""
+import collections
+import copy
+import os
+import subprocess
+import sys
+
+import yaml
+
+src, build, tmp, scenario = sys.argv[1:5]
+sys.path.insert(0, os.path.join(src, 'tools'))
+from uvms_summary import load_config  # the same include/merge rules as the C++ loader
+
+PLANT = os.path.join(build, 'plant_sim', 'uvms_plant')
+CTRL = os.path.join(build, 'vehicle_ctrl', 'uvms_ctrl')
+os.makedirs(tmp, exist_ok=True)
+merged = load_config(os.path.join(src, 'config', 'scenarios', scenario + '.yaml'))
+
+
+def run(cmd):
+    p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    return p.returncode, p.stderr
+
+
+def write(tree, name):
+    path = os.path.join(tmp, name + '.yaml')
+    with open(path, 'w') as f:
+        yaml.safe_dump(tree, f, sort_keys=False)
+    return path
+
+
+# 1. What the loaders do with each key of the valid scenario.
+uses = {}
+valid = write(merged, 'valid')
+for tool, cmd in (('plant', [PLANT, '--config', valid, '--check']),
+                  ('ctrl', [CTRL, '--config', valid, '--check'])):
+    report = os.path.join(tmp, tool + '_keys.tsv')
+    rc, err = run(cmd + ['--key-report', report])
+    if rc != 0:
+        print(f'FAIL: {tool} refuses the valid merged scenario (exit {rc}): {err}')
+        sys.exit(1)
+    for line in open(report):
+        path, probed, used, check, lo, hi = line.rstrip('\n').split('\t')
+        u = uses.setdefault(path, {'probed': False, 'used': False, 'checks': []})
+        u['probed'] |= probed == '1'
+        u['used'] |= used == '1'
+        if check:
+            u['checks'].append((check, float(lo), float(hi)))
+
+RANK = {'nonnegative': 2, 'positive': 3, 'range': 4}
+
+
+def strictest(path):
+    checks = uses.get(path, {}).get('checks', [])
+    return max(checks, key=lambda c: RANK.get(c[0], 1)) if checks else None
+
+
+def out_of_range(path, value):
+    """A value the loaders' own check refuses, or None when no check is known."""
+    c = strictest(path)
+    if c is None:
+        return None
+    kind, lo, hi = c
+    if kind == 'positive': return 0.0
+    if kind == 'nonnegative': return -1.0
+    if kind == 'range': return hi + (hi - lo) + 1.0
+    if kind == 'number': return float('inf')
+    if kind == 'integer': return 10 ** 20  # beyond int64
+    if kind == 'bool': return 'maybe'
+    return None  # a string: any text may be a valid name
+
+
+# 2. The cases: (what, path, mutate(tree) -> None, must_refuse)
+def walk(node, path=''):
+    """Yields (path, parent, key, value) for every map entry and list element."""
+    items = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else []
+    for k, v in items:
+        p = (f'{path}.{k}' if path else k) if isinstance(node, dict) else f'{path}[{k}]'
+        yield p, node, k, v
+        yield from walk(v, p)
+
+
+def is_scalar(v):
+    return not isinstance(v, (dict, list))
+
+
+def is_numbers(v):
+    return isinstance(v, list) and v and all(isinstance(e, (int, float)) for e in v)
+
+
+# A list of numbers (a vector) is one leaf: wrong type, one element more, and its element with
+# the strictest check set out of that check's range (its elements are read by one loop).
+cases = []
+for path, parent, key, value in walk(merged):
+    u = uses.get(path, {'probed': False, 'used': False, 'checks': []})
+    if isinstance(parent, list) and is_numbers(parent):
+        continue  # an element of a vector: covered with the vector
+    if isinstance(parent, dict):
+        cases.append(('missing', path, key, None, u['used'] and not u['probed']))
+    if is_scalar(value):
+        wrong = [1, 2] if isinstance(value, str) else 'wrong_type'
+        cases.append(('wrong_type', path, key, wrong, bool(u['checks'])))
+        bad = out_of_range(path, value)
+        if bad is not None:
+            cases.append(('out_of_range', path, key, bad, True))
+    elif is_numbers(value):
+        cases.append(('wrong_type', path, key, 'wrong_type', u['used']))
+        cases.append(('wrong_length', path, key, value + [0.0], u['used']))
+        elements = [f'{path}[{i}]' for i in range(len(value))]
+        ranked = [(RANK.get(strictest(e)[0], 1), i) for i, e in enumerate(elements) if strictest(e)]
+        if ranked:
+            i = max(ranked)[1]
+            vec = list(value)
+            vec[i] = out_of_range(elements[i], value[i])
+            cases.append(('out_of_range', f'{path}[{i}]', key, vec, True))
+
+
+def find(tree, path):
+    """The container and key of `path` in a copy of the tree (same walk as above)."""
+    for p, parent, key, _ in walk(tree):
+        if p == path:
+            return parent, key
+    raise KeyError(path)
+
+
+def names_key(err, path, file):
+    """The message names the file and the key (or a map or list above it)."""
+    if file not in err:
+        return False
+    p = path
+    while p:
+        if f"'{p}'" in err:
+            return True
+        cut = max(p.rfind('.'), p.rfind('['))
+        p = p[:cut] if cut > 0 else ''
+    return False
+
+
+stats = collections.Counter()
+fails = []
+accepted = collections.defaultdict(list)
+for i, (what, path, key, bad, must_refuse) in enumerate(cases):
+    tree = copy.deepcopy(merged)
+    parent, k = find(tree, path[:path.rindex('[')] if what == 'out_of_range' and isinstance(bad, list) else path)
+    if what == 'missing':
+        del parent[k]
+    else:
+        parent[k] = bad
+    f = write(tree, f'case_{i:04d}')
+    results = [run([PLANT, '--config', f, '--check']), run([CTRL, '--config', f, '--check'])]
+    codes = [rc for rc, _ in results]
+    label = f'{what} {path}' + ('' if what == 'missing' else f' = {bad!r}')
+    if any(rc not in (0, 2) for rc in codes):
+        fails.append(f'{label}: exit codes {codes} (a crash or an unexpected code)')
+        continue
+    refused = [err for rc, err in results if rc == 2]
+    for err in refused:
+        if not names_key(err, path, f):
+            fails.append(f'{label}: the message does not name {f} and key \'{path}\': {err.strip()}')
+    if must_refuse and not refused:
+        fails.append(f'{label}: accepted, but the loaders read this key and check it')
+    stats[(what, 'refused' if refused else 'accepted')] += 1
+    if not refused:
+        accepted[what].append(path)
+    os.remove(f)
+
+print(f'{scenario}: {len(cases)} cases over {sum(1 for _ in walk(merged))} keys and list elements; '
+      f'{len(uses)} key paths in the loaders\' reports')
+for (what, outcome), n in sorted(stats.items()):
+    print(f'  {what:13s} {outcome:8s} {n}')
+for what, paths in sorted(accepted.items()):
+    print(f'  accepted {what} ({len(paths)}; optional keys or free values): {", ".join(paths)}')
+unused = [p for p, parent, _, _ in walk(merged)
+          if not (isinstance(parent, list) and is_numbers(parent)) and not uses.get(p, {}).get('used')]
+print(f'  keys read by no loader: {len(unused)} {unused}')
+for f in fails:
+    print('FAIL: ' + f)
+sys.exit(1 if fails else 0)

@@ -1,0 +1,48 @@
+#pragma once
+/// A strict reader of LCM log files (the lcm-logger format: per event a big-endian header
+/// magic 0xEDA1DA01, int64 event number, int64 timestamp [us], int32 channel length, int32 data
+/// length, then the channel name and the data), for every tool that reads a log. Unlike
+/// lcm::LogFile (LCM 1.3.1), which skips damage silently and crashes on a huge data length, it
+/// stops at the first defect and says what and where: a truncated last event, a missing event
+/// header (corrupted bytes), a length out of range, an event number that does not increase.
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace uvms::tools {
+
+/// One event; the same member names as lcm::LogEvent.
+struct LogEvent {
+  int64_t eventnum = 0;
+  int64_t timestamp = 0;
+  std::string channel;
+  int32_t datalen = 0;
+  const void* data = nullptr;  ///< valid until the next Next()
+};
+
+class LogReader {
+ public:
+  /// Opens `path`; error() says why if it cannot (missing, a directory, unreadable, empty).
+  explicit LogReader(const std::string& path);
+  /// The next event, or nullptr at the end of the file or at a defect (then error() is set).
+  const LogEvent* Next();
+  /// "" while the file is sound; otherwise one line naming the file, the byte offset, how many
+  /// whole events precede the defect and what to do.
+  const std::string& error() const { return error_; }
+  int64_t events() const { return events_; }  ///< whole events returned so far
+
+ private:
+  bool Fail(const std::string& what);
+  std::string path_;
+  std::ifstream in_;
+  int64_t size_ = 0;
+  int64_t offset_ = 0;
+  int64_t events_ = 0;
+  int64_t last_eventnum_ = -1;
+  std::vector<char> buffer_;
+  LogEvent event_;
+  std::string error_;
+};
+
+}  // namespace uvms::tools
