@@ -185,7 +185,13 @@ class Converter {
       }
     }
 
-    int code = errors_ > 0 ? 2 : 0;
+    int code = 0;
+    if (errors_ > 0) {
+      Fail(log_path_ + ": " + std::to_string(errors_) +
+           " message(s) could not be converted (above): a corrupted log, or one recorded with "
+           "other lcmtypes; the rest was written");
+      code = 2;
+    }
     for (auto& [name, ch] : channels_) {
       if (!ch.out) continue;
       ch.out->close();

@@ -44,9 +44,10 @@ put('huge_data_length', patch(mid + 24, struct.pack('>I', 0x7fffffff)))
 put('negative_data_length', patch(mid + 24, struct.pack('>I', 0x80000000)))
 put('bad_channel_length', patch(mid + 20, struct.pack('>I', 5000)))
 put('event_number_backwards', patch(mid + 4, struct.pack('>q', 0)))
-truth, cmd = first('SIM_TRUTH'), first('UVMS1_CMD')
-put('truth_fingerprint', patch(truth[2], b'\xde\xad\xbe\xef' * 2))
-put('cmd_fingerprint', patch(cmd[2], b'\xde\xad\xbe\xef' * 2))
+def tenth(channel):  # not the first: that one decides a channel's type in uvms_log2csv
+    return [e for e in events if e[1] == channel][10]
+put('truth_fingerprint', patch(tenth('SIM_TRUTH')[2], b'\xde\xad\xbe\xef' * 2))
+put('cmd_fingerprint', patch(tenth('UVMS1_CMD')[2], b'\xde\xad\xbe\xef' * 2))
 b = bytearray(d); rng = random.Random(2)
 for _ in range(40):
     e = events[rng.randrange(len(events))]
@@ -74,15 +75,20 @@ check() {
   fi
   echo "ok   $tool $(basename "$file"): exit $rc: $(grep -m1 -i 'error' <<<"$err" | cut -c1-200)"
 }
+# A tool may succeed where the damage is in a channel it does not read (uvms_render reads only
+# SIM_TRUTH, uvms_cmd_player only the <V>_CMD); a log the player can read starts playing: no
+# plant here, so it stops after 1 s (exit 4).
 for f in "$tmp"/bad/*.lcm "$tmp/bad/missing.lcm"; do
-  allowed=2
-  [[ "$f" == *data_bytes_random* ]] && allowed="0 2"
-  check uvms_log2csv "$f" "$allowed" "$build/tools/uvms_log2csv" "$f" "$tmp/csv_out"
-  check uvms_render "$f" "$allowed" "$build/tools/uvms_render" "$f" --out "$tmp/v.mp4" --config "$config" \
+  all=2 render=2 player=2
+  case "$f" in
+    *data_bytes_random*) all="0 2" render="0 2" player="2 4" ;;
+    *cmd_fingerprint*) render="0 2" ;;
+    *truth_fingerprint*) player="2 4" ;;
+  esac
+  check uvms_log2csv "$f" "$all" "$build/tools/uvms_log2csv" "$f" "$tmp/csv_out"
+  check uvms_render "$f" "$render" "$build/tools/uvms_render" "$f" --out "$tmp/v.mp4" --config "$config" \
     --width 64 --height 48 --fps 1 --quiet
-  # A log the player can read would start playing: no plant here, so it stops after 1 s (exit 4).
-  [[ "$f" == *data_bytes_random* ]] && allowed="2 4"
-  check uvms_cmd_player "$f" "$allowed" "$build/tools/uvms_cmd_player" --vehicles "$vehicles" --log "$f" \
+  check uvms_cmd_player "$f" "$player" "$build/tools/uvms_cmd_player" --vehicles "$vehicles" --log "$f" \
     --lcm-url "udpm://239.255.76.67:17833?ttl=0" --idle-timeout 1
 done
 # The Python tools read the CSV export: damaged copies of the run directory.

@@ -7,8 +7,9 @@
 #    the field, truth_t.rejected_cmd_count counts them;
 #  - each controller ignores every bad message it hears (rejected_msg_count in <V>_CTRL equals
 #    what was sent to it) and logs a warning naming the channel;
-#  - nothing crashes, SIM_TRUTH is finite, and the run is identical to the clean one (SIM_TRUTH
-#    and UVMS2_CMD byte for byte): no bad value reached the physics or a controller.
+#  - nothing crashes, SIM_TRUTH is finite, and the run is identical to the clean one (SIM_TRUTH,
+#    UVMS2_CMD and UVMS2_CTRL value for value, but for the rejection counters): no bad value
+#    reached the physics or a controller.
 # Usage: bad_messages.sh SOURCE BUILD TMP [SCENARIO [DURATION]]
 set -u
 src="$1"; build="$2"; tmp="$3"; scenario="${4:-paper_4uvms}"; duration="${5:-20}"
@@ -34,6 +35,9 @@ tmp = sys.argv[1]
 sent = dict((k, int(v)) for k, v in (l.split() for l in open(tmp + '/injected.txt')))
 def rows(run, ch):
     return list(csv.DictReader(open(f'{tmp}/{run}/csv/{ch}.csv')))
+def number(x):
+    try: return float(x)
+    except ValueError: return 0.0  # a name column, or an empty cell (a hello's arrays)
 fails = []
 print('injected: ' + ', '.join(f'{k} {v}' for k, v in sorted(sent.items())))
 for k in ('cmd', 'nav', 'ft', 'joints', 'tick'):
@@ -58,17 +62,22 @@ log = open(tmp + '/injected/logs/UVMS2.log').read()
 for ch in ('UVMS2_NAV', 'UVMS2_FT', 'UVMS2_JOINTS', 'SIM_TICK'):
     if f"warning: {ch}: field '" not in log: fails.append(f'UVMS2 log has no warning naming {ch}')
 # No NaN reached the physics or a command; the run is the clean run.
-def number(x):
-    try: return float(x)
-    except ValueError: return 0.0  # a name column
 nonfinite = sum(1 for r in truth for x in r.values() if not math.isfinite(number(x)))
 if nonfinite: fails.append(f'{nonfinite} non-finite SIM_TRUTH values')
 cmd2 = rows('injected', 'UVMS2_CMD')
-if any(not math.isfinite(float(r[k])) for r in cmd2 for k in r if k.startswith('thrust')):
+if any(not math.isfinite(number(r[k])) for r in cmd2 for k in r if k.startswith('thrust')):
     fails.append('UVMS2 published a non-finite thrust')
-for ch in ('SIM_TRUTH', 'UVMS2_CMD'):
-    same = open(f'{tmp}/clean/csv/{ch}.csv').read() == open(f'{tmp}/injected/csv/{ch}.csv').read()
-    print(f'{ch}: {"identical to" if same else "DIFFERS from"} the clean run ({len(rows("clean", ch))} rows)')
+# Identical but for the plant's own count of what it rejected.
+for ch in ('SIM_TRUTH', 'UVMS2_CMD', 'UVMS2_CTRL'):
+    counters = ('rejected_cmd_count', 'rejected_msg_count')
+    # Commands: one per tick (hellos before the first tick and re-publications depend on timing).
+    a, b = ([{k: v for k, v in r.items() if k not in counters} for r in
+             ({r['tick']: r for r in reversed(rows(run, ch)) if int(r['tick']) >= 0}.values()
+              if ch.endswith('_CMD') else rows(run, ch))] for run in ('clean', 'injected'))
+    diff = sorted({k for x, y in zip(a, b) for k in x if x[k] != y.get(k)})
+    same = len(a) == len(b) and not diff
+    print(f'{ch}: {"identical to" if same else "DIFFERS from"} the clean run ({len(a)} rows, '
+          f'every column but {"/".join(counters)}){": " + ", ".join(diff[:5]) if diff else ""}')
     if not same: fails.append(f'{ch} differs from the clean run')
 for f in fails: print('FAIL: ' + f)
 sys.exit(1 if fails else 0)

@@ -15,7 +15,9 @@ one process exits 2 and its message names the mutated file and the key (or a map
 Usage: config_cases.py SOURCE BUILD TMP SCENARIO
 """
 import collections
+import concurrent.futures
 import copy
+import json
 import os
 import subprocess
 import sys
@@ -29,7 +31,9 @@ from uvms_summary import load_config  # the same include/merge rules as the C++ 
 PLANT = os.path.join(build, 'plant_sim', 'uvms_plant')
 CTRL = os.path.join(build, 'vehicle_ctrl', 'uvms_ctrl')
 os.makedirs(tmp, exist_ok=True)
-merged = load_config(os.path.join(src, 'config', 'scenarios', scenario + '.yaml'))
+# JSON round trip: YAML aliases (`obstacles: *obstacles`) become separate copies, as in the C++
+# tree, so that a case changes one key only.
+merged = json.loads(json.dumps(load_config(os.path.join(src, 'config', 'scenarios', scenario + '.yaml'))))
 
 
 def run(cmd):
@@ -151,26 +155,37 @@ def names_key(err, path, file):
     return False
 
 
-stats = collections.Counter()
-fails = []
-accepted = collections.defaultdict(list)
-for i, (what, path, key, bad, must_refuse) in enumerate(cases):
+def run_case(i):
+    """Writes case i and runs both loaders on it: (file, [(exit code, stderr)] plant and ctrl)."""
+    what, path, key, bad, _ = cases[i]
     tree = copy.deepcopy(merged)
-    parent, k = find(tree, path[:path.rindex('[')] if what == 'out_of_range' and isinstance(bad, list) else path)
+    is_element = what == 'out_of_range' and isinstance(bad, list)
+    parent, k = find(tree, path[:path.rindex('[')] if is_element else path)
     if what == 'missing':
         del parent[k]
     else:
         parent[k] = bad
     f = write(tree, f'case_{i:04d}')
-    results = [run([PLANT, '--config', f, '--check']), run([CTRL, '--config', f, '--check'])]
+    return f, [run([PLANT, '--config', f, '--check']), run([CTRL, '--config', f, '--check'])]
+
+
+stats = collections.Counter()
+fails = []
+accepted = collections.defaultdict(list)
+with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+    outcomes = list(pool.map(run_case, range(len(cases))))
+for (what, path, key, bad, must_refuse), (f, results) in zip(cases, outcomes):
     codes = [rc for rc, _ in results]
     label = f'{what} {path}' + ('' if what == 'missing' else f' = {bad!r}')
     if any(rc not in (0, 2) for rc in codes):
         fails.append(f'{label}: exit codes {codes} (a crash or an unexpected code)')
         continue
     refused = [err for rc, err in results if rc == 2]
+    # A refused case that had to be refused names the key; an optional key's removal may be
+    # refused for what follows from it (no `object`: then every vehicle needs a position_m),
+    # and then only the file must be named.
     for err in refused:
-        if not names_key(err, path, f):
+        if f not in err or (must_refuse and not names_key(err, path, f)):
             fails.append(f'{label}: the message does not name {f} and key \'{path}\': {err.strip()}')
     if must_refuse and not refused:
         fails.append(f'{label}: accepted, but the loaders read this key and check it')

@@ -138,7 +138,7 @@ ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehic
   ControllerConfig cfg;
   cfg.source_file = root.file();
   cfg.vehicle = vehicle;
-  cfg.control_period_s = root["sim.control_period_s"].AsPositive("[s]");
+  cfg.control_period_s = root["sim.control_period_s"].AsInRange(1e-3, 1.0, "[s]");  // as the plant
 
   // Find our own entry; read nothing of the others but their count (c_i = 1/(N+1)).
   const Node vs = root["vehicles"];
