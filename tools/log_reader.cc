@@ -52,7 +52,18 @@ const LogEvent* LogReader::Next() {
       " of " + std::to_string(size_) + ")";
   const int64_t left = size_ - offset_;
   unsigned char h[kHeaderBytes];
+  const std::string not_a_log = "not an LCM log: it does not start with an event header (magic "
+                                "0xEDA1DA01); give a file written by lcm-logger";
+  if (events_ == 0 && left < 4) {
+    Fail(not_a_log);
+    return nullptr;
+  }
   if (left < kHeaderBytes) {
+    in_.read(reinterpret_cast<char*>(h), 4);
+    if (events_ == 0 && (!in_ || BigEndian(h, 4) != kMagic)) {
+      Fail(not_a_log);
+      return nullptr;
+    }
     Fail("truncated: the file ends inside an event header" + after +
          "; a logger killed while writing leaves this, the events before it are whole");
     return nullptr;
@@ -63,9 +74,7 @@ const LogEvent* LogReader::Next() {
     return nullptr;
   }
   if (BigEndian(h, 4) != kMagic) {
-    Fail(events_ == 0 ? std::string("not an LCM log: it does not start with an event header "
-                                    "(magic 0xEDA1DA01); give a file written by lcm-logger")
-                      : "corrupted: no event header (magic 0xEDA1DA01)" + after);
+    Fail(events_ == 0 ? not_a_log : "corrupted: no event header (magic 0xEDA1DA01)" + after);
     return nullptr;
   }
   const auto eventnum = static_cast<int64_t>(BigEndian(h + 4, 8));

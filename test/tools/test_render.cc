@@ -410,7 +410,7 @@ TEST(RenderBinary, BadInputsExit2) {
       {Quote(log) + " --out " + Quote(dir + "/nodir/v.mp4"), "does not exist"},
       {Quote(log) + " --out " + out + " --config " + Quote(dir + "/missing.yaml"), "missing.yaml"},
       {Quote(log) + " --out " + out + " --world " + Quote(dir + "/missing.bt"), "missing.bt"},
-      {Quote(dir + "/notalog.txt") + " --out " + out, "no SIM_TRUTH"},
+      {Quote(dir + "/notalog.txt") + " --out " + out, "not an LCM log"},
   };
   {
     std::ofstream(dir + "/notalog.txt") << "hello\n";

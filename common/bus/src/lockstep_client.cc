@@ -47,17 +47,32 @@ bool LockstepClient::Reject(const std::string& problem) {
   return true;
 }
 
-void LockstepClient::OnNav(const lcm::ReceiveBuffer*, const std::string& channel,
-                           const nav_t* msg) {
-  if (!Reject(CheckNav(*msg, channel))) sensors_.nav = *msg;
+namespace {
+std::string Check(const tick_t& m, const std::string& channel) { return CheckTick(m, channel); }
+std::string Check(const nav_t& m, const std::string& channel) { return CheckNav(m, channel); }
+std::string Check(const wrench_t& m, const std::string& channel) { return CheckWrench(m, channel); }
+std::string Check(const joint_state_t& m, const std::string& channel) {
+  return CheckJoints(m, channel);
 }
-void LockstepClient::OnFt(const lcm::ReceiveBuffer*, const std::string& channel,
-                          const wrench_t* msg) {
-  if (!Reject(CheckWrench(*msg, channel))) sensors_.ft = *msg;
+}  // namespace
+
+template <typename T>
+bool LockstepClient::Accept(const lcm::ReceiveBuffer* rbuf, const std::string& channel, T* out) {
+  return !Reject(Decode(rbuf->data, static_cast<int>(rbuf->data_size), channel, out)) &&
+         !Reject(Check(*out, channel));
 }
-void LockstepClient::OnJoints(const lcm::ReceiveBuffer*, const std::string& channel,
-                              const joint_state_t* msg) {
-  if (!Reject(CheckJoints(*msg, channel))) sensors_.joints = *msg;
+
+void LockstepClient::OnNav(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  nav_t m;
+  if (Accept(rbuf, channel, &m)) sensors_.nav = m;
+}
+void LockstepClient::OnFt(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  wrench_t m;
+  if (Accept(rbuf, channel, &m)) sensors_.ft = m;
+}
+void LockstepClient::OnJoints(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  joint_state_t m;
+  if (Accept(rbuf, channel, &m)) sensors_.joints = m;
 }
 
 void LockstepClient::Publish(int64_t tick, int attempt) {
@@ -65,9 +80,11 @@ void LockstepClient::Publish(int64_t tick, int attempt) {
   lcm_->publish(cmd_channel_, &last_cmd_);
 }
 
-void LockstepClient::OnTick(const lcm::ReceiveBuffer*, const std::string& channel,
-                            const tick_t* msg) {
-  if (finished_ || Reject(CheckTick(*msg, channel))) return;
+void LockstepClient::OnTick(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  if (finished_) return;
+  tick_t decoded;
+  if (!Accept(rbuf, channel, &decoded)) return;
+  const tick_t* msg = &decoded;
   got_tick_ = true;
   last_tick_wall_ = std::chrono::steady_clock::now();
   if (msg->end) {

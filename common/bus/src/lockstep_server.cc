@@ -50,11 +50,17 @@ LockstepServer::~LockstepServer() {
   for (auto* s : subs_) lcm_->unsubscribe(s);
 }
 
-void LockstepServer::OnCommand(const lcm::ReceiveBuffer*, const std::string& channel,
-                               const actuator_cmd_t* msg) {
+void LockstepServer::OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   const auto it = vehicle_of_channel_.find(channel);
   if (it == vehicle_of_channel_.end()) return;
   const std::string& v = it->second;
+  actuator_cmd_t decoded;
+  if (std::string problem = Decode(rbuf->data, static_cast<int>(rbuf->data_size), channel, &decoded);
+      !problem.empty()) {
+    rejected_.push_back({v, -1, std::move(problem)});
+    return;
+  }
+  const actuator_cmd_t* msg = &decoded;
   if (msg->tick < 0) {
     hello_[v] = true;
     return;

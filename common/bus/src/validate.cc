@@ -1,6 +1,8 @@
 #include "uvms/bus/validate.h"
 
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
 #include <sstream>
 #include <vector>
 
@@ -44,7 +46,55 @@ std::string First(std::initializer_list<std::string> problems) {
   return "";
 }
 
+// The big-endian int32 at byte `at`, or -1 when it lies outside the datagram.
+int64_t Int32At(const void* data, int size, int64_t at) {
+  if (at < 0 || at + 4 > size) return -1;
+  const auto* p = static_cast<const unsigned char*>(data) + at;
+  return static_cast<int32_t>((uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) |
+                              (uint32_t{p[2]} << 8) | uint32_t{p[3]});
+}
+
+// Walks a layout of [fixed bytes, then (count int32, `arrays` arrays of count doubles)...]:
+// false when a count is negative or its arrays would not fit in the datagram.
+bool CountsFit(const void* data, int size, int64_t at, std::initializer_list<int> arrays_per_count) {
+  for (const int arrays : arrays_per_count) {
+    const int64_t n = Int32At(data, size, at);
+    if (n < 0) return false;
+    at += 4 + 8 * n * arrays;
+    if (at > size) return false;
+  }
+  return true;
+}
+
+template <typename T>
+std::string DecodeAs(const void* data, int size, const std::string& channel, bool counts_fit,
+                     T* out) {
+  if (!counts_fit || out->decode(data, 0, size) < 0) {
+    return channel + ": " + std::to_string(size) + " bytes do not decode as " + T::getTypeName() +
+           " (another type, a damaged datagram, or array counts beyond its size)";
+  }
+  return "";
+}
+
 }  // namespace
+
+// Layouts after the 8-byte fingerprint (lcmtypes/*.lcm): actuator_cmd_t utime, tick, then
+// three counted arrays; joint_state_t utime, then one count for three arrays.
+std::string Decode(const void* data, int size, const std::string& channel, actuator_cmd_t* out) {
+  return DecodeAs(data, size, channel, CountsFit(data, size, 8 + 8 + 8, {1, 1, 1}), out);
+}
+std::string Decode(const void* data, int size, const std::string& channel, joint_state_t* out) {
+  return DecodeAs(data, size, channel, CountsFit(data, size, 8 + 8, {3}), out);
+}
+std::string Decode(const void* data, int size, const std::string& channel, tick_t* out) {
+  return DecodeAs(data, size, channel, true, out);  // fixed size
+}
+std::string Decode(const void* data, int size, const std::string& channel, nav_t* out) {
+  return DecodeAs(data, size, channel, true, out);
+}
+std::string Decode(const void* data, int size, const std::string& channel, wrench_t* out) {
+  return DecodeAs(data, size, channel, true, out);
+}
 
 std::string CheckCommand(const actuator_cmd_t& c, const std::string& channel) {
   if (c.num_thrusters != kNumThrusters || static_cast<int>(c.thrust.size()) != c.num_thrusters) {

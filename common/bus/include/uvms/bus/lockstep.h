@@ -113,8 +113,9 @@ class LockstepServer {
   std::vector<RejectedCommand> TakeRejectedCommands();
 
  private:
-  void OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
-                 const actuator_cmd_t* msg);
+  // Raw handlers: the datagram is decoded and checked by validate.h's Decode, not by LCM's
+  // typed handler (which would allocate whatever array counts a datagram declares).
+  void OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void PublishTick(int64_t k, int64_t utime, bool end, int attempt);
 
   lcm::LCM* lcm_;
@@ -175,10 +176,14 @@ class LockstepClient {
   std::function<bool(int64_t tick)> answer_filter;
 
  private:
-  void OnTick(const lcm::ReceiveBuffer*, const std::string&, const tick_t* msg);
-  void OnNav(const lcm::ReceiveBuffer*, const std::string&, const nav_t* msg);
-  void OnFt(const lcm::ReceiveBuffer*, const std::string&, const wrench_t* msg);
-  void OnJoints(const lcm::ReceiveBuffer*, const std::string&, const joint_state_t* msg);
+  // Raw handlers (decoded by validate.h's Decode, as the server's).
+  void OnTick(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void OnNav(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void OnFt(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void OnJoints(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  /// Decodes and validates a datagram; false (counted, logged) if it is refused.
+  template <typename T>
+  bool Accept(const lcm::ReceiveBuffer* rbuf, const std::string& channel, T* out);
   void Publish(int64_t tick, int attempt);
   bool Reject(const std::string& problem);  // true (and counted, logged) if problem is non-empty
 

@@ -20,6 +20,17 @@ namespace uvms::bus {
 inline constexpr int kNumThrusters = 8;
 inline constexpr int kNumJoints = 4;
 
+/// Decoding of a received datagram: "" and `*out` filled, or why not ("CHANNEL: N bytes do not
+/// decode as uvms.T ..."). Before LCM's generated decode runs, the array counts the datagram
+/// declares are checked against its size: the generated code resizes every array to its count
+/// first, so one 30-byte datagram declaring 2^31 thrust values would otherwise allocate 16 GB
+/// (found by test/fuzz/fuzz_messages.cc).
+std::string Decode(const void* data, int size, const std::string& channel, actuator_cmd_t* out);
+std::string Decode(const void* data, int size, const std::string& channel, tick_t* out);
+std::string Decode(const void* data, int size, const std::string& channel, nav_t* out);
+std::string Decode(const void* data, int size, const std::string& channel, wrench_t* out);
+std::string Decode(const void* data, int size, const std::string& channel, joint_state_t* out);
+
 /// A command answering a tick (tick >= 0): 8 thrust setpoints, 4 joint torques, 0 or 4 joint
 /// references, every number finite. (A hello, tick -1, carries nothing and is not checked.)
 std::string CheckCommand(const actuator_cmd_t& c, const std::string& channel);
