@@ -40,6 +40,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 add_library(uvms_render_scene STATIC render_scene.cc)
 target_include_directories(uvms_render_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(uvms_render_scene PUBLIC uvms_common uvms_config octomap)
-add_executable(uvms_render uvms_render.cc render_gl.cc render_video.cc)
+add_executable(uvms_render uvms_render.cc render_gl.cc render_video.cc ${UVMS_CSV_WRITERS_H})
+target_include_directories(uvms_render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)  # Decode()
 target_link_libraries(uvms_render PRIVATE uvms_render_scene uvms_log_reader uvms_bus uvms_lcmtypes
                       PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)

@@ -13,6 +13,7 @@
 
 #include "log_reader.h"
 #include "uvms/bus/channels.h"
+#include "uvms/bus/validate.h"
 
 namespace uvms::tools {
 namespace {
@@ -264,7 +265,7 @@ LoggedCommands LoggedCommands::Load(const std::string& path,
     const auto it = vehicle_of_channel.find(channel);
     if (it == vehicle_of_channel.end()) continue;
     actuator_cmd_t cmd;
-    if (cmd.decode(ev->data, 0, ev->datalen) < 0) {
+    if (!bus::Decode(ev->data, ev->datalen, channel, &cmd).empty()) {
       throw CmdScriptError(path + ": event " + std::to_string(ev->eventnum) + " on " + channel +
                            " (" + std::to_string(ev->datalen) +
                            " bytes) does not decode as uvms.actuator_cmd_t; was the log "

@@ -43,6 +43,7 @@
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/config/config.h"
+#include "uvms/tools/csv_writers.h"  // generated: Decode() with the array counts checked
 #include "uvms/truth_t.hpp"
 
 namespace uvms::tools {
@@ -538,7 +539,7 @@ int RunLog(const Options& opt) {
     ++channels[ev->channel];
     if (ev->channel != opt.channel) continue;
     uvms::truth_t msg;
-    if (msg.decode(ev->data, 0, ev->datalen) < 0) {
+    if (!uvms::csv::Decode(ev->data, ev->datalen, &msg)) {  // counts checked before allocating
       ++bad;
       continue;
     }

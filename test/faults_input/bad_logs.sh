@@ -48,6 +48,10 @@ def tenth(channel):  # not the first: that one decides a channel's type in uvms_
     return [e for e in events if e[1] == channel][10]
 put('truth_fingerprint', patch(tenth('SIM_TRUTH')[2], b'\xde\xad\xbe\xef' * 2))
 put('cmd_fingerprint', patch(tenth('UVMS1_CMD')[2], b'\xde\xad\xbe\xef' * 2))
+# An array count beyond the datagram: LCM 1.3.1's decoder would allocate it (num_thrusters:
+# 2^28 + 1 also overflows its size arithmetic and reads out of bounds).
+put('cmd_huge_count', patch(tenth('UVMS1_CMD')[2] + 24, struct.pack('>i', 2**28 + 1)))
+put('joints_huge_count', patch(tenth('UVMS1_JOINTS')[2] + 16, struct.pack('>i', 2**31 - 1)))
 b = bytearray(d); rng = random.Random(2)
 for _ in range(40):
     e = events[rng.randrange(len(events))]
@@ -82,7 +86,8 @@ for f in "$tmp"/bad/*.lcm "$tmp/bad/missing.lcm"; do
   all=2 render=2 player=2
   case "$f" in
     *data_bytes_random*) all="0 2" render="0 2" player="2 4" ;;
-    *cmd_fingerprint*) render="0 2" ;;
+    *cmd_fingerprint*|*cmd_huge_count*) render="0 2" ;;
+    *joints_huge_count*) render="0 2" player="2 4" ;;
     *truth_fingerprint*) player="2 4" ;;
   esac
   check uvms_log2csv "$f" "$all" "$build/tools/uvms_log2csv" "$f" "$tmp/csv_out"
