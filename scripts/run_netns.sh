@@ -14,13 +14,6 @@
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 
-# Launcher mode (called by run_scenario.sh): --exec ROLE PROGRAM ARGS... runs PROGRAM in the
-# namespace of ROLE (plant, logger or a vehicle name).
-if [ "${1:-}" = "--exec" ]; then
-  role="$2"; shift 2
-  exec ip netns exec "${UVMS_NETNS_PREFIX:?}-$role" "$@"
-fi
-
 config="" port=17840 pass=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -76,4 +69,14 @@ if ! setup; then
 fi
 echo "run_netns.sh: ${#nodes[@]} hosts (${nodes[*]}) on bridge br0 in netns $bridge, 10.213.0.0/24" >&2
 "$here/run_scenario.sh" "$config" "${pass[@]}" --lcm-url "udpm://239.255.76.67:$port?ttl=1" \
-  --launcher "$here/run_netns.sh"
+  --launcher "$here/netns_exec.sh"
+rc=$?
+# What crossed the bridge: per host, the packets its port received from it and sent to it.
+i=0
+for n in "${nodes[@]}"; do
+  i=$((i + 1))
+  read -r rx tx < <(ip -n "$bridge" -j -s link show "p$i" |
+    /usr/bin/python3 -c 'import json,sys; s=json.load(sys.stdin)[0]["stats64"]; print(s["rx"]["packets"], s["tx"]["packets"])')
+  echo "run_netns.sh: $n (10.213.0.$i): $rx packets sent onto the bridge, $tx received from it" >&2
+done
+exit $rc

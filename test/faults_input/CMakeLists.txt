@@ -6,3 +6,12 @@ target_link_libraries(uvms_inject_bad PRIVATE uvms_bus)
 uvms_scenario_test(config_keys_missing_wrong_type_out_of_range config_cases.py LABEL faults paper_4uvms)
 uvms_scenario_test(broken_logs_into_every_tool bad_logs.sh LABEL faults)
 uvms_scenario_test(bad_messages_rejected_run_unchanged bad_messages.sh LABEL faults paper_4uvms 20)
+
+# Fuzzing (item 5): scripts/run_fuzz.sh configures and builds its own clang + libFuzzer + ASan
+# build (here build/fuzz, only the libraries the targets need) and runs each target for a fixed
+# number of inputs from seed 1 (deterministic); fails on any crash, ASan report, leak or hang.
+add_test(NAME faults.fuzz_config_loader_and_message_handling
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/run_fuzz.sh --runs 3000
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz_runs --build-dir ${PROJECT_BINARY_DIR}/fuzz)
+set_tests_properties(faults.fuzz_config_loader_and_message_handling PROPERTIES LABELS faults
+                     TIMEOUT 1200)

@@ -5,7 +5,8 @@
 // UVMS1_NAV, UVMS1_FT, UVMS1_JOINTS: decoding, validation, the step). The step function stands
 // in for the controller and traps if anything it is handed is invalid (non-finite, wrong
 // length): validation (common/bus/validate.h) must stop every bad message before a controller
-// or the plant sees it. Seeds: valid messages of every kind (uvms_fuzz_seeds).
+// or the plant sees it. Server and client are made afresh for every input (no state carried
+// over). Seeds: valid messages of every kind (uvms_fuzz_seeds).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -65,7 +66,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       uvms::bus::CmdChannel(kVehicle), uvms::bus::NavChannel(kVehicle),
       uvms::bus::FtChannel(kVehicle), uvms::bus::JointsChannel(kVehicle),
       uvms::bus::kTickChannel};
-  lcm::LCM lcm("memq://");
+  static lcm::LCM lcm("memq://");  // one instance (creating it costs ~10 ms); drained below
   uvms::bus::LockstepServerConfig config;
   config.vehicles = {kVehicle};
   uvms::bus::LockstepServer server(&lcm, config);
