@@ -361,13 +361,8 @@ def main():
         return 2
     try:
         return run(a.run, a.config)
-    except uvms_summary.SummaryError as e:
-        print(f"uvms_plots: error: {e}", file=sys.stderr)
-        return 2
-    except (KeyError, IndexError, ValueError) as e:  # a CSV without the columns or rows it needs
-        print(f"uvms_plots: error: {a.run}/csv: a CSV lacks what the plots need ({e!r}): "
-              "truncated or corrupted? export it again with uvms_log2csv", file=sys.stderr)
-        return 2
+    except uvms_summary.INPUT_PROBLEMS as e:
+        return uvms_summary.report_input_problem("uvms_plots", a.run, e)
 
 
 def run(run_dir, config):

@@ -540,6 +540,21 @@ def to_json(s):
                     text) + "\n"
 
 
+# What a run directory's CSVs can make go wrong: a SummaryError names the file; a KeyError,
+# IndexError or ValueError is a CSV without the columns or rows the figures need.
+INPUT_PROBLEMS = (SummaryError, KeyError, IndexError, ValueError)
+
+
+def report_input_problem(tool, run_dir, e):
+    """Prints one clear line for an INPUT_PROBLEMS exception; returns the exit code, 2."""
+    if isinstance(e, SummaryError):
+        print(f"{tool}: error: {e}", file=sys.stderr)
+    else:
+        print(f"{tool}: error: {run_dir}/csv: a CSV lacks what is needed ({e!r}): truncated or "
+              "corrupted? export it again with uvms_log2csv", file=sys.stderr)
+    return 2
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -564,13 +579,8 @@ def main():
     except ConfigProblem as e:
         print(f"uvms_summary: error: {e}", file=sys.stderr)
         return 2
-    except SummaryError as e:
-        print(f"uvms_summary: error: {e}", file=sys.stderr)
-        return 2
-    except (KeyError, IndexError, ValueError) as e:  # a CSV without the columns or rows it needs
-        print(f"uvms_summary: error: {a.run}/csv: a CSV lacks what the summary needs ({e!r}): "
-              "truncated or corrupted? export it again with uvms_log2csv", file=sys.stderr)
-        return 2
+    except INPUT_PROBLEMS as e:
+        return report_input_problem("uvms_summary", a.run, e)
     out = os.path.join(a.run, "summary.json")
     tmp = out + ".tmp"
     with open(tmp, "w", encoding="utf-8") as f:

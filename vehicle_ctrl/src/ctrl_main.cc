@@ -39,25 +39,40 @@ void Copy6(double* dst, const uvms::ctrl::Vector6& v) {
   for (int i = 0; i < 6; ++i) dst[i] = v(i);
 }
 
-// --check: loads the controller configuration of `vehicle` (every vehicle if empty) as a
-// controller process would, without the bus. Exit 0 valid, 2 bad config.
-int CheckConfig(const std::string& path, const std::string& vehicle, const std::string& key_report) {
-  if (!key_report.empty()) uvms::config::StartKeyUseLog();
+// Loads the controller of `vehicle` (of every vehicle if empty, as --check does) from the
+// scenario at `path`; on a bad config prints the error (naming the file and key) and returns
+// nullptr (exit code 2). Returns the controller of the last vehicle loaded.
+std::unique_ptr<uvms::ctrl::UvmsController> LoadControllers(const std::string& path,
+                                                            const std::string& vehicle) {
   std::string who = "uvms_ctrl";
   try {
     const auto root = uvms::config::Node::LoadFile(path);
     const std::vector<std::string> names =
         vehicle.empty() ? uvms::ctrl::VehicleNames(root) : std::vector<std::string>{vehicle};
+    std::unique_ptr<uvms::ctrl::UvmsController> controller;
     for (const auto& v : names) {
       who = "uvms_ctrl[" + v + "]";
-      uvms::ctrl::UvmsController check(uvms::ctrl::LoadControllerConfig(root, v));
+      controller = std::make_unique<uvms::ctrl::UvmsController>(
+          uvms::ctrl::LoadControllerConfig(root, v));
     }
-    if (!key_report.empty()) uvms::config::WriteKeyUses(key_report);
+    return controller;
   } catch (const uvms::config::ConfigError& e) {
     std::cerr << who << ": config error: " << e.what() << std::endl;
-    return 2;
   } catch (const std::exception& e) {
     std::cerr << who << ": config error: " << path << ": " << e.what() << std::endl;
+  }
+  return nullptr;
+}
+
+// --check: exit 0 if the controller config (of `vehicle`, or of every vehicle) loads, else 2;
+// with a key report, how the loader used every key (test/faults_input/config_cases.py).
+int CheckConfig(const std::string& path, const std::string& vehicle, const std::string& key_report) {
+  if (!key_report.empty()) uvms::config::StartKeyUseLog();
+  if (!LoadControllers(path, vehicle)) return 2;
+  try {
+    if (!key_report.empty()) uvms::config::WriteKeyUses(key_report);
+  } catch (const uvms::config::ConfigError& e) {
+    std::cerr << "uvms_ctrl: error: " << e.what() << std::endl;
     return 2;
   }
   std::cout << "uvms_ctrl: " << path << ": valid controller config for "
@@ -109,18 +124,9 @@ int main(int argc, char** argv) {
   if (check) return CheckConfig(config_path, vehicle, key_report);
   const std::string who = "uvms_ctrl[" + vehicle + "]";
 
-  std::unique_ptr<uvms::ctrl::UvmsController> controller;
-  try {
-    const auto root = uvms::config::Node::LoadFile(config_path);
-    controller = std::make_unique<uvms::ctrl::UvmsController>(
-        uvms::ctrl::LoadControllerConfig(root, vehicle));
-  } catch (const uvms::config::ConfigError& e) {
-    std::cerr << who << ": config error: " << e.what() << std::endl;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << who << ": config error: " << config_path << ": " << e.what() << std::endl;
-    return 2;
-  }
+  const std::unique_ptr<uvms::ctrl::UvmsController> controller =
+      LoadControllers(config_path, vehicle);
+  if (!controller) return 2;
   const bool leader = controller->config().leader;
 
   std::unique_ptr<lcm::LCM> lcm;
