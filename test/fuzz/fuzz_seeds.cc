@@ -32,7 +32,8 @@ void Append(std::vector<uint8_t>* out, uint8_t selector, const T& msg) {
 
 void Write(const fs::path& path, const std::vector<uint8_t>& bytes) {
   std::ofstream(path, std::ios::binary)
-      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
 }
 
 }  // namespace
@@ -47,7 +48,8 @@ int main(int argc, char** argv) {
   fs::create_directories(out / "messages");
   for (const auto& e : fs::directory_iterator(src / "config" / "scenarios")) {
     if (e.path().extension() != ".yaml") continue;
-    std::ofstream(out / "config" / e.path().filename()) << uvms::config::Node::LoadFile(e.path()).Dump();
+    std::ofstream(out / "config" / e.path().filename())
+        << uvms::config::Node::LoadFile(e.path()).Dump();
   }
   uvms::nav_t nav{};
   nav.utime = 100000;
@@ -80,21 +82,24 @@ int main(int argc, char** argv) {
   servo.num_joint_refs = 4;
   servo.joint_position = {0.0, 2.5, 1.5, 0.0};
 
-  std::vector<uint8_t> all;
-  Append(&all, 1, nav);
-  Append(&all, 2, ft);
-  Append(&all, 3, joints);
-  Append(&all, 4, tick);
-  Append(&all, 0, cmd);
-  Write(out / "messages" / "sensors_tick_cmd.bin", all);
-  const std::vector<std::pair<std::string, std::vector<uint8_t>>> singles = {
-      {"cmd", [&] { std::vector<uint8_t> b; Append(&b, 0, cmd); return b; }()},
-      {"servo_cmd", [&] { std::vector<uint8_t> b; Append(&b, 0, servo); return b; }()},
-      {"nav_tick", [&] { std::vector<uint8_t> b; Append(&b, 1, nav); Append(&b, 4, tick); return b; }()},
-      {"joints_tick", [&] { std::vector<uint8_t> b; Append(&b, 3, joints); Append(&b, 4, tick); return b; }()},
-      {"ft", [&] { std::vector<uint8_t> b; Append(&b, 2, ft); return b; }()},
+  auto records = [](auto... add) {  // each `add` appends one record
+    std::vector<uint8_t> b;
+    (add(&b), ...);
+    return b;
   };
-  for (const auto& [name, bytes] : singles) Write(out / "messages" / (name + ".bin"), bytes);
+  auto rec = [](uint8_t selector, const auto& msg) {
+    return [selector, msg](std::vector<uint8_t>* b) { Append(b, selector, msg); };
+  };
+  const std::vector<std::pair<std::string, std::vector<uint8_t>>> seeds = {
+      {"sensors_tick_cmd",
+       records(rec(1, nav), rec(2, ft), rec(3, joints), rec(4, tick), rec(0, cmd))},
+      {"cmd", records(rec(0, cmd))},
+      {"servo_cmd", records(rec(0, servo))},
+      {"nav_tick", records(rec(1, nav), rec(4, tick))},
+      {"joints_tick", records(rec(3, joints), rec(4, tick))},
+      {"ft", records(rec(2, ft))},
+  };
+  for (const auto& [name, bytes] : seeds) Write(out / "messages" / (name + ".bin"), bytes);
   std::cout << "uvms_fuzz_seeds: seeds in " << out << "\n";
   return 0;
 }

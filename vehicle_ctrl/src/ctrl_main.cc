@@ -66,7 +66,8 @@ std::unique_ptr<uvms::ctrl::UvmsController> LoadControllers(const std::string& p
 
 // --check: exit 0 if the controller config (of `vehicle`, or of every vehicle) loads, else 2;
 // with a key report, how the loader used every key (test/faults_input/config_cases.py).
-int CheckConfig(const std::string& path, const std::string& vehicle, const std::string& key_report) {
+int CheckConfig(const std::string& path, const std::string& vehicle,
+                const std::string& key_report) {
   if (!key_report.empty()) uvms::config::StartKeyUseLog();
   if (!LoadControllers(path, vehicle)) return 2;
   try {
@@ -194,7 +195,8 @@ int main(int argc, char** argv) {
         for (int i = 0; i < 4; ++i) out.joint_torque[i] = last.joint_torque(i);
         if (last.joint_servo) {
           out.num_joint_refs = 4;
-          out.joint_position.assign(last.joint_position_ref.data(), last.joint_position_ref.data() + 4);
+          out.joint_position.assign(last.joint_position_ref.data(),
+                                    last.joint_position_ref.data() + 4);
         }
         // Never publish what the plant would reject (a NaN from the control law).
         const std::string bad = uvms::bus::CheckCommand(out, uvms::bus::CmdChannel(vehicle));

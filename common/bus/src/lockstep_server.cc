@@ -55,8 +55,8 @@ void LockstepServer::OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string
   if (it == vehicle_of_channel_.end()) return;
   const std::string& v = it->second;
   actuator_cmd_t decoded;
-  if (std::string problem = Decode(rbuf->data, static_cast<int>(rbuf->data_size), channel, &decoded);
-      !problem.empty()) {
+  std::string problem = Decode(rbuf->data, static_cast<int>(rbuf->data_size), channel, &decoded);
+  if (!problem.empty()) {
     rejected_.push_back({v, -1, std::move(problem)});
     return;
   }
@@ -68,7 +68,7 @@ void LockstepServer::OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string
   // A bad command is reported whatever its tick and is not an answer: in lockstep the tick
   // waits for a valid one (re-published after retransmit_timeout_s, the sender lost after
   // lost_limit_s); in real time the newest valid command stays in force.
-  std::string problem = CheckCommand(*msg, channel);
+  problem = CheckCommand(*msg, channel);
   if (!problem.empty()) {
     rejected_.push_back({v, msg->tick, std::move(problem)});
     return;
@@ -79,8 +79,8 @@ void LockstepServer::OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string
   }
   if (config_.lockstep && msg->tick > awaited_tick_) {
     rejected_.push_back({v, msg->tick,
-                         channel + ": field 'tick' is " + std::to_string(msg->tick) + " while tick " +
-                             std::to_string(awaited_tick_) + " is being served"});
+                         channel + ": field 'tick' is " + std::to_string(msg->tick) +
+                             " while tick " + std::to_string(awaited_tick_) + " is being served"});
     return;
   }
   if (config_.lockstep) {

@@ -56,7 +56,8 @@ int64_t Int32At(const void* data, int size, int64_t at) {
 
 // Walks a layout of [fixed bytes, then (count int32, `arrays` arrays of count doubles)...]:
 // false when a count is negative or its arrays would not fit in the datagram.
-bool CountsFit(const void* data, int size, int64_t at, std::initializer_list<int> arrays_per_count) {
+bool CountsFit(const void* data, int size, int64_t at,
+               std::initializer_list<int> arrays_per_count) {
   for (const int arrays : arrays_per_count) {
     const int64_t n = Int32At(data, size, at);
     if (n < 0) return false;
@@ -116,7 +117,9 @@ std::string CheckCommand(const actuator_cmd_t& c, const std::string& channel) {
 std::string CheckTick(const tick_t& t, const std::string& channel) {
   if (t.tick < 0) return Count(channel, "tick", t.tick, "a tick number >= 0");
   if (!std::isfinite(t.dt)) return NotFinite(channel, "dt", -1, t.dt);
-  if (!(t.dt > 0.0)) return channel + ": field 'dt' is " + std::to_string(t.dt) + ", expected > 0 [s]";
+  if (!(t.dt > 0.0)) {
+    return channel + ": field 'dt' is " + std::to_string(t.dt) + ", expected > 0 [s]";
+  }
   if (t.attempt < 0) return Count(channel, "attempt", t.attempt, "0 or a re-publication count > 0");
   return Utime(t.utime, channel);
 }
