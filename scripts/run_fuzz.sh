@@ -4,7 +4,7 @@
 # Usage: scripts/run_fuzz.sh SECONDS [--out DIR] [--build-dir DIR]   each target for SECONDS
 #        scripts/run_fuzz.sh --runs N [--out DIR] [--build-dir DIR]  each target for N inputs,
 #                                                                     -seed=1: deterministic
-# Configures and builds its own clang build (default build-fuzz/, -DUVMS_FUZZ=ON: only the
+# Configures and builds its own clang build (default build-fuzz/, -DUVMS_FUZZ=ON, -O1: only the
 # libraries the targets need), writes the seed corpora (uvms_fuzz_seeds: the shipped scenarios
 # merged, valid messages of every kind), runs uvms_fuzz_config and uvms_fuzz_messages on a fresh
 # corpus in DIR (default /tmp/uvms_fuzz) and prints per target the executions, the corpus size
@@ -34,7 +34,7 @@ mkdir -p "$(dirname "$out")"
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUVMS_FUZZ=ON \
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" -DUVMS_FUZZ=ON \
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" > "$out.configure.log" 2>&1 ||
     { echo "run_fuzz.sh: error: configuring $build failed:" >&2; tail -n 20 "$out.configure.log" >&2; exit 1; }
 fi
