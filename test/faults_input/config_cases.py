@@ -172,6 +172,7 @@ def run_case(i):
 stats = collections.Counter()
 fails = []
 accepted = collections.defaultdict(list)
+consequences = []  # optional keys whose removal is refused for what follows from it
 with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
     outcomes = list(pool.map(run_case, range(len(cases))))
 for (what, path, key, bad, must_refuse), (f, results) in zip(cases, outcomes):
@@ -189,17 +190,22 @@ for (what, path, key, bad, must_refuse), (f, results) in zip(cases, outcomes):
             fails.append(f'{label}: the message does not name {f} and key \'{path}\': {err.strip()}')
     if must_refuse and not refused:
         fails.append(f'{label}: accepted, but the loaders read this key and check it')
-    stats[(what, 'refused' if refused else 'accepted')] += 1
+    stats[(what, 'must be refused' if must_refuse else 'may pass',
+           'refused' if refused else 'accepted')] += 1
     if not refused:
         accepted[what].append(path)
+    elif not must_refuse:
+        consequences.append(path)
     os.remove(f)
 
 print(f'{scenario}: {len(cases)} cases over {sum(1 for _ in walk(merged))} keys and list elements; '
       f'{len(uses)} key paths in the loaders\' reports')
-for (what, outcome), n in sorted(stats.items()):
-    print(f'  {what:13s} {outcome:8s} {n}')
+for (what, expected, outcome), n in sorted(stats.items()):
+    print(f'  {what:13s} {expected:15s} {outcome:8s} {n}')
 for what, paths in sorted(accepted.items()):
     print(f'  accepted {what} ({len(paths)}; optional keys or free values): {", ".join(paths)}')
+print(f'  optional keys whose removal is refused for what follows ({len(consequences)}): '
+      f'{", ".join(consequences)}')
 unused = [p for p, parent, _, _ in walk(merged)
           if not (isinstance(parent, list) and is_numbers(parent)) and not uses.get(p, {}).get('used')]
 print(f'  keys read by no loader: {len(unused)} {unused}')
