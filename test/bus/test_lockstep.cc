@@ -36,16 +36,25 @@ void PublishSensors(lcm::LCM* lcm, const std::vector<std::string>& vehicles, int
 
 // A deterministic "control law": thrust[0] = k, thrust[1] = newest nav x, thrust[2] = number of
 // steps taken so far (tests the exactly-once and in-order properties from the command alone).
+// The rest is zero: a valid command of 8 thrusters and 4 joints (the server checks it,
+// validate.h).
+actuator_cmd_t Command(int64_t tick, const SensorSnapshot& s, double steps) {
+  actuator_cmd_t cmd{};
+  cmd.num_thrusters = 8;
+  cmd.thrust.assign(8, 0.0);
+  cmd.thrust[0] = static_cast<double>(tick);
+  cmd.thrust[1] = s.nav ? s.nav->position[0] : -1.0;
+  cmd.thrust[2] = steps;
+  cmd.num_joints = 4;
+  cmd.joint_torque.assign(4, 0.0);
+  return cmd;
+}
+
 struct Recorder {
   std::vector<int64_t> ticks;
   actuator_cmd_t Step(const tick_t& tick, const SensorSnapshot& s) {
     ticks.push_back(tick.tick);
-    actuator_cmd_t cmd{};
-    cmd.num_thrusters = 3;
-    cmd.thrust = {static_cast<double>(tick.tick), s.nav ? s.nav->position[0] : -1.0,
-                  static_cast<double>(ticks.size())};
-    cmd.num_joints = 0;
-    return cmd;
+    return Command(tick.tick, s, static_cast<double>(ticks.size()));
   }
 };
 
@@ -128,11 +137,11 @@ TEST(LockstepMemq, EveryTickReachesTheStepFunctionOnceInOrder) {
   for (const auto& s : run.stepped) ExpectEveryTickOnceInOrder(s, ticks);
   EXPECT_EQ(run.republications, 0);
   for (int k = 0; k < ticks; ++k) {
-    // Vehicle 0: [k, nav x = k, steps = k+1]; vehicle 1: [k, k + 0.25, k+1].
+    // Vehicle 0: [k, nav x = k, steps = k+1, 0...]; vehicle 1: [k, k + 0.25, k+1, 0...].
     EXPECT_EQ(run.commands[k][0], k);
     EXPECT_EQ(run.commands[k][1], k);  // the sensors of tick k arrived before tick k
     EXPECT_EQ(run.commands[k][2], k + 1);
-    EXPECT_EQ(run.commands[k][4], k + 0.25);
+    EXPECT_EQ(run.commands[k][8 + 1], k + 0.25);  // vehicle 1 starts after 8 thrusters
   }
 }
 
@@ -221,11 +230,7 @@ TEST(LockstepMemq, SilentControllerIsDeclaredLostWithinTheLimit) {
     if (t.tick != expected) ++violations;
     expected = t.tick + 1;
     ++count;
-    actuator_cmd_t cmd{};
-    cmd.num_thrusters = 3;
-    cmd.thrust = {static_cast<double>(t.tick), s.nav ? s.nav->position[0] : -1.0,
-                  static_cast<double>(count)};
-    return cmd;
+    return Command(t.tick, s, static_cast<double>(count));
   });
   if (silent_from >= 0) client.answer_filter = [=](int64_t k) { return k < silent_from; };
   client.drop_command_filter = [&](int64_t k, int attempt) {
@@ -275,7 +280,7 @@ TEST(LockstepUdp, TwoProcessesWithDropsCompleteInOrder) {
     republications += r.republications;
     const auto& c = r.commands.at("UVMS1");
     ASSERT_EQ(c.tick, k);
-    ASSERT_EQ(c.num_thrusters, 3);
+    ASSERT_EQ(c.num_thrusters, 8);
     EXPECT_EQ(c.thrust[0], k);
     EXPECT_EQ(c.thrust[1], k);      // sensors of tick k were seen at tick k
     EXPECT_EQ(c.thrust[2], k + 1);  // exactly one step per tick so far

@@ -324,7 +324,7 @@ TEST(LoggedCommandsErrors, MissingFileAndUndecodableEvent) {
     LoggedCommands::Load(missing, kTwo);
     FAIL() << "no error for a missing log";
   } catch (const CmdScriptError& e) {
-    EXPECT_NE(std::string(e.what()).find(missing + ": cannot open the LCM log"),
+    EXPECT_NE(std::string(e.what()).find(missing + ": no such file"),
               std::string::npos)
         << e.what();
   }
