@@ -124,18 +124,29 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
 
 }  // namespace
 
+std::vector<std::string> VehicleNames(const Node& root) {
+  const Node vs = root["vehicles"];
+  if (!vs.IsSequence() || vs.size() == 0) vs.Fail("a list of vehicles");
+  std::vector<std::string> names;
+  for (size_t i = 0; i < vs.size(); ++i) {
+    names.push_back(vs[i].GetString("name", "UVMS" + std::to_string(i)));
+  }
+  return names;
+}
+
 ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehicle) {
   ControllerConfig cfg;
   cfg.source_file = root.file();
   cfg.vehicle = vehicle;
-  cfg.control_period_s = root["sim.control_period_s"].AsPositive("[s]");
+  cfg.control_period_s = root["sim.control_period_s"].AsInRange(1e-3, 1.0, "[s]");  // as the plant
 
   // Find our own entry; read nothing of the others but their count (c_i = 1/(N+1)).
   const Node vs = root["vehicles"];
   if (!vs.IsSequence() || vs.size() == 0) vs.Fail("a list of vehicles");
   int index = -1;
-  for (size_t i = 0; i < vs.size(); ++i) {
-    if (vs[i].GetString("name", "UVMS" + std::to_string(i)) == vehicle) index = static_cast<int>(i);
+  const std::vector<std::string> names = VehicleNames(root);
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == vehicle) index = static_cast<int>(i);
   }
   if (index < 0) {
     vs.Fail("a vehicle named '" + vehicle + "' (the --vehicle argument)");

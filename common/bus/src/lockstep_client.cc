@@ -3,6 +3,7 @@
 
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lockstep.h"
+#include "uvms/bus/validate.h"
 
 namespace uvms::bus {
 
@@ -34,15 +35,44 @@ void LockstepClient::SendHello() {
   lcm_->publish(cmd_channel_, &hello);
 }
 
-void LockstepClient::OnNav(const lcm::ReceiveBuffer*, const std::string&, const nav_t* msg) {
-  sensors_.nav = *msg;
+bool LockstepClient::Reject(const std::string& problem) {
+  if (problem.empty()) return false;
+  ++rejected_;
+  // Every rejection is counted; the log names the first ten and then every hundredth.
+  if (rejected_ <= 10 || rejected_ % 100 == 0) {
+    std::cerr << "uvms_ctrl[" << vehicle_ << "]: warning: " << problem
+              << "; message ignored, the last valid one is kept (" << rejected_
+              << " rejected so far)" << std::endl;
+  }
+  return true;
 }
-void LockstepClient::OnFt(const lcm::ReceiveBuffer*, const std::string&, const wrench_t* msg) {
-  sensors_.ft = *msg;
+
+namespace {
+std::string Check(const tick_t& m, const std::string& channel) { return CheckTick(m, channel); }
+std::string Check(const nav_t& m, const std::string& channel) { return CheckNav(m, channel); }
+std::string Check(const wrench_t& m, const std::string& channel) { return CheckWrench(m, channel); }
+std::string Check(const joint_state_t& m, const std::string& channel) {
+  return CheckJoints(m, channel);
 }
-void LockstepClient::OnJoints(const lcm::ReceiveBuffer*, const std::string&,
-                              const joint_state_t* msg) {
-  sensors_.joints = *msg;
+}  // namespace
+
+template <typename T>
+bool LockstepClient::Accept(const lcm::ReceiveBuffer* rbuf, const std::string& channel, T* out) {
+  return !Reject(Decode(rbuf->data, static_cast<int>(rbuf->data_size), channel, out)) &&
+         !Reject(Check(*out, channel));
+}
+
+void LockstepClient::OnNav(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  nav_t m;
+  if (Accept(rbuf, channel, &m)) sensors_.nav = m;
+}
+void LockstepClient::OnFt(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  wrench_t m;
+  if (Accept(rbuf, channel, &m)) sensors_.ft = m;
+}
+void LockstepClient::OnJoints(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  joint_state_t m;
+  if (Accept(rbuf, channel, &m)) sensors_.joints = m;
 }
 
 void LockstepClient::Publish(int64_t tick, int attempt) {
@@ -50,8 +80,11 @@ void LockstepClient::Publish(int64_t tick, int attempt) {
   lcm_->publish(cmd_channel_, &last_cmd_);
 }
 
-void LockstepClient::OnTick(const lcm::ReceiveBuffer*, const std::string&, const tick_t* msg) {
+void LockstepClient::OnTick(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   if (finished_) return;
+  tick_t decoded;
+  if (!Accept(rbuf, channel, &decoded)) return;
+  const tick_t* msg = &decoded;
   got_tick_ = true;
   last_tick_wall_ = std::chrono::steady_clock::now();
   if (msg->end) {
