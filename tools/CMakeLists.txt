@@ -28,14 +28,18 @@ target_include_directories(uvms_log2csv PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gene
 target_link_libraries(uvms_log2csv PRIVATE uvms_lcmtypes PkgConfig::LCM)
 
 # uvms_render: the SIM_TRUTH of a log (or of the live bus, --live) -> an MP4 video, off-screen:
-# OpenGL through OSMesa (no display, no GPU), HUD and H.264 through OpenCV (FFmpeg backend).
+# OpenGL through OSMesa (no display, no GPU), HUD through OpenCV, H.264 through libavcodec (libx264).
 # The scene model (config, OctoMap leaves, interpolation, cameras) is a library without GL or
 # LCM, unit-tested in test/tools/test_render.cc along with the binary end to end.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(uvms_render_scene STATIC render_scene.cc)
 target_include_directories(uvms_render_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(uvms_render_scene PUBLIC uvms_common uvms_config octomap)
+# The MP4 is written with libavformat/libavcodec (libx264) directly, not OpenCV's VideoWriter,
+# to choose the x264 preset (render_video.h); libopencv-dev depends on these -dev packages.
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
 add_executable(uvms_render uvms_render.cc render_gl.cc render_video.cc)
 target_link_libraries(uvms_render PRIVATE uvms_render_scene uvms_bus uvms_lcmtypes
-                      PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+                      PkgConfig::OSMESA PkgConfig::LIBAV opencv_core opencv_imgproc
+                      opencv_imgcodecs)

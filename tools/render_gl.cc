@@ -201,6 +201,57 @@ GLuint MakeGridTexture() {
   return tex;
 }
 
+// The grid as a fragment shader (fixed-function vertex stage: lighting, fog coordinate and
+// texture coordinate as for the texture): the same pattern as MakeGridTexture, but computed,
+// box-filtered over the pixel's footprint (the integral of the line pattern over the footprint,
+// so that far lines fade into their mean as the mipmap would). llvmpipe samples a trilinear
+// texture several times slower than it evaluates these few lines: with 4x MSAA the textured
+// seabed cost ~55 ms of CPU per 720p frame, the shader ~10 (docs/PERFORMANCE.md, Rendering).
+constexpr const char* kGridFragmentShader = R"(#version 120
+// Fraction of [a - w/2, a + w/2] covered by lines of half-width h centred on multiples of p.
+float Lines(float a, float w, float p, float h) {
+  float s0 = (a - 0.5 * w) / p + 0.5, s1 = (a + 0.5 * w) / p + 0.5;
+  float hw = h / p;
+  float f0 = floor(s0) * 2.0 * hw + clamp(fract(s0) - 0.5 + hw, 0.0, 2.0 * hw);
+  float f1 = floor(s1) * 2.0 * hw + clamp(fract(s1) - 0.5 + hw, 0.0, 2.0 * hw);
+  return clamp((f1 - f0) * p / max(w, 1e-5), 0.0, 1.0);
+}
+void main() {
+  vec2 x = gl_TexCoord[0].xy * 5.0;  // [m]: the texture coordinate is one per 5 m repeat
+  vec2 w = fwidth(x);
+  float minor = 1.0 - (1.0 - Lines(x.x, w.x, 1.0, 1.0 / 64.0)) * (1.0 - Lines(x.y, w.y, 1.0, 1.0 / 64.0));
+  float major = 1.0 - (1.0 - Lines(x.x, w.x, 5.0, 1.0 / 32.0)) * (1.0 - Lines(x.y, w.y, 5.0, 1.0 / 32.0));
+  float grey = mix(mix(210.0, 130.0, minor), 255.0, major) / 255.0;
+  float alpha = mix(110.0 * minor, 190.0, major) / 255.0;
+  vec4 c = vec4(gl_Color.rgb * grey, gl_Color.a * alpha);
+  float fog = clamp((gl_Fog.end - gl_FogFragCoord) * gl_Fog.scale, 0.0, 1.0);
+  gl_FragColor = vec4(mix(gl_Fog.color.rgb, c.rgb, fog), c.a);
+}
+)";
+
+// Compiles and links kGridFragmentShader; 0 (draw the texture instead) if the driver refuses.
+GLuint MakeGridProgram() {
+  const GLuint shader = glCreateShader(GL_FRAGMENT_SHADER);
+  glShaderSource(shader, 1, &kGridFragmentShader, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    glDeleteShader(shader);
+    return 0;
+  }
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, shader);
+  glLinkProgram(program);
+  glDeleteShader(shader);  // freed with the program
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    glDeleteProgram(program);
+    return 0;
+  }
+  return program;
+}
+
 // Unit disc in the z = 0 plane, facing -z (up), darker in the middle: a shadow (drawn blended).
 void CompileUnitDisc(int slices) {
   glBegin(GL_TRIANGLE_FAN);
@@ -288,8 +339,9 @@ struct SceneRenderer::Impl {
   GLuint fbo = 0, color_rb = 0, depth_rb = 0;
   // Display lists.
   GLuint list_cube = 0, list_cube_edges = 0, list_sphere = 0, list_sphere_coarse = 0,
-         list_cylinder = 0, list_cone = 0, list_disc = 0, list_world = 0;
+         list_cylinder = 0, list_cone = 0, list_disc = 0, list_grid = 0, list_world = 0;
   GLuint grid_texture = 0;
+  GLuint grid_program = 0;  // 0: the grid is textured
   Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
   Eigen::Matrix4d proj = Eigen::Matrix4d::Identity();
   std::string renderer_name;
@@ -346,9 +398,11 @@ void SceneRenderer::Impl::DrawGrid(bool filled) const {
   const double x0 = std::floor(grid.min_xy.x()), x1 = std::ceil(grid.max_xy.x());
   const double y0 = std::floor(grid.min_xy.y()), y1 = std::ceil(grid.max_xy.y());
   constexpr double kCell_m = 2.0;  // tessellation, for per-vertex light and fog
-  glEnable(GL_TEXTURE_2D);
-  glBindTexture(GL_TEXTURE_2D, grid_texture);
-  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+  if (grid_program == 0) {
+    glEnable(GL_TEXTURE_2D);
+    glBindTexture(GL_TEXTURE_2D, grid_texture);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+  }
   if (filled) {
     Colour(kSeabedColour);
   } else {
@@ -423,9 +477,14 @@ void SceneRenderer::Impl::DrawShadow(const Eigen::Vector3d& p, double radius) co
 }
 
 void SceneRenderer::Impl::CompileWorld(const VoxelWorld* voxels) {
+  if (grid.enabled) {  // its own list: it is drawn with grid_program bound
+    list_grid = glGenLists(1);
+    glNewList(list_grid, GL_COMPILE);
+    DrawGrid(grid.is_seabed);
+    glEndList();
+  }
   list_world = glGenLists(1);
   glNewList(list_world, GL_COMPILE);
-  if (grid.enabled) DrawGrid(grid.is_seabed);
   // Configured obstacles are drawn per frame (DrawObstacles: see-through when in the way).
   // Their shadows on the grid plane.
   if (grid.enabled) {
@@ -642,7 +701,8 @@ SceneRenderer::SceneRenderer(const SceneSpec& scene, const VoxelWorld* voxels,
   glNewList(m.list_cone, GL_COMPILE);
   CompileUnitCone(16);
   glEndList();
-  m.grid_texture = MakeGridTexture();
+  m.grid_program = MakeGridProgram();
+  if (m.grid_program == 0) m.grid_texture = MakeGridTexture();
   m.list_disc = glGenLists(1);
   glNewList(m.list_disc, GL_COMPILE);
   CompileUnitDisc(24);
@@ -686,6 +746,11 @@ void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d
   glLightfv(GL_LIGHT0, GL_POSITION, key_dir);
   glLightfv(GL_LIGHT1, GL_POSITION, fill_dir);
 
+  if (m.list_grid != 0) {
+    if (m.grid_program != 0) glUseProgram(m.grid_program);
+    glCallList(m.list_grid);
+    if (m.grid_program != 0) glUseProgram(0);
+  }
   glCallList(m.list_world);
   m.DrawObstacles(camera, false);
 
@@ -777,12 +842,10 @@ void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d
   glFinish();
 }
 
-void SceneRenderer::ReadBgr(cv::Mat* bgr) const {
+void SceneRenderer::ReadRgba(cv::Mat* rgba) const {
   const Impl& m = *impl_;
-  const cv::Mat rgba(m.height, m.width, CV_8UC4, const_cast<unsigned char*>(m.buffer.data()));
-  cv::Mat tmp;
-  cv::cvtColor(rgba, tmp, cv::COLOR_RGBA2BGR);
-  cv::flip(tmp, *bgr, 0);  // GL's first row is the bottom of the picture
+  const cv::Mat gl(m.height, m.width, CV_8UC4, const_cast<unsigned char*>(m.buffer.data()));
+  cv::flip(gl, *rgba, 0);  // GL's first row is the bottom of the picture
 }
 
 std::optional<cv::Point2f> SceneRenderer::Project(const Eigen::Vector3d& p_W) const {

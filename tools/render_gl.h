@@ -2,7 +2,7 @@
 /// @file
 /// Off-screen OpenGL drawing of one frame of a run: OSMesa (software rasteriser, no display, no
 /// GPU), fixed-function GL with two lights, depth test, optional multisampling (an FBO resolved
-/// into the OSMesa buffer), and a read-back into an OpenCV BGR image (flipped: GL's first row
+/// into the OSMesa buffer), and a read-back into an OpenCV RGBA image (flipped: GL's first row
 /// is the bottom one).
 ///
 /// The GL world frame is W itself (NED is right-handed, so nothing is mirrored); the cameras
@@ -47,8 +47,9 @@ class SceneRenderer {
   /// object positions), every vehicle with its arm, and the current arrow.
   void Draw(const TruthSample& sample, const std::vector<Eigen::Vector3d>& trail_W,
             const CameraPose& camera);
-  /// The last frame as an 8-bit BGR image, top row first.
-  void ReadBgr(cv::Mat* bgr) const;
+  /// Copies the last frame into `rgba` (8-bit RGBA, top row first; reallocated only if its
+  /// size or type differ).
+  void ReadRgba(cv::Mat* rgba) const;
   /// Pixel (x right, y down) of a point in W for the camera of the last Draw; nullopt when
   /// the point is behind the camera or off screen.
   std::optional<cv::Point2f> Project(const Eigen::Vector3d& p_W) const;

@@ -4,10 +4,20 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <stdexcept>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/error.h>
+#include <libavutil/opt.h>
+#include <libswscale/swscale.h>
+}
 
 namespace uvms::tools::render {
 namespace {
@@ -37,7 +47,9 @@ std::string Fixed(double v, int decimals) {
 
 }  // namespace
 
-void DrawHud(const HudInfo& hud, cv::Mat* bgr) {
+void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba) {
+  // The colours above are BGR; an RGBA frame takes them with red and blue swapped.
+  const auto C = [rgba](const cv::Scalar& c) { return rgba ? cv::Scalar(c[2], c[1], c[0]) : c; };
   const double k = bgr->rows / 720.0;  // 1 at 720p
   const int font = cv::FONT_HERSHEY_SIMPLEX;
   const double scale = 0.62 * k;
@@ -67,7 +79,7 @@ void DrawHud(const HudInfo& hud, cv::Mat* bgr) {
         bgr);
   for (size_t i = 0; i < rows.size(); ++i) {
     cv::putText(*bgr, rows[i].text, cv::Point(pad + pad / 2, pad / 2 + (static_cast<int>(i) + 1) * line - line / 4),
-                font, scale, rows[i].colour, thick, cv::LINE_AA);
+                font, scale, C(rows[i].colour), thick, cv::LINE_AA);
   }
 
   // Top right: title and camera.
@@ -77,7 +89,7 @@ void DrawHud(const HudInfo& hud, cv::Mat* bgr) {
   Panel(cv::Rect(bgr->cols - rs.width - 2 * pad - pad / 2, pad / 2, rs.width + 2 * pad, line + pad / 2),
         bgr);
   cv::putText(*bgr, right, cv::Point(bgr->cols - rs.width - pad - pad / 2, pad / 2 + line - line / 4),
-              font, 0.85 * scale, kDim, thick, cv::LINE_AA);
+              font, 0.85 * scale, C(kDim), thick, cv::LINE_AA);
 
   // Bottom left: legend.
   struct Entry {
@@ -99,9 +111,9 @@ void DrawHud(const HudInfo& hud, cv::Mat* bgr) {
   }
   Panel(cv::Rect(pad / 2, y - box - pad / 2 - 2, total + pad, box + pad + 4), bgr);
   for (const Entry& e : legend) {
-    cv::rectangle(*bgr, cv::Rect(x, y - box, box, box), e.colour, cv::FILLED);
+    cv::rectangle(*bgr, cv::Rect(x, y - box, box, box), C(e.colour), cv::FILLED);
     x += box + pad / 2;
-    cv::putText(*bgr, e.text, cv::Point(x, y), font, ls, kText, thick, cv::LINE_AA);
+    cv::putText(*bgr, e.text, cv::Point(x, y), font, ls, C(kText), thick, cv::LINE_AA);
     x += cv::getTextSize(e.text, font, ls, thick, &base).width + pad;
   }
 
@@ -110,71 +122,258 @@ void DrawHud(const HudInfo& hud, cv::Mat* bgr) {
   for (const HudInfo::Label& l : hud.labels) {
     const cv::Point p(static_cast<int>(l.px.x) + pad / 2, static_cast<int>(l.px.y) - pad / 2);
     cv::putText(*bgr, l.text, p, font, lbs, cv::Scalar(0, 0, 0), thick + 2, cv::LINE_AA);
-    cv::putText(*bgr, l.text, p, font, lbs, l.is_leader ? kLeader : kFollower, thick, cv::LINE_AA);
+    cv::putText(*bgr, l.text, p, font, lbs, C(l.is_leader ? kLeader : kFollower), thick, cv::LINE_AA);
   }
 }
 
-VideoSink::VideoSink(const std::string& path, double fps, int width, int height) {
-  const cv::Size size(width, height);
-  if (writer_.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, size,
-                   true)) {
-    codec_ = "H.264 (avc1)";
-  } else {
-    std::cerr << "uvms_render: warning: the FFmpeg backend refused H.264 ('avc1') for " << path
-              << "; writing MPEG-4 Part 2 ('mp4v') instead (H.264 needs libavcodec with "
-                 "libx264)\n";
-    if (!writer_.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps,
-                      size, true)) {
-      throw std::runtime_error("cannot open " + path + " for writing with OpenCV's FFmpeg "
-                               "backend (neither 'avc1' nor 'mp4v'); is libopencv-videoio built "
-                               "with FFmpeg, and is the directory writable?");
+// ---- the MP4 writer ----------------------------------------------------------------------
+
+namespace {
+
+std::string AvError(int err) {
+  char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
+  av_strerror(err, buf, sizeof(buf));
+  return buf;
+}
+
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+}  // namespace
+
+// libavformat's MP4 muxer, one video stream, its encoder, the RGBA -> YUV 4:2:0 converter.
+struct VideoSink::Encoder {
+  AVFormatContext* fmt = nullptr;
+  AVStream* stream = nullptr;
+  AVCodecContext* ctx = nullptr;
+  AVFrame* frame = nullptr;
+  AVPacket* packet = nullptr;
+  SwsContext* sws = nullptr;
+  int64_t next_pts = 0;
+  bool header_written = false;
+
+  ~Encoder() {
+    sws_freeContext(sws);
+    av_packet_free(&packet);
+    av_frame_free(&frame);
+    avcodec_free_context(&ctx);
+    if (fmt != nullptr) {
+      if (fmt->pb != nullptr) avio_closep(&fmt->pb);
+      avformat_free_context(fmt);
     }
-    codec_ = "MPEG-4 (mp4v)";
   }
+
+  // Sends a frame (nullptr: flush) and writes the packets that come out; false on failure.
+  bool Send(const AVFrame* f, std::string* error) {
+    int err = avcodec_send_frame(ctx, f);
+    if (err < 0) {
+      *error = "encoder refused a frame: " + AvError(err);
+      return false;
+    }
+    for (;;) {
+      err = avcodec_receive_packet(ctx, packet);
+      if (err == AVERROR(EAGAIN) || err == AVERROR_EOF) return true;
+      if (err < 0) {
+        *error = "encoder failed: " + AvError(err);
+        return false;
+      }
+      av_packet_rescale_ts(packet, ctx->time_base, stream->time_base);
+      packet->stream_index = stream->index;
+      err = av_interleaved_write_frame(fmt, packet);  // takes the packet's data
+      if (err < 0) {
+        *error = "writing the file failed: " + AvError(err);
+        return false;
+      }
+    }
+  }
+};
+
+VideoSink::VideoSink(const std::string& path, double fps, int width, int height,
+                     const std::string& x264_preset, const std::string& snapshot)
+    : enc_(std::make_unique<Encoder>()), snapshot_(snapshot), width_(width), height_(height) {
+  av_log_set_level(AV_LOG_ERROR);
+  Encoder& e = *enc_;
+  int err = avformat_alloc_output_context2(&e.fmt, nullptr, "mp4", path.c_str());
+  if (err < 0 || e.fmt == nullptr) {
+    throw std::runtime_error("libavformat has no MP4 muxer: " + AvError(err));
+  }
+  // H.264 through libx264 with the preset; else libavcodec's own MPEG-4 Part 2.
+  const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
+  const bool h264 = codec != nullptr;
+  if (!h264) {
+    std::cerr << "uvms_render: warning: libavcodec has no libx264 encoder; writing MPEG-4 Part 2 "
+                 "instead (install libavcodec with libx264: scripts/install_deps.sh)\n";
+    codec = avcodec_find_encoder(AV_CODEC_ID_MPEG4);
+    if (codec == nullptr) throw std::runtime_error("libavcodec has neither libx264 nor MPEG-4");
+  }
+  e.ctx = avcodec_alloc_context3(codec);
+  e.ctx->width = width;
+  e.ctx->height = height;
+  e.ctx->pix_fmt = AV_PIX_FMT_YUV420P;
+  const AVRational rate = av_d2q(fps, 100000);
+  e.ctx->framerate = rate;
+  e.ctx->time_base = av_inv_q(rate);
+  if (e.fmt->oformat->flags & AVFMT_GLOBALHEADER) e.ctx->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  AVDictionary* opts = nullptr;
+  if (h264) {
+    av_dict_set(&opts, "preset", x264_preset.c_str(), 0);
+    av_dict_set(&opts, "crf", "23", 0);
+  } else {
+    e.ctx->bit_rate = static_cast<int64_t>(0.15 * width * height * fps);  // ~4 Mbit/s at 720p30
+    e.ctx->gop_size = static_cast<int>(std::lround(2 * fps));
+  }
+  err = avcodec_open2(e.ctx, codec, &opts);
+  av_dict_free(&opts);
+  if (err < 0) {
+    throw std::runtime_error(std::string("cannot open the ") + codec->name + " encoder" +
+                             (h264 ? " with preset '" + x264_preset + "'" : std::string()) + ": " +
+                             AvError(err));
+  }
+  codec_ = h264 ? "H.264 (libx264, " + x264_preset + ")" : "MPEG-4 Part 2 (libavcodec)";
+  e.stream = avformat_new_stream(e.fmt, nullptr);
+  e.stream->time_base = e.ctx->time_base;
+  e.stream->avg_frame_rate = rate;
+  avcodec_parameters_from_context(e.stream->codecpar, e.ctx);
+  err = avio_open(&e.fmt->pb, path.c_str(), AVIO_FLAG_WRITE);
+  if (err < 0) {
+    throw OutputError("cannot create " + path + ": " + AvError(err) +
+                      " (is the directory writable?)");
+  }
+  err = avformat_write_header(e.fmt, nullptr);
+  if (err < 0) throw std::runtime_error("cannot write the MP4 header of " + path + ": " + AvError(err));
+  e.header_written = true;
+  e.frame = av_frame_alloc();
+  e.frame->format = AV_PIX_FMT_YUV420P;
+  e.frame->width = width;
+  e.frame->height = height;
+  if (av_frame_get_buffer(e.frame, 0) < 0) throw std::runtime_error("out of memory (AVFrame)");
+  e.packet = av_packet_alloc();
+  // Same size: a colour conversion only (BT.601, limited range, as decoders assume).
+  e.sws = sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height, AV_PIX_FMT_YUV420P,
+                         SWS_BILINEAR, nullptr, nullptr, nullptr);
+  if (e.sws == nullptr) throw std::runtime_error("libswscale cannot convert RGBA to YUV 4:2:0");
   worker_ = std::thread(&VideoSink::Work, this);
 }
 
-VideoSink::~VideoSink() { Close(); }
-
-void VideoSink::Work() {
-  std::unique_lock<std::mutex> lock(mu_);
-  for (;;) {
-    cv_.wait(lock, [this] { return closing_ || !queue_.empty(); });
-    if (queue_.empty()) break;  // closing and drained
-    cv::Mat frame = std::move(queue_.front());
-    queue_.pop_front();
-    cv_.notify_all();
-    lock.unlock();
-    const auto t0 = std::chrono::steady_clock::now();
-    writer_.write(frame);
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    lock.lock();
-    encode_s_ += dt;
+VideoSink::~VideoSink() {
+  try {
+    Close();
+  } catch (const std::exception& ex) {
+    std::cerr << "uvms_render: error: " << ex.what() << std::endl;
   }
 }
 
-void VideoSink::Write(const cv::Mat& bgr) {
-  constexpr size_t kMaxQueued = 3;
+cv::Mat VideoSink::Buffer() {
+  constexpr int kMaxBuffers = 4;  // queued + being encoded + being filled
   std::unique_lock<std::mutex> lock(mu_);
-  cv_.wait(lock, [this] { return queue_.size() < kMaxQueued; });
-  queue_.push_back(bgr.clone());
+  cv_.wait(lock, [this] { return !free_.empty() || buffers_ < kMaxBuffers; });
+  if (!free_.empty()) {
+    cv::Mat m = free_.back();
+    free_.pop_back();
+    return m;
+  }
+  ++buffers_;
+  return cv::Mat(height_, width_, CV_8UC4);
+}
+
+void VideoSink::Write(cv::Mat rgba, HudInfo hud) {
+  std::lock_guard<std::mutex> lock(mu_);
+  queue_.emplace_back(std::move(rgba), std::move(hud));
   ++frames_;
   cv_.notify_all();
+}
+
+void VideoSink::Work() {
+  std::unique_lock<std::mutex> lock(mu_);
+  bool first = true;
+  for (;;) {
+    cv_.wait(lock, [this] { return closing_ || !queue_.empty(); });
+    if (queue_.empty()) break;  // closing and drained
+    auto [rgba, hud] = std::move(queue_.front());
+    queue_.pop_front();
+    const bool failed = !error_.empty();
+    lock.unlock();
+    SinkTiming t;
+    std::string error;
+    if (!failed) {
+      auto w0 = std::chrono::steady_clock::now();
+      double c0 = ThreadCpuSeconds();
+      DrawHud(hud, &rgba, true);
+      auto w1 = std::chrono::steady_clock::now();
+      double c1 = ThreadCpuSeconds();
+      t.hud_s = std::chrono::duration<double>(w1 - w0).count();
+      t.hud_cpu_s = c1 - c0;
+      if (first && !snapshot_.empty()) {
+        cv::Mat bgr;
+        cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+        if (!cv::imwrite(snapshot_, bgr)) {
+          std::cerr << "uvms_render: warning: could not write the snapshot " << snapshot_
+                    << std::endl;
+        }
+        w1 = std::chrono::steady_clock::now();
+        c1 = ThreadCpuSeconds();
+      }
+      first = false;
+      Encoder& e = *enc_;
+      bool ok = av_frame_make_writable(e.frame) >= 0;
+      const uint8_t* src[1] = {rgba.data};
+      const int stride[1] = {static_cast<int>(rgba.step[0])};
+      ok = ok && sws_scale(e.sws, src, stride, 0, height_, e.frame->data, e.frame->linesize) ==
+                     height_;
+      const auto w2 = std::chrono::steady_clock::now();
+      const double c2 = ThreadCpuSeconds();
+      if (!ok) error = "converting a frame to YUV 4:2:0 failed";
+      e.frame->pts = e.next_pts++;
+      if (ok) e.Send(e.frame, &error);
+      t.convert_s = std::chrono::duration<double>(w2 - w1).count();
+      t.convert_cpu_s = c2 - c1;
+      t.encode_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w2).count();
+      t.encode_cpu_s = ThreadCpuSeconds() - c2;
+    }
+    lock.lock();
+    free_.push_back(std::move(rgba));
+    if (error_.empty()) error_ = error;
+    timing_.hud_s += t.hud_s;
+    timing_.hud_cpu_s += t.hud_cpu_s;
+    timing_.convert_s += t.convert_s;
+    timing_.convert_cpu_s += t.convert_cpu_s;
+    timing_.encode_s += t.encode_s;
+    timing_.encode_cpu_s += t.encode_cpu_s;
+    cv_.notify_all();
+  }
 }
 
 void VideoSink::Close() {
   {
     std::lock_guard<std::mutex> lock(mu_);
+    if (closed_) return;
+    closed_ = true;
     closing_ = true;
   }
   cv_.notify_all();
   if (worker_.joinable()) worker_.join();
-  if (writer_.isOpened()) writer_.release();
+  std::string error;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    error = error_;
+  }
+  Encoder& e = *enc_;
+  if (e.header_written) {
+    // The encoder holds frames back (lookahead, B-frames): drain it, then the MP4 index.
+    if (error.empty()) e.Send(nullptr, &error);
+    const int err = av_write_trailer(e.fmt);
+    if (err < 0 && error.empty()) error = "finalising the MP4 failed: " + AvError(err);
+  }
+  enc_.reset();
+  if (!error.empty()) throw std::runtime_error(error);
 }
 
-double VideoSink::encode_seconds() const {
+SinkTiming VideoSink::timing() const {
   std::lock_guard<std::mutex> lock(mu_);
-  return encode_s_;
+  return timing_;
 }
 
 }  // namespace uvms::tools::render

@@ -1,17 +1,21 @@
 #pragma once
 /// @file
 /// The 2-D part of a rendered frame and its file: the HUD (OpenCV text over the GL picture)
-/// and an MP4 writer (OpenCV's FFmpeg backend, H.264 'avc1', else MPEG-4 Part 2 'mp4v').
+/// and an MP4 writer (libavformat + libavcodec directly: H.264 through libx264 with a chosen
+/// preset, else MPEG-4 Part 2). OpenCV 4.6's VideoWriter cannot choose the x264 preset (it
+/// opens the encoder without options; OPENCV_FFMPEG_WRITER_OPTIONS only reaches its hardware
+/// acceleration choice), and x264's default preset cost more CPU per frame than the GL scene.
 #include <condition_variable>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 
 namespace uvms::tools::render {
 
@@ -34,40 +38,68 @@ struct HudInfo {
   std::vector<Label> labels;
 };
 
-/// Draws the HUD onto a BGR frame: a translucent panel top left with sim time, the object's
-/// distance to the goal, the min clearance, the collision count (red when > 0) and the
-/// current; the camera and title top right; a colour legend bottom left; vehicle labels.
-/// Sizes scale with the frame height.
-void DrawHud(const HudInfo& hud, cv::Mat* bgr);
+/// Draws the HUD onto a frame (8-bit BGR, or RGBA when `rgba`): a translucent panel top left
+/// with sim time, the object's distance to the goal, the min clearance, the collision count
+/// (red when > 0) and the current; the camera and title top right; a colour legend bottom
+/// left; vehicle labels. Sizes scale with the frame height.
+void DrawHud(const HudInfo& hud, cv::Mat* frame, bool rgba = false);
 
-/// An MP4 file being written. Tries H.264 ('avc1') first; if the backend refuses it, says so
-/// on stderr and uses MPEG-4 Part 2 ('mp4v'). Frames are encoded on a worker thread (a queue
-/// of a few frames), so that the encoder runs while the next frame is rendered.
+/// The output file cannot be created (bad input: exit 2).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Time spent per frame in the sink's worker thread (wall and that thread's CPU) [s], summed.
+struct SinkTiming {
+  double hud_s = 0.0, hud_cpu_s = 0.0;          ///< DrawHud
+  double convert_s = 0.0, convert_cpu_s = 0.0;  ///< RGBA -> YUV 4:2:0 (libswscale)
+  double encode_s = 0.0, encode_cpu_s = 0.0;    ///< encoder + muxer (x264's own threads apart)
+};
+
+/// An MP4 file being written. Frames (RGBA, top row first, with the HUD to draw on them) are
+/// queued to a worker thread that draws the HUD, converts and encodes, so that all of it runs
+/// while the next frame is rendered. Buffers circulate: take one with Buffer(), fill it, pass
+/// it to Write(); no allocation per frame.
 class VideoSink {
  public:
-  /// @throws std::runtime_error when no codec can be opened for `path`.
-  VideoSink(const std::string& path, double fps, int width, int height);
+  /// @param x264_preset libx264 preset (ultrafast .. veryslow); CRF 23 in every case.
+  /// @param snapshot if not empty, the first frame (with its HUD) is also saved there.
+  /// @throws OutputError when the file cannot be created; std::runtime_error when no encoder
+  ///         opens.
+  VideoSink(const std::string& path, double fps, int width, int height,
+            const std::string& x264_preset, const std::string& snapshot);
   ~VideoSink();
   VideoSink(const VideoSink&) = delete;
   VideoSink& operator=(const VideoSink&) = delete;
-  /// Queues a copy of the frame (blocks while the queue is full).
-  void Write(const cv::Mat& bgr);
-  /// Encodes what is queued and finalises the file (idempotent; also done by the destructor).
+  /// A width x height RGBA buffer to fill (blocks while all buffers are queued).
+  cv::Mat Buffer();
+  /// Queues a frame taken from Buffer() and its HUD.
+  void Write(cv::Mat rgba, HudInfo hud);
+  /// Encodes what is queued, flushes the encoder and finalises the file (idempotent; also
+  /// done by the destructor). @throws std::runtime_error if encoding or writing failed.
   void Close();
-  const std::string& codec() const { return codec_; }  ///< "H.264 (avc1)" or "MPEG-4 (mp4v)"
-  long frames() const { return frames_; }  ///< frames written (queued)
-  double encode_seconds() const;           ///< wall time the worker spent encoding [s]
+  const std::string& codec() const { return codec_; }  ///< e.g. "H.264 (libx264, veryfast)"
+  long frames() const { return frames_; }               ///< frames written (queued)
+  SinkTiming timing() const;
 
  private:
+  struct Encoder;
   void Work();
-  cv::VideoWriter writer_;
+  std::unique_ptr<Encoder> enc_;
   std::string codec_;
+  std::string snapshot_;
+  int width_ = 0, height_ = 0;
   long frames_ = 0;
   mutable std::mutex mu_;
   std::condition_variable cv_;
-  std::deque<cv::Mat> queue_;  // guarded by mu_
-  bool closing_ = false;       // guarded by mu_
-  double encode_s_ = 0.0;      // guarded by mu_
+  std::deque<std::pair<cv::Mat, HudInfo>> queue_;  // guarded by mu_
+  std::vector<cv::Mat> free_;                       // guarded by mu_
+  int buffers_ = 0;                                 // guarded by mu_: allocated so far
+  bool closing_ = false;                            // guarded by mu_
+  bool closed_ = false;                             // guarded by mu_
+  std::string error_;                               // guarded by mu_: first failure
+  SinkTiming timing_;                               // guarded by mu_
   std::thread worker_;
 };
 

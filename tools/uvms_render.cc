@@ -1,6 +1,6 @@
 // uvms_render LOG --out video.mp4: renders a run (the SIM_TRUTH messages of an LCM log, or of
 // the live bus with --live) into an MP4 video, off-screen and without a GPU: OpenGL through
-// OSMesa, a HUD with OpenCV, H.264 through OpenCV's FFmpeg backend. Usage: `--help`.
+// OSMesa, a HUD with OpenCV, H.264 through libavcodec (libx264). Usage: `--help`.
 //
 // Frames are sampled at --fps in simulation time: frame k shows t_k = t_from + k / fps, the
 // ground truth interpolated between the samples around t_k (render_scene.h). The scene:
@@ -13,6 +13,7 @@
 // 3 LCM could not be opened (--live; uvms::bus::OpenLcmOrExit); 130 a log render interrupted
 // by SIGINT/SIGTERM (the frames so far are a valid, finalised file; --live exits 0 then).
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -22,12 +23,16 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -38,7 +43,6 @@
 #include "render_gl.h"
 #include "render_scene.h"
 #include "render_video.h"
-#include <opencv2/imgcodecs.hpp>
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/config/config.h"
@@ -61,7 +65,7 @@ constexpr const char* kUsage =
     "(OpenGL through OSMesa, no display, no GPU), with a HUD. Frames are sampled at --fps in\n"
     "SIMULATION time; the truth is interpolated between the samples around each frame.\n"
     "\n"
-    "  --out FILE          the video to write (required); H.264 ('avc1'), else MPEG-4 ('mp4v')\n"
+    "  --out FILE          the video to write (required); H.264 (libx264), else MPEG-4 Part 2\n"
     "  --width W           frame width [px], even, 16..7680 (default 1280)\n"
     "  --height H          frame height [px], even, 16..4320 (default 720)\n"
     "  --fps F             frames per second of simulation time, 1..240 (default 30)\n"
@@ -88,6 +92,10 @@ constexpr const char* kUsage =
     "  --idle-timeout S    with --live: wall-clock seconds without SIM_TRUTH before stopping\n"
     "                      (default 10; counts from the start until the first message)\n"
     "  --snapshot FILE     also save the first frame rendered as an image (PNG, JPEG)\n"
+    "  --x264-preset P     libx264 speed/size trade-off, ultrafast .. veryslow, at CRF 23\n"
+    "                      (default veryfast; x264's own default, medium, costs ~4x the CPU)\n"
+    "  --benchmark         at the end, the time per frame of each stage, wall and CPU, and\n"
+    "                      the load average (docs/PERFORMANCE.md, Rendering)\n"
     "  --quiet             no progress lines\n"
     "  -h, --help          this text\n"
     "\n"
@@ -99,7 +107,8 @@ constexpr const char* kUsage =
     "Progress (frames done of total, rendering rate, time left) goes to stderr once a second.\n"
     "\n"
     "Exit codes: 0 written; 1 rendering or encoding failed; 2 bad arguments, log missing or\n"
-    "unreadable, no SIM_TRUTH in the log (or none received live), bad config or world file;\n"
+    "unreadable, no SIM_TRUTH in the log (or none received live), bad config or world file,\n"
+    "--out not writable;\n"
     "3 LCM could not be opened (--live); 130 a LOG render interrupted by SIGINT/SIGTERM (the\n"
     "frames so far are a valid file; with --live the signal is the normal stop, exit 0).\n";
 
@@ -116,6 +125,8 @@ struct Options {
   std::string channel = bus::kTruthChannel;
   std::string lcm_url;
   std::string snapshot;
+  std::string x264_preset = "veryfast";
+  bool benchmark = false;
   int width = 1280;
   int height = 720;
   double fps = 30.0;
@@ -211,6 +222,18 @@ Options ParseArgs(int argc, char** argv) {
       if (!(o.idle_timeout_s > 0.0)) throw UsageError("--idle-timeout must be > 0 [s]");
     } else if (a == "--snapshot") {
       o.snapshot = value();
+    } else if (a == "--x264-preset") {
+      o.x264_preset = value();
+      static const std::vector<std::string> kPresets = {
+          "ultrafast", "superfast", "veryfast", "faster", "fast",
+          "medium",    "slow",      "slower",   "veryslow"};
+      if (std::find(kPresets.begin(), kPresets.end(), o.x264_preset) == kPresets.end()) {
+        throw UsageError("--x264-preset must be one of ultrafast superfast veryfast faster fast "
+                         "medium slow slower veryslow, got '" + o.x264_preset + "'");
+      }
+    } else if (a == "--benchmark") {
+      no_value();
+      o.benchmark = true;
     } else if (a == "--quiet") {
       no_value();
       o.quiet = true;
@@ -351,6 +374,66 @@ render::GridSpec MakeGrid(const render::SceneSpec& scene, bool have_voxels,
   return g;
 }
 
+// Clocks for the figures [s]: wall, this thread's CPU and (Full() only) the whole process's
+// CPU and that of llvmpipe's rasteriser threads (named llvmpipe-N, /proc/self/task/*/stat).
+struct Clocks {
+  double wall = 0.0, thread = 0.0, process = 0.0, llvmpipe = 0.0;
+
+  static double Cpu(clockid_t id) {
+    timespec ts{};
+    clock_gettime(id, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  static Clocks Now() {
+    Clocks c;
+    c.wall = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+                 .count();
+    c.thread = Cpu(CLOCK_THREAD_CPUTIME_ID);
+    return c;
+  }
+  static Clocks Full() {
+    Clocks c = Now();
+    c.process = Cpu(CLOCK_PROCESS_CPUTIME_ID);
+    const double tick = static_cast<double>(sysconf(_SC_CLK_TCK));
+    std::error_code ec;
+    for (const auto& task : fs::directory_iterator("/proc/self/task", ec)) {
+      std::ifstream in(task.path() / "stat");
+      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      const size_t open = text.find('('), close = text.rfind(')');
+      if (open == std::string::npos || close == std::string::npos) continue;
+      if (text.compare(open + 1, 8, "llvmpipe") != 0) continue;
+      std::istringstream rest(text.substr(close + 2));  // fields 3.. : state ppid ...
+      std::string field;
+      double utime = 0, stime = 0;
+      for (int i = 3; i <= 15 && rest >> field; ++i) {
+        if (i == 14) utime = std::stod(field);
+        if (i == 15) stime = std::stod(field);
+      }
+      c.llvmpipe += (utime + stime) / tick;
+    }
+    return c;
+  }
+  Clocks operator-(const Clocks& o) const {
+    return {wall - o.wall, thread - o.thread, process - o.process, llvmpipe - o.llvmpipe};
+  }
+  Clocks& operator+=(const Clocks& o) {
+    wall += o.wall;
+    thread += o.thread;
+    process += o.process;
+    llvmpipe += o.llvmpipe;
+    return *this;
+  }
+};
+
+std::string LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  double l1 = 0, l5 = 0, l15 = 0;
+  in >> l1 >> l5 >> l15;
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.2f %.2f %.2f", l1, l5, l15);
+  return buf;
+}
+
 // Once a second: frames done of total, rate, time left.
 class Progress {
  public:
@@ -398,7 +481,8 @@ class FrameMaker {
     const render::GridSpec grid = MakeGrid(scene, voxels != nullptr, region_lo, region_hi);
     renderer_ = std::make_unique<render::SceneRenderer>(scene, voxels, grid, opt.width,
                                                         opt.height, opt.msaa);
-    sink_ = std::make_unique<render::VideoSink>(opt.out, opt.fps, opt.width, opt.height);
+    sink_ = std::make_unique<render::VideoSink>(opt.out, opt.fps, opt.width, opt.height,
+                                                opt.x264_preset, opt.snapshot);
     std::cerr << kProcess << ": " << renderer_->gl_renderer() << ", " << opt.width << "x"
               << opt.height << ", msaa " << renderer_->msaa_samples() << ", camera "
               << render::CameraModeName(opt.camera) << ", " << sink_->codec() << " -> " << opt.out
@@ -412,8 +496,11 @@ class FrameMaker {
     }
   }
 
-  // Renders and writes the frame at t_s from `samples` (sorted by time).
+  // Renders and writes the frame at t_s from `samples` (sorted by time). The HUD, the colour
+  // conversion and the encoding run on the sink's thread while the next frame is drawn.
   void Frame(const std::vector<TruthSample>& samples, double t_s) {
+    if (sink_->frames() == 0) start_ = Clocks::Full();
+    const Clocks c0 = Clocks::Now();
     const TruthSample s = render::SampleAt(samples, t_s, &hint_);
     // The trail: every recorded object position up to t_s, at least 2 cm apart.
     while (trail_next_ < samples.size() && samples[trail_next_].time_s() <= t_s) {
@@ -426,11 +513,14 @@ class FrameMaker {
     Eigen::Vector3d focus = s.p_WO;
     if (!s.has_object && !s.vehicles.empty()) focus = s.vehicles[leader].p_WB;
     const render::CameraPose cam = rig_.Update(t_s, focus, s.v_WO);
-    const auto c0 = std::chrono::steady_clock::now();
+    const Clocks c1 = Clocks::Now();
     renderer_->Draw(s, trail_, cam);
     if (s.has_object) trail_.pop_back();
-    const auto c1 = std::chrono::steady_clock::now();
-    renderer_->ReadBgr(&frame_);
+    const Clocks c2 = Clocks::Now();
+    cv::Mat frame = sink_->Buffer();  // waits while the encoder is behind
+    const Clocks c3 = Clocks::Now();
+    renderer_->ReadRgba(&frame);
+    const Clocks c4 = Clocks::Now();
 
     render::HudInfo hud;
     hud.sim_time_s = t_s;
@@ -448,32 +538,71 @@ class FrameMaker {
       const auto px = renderer_->Project(v.p_WB - 0.5 * scene_.hull_size_m.z() * Eigen::Vector3d::UnitZ());
       if (px) hud.labels.push_back({v.name, *px, i == leader});
     }
-    render::DrawHud(hud, &frame_);
-    const auto c2 = std::chrono::steady_clock::now();
-    sink_->Write(frame_);
-    const auto c3 = std::chrono::steady_clock::now();
-    gl_s_ += std::chrono::duration<double>(c1 - c0).count();
-    hud_s_ += std::chrono::duration<double>(c2 - c1).count();
-    encode_s_ += std::chrono::duration<double>(c3 - c2).count();
-    if (sink_->frames() == 1 && !opt_.snapshot.empty()) {
-      if (!cv::imwrite(opt_.snapshot, frame_)) {
-        std::cerr << kProcess << ": warning: could not write the snapshot " << opt_.snapshot
-                  << std::endl;
-      }
-    }
+    sink_->Write(std::move(frame), std::move(hud));
+    const Clocks c5 = Clocks::Now();
+    scene_t_ += c1 - c0;
+    scene_t_ += c5 - c4;
+    gl_t_ += c2 - c1;
+    wait_t_ += c3 - c2;
+    read_t_ += c4 - c3;
   }
 
-  void Close() { sink_->Close(); }
-  // Mean wall time per frame of each stage [ms], for the final line.
+  // Finalises the file (throws if encoding failed); the figures stop here.
+  void Close() {
+    sink_->Close();
+    end_ = Clocks::Full();
+  }
+  // Mean wall time per frame of the main thread's stages [ms], for the final line.
   std::string Timing() const {
     const double n = std::max<long>(1, sink_->frames());
-    char buf[160];
+    const render::SinkTiming st = sink_->timing();
+    char buf[256];
     std::snprintf(buf, sizeof(buf),
-                  "per frame: GL %.1f ms, read-back + HUD %.1f ms, waiting for the encoder %.1f ms; "
-                  "encoder thread %.1f ms",
-                  1e3 * gl_s_ / n, 1e3 * hud_s_ / n, 1e3 * encode_s_ / n,
-                  1e3 * sink_->encode_seconds() / n);
+                  "per frame: GL %.1f ms, read-back %.1f ms, waiting for the encoder %.1f ms; "
+                  "encoder thread: HUD %.1f ms, RGBA -> YUV %.1f ms, encoding %.1f ms",
+                  1e3 * gl_t_.wall / n, 1e3 * read_t_.wall / n, 1e3 * wait_t_.wall / n,
+                  1e3 * st.hud_s / n, 1e3 * st.convert_s / n, 1e3 * st.encode_s / n);
     return buf;
+  }
+  // --benchmark: wall and CPU time per frame of every stage, and where the CPU went.
+  std::string Benchmark() const {
+    const double n = std::max<long>(1, sink_->frames());
+    const render::SinkTiming st = sink_->timing();
+    const Clocks all = end_ - start_;
+    const double gl_workers = all.llvmpipe;
+    const double main_cpu = all.thread;
+    // What is neither this thread nor llvmpipe's: the sink's thread and x264's threads.
+    const double encoder_side = all.process - main_cpu - gl_workers;
+    const double x264 = encoder_side - st.hud_cpu_s - st.convert_cpu_s;
+    std::string out;
+    char line[200];
+    auto row = [&](const char* name, double wall_s, double cpu_s) {
+      std::snprintf(line, sizeof(line), "  %-44s %7.2f %7.2f\n", name, 1e3 * wall_s / n,
+                    1e3 * cpu_s / n);
+      out += line;
+    };
+    std::snprintf(line, sizeof(line),
+                  "%s: benchmark: %ld frames %dx%d, msaa %d, x264 %s: %.2f s wall, %.1f "
+                  "frames/s; load average %s\n",
+                  kProcess, sink_->frames(), opt_.width, opt_.height, renderer_->msaa_samples(),
+                  opt_.x264_preset.c_str(), all.wall, n / std::max(all.wall, 1e-9),
+                  LoadAverage().c_str());
+    out += line;
+    out += "  per frame [ms]                                  wall     CPU\n";
+    row("scene: interpolation, camera, HUD text", scene_t_.wall, scene_t_.thread);
+    row("GL: draw calls + glFinish (main thread)", gl_t_.wall, gl_t_.thread);
+    row("GL: rasterisation (llvmpipe threads)", 0.0, gl_workers);
+    row("waiting for a free buffer (encoder behind)", wait_t_.wall, wait_t_.thread);
+    row("read-back: flip into the buffer", read_t_.wall, read_t_.thread);
+    row("HUD (sink thread)", st.hud_s, st.hud_cpu_s);
+    row("RGBA -> YUV 4:2:0 (sink thread)", st.convert_s, st.convert_cpu_s);
+    row("encode + mux (sink thread + x264 threads)", st.encode_s, x264);
+    row("total (wall: elapsed; CPU: whole process)", all.wall, all.process);
+    std::snprintf(line, sizeof(line),
+                  "  CPU per frame %.1f ms: at most %.1f frames/s on 2 idle cores\n",
+                  1e3 * all.process / n, 2.0 * n / std::max(all.process, 1e-9));
+    out += line;
+    return out;
   }
   long frames() const { return sink_->frames(); }
   const std::string& codec() const { return sink_->codec(); }
@@ -488,8 +617,8 @@ class FrameMaker {
   size_t hint_ = 0;
   size_t trail_next_ = 0;
   std::vector<Eigen::Vector3d> trail_;
-  cv::Mat frame_;
-  double gl_s_ = 0.0, hud_s_ = 0.0, encode_s_ = 0.0;  // wall time per stage [s] (encode_s_: blocked in Write)
+  Clocks start_, end_;                        // the first frame, the file finalised
+  Clocks scene_t_, gl_t_, wait_t_, read_t_;  // per stage, summed
 };
 
 // The config: --config, else config.yaml next to the log (a run directory), else none.
@@ -602,6 +731,9 @@ int RunLog(const Options& opt) {
   try {
     maker = std::make_unique<FrameMaker>(opt, scene, world.get(), lo, hi,
                                          fs::path(opt.log).filename().string());
+  } catch (const render::OutputError& e) {
+    std::cerr << kProcess << ": error: --out: " << e.what() << std::endl;
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << kProcess << ": error: " << e.what() << std::endl;
     return 1;
@@ -627,6 +759,7 @@ int RunLog(const Options& opt) {
                 kProcess, opt.out.c_str(), maker->frames(), opt.width, opt.height, opt.fps,
                 maker->codec().c_str(), wall, wall > 0 ? maker->frames() / wall : 0.0);
   std::cerr << buf << "; " << maker->Timing() << std::endl;
+  if (opt.benchmark) std::cerr << maker->Benchmark();
   return g_stop ? 130 : 0;
 }
 
@@ -711,6 +844,10 @@ int RunLive(const Options& opt) {
       GrowRegion(scene, &lo, &hi, &any);
       try {
         maker = std::make_unique<FrameMaker>(opt, scene, world.get(), lo, hi, "live");
+      } catch (const render::OutputError& e) {
+        std::cerr << kProcess << ": error: --out: " << e.what() << std::endl;
+        rc = 2;
+        break;
       } catch (const std::exception& e) {
         std::cerr << kProcess << ": error: " << e.what() << std::endl;
         rc = 1;
