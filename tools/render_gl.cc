@@ -514,11 +514,14 @@ void SceneRenderer::Impl::CompileWorld(const VoxelWorld* voxels) {
 }
 
 void SceneRenderer::Impl::DrawBackground() const {
+  // A gradient quad on the far plane (depth 1: only where the depth buffer is still clear);
+  // then the camera's matrices again.
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
-  glDisable(GL_DEPTH_TEST);
+  glDepthRange(1.0, 1.0);
+  glDepthMask(GL_FALSE);
   glDisable(GL_LIGHTING);
   glDisable(GL_FOG);
   glBegin(GL_QUADS);
@@ -529,9 +532,14 @@ void SceneRenderer::Impl::DrawBackground() const {
   glVertex2d(1, 1);
   glVertex2d(-1, 1);
   glEnd();
-  glEnable(GL_DEPTH_TEST);
+  glDepthRange(0.0, 1.0);
+  glDepthMask(GL_TRUE);
   glEnable(GL_LIGHTING);
   glEnable(GL_FOG);
+  glMatrixMode(GL_PROJECTION);
+  glLoadMatrixd(proj.data());
+  glMatrixMode(GL_MODELVIEW);
+  glLoadMatrixd(view.data());
 }
 
 void SceneRenderer::Impl::DrawBox(const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
@@ -727,7 +735,6 @@ void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d
   if (m.fbo != 0) glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
   glClearColor(kFogColour.r, kFogColour.g, kFogColour.b, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  m.DrawBackground();
 
   const double aspect = static_cast<double>(m.width) / static_cast<double>(m.height);
   m.proj = Perspective(camera.fov_y_deg, aspect, kNear_m, kFar_m);
@@ -807,6 +814,9 @@ void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d
     Colour(kCurrentColour);
     m.DrawArrow(from, from + kCurrentArrowScale_s * s.v_current_W, 0.035);
   }
+
+  // The background where nothing opaque was drawn (last, so that covered pixels cost nothing).
+  m.DrawBackground();
 
   // Translucent last: obstacles in the line of sight, then the goal (a wireframe box and a
   // translucent fill).
