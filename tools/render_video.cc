@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <iostream>
 #include <stdexcept>
@@ -16,7 +17,6 @@ extern "C" {
 #include <libavformat/avformat.h>
 #include <libavutil/error.h>
 #include <libavutil/opt.h>
-#include <libswscale/swscale.h>
 }
 
 namespace uvms::tools::render {
@@ -126,6 +126,125 @@ void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba) {
   }
 }
 
+// ---- edge smoothing ------------------------------------------------------------------------
+
+namespace {
+
+// Search steps along an edge [px] (cumulative offsets 1, 2, 4, 6, 8, 12, 20): fine near the
+// pixel, coarser beyond, as in FXAA's quality presets.
+constexpr int kEdgeSteps[] = {1, 1, 2, 2, 2, 4, 8};
+constexpr float kEdgeThresholdRel = 0.125f;        // local contrast below this x max: no edge
+constexpr double kEdgeThresholdAbs = 24;            // ... or below this [grey levels]
+constexpr float kSubpixel = 0.75f;                  // weight of the sub-pixel aliasing term
+
+}  // namespace
+
+void SmoothEdges(cv::Mat* rgba, EdgeScratch* scratch) {
+  CV_Assert(rgba->type() == CV_8UC4);
+  const int rows = rgba->rows, cols = rgba->cols;
+  if (rows < 3 || cols < 3) return;
+  EdgeScratch& sc = *scratch;
+  cv::Mat& luma = sc.luma;
+  cv::cvtColor(*rgba, luma, cv::COLOR_RGBA2GRAY);
+  // Candidates first, with OpenCV's vectorised filters: the local contrast (max - min over the
+  // pixel and its 4 neighbours) against the thresholds. Most pixels stop here.
+  const cv::Mat cross = cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3));
+  cv::dilate(luma, sc.hi, cross);
+  cv::erode(luma, sc.lo, cross);
+  cv::subtract(sc.hi, sc.lo, sc.range);
+  sc.hi.convertTo(sc.threshold, CV_8U, kEdgeThresholdRel);
+  cv::max(sc.threshold, cv::Scalar(kEdgeThresholdAbs), sc.threshold);
+  cv::compare(sc.range, sc.threshold, sc.mask, cv::CMP_GE);
+  // New colours are collected and written at the end: every blend reads unsmoothed pixels.
+  sc.writes.clear();
+  const size_t step = luma.step[0];
+  for (int y = 1; y + 1 < rows; ++y) {
+    const uint8_t* ln = luma.ptr<uint8_t>(y - 1);
+    const uint8_t* lm = luma.ptr<uint8_t>(y);
+    const uint8_t* ls = luma.ptr<uint8_t>(y + 1);
+    const uint8_t* candidate = sc.mask.ptr<uint8_t>(y);
+    for (int x = 1; x + 1 < cols; ++x) {
+      if (candidate[x] == 0) {  // skip 8 non-candidates at a time
+        uint64_t word = 0;
+        while (x + 9 < cols && (std::memcpy(&word, candidate + x, 8), word == 0)) x += 8;
+        if (candidate[x] == 0) continue;
+      }
+      const int m = lm[x], n = ln[x], s = ls[x], w = lm[x - 1], e = lm[x + 1];
+      const int hi = std::max({m, n, s, w, e}), lo = std::min({m, n, s, w, e});
+      const float range = static_cast<float>(hi - lo);
+      const int nw = ln[x - 1], ne = ln[x + 1], sw = ls[x - 1], se = ls[x + 1];
+      // Horizontal edge (luma changes along y) or vertical, from second differences.
+      const int edge_h = std::abs(nw + sw - 2 * w) + 2 * std::abs(n + s - 2 * m) +
+                         std::abs(ne + se - 2 * e);
+      const int edge_v = std::abs(nw + ne - 2 * n) + 2 * std::abs(w + e - 2 * m) +
+                         std::abs(sw + se - 2 * s);
+      const bool horizontal = edge_h >= edge_v;
+      // The neighbour across the edge with the steeper step: the edge lies half a pixel
+      // towards it.
+      const int a = horizontal ? n : w, b = horizontal ? s : e;
+      const int side = std::abs(a - m) >= std::abs(b - m) ? -1 : 1;
+      const int across = side < 0 ? a : b;
+      const int local_sum = m + across;  // twice the luma on the edge
+      const int steep = std::max(std::abs(a - m), std::abs(b - m));
+      // Walk both ways along the edge until the pair of pixels straddling it changes (their
+      // sum departs from local_sum by a quarter of the step, in doubled units: 2|d| >= steep).
+      const uint8_t* here = lm + x;
+      const ptrdiff_t along = horizontal ? 1 : static_cast<ptrdiff_t>(step);
+      const ptrdiff_t over = horizontal ? side * static_cast<ptrdiff_t>(step) : side;
+      const int max_neg = horizontal ? x : y;
+      const int max_pos = horizontal ? cols - 1 - x : rows - 1 - y;
+      const auto pair = [&](int k) {  // sum of the two pixels across the edge, k along it
+        const ptrdiff_t o = k * along;
+        return static_cast<int>(here[o]) + static_cast<int>(here[o + over]) - local_sum;
+      };
+      int end_neg = 0, end_pos = 0, d_neg = 0, d_pos = 0;
+      bool done_neg = false, done_pos = false;
+      for (const int st : kEdgeSteps) {
+        if (!done_neg) {
+          d_neg = std::min(d_neg + st, max_neg);
+          end_neg = pair(-d_neg);
+          done_neg = 2 * std::abs(end_neg) >= steep || d_neg == max_neg;
+        }
+        if (!done_pos) {
+          d_pos = std::min(d_pos + st, max_pos);
+          end_pos = pair(d_pos);
+          done_pos = 2 * std::abs(end_pos) >= steep || d_pos == max_pos;
+        }
+        if (done_neg && done_pos) break;
+      }
+      // Blend towards the across pixel by how near this pixel is to the end of the step.
+      const int end = d_neg < d_pos ? end_neg : end_pos;
+      const int dist = std::min(d_neg, d_pos);
+      const bool good = (end < 0) != (m - across < 0);
+      const float edge_offset =
+          good && d_neg + d_pos > 0 ? 0.5f - static_cast<float>(dist) / static_cast<float>(d_neg + d_pos)
+                                    : 0.0f;
+      // Sub-pixel aliasing (single-pixel features): how far m is from its 3x3 neighbourhood.
+      const float avg = (2.0f * (n + s + w + e) + (nw + ne + sw + se)) / 12.0f;
+      const float sub = std::clamp(std::abs(avg - static_cast<float>(m)) / range, 0.0f, 1.0f);
+      const float sh = (-2.0f * sub + 3.0f) * sub * sub;
+      const float offset = std::max(edge_offset, sh * sh * kSubpixel);
+      if (offset <= 0.0f) continue;
+      const int ox = horizontal ? x : x + side, oy = horizontal ? y + side : y;
+      const uint8_t* p0 = rgba->ptr<uint8_t>(y) + 4 * x;
+      const uint8_t* p1 = rgba->ptr<uint8_t>(oy) + 4 * ox;
+      EdgeScratch::Write wr;
+      wr.x = x;
+      wr.y = y;
+      for (int c = 0; c < 3; ++c) {
+        wr.rgb[c] = static_cast<uint8_t>(p0[c] + offset * (p1[c] - p0[c]) + 0.5f);
+      }
+      sc.writes.push_back(wr);
+    }
+  }
+  for (const EdgeScratch::Write& wr : sc.writes) {
+    uint8_t* out = rgba->ptr<uint8_t>(wr.y) + 4 * wr.x;
+    out[0] = wr.rgb[0];
+    out[1] = wr.rgb[1];
+    out[2] = wr.rgb[2];
+  }
+}
+
 // ---- the MP4 writer ----------------------------------------------------------------------
 
 namespace {
@@ -144,19 +263,17 @@ double ThreadCpuSeconds() {
 
 }  // namespace
 
-// libavformat's MP4 muxer, one video stream, its encoder, the RGBA -> YUV 4:2:0 converter.
+// libavformat's MP4 muxer, one video stream, its encoder.
 struct VideoSink::Encoder {
   AVFormatContext* fmt = nullptr;
   AVStream* stream = nullptr;
   AVCodecContext* ctx = nullptr;
   AVFrame* frame = nullptr;
   AVPacket* packet = nullptr;
-  SwsContext* sws = nullptr;
   int64_t next_pts = 0;
   bool header_written = false;
 
   ~Encoder() {
-    sws_freeContext(sws);
     av_packet_free(&packet);
     av_frame_free(&frame);
     avcodec_free_context(&ctx);
@@ -192,8 +309,13 @@ struct VideoSink::Encoder {
 };
 
 VideoSink::VideoSink(const std::string& path, double fps, int width, int height,
-                     const std::string& x264_preset, const std::string& snapshot)
-    : enc_(std::make_unique<Encoder>()), snapshot_(snapshot), width_(width), height_(height) {
+                     const std::string& x264_preset, const std::string& snapshot,
+                     bool smooth_edges)
+    : enc_(std::make_unique<Encoder>()),
+      snapshot_(snapshot),
+      smooth_edges_(smooth_edges),
+      width_(width),
+      height_(height) {
   av_log_set_level(AV_LOG_ERROR);
   Encoder& e = *enc_;
   int err = avformat_alloc_output_context2(&e.fmt, nullptr, "mp4", path.c_str());
@@ -251,10 +373,6 @@ VideoSink::VideoSink(const std::string& path, double fps, int width, int height,
   e.frame->height = height;
   if (av_frame_get_buffer(e.frame, 0) < 0) throw std::runtime_error("out of memory (AVFrame)");
   e.packet = av_packet_alloc();
-  // Same size: a colour conversion only (BT.601, limited range, as decoders assume).
-  e.sws = sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height, AV_PIX_FMT_YUV420P,
-                         SWS_BILINEAR, nullptr, nullptr, nullptr);
-  if (e.sws == nullptr) throw std::runtime_error("libswscale cannot convert RGBA to YUV 4:2:0");
   worker_ = std::thread(&VideoSink::Work, this);
 }
 
@@ -289,6 +407,8 @@ void VideoSink::Write(cv::Mat rgba, HudInfo hud) {
 void VideoSink::Work() {
   std::unique_lock<std::mutex> lock(mu_);
   bool first = true;
+  EdgeScratch edge_scratch;
+  cv::Mat yuv;  // I420: Y, then U, then V
   for (;;) {
     cv_.wait(lock, [this] { return closing_ || !queue_.empty(); });
     if (queue_.empty()) break;  // closing and drained
@@ -299,8 +419,13 @@ void VideoSink::Work() {
     SinkTiming t;
     std::string error;
     if (!failed) {
+      const auto ws = std::chrono::steady_clock::now();
+      const double cs = ThreadCpuSeconds();
+      if (smooth_edges_) SmoothEdges(&rgba, &edge_scratch);
       auto w0 = std::chrono::steady_clock::now();
       double c0 = ThreadCpuSeconds();
+      t.smooth_s = std::chrono::duration<double>(w0 - ws).count();
+      t.smooth_cpu_s = c0 - cs;
       DrawHud(hud, &rgba, true);
       auto w1 = std::chrono::steady_clock::now();
       double c1 = ThreadCpuSeconds();
@@ -317,12 +442,22 @@ void VideoSink::Work() {
         c1 = ThreadCpuSeconds();
       }
       first = false;
+      // RGBA -> I420 with OpenCV (BT.601, limited range, as decoders assume for untagged
+      // video; several times faster than libswscale's generic RGBA path), then into the frame.
       Encoder& e = *enc_;
-      bool ok = av_frame_make_writable(e.frame) >= 0;
-      const uint8_t* src[1] = {rgba.data};
-      const int stride[1] = {static_cast<int>(rgba.step[0])};
-      ok = ok && sws_scale(e.sws, src, stride, 0, height_, e.frame->data, e.frame->linesize) ==
-                     height_;
+      cv::cvtColor(rgba, yuv, cv::COLOR_RGBA2YUV_I420);
+      const bool ok = av_frame_make_writable(e.frame) >= 0;
+      if (ok) {
+        const uint8_t* plane = yuv.data;
+        for (int p = 0; p < 3; ++p) {
+          const int pw = p == 0 ? width_ : width_ / 2, ph = p == 0 ? height_ : height_ / 2;
+          for (int r = 0; r < ph; ++r) {
+            std::memcpy(e.frame->data[p] + static_cast<ptrdiff_t>(r) * e.frame->linesize[p],
+                        plane + static_cast<ptrdiff_t>(r) * pw, static_cast<size_t>(pw));
+          }
+          plane += static_cast<ptrdiff_t>(pw) * ph;
+        }
+      }
       const auto w2 = std::chrono::steady_clock::now();
       const double c2 = ThreadCpuSeconds();
       if (!ok) error = "converting a frame to YUV 4:2:0 failed";
@@ -336,6 +471,8 @@ void VideoSink::Work() {
     lock.lock();
     free_.push_back(std::move(rgba));
     if (error_.empty()) error_ = error;
+    timing_.smooth_s += t.smooth_s;
+    timing_.smooth_cpu_s += t.smooth_cpu_s;
     timing_.hud_s += t.hud_s;
     timing_.hud_cpu_s += t.hud_cpu_s;
     timing_.convert_s += t.convert_s;

@@ -6,6 +6,7 @@
 /// opens the encoder without options; OPENCV_FFMPEG_WRITER_OPTIONS only reaches its hardware
 /// acceleration choice), and x264's default preset cost more CPU per frame than the GL scene.
 #include <condition_variable>
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -44,6 +45,21 @@ struct HudInfo {
 /// left; vehicle labels. Sizes scale with the frame height.
 void DrawHud(const HudInfo& hud, cv::Mat* frame, bool rgba = false);
 
+/// Anti-aliasing on the finished picture (after FXAA, T. Lottes, NVIDIA 2009): where the local
+/// luma contrast is high, finds the edge's direction, walks along it to both ends of the
+/// stair step, and blends each pixel with its neighbour across the edge by its distance to
+/// the nearer end (plus a term for single-pixel features). Costs a fraction of llvmpipe's 4x
+/// multisampling. `scratch`: images kept between calls (no allocation per frame).
+struct EdgeScratch {
+  cv::Mat luma, hi, lo, range, threshold, mask;
+  struct Write {
+    int x, y;
+    uint8_t rgb[3];
+  };
+  std::vector<Write> writes;
+};
+void SmoothEdges(cv::Mat* rgba, EdgeScratch* scratch);
+
 /// The output file cannot be created (bad input: exit 2).
 class OutputError : public std::runtime_error {
  public:
@@ -52,23 +68,25 @@ class OutputError : public std::runtime_error {
 
 /// Time spent per frame in the sink's worker thread (wall and that thread's CPU) [s], summed.
 struct SinkTiming {
+  double smooth_s = 0.0, smooth_cpu_s = 0.0;    ///< SmoothEdges
   double hud_s = 0.0, hud_cpu_s = 0.0;          ///< DrawHud
-  double convert_s = 0.0, convert_cpu_s = 0.0;  ///< RGBA -> YUV 4:2:0 (libswscale)
+  double convert_s = 0.0, convert_cpu_s = 0.0;  ///< RGBA -> YUV 4:2:0
   double encode_s = 0.0, encode_cpu_s = 0.0;    ///< encoder + muxer (x264's own threads apart)
 };
 
 /// An MP4 file being written. Frames (RGBA, top row first, with the HUD to draw on them) are
-/// queued to a worker thread that draws the HUD, converts and encodes, so that all of it runs
+/// queued to a worker thread that smooths edges, draws the HUD, converts and encodes, so that all of it runs
 /// while the next frame is rendered. Buffers circulate: take one with Buffer(), fill it, pass
 /// it to Write(); no allocation per frame.
 class VideoSink {
  public:
   /// @param x264_preset libx264 preset (ultrafast .. veryslow); CRF 23 in every case.
   /// @param snapshot if not empty, the first frame (with its HUD) is also saved there.
+  /// @param smooth_edges run SmoothEdges on each frame before its HUD is drawn.
   /// @throws OutputError when the file cannot be created; std::runtime_error when no encoder
   ///         opens.
   VideoSink(const std::string& path, double fps, int width, int height,
-            const std::string& x264_preset, const std::string& snapshot);
+            const std::string& x264_preset, const std::string& snapshot, bool smooth_edges);
   ~VideoSink();
   VideoSink(const VideoSink&) = delete;
   VideoSink& operator=(const VideoSink&) = delete;
@@ -89,6 +107,7 @@ class VideoSink {
   std::unique_ptr<Encoder> enc_;
   std::string codec_;
   std::string snapshot_;
+  bool smooth_edges_ = false;
   int width_ = 0, height_ = 0;
   long frames_ = 0;
   mutable std::mutex mu_;

@@ -40,6 +40,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <opencv2/core.hpp>
+
 #include "render_gl.h"
 #include "render_scene.h"
 #include "render_video.h"
@@ -82,7 +84,10 @@ constexpr const char* kUsage =
     "                      instead of the config's spheres and boxes\n"
     "  --max-voxels N      at most N OctoMap cubes; a bigger map is drawn at a coarser depth\n"
     "                      (default 200000)\n"
-    "  --msaa N            multisample anti-aliasing samples, 0 = off (default 4)\n"
+    "  --aa MODE           anti-aliasing: fxaa (default): edges smoothed on the finished\n"
+    "                      picture; msaa: GL multisampling (--msaa samples), ~2x the CPU\n"
+    "                      per frame with llvmpipe; none\n"
+    "  --msaa N            multisample with N samples (implies --aa msaa; 0 or 1: --aa none)\n"
     "  --channel NAME      the truth channel (default SIM_TRUTH)\n"
     "  --live              render SIM_TRUTH from the bus as it arrives (e.g. from lcm-logplayer)\n"
     "                      instead of reading LOG; stops on SIGINT/SIGTERM (finalising the file)\n"
@@ -135,7 +140,8 @@ struct Options {
   bool live = false;
   double idle_timeout_s = 10.0;
   size_t max_voxels = 200000;
-  int msaa = 4;
+  int msaa = 4;         // samples with aa == kMsaa
+  enum class Aa { kFxaa, kMsaa, kNone } aa = Aa::kFxaa;
   bool quiet = false;
   bool help = false;
 };
@@ -209,6 +215,19 @@ Options ParseArgs(int argc, char** argv) {
       o.max_voxels = static_cast<size_t>(ParseInt(a, value(), 1, 50000000));
     } else if (a == "--msaa") {
       o.msaa = ParseInt(a, value(), 0, 16);
+      o.aa = o.msaa > 1 ? Options::Aa::kMsaa : Options::Aa::kNone;
+    } else if (a == "--aa") {
+      const std::string v = value();
+      if (v == "fxaa") {
+        o.aa = Options::Aa::kFxaa;
+      } else if (v == "msaa") {
+        o.aa = Options::Aa::kMsaa;
+        if (o.msaa <= 1) o.msaa = 4;
+      } else if (v == "none") {
+        o.aa = Options::Aa::kNone;
+      } else {
+        throw UsageError("--aa must be fxaa, msaa or none, got '" + v + "'");
+      }
     } else if (a == "--channel") {
       o.channel = value();
       if (o.channel.empty()) throw UsageError("--channel needs a name");
@@ -479,12 +498,13 @@ class FrameMaker {
         rig_(opt.camera, region_lo, region_hi, scene.goal_position_W,
              static_cast<double>(opt.width) / opt.height) {
     const render::GridSpec grid = MakeGrid(scene, voxels != nullptr, region_lo, region_hi);
-    renderer_ = std::make_unique<render::SceneRenderer>(scene, voxels, grid, opt.width,
-                                                        opt.height, opt.msaa);
+    renderer_ = std::make_unique<render::SceneRenderer>(
+        scene, voxels, grid, opt.width, opt.height, opt.aa == Options::Aa::kMsaa ? opt.msaa : 0);
     sink_ = std::make_unique<render::VideoSink>(opt.out, opt.fps, opt.width, opt.height,
-                                                opt.x264_preset, opt.snapshot);
+                                                opt.x264_preset, opt.snapshot,
+                                                opt.aa == Options::Aa::kFxaa);
     std::cerr << kProcess << ": " << renderer_->gl_renderer() << ", " << opt.width << "x"
-              << opt.height << ", msaa " << renderer_->msaa_samples() << ", camera "
+              << opt.height << ", " << AaName() << ", camera "
               << render::CameraModeName(opt.camera) << ", " << sink_->codec() << " -> " << opt.out
               << std::endl;
     if (grid.enabled) {
@@ -559,9 +579,9 @@ class FrameMaker {
     char buf[256];
     std::snprintf(buf, sizeof(buf),
                   "per frame: GL %.1f ms, read-back %.1f ms, waiting for the encoder %.1f ms; "
-                  "encoder thread: HUD %.1f ms, RGBA -> YUV %.1f ms, encoding %.1f ms",
+                  "encoder thread: edges %.1f ms, HUD %.1f ms, RGBA -> YUV %.1f ms, encoding %.1f ms",
                   1e3 * gl_t_.wall / n, 1e3 * read_t_.wall / n, 1e3 * wait_t_.wall / n,
-                  1e3 * st.hud_s / n, 1e3 * st.convert_s / n, 1e3 * st.encode_s / n);
+                  1e3 * st.smooth_s / n, 1e3 * st.hud_s / n, 1e3 * st.convert_s / n, 1e3 * st.encode_s / n);
     return buf;
   }
   // --benchmark: wall and CPU time per frame of every stage, and where the CPU went.
@@ -573,7 +593,7 @@ class FrameMaker {
     const double main_cpu = all.thread;
     // What is neither this thread nor llvmpipe's: the sink's thread and x264's threads.
     const double encoder_side = all.process - main_cpu - gl_workers;
-    const double x264 = encoder_side - st.hud_cpu_s - st.convert_cpu_s;
+    const double x264 = encoder_side - st.smooth_cpu_s - st.hud_cpu_s - st.convert_cpu_s;
     std::string out;
     char line[200];
     auto row = [&](const char* name, double wall_s, double cpu_s) {
@@ -582,9 +602,9 @@ class FrameMaker {
       out += line;
     };
     std::snprintf(line, sizeof(line),
-                  "%s: benchmark: %ld frames %dx%d, msaa %d, x264 %s: %.2f s wall, %.1f "
+                  "%s: benchmark: %ld frames %dx%d, %s, x264 %s: %.2f s wall, %.1f "
                   "frames/s; load average %s\n",
-                  kProcess, sink_->frames(), opt_.width, opt_.height, renderer_->msaa_samples(),
+                  kProcess, sink_->frames(), opt_.width, opt_.height, AaName().c_str(),
                   opt_.x264_preset.c_str(), all.wall, n / std::max(all.wall, 1e-9),
                   LoadAverage().c_str());
     out += line;
@@ -594,8 +614,9 @@ class FrameMaker {
     row("GL: rasterisation (llvmpipe threads)", 0.0, gl_workers);
     row("waiting for a free buffer (encoder behind)", wait_t_.wall, wait_t_.thread);
     row("read-back: flip into the buffer", read_t_.wall, read_t_.thread);
+    row("edge smoothing (sink thread)", st.smooth_s, st.smooth_cpu_s);
     row("HUD (sink thread)", st.hud_s, st.hud_cpu_s);
-    row("RGBA -> YUV 4:2:0 (sink thread)", st.convert_s, st.convert_cpu_s);
+    row("RGBA -> YUV 4:2:0, OpenCV (sink thread)", st.convert_s, st.convert_cpu_s);
     row("encode + mux (sink thread + x264 threads)", st.encode_s, x264);
     row("total (wall: elapsed; CPU: whole process)", all.wall, all.process);
     std::snprintf(line, sizeof(line),
@@ -605,6 +626,10 @@ class FrameMaker {
     return out;
   }
   long frames() const { return sink_->frames(); }
+  std::string AaName() const {
+    if (renderer_->msaa_samples() > 1) return "msaa " + std::to_string(renderer_->msaa_samples());
+    return opt_.aa == Options::Aa::kFxaa ? "fxaa" : "no anti-aliasing";
+  }
   const std::string& codec() const { return sink_->codec(); }
 
  private:
@@ -919,6 +944,9 @@ int Main(int argc, char** argv) {
     std::cout << kUsage;
     return 0;
   }
+  // OpenCV's own worker threads would only compete with llvmpipe's and x264's for the cores
+  // (the frame pipeline is parallel already), and they spin while waiting.
+  cv::setNumThreads(0);
   struct sigaction sa {};
   sa.sa_handler = OnSignal;
   sigemptyset(&sa.sa_mask);
