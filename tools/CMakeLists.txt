@@ -39,7 +39,11 @@ target_link_libraries(uvms_render_scene PUBLIC uvms_common uvms_config octomap)
 # The MP4 is written with libavformat/libavcodec (libx264) directly, not OpenCV's VideoWriter,
 # to choose the x264 preset (render_video.h); libopencv-dev depends on these -dev packages.
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
-add_executable(uvms_render uvms_render.cc render_gl.cc render_video.cc)
-target_link_libraries(uvms_render PRIVATE uvms_render_scene uvms_bus uvms_lcmtypes
-                      PkgConfig::OSMESA PkgConfig::LIBAV opencv_core opencv_imgproc
-                      opencv_imgcodecs)
+# HUD, edge smoothing and the MP4 writer: a library, so that the edge smoothing is unit-tested.
+add_library(uvms_render_video STATIC render_video.cc)
+target_include_directories(uvms_render_video PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(uvms_render_video PUBLIC opencv_core opencv_imgproc opencv_imgcodecs
+                      PRIVATE PkgConfig::LIBAV)
+add_executable(uvms_render uvms_render.cc render_gl.cc)
+target_link_libraries(uvms_render PRIVATE uvms_render_scene uvms_render_video uvms_bus
+                      uvms_lcmtypes PkgConfig::OSMESA)

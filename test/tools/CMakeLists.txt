@@ -32,12 +32,13 @@ set_tests_properties(tools.uvms_summary_self_test tools.uvms_plots_self_test PRO
                      LABELS tools TIMEOUT 120
                      ENVIRONMENT "MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/mplconfig")
 
-# uvms_render: the scene model (render_scene.h) as a library, and the real binary end to end on
-# synthetic logs (320x180 MP4 read back with OpenCV; bad inputs exit 2; --live on port 17730).
+# uvms_render: the scene model (render_scene.h) and the edge smoothing (render_video.h) as
+# libraries, and the real binary end to end on synthetic logs (320x180 MP4 read back with
+# OpenCV; same input, same bytes; bad inputs exit 2; --live on port 17730).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
 add_executable(test_render test_render.cc)
-target_link_libraries(test_render PRIVATE uvms_render_scene uvms_lcmtypes PkgConfig::LCM
-                      opencv_core opencv_imgproc opencv_videoio GTest::gtest GTest::gtest_main)
+target_link_libraries(test_render PRIVATE uvms_render_scene uvms_render_video uvms_lcmtypes
+                      PkgConfig::LCM opencv_core opencv_imgproc opencv_videoio GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_render PRIVATE UVMS_RENDER_PATH="$<TARGET_FILE:uvms_render>"
                            UVMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_render uvms_render)

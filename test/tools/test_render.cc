@@ -1,7 +1,8 @@
 // uvms_render: the scene model (render_scene.h: config, OctoMap leaves, interpolation, cameras)
-// as a library, and the real binary end to end: a synthetic log of two vehicles written with
-// lcm::LogFile -> a 320x180 MP4 of 10 frames, read back with cv::VideoCapture; bad inputs exit
-// 2; --live renders what arrives over UDP multicast and stops on its idle timeout.
+// and the edge smoothing (render_video.h) as libraries, and the real binary end to end: a
+// synthetic log of two vehicles written with lcm::LogFile -> a 320x180 MP4 of 10 frames, read
+// back with cv::VideoCapture; the same log twice gives the same bytes; bad inputs exit 2;
+// --live renders what arrives over UDP multicast and stops on its idle timeout.
 //
 // LCM port (README: one per test): 17730 (--live).
 #include <signal.h>
@@ -27,6 +28,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "render_scene.h"
+#include "render_video.h"
 #include "uvms/truth_t.hpp"
 
 #ifndef UVMS_RENDER_PATH
@@ -175,6 +177,56 @@ VideoStats ReadVideo(const std::string& path) {
 }
 
 // ---- the scene model ----------------------------------------------------------------------
+
+// A dark half-plane below the line y = y0 + slope * x on a light background, each pixel's
+// coverage computed on a 16 x 16 grid of sub-samples (the anti-aliased truth) or at its centre
+// only (the aliased staircase that rasterising without multisampling gives).
+cv::Mat HalfPlane(int w, int h, double slope, bool antialiased) {
+  cv::Mat img(h, w, CV_8UC4);
+  const int n = antialiased ? 16 : 1;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      int inside = 0;
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          const double px = x + (i + 0.5) / n, py = y + (j + 0.5) / n;
+          if (py > 0.5 * h + slope * (px - 0.5 * w)) ++inside;
+        }
+      }
+      const double c = static_cast<double>(inside) / (n * n);
+      const auto v = static_cast<uint8_t>(std::lround(220.0 - 180.0 * c));
+      img.at<cv::Vec4b>(y, x) = cv::Vec4b(v, v, v, 255);
+    }
+  }
+  return img;
+}
+
+// Sum of |a - b| over the red channel [grey levels].
+double L1(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat ca, cb;
+  cv::extractChannel(a, ca, 0);
+  cv::extractChannel(b, cb, 0);
+  return cv::norm(ca, cb, cv::NORM_L1);
+}
+
+TEST(RenderVideo, SmoothEdgesBringsAStaircaseCloserToTheAntialiasedEdge) {
+  for (const double slope : {0.125, -0.3, 3.0}) {  // near-horizontal, diagonal, near-vertical
+    const cv::Mat truth = HalfPlane(96, 64, slope, true);
+    const cv::Mat aliased = HalfPlane(96, 64, slope, false);
+    cv::Mat img = aliased.clone();
+    EdgeScratch scratch;
+    SmoothEdges(&img, &scratch);
+    const double before = L1(aliased, truth), after = L1(img, truth);
+    EXPECT_GT(before, 1000.0) << "slope " << slope << ": the staircase should be far off";
+    EXPECT_LT(after, 0.7 * before) << "slope " << slope << ": " << before << " -> " << after;
+    // Flat areas are left alone: the top left corner, far from the edge, does not change.
+    const cv::Rect corner(0, 0, 12, 4);
+    EXPECT_EQ(L1(img(corner), aliased(corner)), 0.0) << "slope " << slope;
+    cv::Mat again = aliased.clone();
+    SmoothEdges(&again, &scratch);
+    EXPECT_EQ(L1(again, img), 0.0) << "slope " << slope << ": not deterministic";
+  }
+}
 
 TEST(RenderScene, InterpolatesPositionsAndAnglesTheShortWay) {
   TruthSample a, b;
@@ -355,6 +407,31 @@ TEST(RenderBinary, RendersASyntheticLogToMp4) {
   fs::remove_all(dir);
 }
 
+// Same log and options, same file byte for byte (x264's frame threads are deterministic); and
+// the 4x multisampled look (--aa msaa) renders too.
+TEST(RenderBinary, SameInputSameBytesAndMsaa) {
+  const std::string dir = Scratch("same");
+  const std::string log = dir + "/run.lcm";
+  WriteTruthLog(log, 12);
+  const std::string args = " --width 320 --height 180 --fps 10 --quiet";
+  std::vector<std::string> files;
+  for (const char* name : {"a.mp4", "b.mp4"}) {
+    files.push_back(dir + "/" + name);
+    const RunResult r = RunRender(Quote(log) + " --out " + Quote(files.back()) + args, dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  const std::string a = ReadFile(files[0]), b = ReadFile(files[1]);
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_TRUE(a == b) << "two renders of the same log differ";
+  const std::string msaa = dir + "/msaa.mp4";
+  const RunResult r = RunRender(Quote(log) + " --out " + Quote(msaa) + args + " --aa msaa", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const VideoStats v = ReadVideo(msaa);
+  EXPECT_EQ(v.frames, 4);
+  for (int i = 0; i < v.frames; ++i) EXPECT_GT(v.yellow_pixels[i], 60) << "frame " << i;
+  fs::remove_all(dir);
+}
+
 TEST(RenderBinary, EveryCameraAndNoConfig) {
   const std::string dir = Scratch("cameras");
   const std::string log = dir + "/run.lcm";
@@ -411,10 +488,15 @@ TEST(RenderBinary, BadInputsExit2) {
       {Quote(log) + " --out " + out + " --config " + Quote(dir + "/missing.yaml"), "missing.yaml"},
       {Quote(log) + " --out " + out + " --world " + Quote(dir + "/missing.bt"), "missing.bt"},
       {Quote(dir + "/notalog.txt") + " --out " + out, "no SIM_TRUTH"},
+      {Quote(log) + " --out " + out + " --aa smooth", "--aa"},
+      {Quote(log) + " --out " + out + " --x264-preset quick", "--x264-preset"},
+      // The output cannot be created (a directory of that name): named, exit 2.
+      {Quote(log) + " --out " + Quote(dir + "/adir.mp4"), "adir.mp4"},
   };
   {
     std::ofstream(dir + "/notalog.txt") << "hello\n";
   }
+  fs::create_directories(dir + "/adir.mp4");
   for (const Case& c : cases) {
     const RunResult r = RunRender(c.args, dir);
     EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
