@@ -460,7 +460,7 @@ void VideoSink::Work() {
       }
       const auto w2 = std::chrono::steady_clock::now();
       const double c2 = ThreadCpuSeconds();
-      if (!ok) error = "converting a frame to YUV 4:2:0 failed";
+      if (!ok) error = "out of memory for the encoder's frame (av_frame_make_writable)";
       e.frame->pts = e.next_pts++;
       if (ok) e.Send(e.frame, &error);
       t.convert_s = std::chrono::duration<double>(w2 - w1).count();

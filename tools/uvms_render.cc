@@ -394,9 +394,11 @@ render::GridSpec MakeGrid(const render::SceneSpec& scene, bool have_voxels,
 }
 
 // Clocks for the figures [s]: wall, this thread's CPU and (Full() only) the whole process's
-// CPU and that of llvmpipe's rasteriser threads (named llvmpipe-N, /proc/self/task/*/stat).
+// CPU, that of llvmpipe's rasteriser threads (named llvmpipe-N, /proc/self/task/*/stat) and
+// the machine's busy time (/proc/stat: how much the other processes took).
 struct Clocks {
   double wall = 0.0, thread = 0.0, process = 0.0, llvmpipe = 0.0;
+  double machine = 0.0;  // Full(): CPU time of all processes, all cores (/proc/stat) [s]
 
   static double Cpu(clockid_t id) {
     timespec ts{};
@@ -414,6 +416,12 @@ struct Clocks {
     Clocks c = Now();
     c.process = Cpu(CLOCK_PROCESS_CPUTIME_ID);
     const double tick = static_cast<double>(sysconf(_SC_CLK_TCK));
+    std::ifstream stat("/proc/stat");
+    std::string cpu;
+    double user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0;
+    if (stat >> cpu >> user >> nice >> system >> idle >> iowait >> irq >> softirq && cpu == "cpu") {
+      c.machine = (user + nice + system + irq + softirq) / tick;
+    }
     std::error_code ec;
     for (const auto& task : fs::directory_iterator("/proc/self/task", ec)) {
       std::ifstream in(task.path() / "stat");
@@ -433,16 +441,20 @@ struct Clocks {
     return c;
   }
   Clocks operator-(const Clocks& o) const {
-    return {wall - o.wall, thread - o.thread, process - o.process, llvmpipe - o.llvmpipe};
+    return {wall - o.wall, thread - o.thread, process - o.process, llvmpipe - o.llvmpipe,
+            machine - o.machine};
   }
   Clocks& operator+=(const Clocks& o) {
     wall += o.wall;
     thread += o.thread;
     process += o.process;
     llvmpipe += o.llvmpipe;
+    machine += o.machine;
     return *this;
   }
 };
+
+long Cores() { return std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)); }
 
 std::string LoadAverage() {
   std::ifstream in("/proc/loadavg");
@@ -620,8 +632,15 @@ class FrameMaker {
     row("encode + mux (sink thread + x264 threads)", st.encode_s, x264);
     row("total (wall: elapsed; CPU: whole process)", all.wall, all.process);
     std::snprintf(line, sizeof(line),
-                  "  CPU per frame %.1f ms: at most %.1f frames/s on 2 idle cores\n",
-                  1e3 * all.process / n, 2.0 * n / std::max(all.process, 1e-9));
+                  "  CPU per frame %.1f ms: at most %.1f frames/s on %ld idle cores\n",
+                  1e3 * all.process / n, static_cast<double>(Cores()) * n / std::max(all.process, 1e-9),
+                  Cores());
+    out += line;
+    const double wall = std::max(all.wall, 1e-9);
+    std::snprintf(line, sizeof(line),
+                  "  cores busy on average: %.2f of %ld, %.2f of them this process, %.2f others\n",
+                  all.machine / wall, Cores(), all.process / wall,
+                  std::max(0.0, all.machine - all.process) / wall);
     out += line;
     return out;
   }
