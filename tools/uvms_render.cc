@@ -9,8 +9,8 @@
 // the current arrow (render_gl.h); the HUD (render_video.h).
 //
 // Exit codes: 0 written; 1 rendering or encoding failed; 2 bad arguments, log missing or
-// unreadable, no SIM_TRUTH in it (or none received live), bad config or world file;
-// 3 LCM could not be opened (--live; uvms::bus::OpenLcmOrExit); 130 a log render interrupted
+// unreadable, no SIM_TRUTH in it (or none received live), bad config or world file, --out
+// not writable; 3 LCM could not be opened (--live; uvms::bus::OpenLcmOrExit); 130 a log render interrupted
 // by SIGINT/SIGTERM (the frames so far are a valid, finalised file; --live exits 0 then).
 #include <signal.h>
 #include <unistd.h>
@@ -85,8 +85,8 @@ constexpr const char* kUsage =
     "  --max-voxels N      at most N OctoMap cubes; a bigger map is drawn at a coarser depth\n"
     "                      (default 200000)\n"
     "  --aa MODE           anti-aliasing: fxaa (default): edges smoothed on the finished\n"
-    "                      picture; msaa: GL multisampling (--msaa samples), ~2x the CPU\n"
-    "                      per frame with llvmpipe; none\n"
+    "                      picture; msaa: GL multisampling (--msaa samples), ~1.7x the\n"
+    "                      CPU per frame with llvmpipe; none\n"
     "  --msaa N            multisample with N samples (implies --aa msaa; 0 or 1: --aa none)\n"
     "  --channel NAME      the truth channel (default SIM_TRUTH)\n"
     "  --live              render SIM_TRUTH from the bus as it arrives (e.g. from lcm-logplayer)\n"
