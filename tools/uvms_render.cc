@@ -10,8 +10,9 @@
 //
 // Exit codes: 0 written; 1 rendering or encoding failed; 2 bad arguments, log missing or
 // unreadable, no SIM_TRUTH in it (or none received live), bad config or world file, --out
-// not writable; 3 LCM could not be opened (--live; uvms::bus::OpenLcmOrExit); 130 a log render interrupted
-// by SIGINT/SIGTERM (the frames so far are a valid, finalised file; --live exits 0 then).
+// not writable; 3 LCM could not be opened (--live; uvms::bus::OpenLcmOrExit); 130 a log render
+// interrupted by SIGINT/SIGTERM (the frames so far are a valid, finalised file; --live exits 0
+// then).
 #include <signal.h>
 #include <unistd.h>
 
