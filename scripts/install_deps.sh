@@ -16,7 +16,7 @@ PACKAGES=(
   # config, tests
   libyaml-cpp-dev libgtest-dev
   # rendering and plots
-  libopencv-dev libosmesa6-dev libglu1-mesa-dev python3 python3-matplotlib python3-numpy
+  libopencv-dev libavformat-dev libavcodec-dev libavutil-dev libosmesa6-dev libglu1-mesa-dev python3 python3-matplotlib python3-numpy
   # scripts: multicast route, network namespaces (run_netns.sh), JSON checks
   iproute2 python3-yaml
   # fuzzing (scripts/run_fuzz.sh): clang 14 and its libFuzzer/ASan runtimes
