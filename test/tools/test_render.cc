@@ -407,6 +407,65 @@ TEST(RenderBinary, RendersASyntheticLogToMp4) {
   fs::remove_all(dir);
 }
 
+// The object's centre, projected with the camera the renderer uses for each frame (CameraRig,
+// fed the same samples in the same order) through a pinhole camera of that pose, lands on a
+// pixel of the object's colour in every frame of the decoded video.
+TEST(RenderBinary, PixelAtTheProjectedObjectCentreHasTheObjectsColour) {
+  const std::string dir = Scratch("centre");
+  const std::string log = dir + "/run.lcm";
+  WriteTruthLog(log, 30);
+  const std::string out = dir + "/video.mp4";
+  const int w = 320, h = 180, fps = 10;
+  const RunResult r = RunRender(
+      Quote(log) + " --out " + Quote(out) + " --width 320 --height 180 --fps 10 --to 0.9" +
+          " --camera chase --config " +
+          Quote(std::string(UVMS_SOURCE_DIR) + "/config/scenarios/paper_4uvms.yaml"),
+      dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  cv::VideoCapture cap(out, cv::CAP_FFMPEG);
+  ASSERT_TRUE(cap.isOpened());
+  // The paper scenario's goal: the chase camera looks towards it at rest (not used here: the
+  // object moves).
+  CameraRig rig(CameraMode::kChase, Eigen::Vector3d(-5, -5, 5), Eigen::Vector3d(25, 5, 15),
+                std::nullopt, static_cast<double>(w) / h);
+  cv::Mat f;
+  int k = 0;
+  for (; cap.read(f); ++k) {
+    const double t = static_cast<double>(k) / fps;
+    const uvms::truth_t m = MakeTruth(t);
+    const Eigen::Vector3d p(m.object_position[0], m.object_position[1], m.object_position[2]);
+    const Eigen::Vector3d v(m.object_velocity[0], m.object_velocity[1], m.object_velocity[2]);
+    const CameraPose c = rig.Update(t, p, v);
+    const Eigen::Vector3d fwd = (c.target_W - c.eye_W).normalized();
+    const Eigen::Vector3d right = fwd.cross(c.up_W).normalized();
+    const Eigen::Vector3d up = right.cross(fwd);
+    const Eigen::Vector3d q = p - c.eye_W;
+    const double ty = std::tan(0.5 * c.fov_y_deg * kPi / 180.0);
+    const double x_ndc = q.dot(right) / (q.dot(fwd) * ty * w / h);
+    const double y_ndc = q.dot(up) / (q.dot(fwd) * ty);
+    const int col = static_cast<int>(std::floor(0.5 * (x_ndc + 1.0) * w));
+    const int row = static_cast<int>(std::floor(0.5 * (1.0 - y_ndc) * h));
+    ASSERT_TRUE(col >= 1 && col < w - 1 && row >= 1 && row < h - 1) << "frame " << k;
+    // The median of the 3x3 block around it (H.264 smears single pixels), BGR.
+    std::vector<int> b, g, rr;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const cv::Vec3b px = f.at<cv::Vec3b>(row + dy, col + dx);
+        b.push_back(px[0]);
+        g.push_back(px[1]);
+        rr.push_back(px[2]);
+      }
+    }
+    for (auto* ch : {&b, &g, &rr}) std::nth_element(ch->begin(), ch->begin() + 4, ch->end());
+    // The object's yellow, lit or shaded (the same range ReadVideo counts).
+    EXPECT_LE(b[4], 110) << "frame " << k << " at (" << col << ", " << row << ")";
+    EXPECT_GE(g[4], 110) << "frame " << k << " at (" << col << ", " << row << ")";
+    EXPECT_GE(rr[4], 140) << "frame " << k << " at (" << col << ", " << row << ")";
+  }
+  EXPECT_EQ(k, 10);
+  fs::remove_all(dir);
+}
+
 // Same log and options, same file byte for byte (x264's frame threads are deterministic); and
 // the 4x multisampled look (--aa msaa) renders too.
 TEST(RenderBinary, SameInputSameBytesAndMsaa) {
