@@ -5,8 +5,10 @@
 # Usage: scripts/run_scenario.sh CONFIG --out DIR [--realtime [--speed X]] [--no-video]
 #                                [--duration S] [--lcm-url URL] [--build-dir DIR]
 # Leaves in DIR: run.lcm, logs/*.log, config.yaml (the merged config it ran with), world.bt,
-# csv/, plots/, video.mp4, summary.json. Exit code: 0 on success, 2 bad config or arguments,
-# otherwise the failing process's code (named on stderr with its last log lines).
+# csv/, plots/, video.mp4, summary.json, pids.txt (PID NAME of every process it started).
+# Exit code: 0 on success, 2 bad config or arguments, otherwise the first failing process's
+# code; every process that failed or died is named on stderr with its last log lines. When it
+# returns, none of the processes it started is alive.
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
@@ -55,54 +57,78 @@ fi
 echo "$url" > "$out/lcm_url.txt"
 cp "$config" "$out/scenario.yaml"
 
-pids=() names=()
-cleanup() {
-  local sig=${1:-TERM}
-  for i in "${!pids[@]}"; do kill -"$sig" "${pids[$i]}" 2>/dev/null; done
+pids=() names=() logs=()
+: > "$out/pids.txt"
+started() {  # started PID NAME LOG: remember a process this script started
+  pids+=("$1"); names+=("$2"); logs+=("$3")
+  echo "$1 $2" >> "$out/pids.txt"
+}
+# stop PID SIGNAL: signal the process, wait up to 3 s, then SIGKILL it; returns its exit code.
+stop() {
+  kill -"$2" "$1" 2>/dev/null
+  for _ in $(seq 1 30); do kill -0 "$1" 2>/dev/null || break; sleep 0.1; done
+  kill -0 "$1" 2>/dev/null && kill -KILL "$1" 2>/dev/null
+  wait "$1"
+}
+# describe CODE: "exited with code N" or "was killed by signal SIGX (code N)".
+describe() {
+  if [ "$1" -gt 128 ] && [ "$1" -lt 160 ]; then
+    echo "was killed by signal SIG$(kill -l "$(( $1 - 128 ))") (code $1)"
+  else
+    echo "exited with code $1"
+  fi
 }
 on_signal() {
   echo "run_scenario.sh: interrupted; stopping every process" >&2
-  [ -n "${plant_pid:-}" ] && kill -TERM "$plant_pid" 2>/dev/null
-  sleep 0.5
-  cleanup TERM
-  [ -n "${logger_pid:-}" ] && { sleep 0.2; kill -INT "$logger_pid" 2>/dev/null; wait "$logger_pid" 2>/dev/null; }
+  [ -n "${plant_pid:-}" ] && stop "$plant_pid" TERM
+  for i in "${!pids[@]}"; do [ "${pids[$i]}" = "${logger_pid:-}" ] || stop "${pids[$i]}" TERM; done
+  [ -n "${logger_pid:-}" ] && { sleep 0.2; stop "$logger_pid" INT; }
   exit 130
 }
 trap on_signal INT TERM
 
 lcm-logger --lcm-url="$url" --quiet "$out/run.lcm" > "$out/logs/lcm-logger.log" 2>&1 &
 logger_pid=$!
+echo "$logger_pid lcm-logger" >> "$out/pids.txt"
 sleep 0.3
 for v in "${vehicles[@]}"; do
   "$ctrl" --config "$config" --vehicle "$v" --lcm-url "$url" > "$out/logs/$v.log" 2>&1 &
-  pids+=($!); names+=("uvms_ctrl --vehicle $v")
+  started $! "uvms_ctrl --vehicle $v" "$out/logs/$v.log"
 done
 t0=$(date +%s.%N)
 "$plant" --config "$config" --lcm-url "$url" --world-out "$out/world.bt" "${realtime[@]}" "${duration[@]}" \
   > "$out/logs/plant.log" 2>&1 &
 plant_pid=$!
+echo "$plant_pid uvms_plant" >> "$out/pids.txt"
 wait "$plant_pid"; plant_rc=$?
 t1=$(date +%s.%N)
 
 fail=0
 if [ "$plant_rc" -ne 0 ]; then
-  echo "run_scenario.sh: error: uvms_plant exited with code $plant_rc; last lines of $out/logs/plant.log:" >&2
+  echo "run_scenario.sh: error: uvms_plant (pid $plant_pid) $(describe "$plant_rc"); last lines of $out/logs/plant.log:" >&2
   tail -n 15 "$out/logs/plant.log" >&2
   fail=$plant_rc
 fi
-# Controllers exit on the end tick; give them a few seconds, then stop them.
+# Controllers exit on the end tick: give them 5 s. If the plant failed there may be no end
+# tick: give them 20 s to notice on their own (sim.lockstep.tick_timeout_s, default 5 s).
+# Then stop them.
+grace=50; [ "$plant_rc" -eq 0 ] || grace=200
 for i in "${!pids[@]}"; do
-  for _ in $(seq 1 50); do kill -0 "${pids[$i]}" 2>/dev/null || break; sleep 0.1; done
-  if kill -0 "${pids[$i]}" 2>/dev/null; then kill -TERM "${pids[$i]}" 2>/dev/null; fi
-  wait "${pids[$i]}"; rc=$?
-  if [ "$rc" -ne 0 ] && [ "$fail" -eq 0 ]; then
-    echo "run_scenario.sh: error: ${names[$i]} exited with code $rc; last lines of its log:" >&2
-    tail -n 15 "$out/logs/${vehicles[$i]}.log" >&2
-    fail=$rc
+  for _ in $(seq 1 "$grace"); do kill -0 "${pids[$i]}" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "${pids[$i]}" 2>/dev/null; then
+    echo "run_scenario.sh: ${names[$i]} (pid ${pids[$i]}) still running after the plant ended; stopping it" >&2
+    stop "${pids[$i]}" TERM; rc=$?
+  else
+    wait "${pids[$i]}"; rc=$?
+  fi
+  if [ "$rc" -ne 0 ]; then
+    echo "run_scenario.sh: error: ${names[$i]} (pid ${pids[$i]}) $(describe "$rc"); last lines of its log:" >&2
+    tail -n 15 "${logs[$i]}" >&2
+    [ "$fail" -ne 0 ] || fail=$rc
   fi
 done
 sleep 0.2
-kill -INT "$logger_pid" 2>/dev/null; wait "$logger_pid" 2>/dev/null
+stop "$logger_pid" INT
 trap - INT TERM
 wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
 echo "$wall" > "$out/wall_time_s.txt"

@@ -3,6 +3,7 @@
 add_library(uvms_bus STATIC
   src/channels.cc
   src/lcm_open.cc
+  src/link_faults.cc
   src/lockstep_server.cc
   src/lockstep_client.cc)
 target_include_directories(uvms_bus PUBLIC include)

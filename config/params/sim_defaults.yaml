@@ -5,7 +5,13 @@ sim:
   duration_s: 120.0
   truth_rate_hz: 30.0
   solver_iterations: 20
-  lockstep: {retransmit_timeout_s: 0.05, lost_limit_s: 5.0, hello_timeout_s: 30.0, on_lost: abort}
+  # lockstep protocol (docs/RELIABILITY.md): re-publish a tick unanswered for retransmit_timeout_s;
+  # a controller silent for lost_limit_s is lost: on_lost abort (plant exits 5) or failsafe (zero
+  # thrust, the arm holds its joints; with rejoin a restarted controller is waited for again
+  # from the next tick); a controller that hears no SIM_TICK for tick_timeout_s (the plant is
+  # gone) exits 4. All wall-clock seconds.
+  lockstep: {retransmit_timeout_s: 0.05, lost_limit_s: 5.0, hello_timeout_s: 30.0, on_lost: abort,
+             rejoin: true, tick_timeout_s: 5.0}
   realtime: {stale_command_limit_s: 0.5}
 sensors:
   # navigation fusion output (DVL-aided INS): small white noise on top of a smooth solution

@@ -103,7 +103,8 @@ PlantConfig LoadPlantConfig(const Node& root) {
   }
   if (sim.Has("lockstep")) {
     const Node l = sim["lockstep"];
-    l.CheckKeys({"retransmit_timeout_s", "lost_limit_s", "hello_timeout_s", "on_lost"});
+    l.CheckKeys({"retransmit_timeout_s", "lost_limit_s", "hello_timeout_s", "on_lost", "rejoin",
+                 "tick_timeout_s"});
     c.sim.retransmit_timeout_s = l.Has("retransmit_timeout_s")
                                      ? l["retransmit_timeout_s"].AsPositive("[s]")
                                      : c.sim.retransmit_timeout_s;
@@ -115,6 +116,10 @@ PlantConfig LoadPlantConfig(const Node& root) {
     if (c.sim.on_lost != "abort" && c.sim.on_lost != "failsafe") {
       l["on_lost"].Fail("'abort' or 'failsafe'");
     }
+    c.sim.rejoin = l.Has("rejoin") ? l["rejoin"].AsBool() : c.sim.rejoin;
+    // Read by the controllers (LoadControllerConfig); checked here too so that --check sees it.
+    c.sim.tick_timeout_s = l.Has("tick_timeout_s") ? l["tick_timeout_s"].AsPositive("[s]")
+                                                    : c.sim.tick_timeout_s;
   }
   if (sim.Has("realtime")) {
     const Node r = sim["realtime"];

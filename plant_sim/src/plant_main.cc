@@ -37,7 +37,9 @@ constexpr const char* kUsage =
     "  --check      load the scenario, build the world and the start, then exit (0 = valid)\n"
     "  --list-vehicles  print 'NAME ROLE' per vehicle and exit\n"
     "exit codes: 0 done, 2 bad config or arguments, 3 LCM unusable, 4 a controller never said\n"
-    "hello, 5 a controller was lost (on_lost: abort), 130/143 interrupted\n";
+    "hello, 5 a controller was lost (on_lost: abort), 130/143 interrupted\n"
+    "environment: UVMS_BUS_DROP, UVMS_BUS_DELAY_MS, UVMS_BUS_SEED make the bus lossy (tests;\n"
+    "docs/RELIABILITY.md)\n";
 
 int64_t ToUtime(double t) { return static_cast<int64_t>(std::llround(t * 1e6)); }
 
@@ -216,6 +218,7 @@ int main(int argc, char** argv) {
   lcfg.hello_timeout_s = cfg.sim.hello_timeout_s;
   lcfg.lost_policy = cfg.sim.on_lost == "failsafe" ? uvms::bus::LostPolicy::kFailsafe
                                                    : uvms::bus::LostPolicy::kAbort;
+  lcfg.rejoin = cfg.sim.rejoin;
   LockstepServer server(lcm.get(), lcfg);
 
   std::cerr << "uvms_plant: " << cfg.name << ": " << cfg.vehicles.size() << " vehicle(s), "
@@ -251,7 +254,9 @@ int main(int argc, char** argv) {
   std::vector<uvms::nav_t> nav(n);
   std::vector<uvms::wrench_t> ft(n);
   std::vector<uvms::joint_state_t> joints(n);
-  std::vector<bool> nav_due(n), ft_due(n), joints_due(n);
+  // utime of the newest of each kind published so far: tick_t.nav_utime, ... name them so
+  // that a controller that lost one waits for the re-publication (docs/RELIABILITY.md).
+  uvms::bus::SensorStamps stamps;
 
   const auto wall0 = std::chrono::steady_clock::now();
   int exit_code = 0;
@@ -286,12 +291,21 @@ int main(int argc, char** argv) {
         joints[v].effort.assign(r.tau.data(), r.tau.data() + 4);
       }
     }
+    if (nd) stamps.nav = utime;
+    if (fd) stamps.ft = utime;
+    if (jd) stamps.joints = utime;
+    // The first publication of tick k carries the sensors due at k; a re-publication repeats
+    // the newest of every kind, so that a controller that lost one (or restarted) gets it.
+    int publications = 0;
     auto publish_sensors = [&] {
+      const bool all = publications++ > 0;
       for (int v = 0; v < n; ++v) {
         const std::string& name = cfg.vehicles[v].name;
-        if (nd) lcm->publish(uvms::bus::NavChannel(name), &nav[v]);
-        if (fd) lcm->publish(uvms::bus::FtChannel(name), &ft[v]);
-        if (jd) lcm->publish(uvms::bus::JointsChannel(name), &joints[v]);
+        if (nd || (all && stamps.nav >= 0)) lcm->publish(uvms::bus::NavChannel(name), &nav[v]);
+        if (fd || (all && stamps.ft >= 0)) lcm->publish(uvms::bus::FtChannel(name), &ft[v]);
+        if (jd || (all && stamps.joints >= 0)) {
+          lcm->publish(uvms::bus::JointsChannel(name), &joints[v]);
+        }
       }
     };
     if (opt.realtime) {
@@ -301,7 +315,7 @@ int main(int argc, char** argv) {
           std::chrono::duration<double>(target - std::chrono::steady_clock::now()).count();
       if (wait > 0) server.Pump(wait);
     }
-    const TickResult r = server.RunTick(k, utime, false, publish_sensors);
+    const TickResult r = server.RunTick(k, utime, false, publish_sensors, stamps);
     for (const auto& u : server.TakeUnknownTickCommands()) {
       ++rejected;
       server.PublishEvent(utime, uvms::event_t::SEVERITY_WARNING, "CMD_REJECTED", u.vehicle,
@@ -325,9 +339,12 @@ int main(int argc, char** argv) {
       if (stale) {
         if (!failsafe[v] && (k > 0 || !opt.realtime)) {
           failsafe[v] = true;
+          // Zero thrust; the arm's own joint loop holds the joints where they are.
+          plant->SetJointServo(v, plant->Truth().q_m[v]);
           server.PublishEvent(utime, uvms::event_t::SEVERITY_ERROR, "FAILSAFE", name,
                               name + ": no fresh command (" + uvms::bus::CmdChannel(name) +
-                                  "); actuators zeroed until a fresh command arrives");
+                                  "); thrusters zeroed, arm holding its joints, until a fresh "
+                                  "command arrives");
         }
         plant->SetCommand(v, Eigen::VectorXd::Zero(8), Eigen::Vector4d::Zero());
         continue;
@@ -366,7 +383,12 @@ int main(int argc, char** argv) {
   std::cerr << "uvms_plant: " << (g_stop ? "interrupted" : "finished") << " at t = "
             << plant->time() << " s (" << k << " ticks) in " << wall << " s wall, real-time factor "
             << (wall > 0 ? plant->time() / wall : 0.0) << ", " << rejected
-            << " command(s) rejected" << std::endl;
+            << " command(s) rejected, " << server.republications() << " tick re-publication(s)";
+  if (server.link().config().active()) {
+    std::cerr << "; lossy bus: dropped " << server.link().dropped() << " of "
+              << server.link().received() << " datagrams received";
+  }
+  std::cerr << std::endl;
   if (g_stop != 0) return 128 + g_stop;
   return exit_code;
 }

@@ -129,6 +129,9 @@ ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehic
   cfg.source_file = root.file();
   cfg.vehicle = vehicle;
   cfg.control_period_s = root["sim.control_period_s"].AsPositive("[s]");
+  if (root.Has("sim.lockstep.tick_timeout_s")) {
+    cfg.tick_timeout_s = root["sim.lockstep.tick_timeout_s"].AsPositive("[s]");
+  }
 
   // Find our own entry; read nothing of the others but their count (c_i = 1/(N+1)).
   const Node vs = root["vehicles"];

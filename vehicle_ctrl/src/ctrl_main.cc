@@ -24,11 +24,15 @@ constexpr const char* kUsage =
     "  --config               scenario file; the vehicle's role (leader/follower) comes from it\n"
     "  --vehicle              vehicle name, e.g. UVMS1 (channel prefix)\n"
     "  --lcm-url              LCM URL (default $UVMS_LCM_URL or udpm://239.255.76.67:7667?ttl=0)\n"
-    "  --idle-timeout S       exit with code 4 when no SIM_TICK arrives for S wall seconds (60)\n"
+    "  --idle-timeout S       exit with code 4 when the first SIM_TICK does not arrive within S\n"
+    "                         wall seconds (60); after it, sim.lockstep.tick_timeout_s applies\n"
     "  --print-subscriptions  print the channels this controller listens to and exit\n"
     "  --report-compute-time  fill ctrl_status_t.step_compute_time (wall clock; makes <V>_CTRL\n"
     "                         differ between runs)\n"
-    "exit codes: 0 end of run, 2 bad config or arguments, 3 LCM unusable, 4 idle timeout\n";
+    "exit codes: 0 end of run, 2 bad config or arguments, 3 LCM unusable, 4 no SIM_TICK\n"
+    "(the plant is gone)\n"
+    "environment: UVMS_BUS_DROP, UVMS_BUS_DELAY_MS, UVMS_BUS_SEED make the bus lossy (tests;\n"
+    "docs/RELIABILITY.md)\n";
 
 void Copy6(double* dst, const uvms::ctrl::Vector6& v) {
   for (int i = 0; i < 6; ++i) dst[i] = v(i);
@@ -182,8 +186,15 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::cerr << who << ": " << (leader ? "leader" : "follower") << " ready on " << url << std::endl;
-  const int rc = client.Run(idle_timeout);
+  const int rc = client.Run(idle_timeout, controller->config().tick_timeout_s);
   std::cerr << who << ": " << (rc == 0 ? "end of run" : "stopped") << " after " << client.steps()
-            << " ticks" << std::endl;
+            << " ticks";
+  if (client.link().config().active()) {
+    std::cerr << "; lossy bus: dropped " << client.link().dropped() << " of "
+              << client.link().received() << " datagrams received, " << client.sensor_waits()
+              << " tick(s) waited for a lost sensor message, " << client.republished_commands()
+              << " command(s) re-sent";
+  }
+  std::cerr << std::endl;
   return rc;
 }

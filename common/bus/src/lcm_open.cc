@@ -12,6 +12,8 @@
 #include <iostream>
 #include <random>
 
+#include "uvms/bus/link_faults.h"
+
 namespace uvms::bus {
 namespace {
 
@@ -136,6 +138,18 @@ std::unique_ptr<lcm::LCM> OpenLcm(const std::string& url, int self_test_timeout_
 }
 
 std::unique_ptr<lcm::LCM> OpenLcmOrExit(const std::string& url, const std::string& process) {
+  try {
+    const LinkFaultConfig faults = LinkFaultConfigFromEnv();
+    if (faults.active()) {
+      std::cerr << process << ": test option: lossy bus, dropping " << faults.drop * 100.0
+                << "% of received datagrams, delaying them " << faults.delay_s * 1e3
+                << " ms (UVMS_BUS_DROP, UVMS_BUS_DELAY_MS, seed " << faults.seed << ")"
+                << std::endl;
+    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << process << ": error: " << e.what() << std::endl;
+    std::exit(2);
+  }
   try {
     return OpenLcm(url);
   } catch (const LcmOpenError& e) {

@@ -7,8 +7,8 @@
 namespace uvms::bus {
 
 LockstepClient::LockstepClient(lcm::LCM* lcm, std::string vehicle, StepFunction step)
-    : lcm_(lcm), vehicle_(std::move(vehicle)), step_(std::move(step)) {
-  if (lcm_ == nullptr) throw std::invalid_argument("LockstepClient: lcm is null");
+    : lcm_(lcm), link_(lcm, LinkFaultConfigFromEnv(), vehicle), vehicle_(std::move(vehicle)),
+      step_(std::move(step)) {
   if (!IsValidVehicleName(vehicle_)) {
     throw std::invalid_argument("LockstepClient: vehicle name '" + vehicle_ +
                                 "' is not a valid channel prefix ([A-Za-z][A-Za-z0-9_]*)");
@@ -16,10 +16,10 @@ LockstepClient::LockstepClient(lcm::LCM* lcm, std::string vehicle, StepFunction 
   if (!step_) throw std::invalid_argument("LockstepClient: step function is empty");
   cmd_channel_ = CmdChannel(vehicle_);
   channels_ = {kTickChannel, NavChannel(vehicle_), FtChannel(vehicle_), JointsChannel(vehicle_)};
-  subs_.push_back(lcm_->subscribe(channels_[0], &LockstepClient::OnTick, this));
-  subs_.push_back(lcm_->subscribe(channels_[1], &LockstepClient::OnNav, this));
-  subs_.push_back(lcm_->subscribe(channels_[2], &LockstepClient::OnFt, this));
-  subs_.push_back(lcm_->subscribe(channels_[3], &LockstepClient::OnJoints, this));
+  subs_.push_back(link_.Subscribe(channels_[0], &LockstepClient::OnTick, this));
+  subs_.push_back(link_.Subscribe(channels_[1], &LockstepClient::OnNav, this));
+  subs_.push_back(link_.Subscribe(channels_[2], &LockstepClient::OnFt, this));
+  subs_.push_back(link_.Subscribe(channels_[3], &LockstepClient::OnJoints, this));
 }
 
 LockstepClient::~LockstepClient() {
@@ -34,15 +34,36 @@ void LockstepClient::SendHello() {
   lcm_->publish(cmd_channel_, &hello);
 }
 
+namespace {
+
+// Keeps the newest reading: a late duplicate of an older one (a re-publication overtaken on
+// a slow link) does not replace it.
+template <class Msg>
+void KeepNewest(std::optional<Msg>* slot, const Msg& msg) {
+  if (!*slot || msg.utime >= (*slot)->utime) *slot = msg;
+}
+
+template <class Msg>
+bool Holds(const std::optional<Msg>& slot, int64_t stamp) {
+  return stamp < 0 || (slot && slot->utime == stamp);
+}
+
+}  // namespace
+
 void LockstepClient::OnNav(const lcm::ReceiveBuffer*, const std::string&, const nav_t* msg) {
-  sensors_.nav = *msg;
+  KeepNewest(&sensors_.nav, *msg);
 }
 void LockstepClient::OnFt(const lcm::ReceiveBuffer*, const std::string&, const wrench_t* msg) {
-  sensors_.ft = *msg;
+  KeepNewest(&sensors_.ft, *msg);
 }
 void LockstepClient::OnJoints(const lcm::ReceiveBuffer*, const std::string&,
                               const joint_state_t* msg) {
-  sensors_.joints = *msg;
+  KeepNewest(&sensors_.joints, *msg);
+}
+
+bool LockstepClient::HoldsSensorsOf(const tick_t& tick) const {
+  return Holds(sensors_.nav, tick.nav_utime) && Holds(sensors_.ft, tick.ft_utime) &&
+         Holds(sensors_.joints, tick.joints_utime);
 }
 
 void LockstepClient::Publish(int64_t tick, int attempt) {
@@ -53,6 +74,7 @@ void LockstepClient::Publish(int64_t tick, int attempt) {
 void LockstepClient::OnTick(const lcm::ReceiveBuffer*, const std::string&, const tick_t* msg) {
   if (finished_) return;
   got_tick_ = true;
+  last_utime_ = msg->utime;
   last_tick_wall_ = std::chrono::steady_clock::now();
   if (msg->end) {
     finished_ = true;
@@ -66,6 +88,12 @@ void LockstepClient::OnTick(const lcm::ReceiveBuffer*, const std::string&, const
     return;
   }
   if (msg->tick < last_tick_) return;  // a stale duplicate of an older tick
+  if (msg->lockstep && !HoldsSensorsOf(*msg)) {
+    // A sensor datagram of this tick was lost: stepping now would use an older reading and
+    // change the run. Stay silent; the plant re-publishes the tick with its sensors.
+    ++sensor_waits_;
+    return;
+  }
   last_cmd_ = step_(*msg, sensors_);
   last_cmd_.tick = msg->tick;
   last_cmd_.utime = msg->utime;
@@ -76,7 +104,7 @@ void LockstepClient::OnTick(const lcm::ReceiveBuffer*, const std::string&, const
   if (after_command) after_command(*msg);
 }
 
-int LockstepClient::Run(double idle_timeout_s) {
+int LockstepClient::Run(double first_tick_timeout_s, double tick_timeout_s) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   auto next_hello = start;
@@ -87,13 +115,25 @@ int LockstepClient::Run(double idle_timeout_s) {
       next_hello = now + std::chrono::milliseconds(200);
     }
     const auto since = std::chrono::duration<double>(now - (got_tick_ ? last_tick_wall_ : start));
-    if (since.count() > idle_timeout_s) {
-      std::cerr << "uvms_ctrl[" << vehicle_ << "]: error: no " << kTickChannel << " for "
-                << idle_timeout_s << " s (last tick " << last_tick_
-                << "): the plant is gone or on another LCM URL; exiting" << std::endl;
+    const double limit = got_tick_ ? tick_timeout_s : first_tick_timeout_s;
+    if (since.count() > limit) {
+      const std::string text =
+          "no " + std::string(kTickChannel) + " for " + std::to_string(limit) + " s (" +
+          (got_tick_ ? "last tick " + std::to_string(last_tick_) + ", sim.lockstep.tick_timeout_s"
+                     : std::string("none since the start")) +
+          "): the plant is gone or on another LCM URL; exiting with code 4";
+      std::cerr << "uvms_ctrl[" << vehicle_ << "]: error: " << text << std::endl;
+      event_t ev{};
+      ev.utime = last_utime_;
+      ev.severity = event_t::SEVERITY_FATAL;
+      ev.source = "uvms_ctrl:" + vehicle_;
+      ev.code = "PLANT_LOST";
+      ev.vehicle = vehicle_;
+      ev.text = text;
+      lcm_->publish(kEventChannel, &ev);
       return 4;
     }
-    if (lcm_->handleTimeout(50) < 0) {
+    if (link_.HandleTimeout(50) < 0) {
       std::cerr << "uvms_ctrl[" << vehicle_ << "]: error: LCM handle failed; exiting"
                 << std::endl;
       return 5;

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <stdexcept>
 #include <thread>
 
@@ -24,8 +25,7 @@ int ToWaitMs(double seconds) {
 }  // namespace
 
 LockstepServer::LockstepServer(lcm::LCM* lcm, LockstepServerConfig config)
-    : lcm_(lcm), config_(std::move(config)) {
-  if (lcm_ == nullptr) throw std::invalid_argument("LockstepServer: lcm is null");
+    : lcm_(lcm), config_(std::move(config)), link_(lcm, LinkFaultConfigFromEnv(), config_.source) {
   if (!(config_.dt > 0.0)) {
     throw std::invalid_argument("LockstepServer: dt must be > 0 s, got " +
                                 std::to_string(config_.dt));
@@ -41,7 +41,7 @@ LockstepServer::LockstepServer(lcm::LCM* lcm, LockstepServerConfig config)
     hello_[v] = false;
     const std::string channel = CmdChannel(v);
     vehicle_of_channel_[channel] = v;
-    subs_.push_back(lcm_->subscribe(channel, &LockstepServer::OnCommand, this));
+    subs_.push_back(link_.Subscribe(channel, &LockstepServer::OnCommand, this));
   }
 }
 
@@ -54,6 +54,15 @@ void LockstepServer::OnCommand(const lcm::ReceiveBuffer*, const std::string& cha
   const auto it = vehicle_of_channel_.find(channel);
   if (it == vehicle_of_channel_.end()) return;
   const std::string& v = it->second;
+  if (IsLost(v)) {
+    // A lost controller speaks again (restarted: its hello; or late). It is waited for again
+    // from the next tick on, if the config allows; until then its commands are ignored.
+    if (config_.rejoin && config_.lockstep &&
+        std::find(rejoining_.begin(), rejoining_.end(), v) == rejoining_.end()) {
+      rejoining_.push_back(v);
+    }
+    return;
+  }
   if (msg->tick < 0) {
     hello_[v] = true;
     return;
@@ -72,6 +81,10 @@ void LockstepServer::OnCommand(const lcm::ReceiveBuffer*, const std::string& cha
   }
 }
 
+bool LockstepServer::IsLost(const std::string& v) const {
+  return std::find(lost_.begin(), lost_.end(), v) != lost_.end();
+}
+
 std::vector<LockstepServer::UnknownTick> LockstepServer::TakeUnknownTickCommands() {
   std::vector<UnknownTick> out;
   out.swap(unknown_ticks_);
@@ -88,7 +101,7 @@ std::vector<std::string> LockstepServer::WaitForHellos() {
     return m;
   };
   while (!missing().empty() && SecondsSince(t0) < config_.hello_timeout_s) {
-    lcm_->handleTimeout(20);
+    link_.HandleTimeout(20);
   }
   std::vector<std::string> m = missing();
   for (const auto& v : m) {
@@ -100,7 +113,8 @@ std::vector<std::string> LockstepServer::WaitForHellos() {
   return m;
 }
 
-void LockstepServer::PublishTick(int64_t k, int64_t utime, bool end, int attempt) {
+void LockstepServer::PublishTick(int64_t k, int64_t utime, bool end, int attempt,
+                                 const SensorStamps& stamps) {
   if (drop_tick_filter && drop_tick_filter(k, attempt)) return;
   tick_t tick{};
   tick.utime = utime;
@@ -109,6 +123,9 @@ void LockstepServer::PublishTick(int64_t k, int64_t utime, bool end, int attempt
   tick.end = end;
   tick.attempt = attempt;
   tick.lockstep = config_.lockstep;
+  tick.nav_utime = stamps.nav;
+  tick.ft_utime = stamps.ft;
+  tick.joints_utime = stamps.joints;
   lcm_->publish(kTickChannel, &tick);
 }
 
@@ -116,34 +133,42 @@ void LockstepServer::Pump(double seconds) {
   const auto t0 = Clock::now();
   double left = seconds;
   while (left > 0.0) {
-    lcm_->handleTimeout(ToWaitMs(left));
+    link_.HandleTimeout(ToWaitMs(left));
     left = seconds - SecondsSince(t0);
   }
 }
 
 TickResult LockstepServer::RunTick(int64_t k, int64_t utime, bool end,
-                                   const std::function<void()>& publish_sensors) {
+                                   const std::function<void()>& publish_sensors,
+                                   const SensorStamps& stamps) {
   TickResult result;
   awaited_tick_ = k;
+  for (const auto& v : rejoining_) {
+    lost_.erase(std::find(lost_.begin(), lost_.end(), v));
+    PublishEvent(utime, event_t::SEVERITY_INFO, "VEHICLE_REJOINED", v,
+                 "controller of " + v + " is back (sim.lockstep.rejoin: true); waited for "
+                 "again from tick " + std::to_string(k));
+  }
+  rejoining_.clear();
   if (config_.lockstep) {
     for (auto it = newest_.begin(); it != newest_.end();) {
       it = it->second.tick == k ? std::next(it) : newest_.erase(it);
     }
   }
   if (publish_sensors) publish_sensors();
-  PublishTick(k, utime, end, 0);
+  PublishTick(k, utime, end, 0, stamps);
   if (end) {
-    // Nothing answers the end tick; repeat it so that one lost datagram does not strand a
+    // Nothing answers the end tick; repeat it so that a lost datagram does not strand a
     // controller.
-    for (int attempt = 1; attempt <= 2; ++attempt) {
-      lcm_->handleTimeout(10);
-      PublishTick(k, utime, end, attempt);
+    for (int attempt = 1; attempt < kEndRepeats; ++attempt) {
+      link_.HandleTimeout(10);
+      PublishTick(k, utime, end, attempt, stamps);
     }
     return result;
   }
 
   if (!config_.lockstep) {
-    while (lcm_->handleTimeout(0) > 0) {
+    while (link_.HandleTimeout(0) > 0) {
     }
     for (const auto& v : config_.vehicles) {
       const auto it = newest_.find(v);
@@ -162,7 +187,7 @@ TickResult LockstepServer::RunTick(int64_t k, int64_t utime, bool end,
   for (;;) {
     std::vector<std::string> pending;
     for (const auto& v : config_.vehicles) {
-      if (std::find(lost_.begin(), lost_.end(), v) != lost_.end()) continue;
+      if (IsLost(v)) continue;
       if (newest_.count(v) == 0) pending.push_back(v);
     }
     if (pending.empty()) break;
@@ -189,12 +214,13 @@ TickResult LockstepServer::RunTick(int64_t k, int64_t utime, bool end,
     const double to_retransmit = config_.retransmit_timeout_s - SecondsSince(last_pub);
     if (to_retransmit <= 0.0) {
       ++result.republications;
+      ++republications_;
       if (publish_sensors) publish_sensors();
-      PublishTick(k, utime, end, result.republications);
+      PublishTick(k, utime, end, result.republications, stamps);
       last_pub = Clock::now();
       continue;
     }
-    lcm_->handleTimeout(
+    link_.HandleTimeout(
         ToWaitMs(std::min(to_retransmit, config_.lost_limit_s - since_first)));
   }
   for (const auto& v : config_.vehicles) {
@@ -219,6 +245,10 @@ void LockstepServer::PublishEvent(int64_t utime, int8_t severity, const std::str
   ev.vehicle = vehicle;
   ev.text = text;
   lcm_->publish(kEventChannel, &ev);
+  if (severity >= event_t::SEVERITY_ERROR) {
+    std::cerr << config_.source << ": SIM_EVENT " << code << " " << vehicle << " at t = "
+              << static_cast<double>(utime) * 1e-6 << " s: " << text << std::endl;
+  }
 }
 
 }  // namespace uvms::bus

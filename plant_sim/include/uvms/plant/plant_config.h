@@ -36,6 +36,8 @@ struct SimSpec {
   double lost_limit_s = 2.0;
   double hello_timeout_s = 20.0;
   std::string on_lost = "abort";    ///< "abort" or "failsafe"
+  bool rejoin = true;               ///< failsafe: a lost controller that speaks again rejoins
+  double tick_timeout_s = 5.0;      ///< a controller with no SIM_TICK for this long exits 4 [s]
   double stale_command_limit_s = 0.5;  ///< real time: older commands trigger the failsafe [s]
 };
 

@@ -91,6 +91,9 @@ struct ControllerConfig {
   Vector6 K_mu = Vector6::Constant(3.0);  ///< momentum observer gain [1/s]
   NullSpaceGains null_space;
   double control_period_s = 0.1;
+  /// sim.lockstep.tick_timeout_s: with no SIM_TICK for this long after the first one (wall
+  /// time) the plant is gone and the controller exits 4 [s].
+  double tick_timeout_s = 5.0;
   /// Arm mode: true = joint-servo (the arm's firmware holds the nominal joints; the vehicle's
   /// thrusters produce the end-effector wrench), false = joint torques from J^T u.
   bool arm_servo = true;

@@ -5,14 +5,20 @@
 /// then for each tick k: publish the sensors due at k (a callback), publish SIM_TICK k, wait
 /// until a <V>_CMD with tick k has arrived from every vehicle. A tick whose answers are late is
 /// re-published (sensors included) after `retransmit_timeout_s` of wall-clock time; a vehicle
-/// silent for `lost_limit_s` is declared lost with a SIM_EVENT. The last tick carries the end
-/// flag. In real-time mode the server does not wait: it hands over the newest command of each
+/// silent for `lost_limit_s` is declared lost with a SIM_EVENT; with `rejoin` a lost vehicle
+/// that speaks again (a restarted controller's hello, or any command) is waited for again from
+/// the next tick on. The last tick carries the end flag. In real-time mode the server does not wait: it hands over the newest command of each
 /// vehicle and reports its age.
 ///
 /// Controller side (LockstepClient): subscribes to SIM_TICK and its own <V>_NAV, <V>_FT,
 /// <V>_JOINTS only; on each new tick calls the step function once with the newest sensor
 /// messages, publishes the command with the tick echoed; answers a re-published tick with the
-/// command it already computed (the step function runs exactly once per tick).
+/// command it already computed (the step function runs exactly once per tick). In lockstep it
+/// steps only once it holds the sensor messages the tick names (tick_t.nav_utime, ...); a lost
+/// sensor datagram is recovered by the re-publication, so a lossy bus gives the same run.
+///
+/// Both sides receive through a FaultyLink (link_faults.h): UVMS_BUS_DROP / UVMS_BUS_DELAY_MS
+/// in the environment make the link lossy and slow, as a test option.
 ///
 /// Wall-clock time is used only for the protocol's timeouts, never for control.
 #include <chrono>
@@ -25,6 +31,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "uvms/actuator_cmd_t.hpp"
+#include "uvms/bus/link_faults.h"
 #include "uvms/event_t.hpp"
 #include "uvms/joint_state_t.hpp"
 #include "uvms/nav_t.hpp"
@@ -47,7 +54,13 @@ struct LockstepServerConfig {
   double lost_limit_s = 2.0;           ///< wall time of silence after which a vehicle is lost [s]
   double hello_timeout_s = 20.0;       ///< wall time to wait for every hello [s]
   LostPolicy lost_policy = LostPolicy::kAbort;
+  bool rejoin = true;                  ///< failsafe: a lost vehicle that speaks again rejoins
   std::string source = "uvms_plant";   ///< `source` of the SIM_EVENTs this server publishes
+};
+
+/// utime of the sensor messages that go with a tick (tick_t.nav_utime, ...; -1: none).
+struct SensorStamps {
+  int64_t nav = -1, ft = -1, joints = -1;
 };
 
 /// Result of one tick.
@@ -78,14 +91,17 @@ class LockstepServer {
 
   /// Publishes sensors (via `publish_sensors`, called again on each re-publication) and
   /// SIM_TICK k at simulation time `utime`, then gathers the commands for tick k.
-  /// With `end` set the tick is the last one: it is published three times, nothing is awaited.
+  /// With `end` set the tick is the last one: it is published kEndRepeats times, nothing is
+  /// awaited. `stamps` go into the tick so that a controller knows which sensors to wait for.
   TickResult RunTick(int64_t k, int64_t utime, bool end,
-                     const std::function<void()>& publish_sensors);
+                     const std::function<void()>& publish_sensors,
+                     const SensorStamps& stamps = SensorStamps{});
+  static constexpr int kEndRepeats = 5;
 
   /// Handles incoming messages for `seconds` of wall time (real-time pacing between ticks).
   void Pump(double seconds);
 
-  /// Publishes a SIM_EVENT.
+  /// Publishes a SIM_EVENT (and prints it to stderr if its severity is ERROR or FATAL).
   void PublishEvent(int64_t utime, int8_t severity, const std::string& code,
                     const std::string& vehicle, const std::string& text);
 
@@ -97,6 +113,9 @@ class LockstepServer {
   const std::vector<std::string>& lost() const { return lost_; }
   /// Number of datagrams received with a tick other than the awaited one (stale duplicates).
   int stale_commands() const { return stale_commands_; }
+  /// Total re-publications of ticks so far.
+  int64_t republications() const { return republications_; }
+  const FaultyLink& link() const { return link_; }
 
   /// A command whose tick is neither the awaited one nor an earlier one (so not a late
   /// duplicate): a controller confused about time. Collected for the plant to reject and report.
@@ -111,16 +130,20 @@ class LockstepServer {
  private:
   void OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
                  const actuator_cmd_t* msg);
-  void PublishTick(int64_t k, int64_t utime, bool end, int attempt);
+  void PublishTick(int64_t k, int64_t utime, bool end, int attempt, const SensorStamps& stamps);
+  bool IsLost(const std::string& v) const;
 
   lcm::LCM* lcm_;
   LockstepServerConfig config_;
+  FaultyLink link_;
   std::vector<lcm::Subscription*> subs_;
   std::map<std::string, std::string> vehicle_of_channel_;
   std::map<std::string, bool> hello_;
   std::map<std::string, actuator_cmd_t> newest_;
   std::vector<std::string> lost_;
+  std::vector<std::string> rejoining_;  // lost vehicles heard again; rejoin at the next tick
   int64_t awaited_tick_ = -1;
+  int64_t republications_ = 0;
   int stale_commands_ = 0;
   std::vector<UnknownTick> unknown_ticks_;
 };
@@ -153,13 +176,18 @@ class LockstepClient {
 
   /// Blocking loop for a controller process: says hello every 0.2 s until the first tick,
   /// then serves ticks until the end flag. Returns 0 after the end tick, 4 when no tick has
-  /// arrived for `idle_timeout_s` of wall time (the plant is gone).
-  int Run(double idle_timeout_s);
+  /// arrived within `first_tick_timeout_s` of the start or, after the first tick, for
+  /// `tick_timeout_s` of wall time (the plant is gone; a SIM_EVENT PLANT_LOST says so).
+  int Run(double first_tick_timeout_s, double tick_timeout_s);
+  int Run(double idle_timeout_s) { return Run(idle_timeout_s, idle_timeout_s); }
 
   bool finished() const { return finished_; }
   int64_t last_tick() const { return last_tick_; }
   int steps() const { return steps_; }
   int republished_commands() const { return republished_; }
+  /// Ticks not stepped at first because a sensor message they name had not arrived.
+  int sensor_waits() const { return sensor_waits_; }
+  const FaultyLink& link() const { return link_; }
 
   /// Test hook: return true to drop (not publish) the command for `tick`, `attempt` 0 first.
   std::function<bool(int64_t tick, int attempt)> drop_command_filter;
@@ -174,8 +202,10 @@ class LockstepClient {
   void OnFt(const lcm::ReceiveBuffer*, const std::string&, const wrench_t* msg);
   void OnJoints(const lcm::ReceiveBuffer*, const std::string&, const joint_state_t* msg);
   void Publish(int64_t tick, int attempt);
+  bool HoldsSensorsOf(const tick_t& tick) const;
 
   lcm::LCM* lcm_;
+  FaultyLink link_;
   std::string vehicle_;
   std::string cmd_channel_;
   StepFunction step_;
@@ -184,9 +214,11 @@ class LockstepClient {
   SensorSnapshot sensors_;
   actuator_cmd_t last_cmd_{};
   int64_t last_tick_ = -1;
+  int64_t last_utime_ = 0;  // utime of the newest tick heard
   int last_attempt_ = 0;
   int steps_ = 0;
   int republished_ = 0;
+  int sensor_waits_ = 0;
   bool got_tick_ = false;
   bool finished_ = false;
   std::chrono::steady_clock::time_point last_tick_wall_{};

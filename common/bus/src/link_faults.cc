@@ -1,0 +1,98 @@
+#include "uvms/bus/link_faults.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+namespace uvms::bus {
+namespace {
+
+double EnvNumber(const char* name, double fallback, double lo, double hi, const char* expected) {
+  const char* text = std::getenv(name);
+  if (text == nullptr || *text == '\0') return fallback;
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (*end != '\0' || !std::isfinite(v) || v < lo || v >= hi) {
+    throw std::invalid_argument(std::string("environment variable ") + name + "='" + text +
+                                "': expected " + expected + "; unset it for a perfect link");
+  }
+  return v;
+}
+
+}  // namespace
+
+LinkFaultConfig LinkFaultConfigFromEnv() {
+  LinkFaultConfig c;
+  c.drop = EnvNumber("UVMS_BUS_DROP", 0.0, 0.0, 1.0, "a drop probability in [0, 1)");
+  c.delay_s = EnvNumber("UVMS_BUS_DELAY_MS", 0.0, 0.0, 1e4, "a delay in [0, 10000) ms") * 1e-3;
+  const double seed = EnvNumber("UVMS_BUS_SEED", 1.0, 0.0, 4294967296.0,
+                                "a whole number in [0, 2^32)");
+  if (seed != std::floor(seed)) {
+    throw std::invalid_argument("environment variable UVMS_BUS_SEED: expected a whole number");
+  }
+  c.seed = static_cast<uint64_t>(seed);
+  return c;
+}
+
+FaultyLink::FaultyLink(lcm::LCM* lcm, LinkFaultConfig config, const std::string& salt)
+    : lcm_(lcm), config_(config) {
+  if (lcm_ == nullptr) throw std::invalid_argument("FaultyLink: lcm is null");
+  // FNV-1a of the salt, so that each process draws its own sequence from one seed.
+  uint64_t h = 1469598103934665603ull;
+  for (const char ch : salt) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+  rng_.seed(config_.seed ^ h);
+}
+
+void FaultyLink::OnRaw(const Tap& tap, const lcm::ReceiveBuffer* rbuf,
+                       const std::string& channel) {
+  ++received_;
+  touched_ = true;
+  if (config_.drop > 0.0 &&
+      std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < config_.drop) {
+    ++dropped_;
+    return;
+  }
+  if (config_.delay_s <= 0.0) {
+    tap.deliver(rbuf, channel);
+    return;
+  }
+  const auto* bytes = static_cast<const uint8_t*>(rbuf->data);
+  queue_.push_back({Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(config_.delay_s)),
+                    &tap, channel, std::vector<uint8_t>(bytes, bytes + rbuf->data_size),
+                    rbuf->recv_utime});
+}
+
+int FaultyLink::DeliverDue() {
+  int n = 0;
+  while (!queue_.empty() && queue_.front().due <= Clock::now()) {
+    const Delayed d = std::move(queue_.front());
+    queue_.pop_front();
+    lcm::ReceiveBuffer rbuf{};
+    rbuf.data = const_cast<uint8_t*>(d.data.data());
+    rbuf.data_size = static_cast<uint32_t>(d.data.size());
+    rbuf.recv_utime = d.recv_utime;
+    d.tap->deliver(&rbuf, d.channel);
+    ++n;
+  }
+  return n;
+}
+
+int FaultyLink::HandleTimeout(int ms) {
+  if (!config_.active()) return lcm_->handleTimeout(ms);
+  int delivered = DeliverDue();
+  if (delivered > 0) return delivered;
+  int wait_ms = ms;
+  if (!queue_.empty()) {
+    const double to_due =
+        std::chrono::duration<double>(queue_.front().due - Clock::now()).count();
+    wait_ms = std::min(wait_ms, std::max(0, static_cast<int>(std::ceil(to_due * 1e3))));
+  }
+  touched_ = false;
+  const int rc = lcm_->handleTimeout(wait_ms);
+  if (rc < 0) return rc;
+  delivered = DeliverDue();
+  return delivered > 0 || touched_ ? 1 : 0;
+}
+
+}  // namespace uvms::bus
