@@ -3,9 +3,10 @@
 # vehicle (each its own process and log), then the exports (CSV, plots, video, summary.json).
 #
 # Usage: scripts/run_scenario.sh CONFIG --out DIR [--realtime [--speed X]] [--no-video]
-#                                [--duration S] [--lcm-url URL] [--build-dir DIR]
-# Leaves in DIR: run.lcm, logs/*.log, config.yaml (the merged config it ran with), world.bt,
-# csv/, plots/, video.mp4, summary.json, pids.txt (PID NAME of every process it started).
+#                                [--duration S] [--lcm-url URL] [--build-dir DIR] [--log-only]
+# Leaves in DIR: run.lcm, logs/*.log, scenario.yaml (the config it ran with), world.bt,
+# pids.txt (PID NAME of every process it started), and the exports csv/, plots/, video.mp4,
+# summary.json (none of them with --log-only).
 # Exit code: 0 on success, 2 bad config or arguments, otherwise the first failing process's
 # code; every process that failed or died is named on stderr with its last log lines. When it
 # returns, none of the processes it started is alive.
@@ -13,14 +14,15 @@ set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 build="$root/build"
-config="" out="" realtime=() video=1 duration=() url=""
-usage() { sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; }
+config="" out="" realtime=() video=1 duration=() url="" export=1
+usage() { sed -n '2,/^set /p' "$0" | grep '^#' | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
     --realtime) realtime+=(--realtime); shift ;;
     --speed) realtime+=(--speed "$2"); shift 2 ;;
     --no-video) video=0; shift ;;
+    --log-only) export=0; shift ;;
     --duration) duration=(--duration "$2"); shift 2 ;;
     --lcm-url) url="$2"; shift 2 ;;
     --build-dir) build="$2"; shift 2 ;;
@@ -133,6 +135,7 @@ trap - INT TERM
 wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
 echo "$wall" > "$out/wall_time_s.txt"
 [ "$fail" -eq 0 ] || exit "$fail"
+[ "$export" -eq 1 ] || { echo "run_scenario.sh: done in ${wall} s wall (log only): $out"; exit 0; }
 
 # 2. Exports (each tool is optional until it exists in the build).
 if [ -x "$build/tools/uvms_log2csv" ]; then

@@ -12,7 +12,10 @@ sim:
   # gone) exits 4. All wall-clock seconds.
   lockstep: {retransmit_timeout_s: 0.05, lost_limit_s: 5.0, hello_timeout_s: 30.0, on_lost: abort,
              rejoin: true, tick_timeout_s: 5.0}
-  realtime: {stale_command_limit_s: 0.5}
+  # real time: a command older than stale_command_limit_s triggers the failsafe; after tick k the
+  # plant waits up to command_wait_s (at most half a period) for the commands of tick k before
+  # it runs the physics of the period (0: it runs them on the commands of tick k-1).
+  realtime: {stale_command_limit_s: 0.5, command_wait_s: 0.04}
 sensors:
   # navigation fusion output (DVL-aided INS): small white noise on top of a smooth solution
   nav: {rate_hz: 10, position_noise_m: 0.002, rpy_noise_rad: 0.001, velocity_noise_m_s: 0.003, angular_velocity_noise_rad_s: 0.001}

@@ -123,8 +123,9 @@ PlantConfig LoadPlantConfig(const Node& root) {
   }
   if (sim.Has("realtime")) {
     const Node r = sim["realtime"];
-    r.CheckKeys({"stale_command_limit_s"});
+    r.CheckKeys({"stale_command_limit_s", "command_wait_s"});
     c.sim.stale_command_limit_s = r["stale_command_limit_s"].AsPositive("[s]");
+    if (r.Has("command_wait_s")) c.sim.command_wait_s = r["command_wait_s"].AsNonNegative("[s]");
   }
 
   // ---- water and current

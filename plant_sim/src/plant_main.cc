@@ -219,6 +219,9 @@ int main(int argc, char** argv) {
   lcfg.lost_policy = cfg.sim.on_lost == "failsafe" ? uvms::bus::LostPolicy::kFailsafe
                                                    : uvms::bus::LostPolicy::kAbort;
   lcfg.rejoin = cfg.sim.rejoin;
+  // Real time: wait for the commands of tick k at most half a (wall-clock) period.
+  lcfg.realtime_command_wait_s =
+      std::min(cfg.sim.command_wait_s, 0.5 * cfg.sim.control_period_s / opt.speed);
   LockstepServer server(lcm.get(), lcfg);
 
   std::cerr << "uvms_plant: " << cfg.name << ": " << cfg.vehicles.size() << " vehicle(s), "

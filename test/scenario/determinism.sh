@@ -1,14 +1,25 @@
 #!/usr/bin/env bash
 # Two lockstep runs of one scenario (through the real processes on loopback) give identical
-# SIM_TRUTH, value for value (%.17g CSV of every field). Usage: determinism.sh SOURCE BUILD TMP
+# SIM_TRUTH, value for value (%.17g CSV of every field).
+# Usage: determinism.sh SOURCE BUILD TMP [VAR=VALUE...]: the VAR=VALUE settings are the
+# environment of the second run only (e.g. UVMS_BUS_DROP=0.05, a lossy bus: faults label); then
+# every process of that run must report that it dropped datagrams.
 set -u
-src="$1"; build="$2"; tmp="$3"
+src="$1"; build="$2"; tmp="$3"; shift 3
 rm -rf "$tmp"; mkdir -p "$tmp"
 cfg="$src/config/scenarios/team_2uvms.yaml"
 for r in a b; do
-  "$src/scripts/run_scenario.sh" "$cfg" --out "$tmp/$r" --duration 15 --no-video --build-dir "$build" \
-    > "$tmp/$r.log" 2>&1 || { echo "FAIL: run $r failed:"; tail -n 20 "$tmp/$r.log"; exit 1; }
+  settings=(); [ "$r" = a ] || settings=("$@")
+  env "${settings[@]}" "$src/scripts/run_scenario.sh" "$cfg" --out "$tmp/$r" --duration 15 --no-video \
+    --build-dir "$build" > "$tmp/$r.log" 2>&1 || { echo "FAIL: run $r failed:"; tail -n 20 "$tmp/$r.log"; exit 1; }
 done
+if [ $# -gt 0 ]; then
+  echo "run b with $*:"
+  grep -h 'lossy bus: dropped' "$tmp/b/logs/"*.log | sed 's/^/  /'
+  procs=$(grep -c . "$tmp/b/pids.txt")  # lcm-logger does not read the option
+  lossy=$(grep -h 'lossy bus: dropped [1-9]' "$tmp/b/logs/"*.log | wc -l)
+  [ "$lossy" -eq $((procs - 1)) ] || { echo "FAIL: $lossy of $((procs - 1)) processes report dropped datagrams"; exit 1; }
+fi
 a="$tmp/a/csv/SIM_TRUTH.csv"; b="$tmp/b/csv/SIM_TRUTH.csv"
 [ -s "$a" ] && [ -s "$b" ] || { echo "FAIL: no SIM_TRUTH.csv"; exit 1; }
 rows=$(($(wc -l < "$a") - 1))

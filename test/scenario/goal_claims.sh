@@ -4,15 +4,21 @@
 # run) and stays there over the final 30 s (one period of the paper's current), it never
 # collides, the team's covering ball keeps clearance > 0 the whole way, and every follower's
 # estimation error stays inside its envelope (max |e|/rho < 1).
-# Usage: goal_claims.sh SOURCE BUILD TMP SCENARIO (a file of config/scenarios, without .yaml)
+# Usage: goal_claims.sh SOURCE BUILD TMP SCENARIO [--reach-only] [RUN_SCENARIO_OPTIONS...]
+# (SCENARIO: a file of config/scenarios, without .yaml; the options go to run_scenario.sh, e.g.
+# --realtime). --reach-only (real time over a lossy bus, faults label): the claims are only
+# that the team reaches the goal (median error over the final 10 s within 5 cm / 0.05 rad),
+# without collision and with clearance > 0; the others are printed.
 set -u
-src="$1"; build="$2"; tmp="$3"; scenario="$4"
+src="$1"; build="$2"; tmp="$3"; scenario="$4"; shift 4
+reach_only=0; [ "${1:-}" = --reach-only ] && { reach_only=1; shift; }
 rm -rf "$tmp"; mkdir -p "$tmp"
 "$src/scripts/run_scenario.sh" "$src/config/scenarios/$scenario.yaml" --out "$tmp/run" --no-video \
-  --build-dir "$build" > "$tmp/run.log" 2>&1 || { echo "FAIL: run failed:"; tail -n 20 "$tmp/run.log"; exit 1; }
-exec /usr/bin/python3 - "$tmp/run" "$src/tools" <<'PY'
-import csv, json, math, sys
-run = sys.argv[1]
+  --build-dir "$build" "$@" > "$tmp/run.log" 2>&1 || { echo "FAIL: run failed:"; tail -n 20 "$tmp/run.log"; exit 1; }
+grep -h 'lossy bus: dropped' "$tmp/run/logs/"*.log
+exec /usr/bin/python3 - "$tmp/run" "$src/tools" "$reach_only" <<'PY'
+import csv, json, math, statistics, sys
+run, reach_only = sys.argv[1], sys.argv[3] == '1'
 sys.path.insert(0, sys.argv[2])
 from uvms_summary import rot_rpy, rotation_angle  # the summary's own ZYX rotation and angle
 s = json.load(open(run + '/summary.json'))
@@ -20,13 +26,15 @@ TOL_P, TOL_R, WINDOW = 0.05, 0.05, 30.0
 gp, Rg = s['goal']['position'], rot_rpy(s['goal']['rpy'])
 truth = list(csv.DictReader(open(run + '/csv/SIM_TRUTH.csv')))
 t_end = float(truth[-1]['utime']) * 1e-6
-wp = wr = 0.0; n = 0
+wp = wr = 0.0; n = 0; last_p, last_r = [], []
 for x in truth:
     if float(x['utime']) * 1e-6 < t_end - WINDOW: continue
-    p = [float(x['object_position_%d' % j]) for j in range(3)]
-    wp = max(wp, math.dist(p, gp))
-    wr = max(wr, rotation_angle(rot_rpy([float(x['object_rpy_%d' % j]) for j in range(3)]).T @ Rg))
+    p = math.dist([float(x['object_position_%d' % j]) for j in range(3)], gp)
+    r = rotation_angle(rot_rpy([float(x['object_rpy_%d' % j]) for j in range(3)]).T @ Rg)
+    wp, wr = max(wp, p), max(wr, r)
     n += 1
+    if float(x['utime']) * 1e-6 >= t_end - 10.0: last_p.append(p); last_r.append(r)
+mp, mr = statistics.median(last_p), statistics.median(last_r)
 clear = s['min_obstacle_clearance_m']['team_ball']
 ratio = s['max_estimation_error_ratio']
 print('%s: final %.4f m / %.4f rad; final %.0f s (%d samples): max %.4f m / %.4f rad; '
@@ -34,7 +42,14 @@ print('%s: final %.4f m / %.4f rad; final %.0f s (%d samples): max %.4f m / %.4f
       % (s['scenario'], s['final_object_position_error_m'], s['final_object_orientation_error_rad'],
          WINDOW, n, wp, wr, clear, s['collisions'], ratio, s['max_grasp_constraint_error_m'],
          s['real_time_factor']))
+print('median over the final 10 s: %.4f m / %.4f rad' % (mp, mr))
 fails = []
+if reach_only:
+    if not (mp < TOL_P and mr < TOL_R): fails.append('the team did not reach the goal (median error over the final 10 s outside 5 cm / 0.05 rad)')
+    if s['collisions'] != 0: fails.append('%d collisions' % s['collisions'])
+    if clear is None or clear <= 0.0: fails.append('team-ball clearance %s <= 0' % clear)
+    for f in fails: print('FAIL: ' + f)
+    sys.exit(1 if fails else 0)
 if not s['reached_goal']: fails.append('the final error is outside 5 cm / 0.05 rad')
 if n < 100: fails.append('fewer than 100 truth samples in the final window')
 if wp >= TOL_P: fails.append('position error %.4f m >= 5 cm within the final %.0f s' % (wp, WINDOW))

@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
   bool failed = false;
   uvms::ctrl::ControllerOutputs last;
   int64_t last_utime = 0;
+  int64_t last_step_utime = -1;  // utime of the last tick stepped
   double compute_s = 0.0;
   uvms::bus::LockstepClient client(
       lcm.get(), vehicle, [&](const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s) {
@@ -131,9 +132,15 @@ int main(int argc, char** argv) {
             in.torque_E(i) = s.ft->torque[i];
           }
         }
+        // The step covers the time since the last one stepped: tick.dt in lockstep, more in
+        // real time after a tick that was lost or skipped (docs/RELIABILITY.md).
+        const int64_t gap = last_step_utime >= 0 ? tick.utime - last_step_utime : 0;
+        const double dt = gap > std::llround(tick.dt * 1e6) ? static_cast<double>(gap) * 1e-6
+                                                              : tick.dt;
+        last_step_utime = tick.utime;
         const auto t0 = std::chrono::steady_clock::now();
         try {
-          last = controller->Step(in, tick.dt);
+          last = controller->Step(in, dt);
         } catch (const std::exception& e) {
           failed = true;
           uvms::event_t ev{};

@@ -88,9 +88,11 @@ void LockstepClient::OnTick(const lcm::ReceiveBuffer*, const std::string&, const
     return;
   }
   if (msg->tick < last_tick_) return;  // a stale duplicate of an older tick
-  if (msg->lockstep && !HoldsSensorsOf(*msg)) {
-    // A sensor datagram of this tick was lost: stepping now would use an older reading and
-    // change the run. Stay silent; the plant re-publishes the tick with its sensors.
+  if (!HoldsSensorsOf(*msg)) {
+    // A sensor datagram of this tick was lost: stepping now would use an older reading as if
+    // it were new (and change the run). Stay silent: in lockstep the plant re-publishes the
+    // tick with its sensors; in real time it holds the last command and the next tick is
+    // stepped over the whole interval.
     ++sensor_waits_;
     return;
   }

@@ -168,7 +168,20 @@ TickResult LockstepServer::RunTick(int64_t k, int64_t utime, bool end,
   }
 
   if (!config_.lockstep) {
-    while (link_.HandleTimeout(0) > 0) {
+    const auto published = Clock::now();
+    auto all_in = [&] {
+      for (const auto& v : config_.vehicles) {
+        const auto it = newest_.find(v);
+        if (it == newest_.end() || it->second.tick < k) return false;
+      }
+      return true;
+    };
+    for (;;) {
+      while (link_.HandleTimeout(0) > 0) {
+      }
+      const double left = config_.realtime_command_wait_s - SecondsSince(published);
+      if (all_in() || left <= 0.0) break;
+      link_.HandleTimeout(ToWaitMs(std::min(left, 0.005)));
     }
     for (const auto& v : config_.vehicles) {
       const auto it = newest_.find(v);

@@ -39,6 +39,9 @@ struct SimSpec {
   bool rejoin = true;               ///< failsafe: a lost controller that speaks again rejoins
   double tick_timeout_s = 5.0;      ///< a controller with no SIM_TICK for this long exits 4 [s]
   double stale_command_limit_s = 0.5;  ///< real time: older commands trigger the failsafe [s]
+  /// Real time: wall time the plant waits after tick k for the commands of tick k (at most half
+  /// a period) before it runs the physics of [t_k, t_k+1) on the newest ones [s].
+  double command_wait_s = 0.04;
 };
 
 struct VehicleModel {

@@ -7,15 +7,18 @@
 /// re-published (sensors included) after `retransmit_timeout_s` of wall-clock time; a vehicle
 /// silent for `lost_limit_s` is declared lost with a SIM_EVENT; with `rejoin` a lost vehicle
 /// that speaks again (a restarted controller's hello, or any command) is waited for again from
-/// the next tick on. The last tick carries the end flag. In real-time mode the server does not wait: it hands over the newest command of each
+/// the next tick on. The last tick carries the end flag. In real-time mode the server waits at
+/// most `realtime_command_wait_s` of wall time for the commands of tick k (never re-publishes),
+/// then hands over the newest command of each vehicle and reports its age. In real-time mode the server does not wait: it hands over the newest command of each
 /// vehicle and reports its age.
 ///
 /// Controller side (LockstepClient): subscribes to SIM_TICK and its own <V>_NAV, <V>_FT,
 /// <V>_JOINTS only; on each new tick calls the step function once with the newest sensor
 /// messages, publishes the command with the tick echoed; answers a re-published tick with the
-/// command it already computed (the step function runs exactly once per tick). In lockstep it
-/// steps only once it holds the sensor messages the tick names (tick_t.nav_utime, ...); a lost
-/// sensor datagram is recovered by the re-publication, so a lossy bus gives the same run.
+/// command it already computed (the step function runs exactly once per tick). It steps only
+/// once it holds the sensor messages the tick names (tick_t.nav_utime, ...): in lockstep a lost
+/// sensor datagram is recovered by the re-publication, so a lossy bus gives the same run; in
+/// real time the tick is skipped (never stepped on an old reading as if it were new).
 ///
 /// Both sides receive through a FaultyLink (link_faults.h): UVMS_BUS_DROP / UVMS_BUS_DELAY_MS
 /// in the environment make the link lossy and slow, as a test option.
@@ -55,6 +58,9 @@ struct LockstepServerConfig {
   double hello_timeout_s = 20.0;       ///< wall time to wait for every hello [s]
   LostPolicy lost_policy = LostPolicy::kAbort;
   bool rejoin = true;                  ///< failsafe: a lost vehicle that speaks again rejoins
+  /// Real time: wall time to wait for the commands of tick k before using the newest ones [s]
+  /// (0: do not wait, the physics of [t_k, t_k+1) then runs on the commands of tick k-1).
+  double realtime_command_wait_s = 0.0;
   std::string source = "uvms_plant";   ///< `source` of the SIM_EVENTs this server publishes
 };
 

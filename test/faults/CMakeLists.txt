@@ -1,0 +1,17 @@
+# Faults through the real processes (label faults; docs/RELIABILITY.md): killed processes, a lossy
+# bus, endurance. uvms_process_test is in test/CMakeLists.txt. Fixed UDP ports, if any: 17800-17829.
+uvms_process_test(faults follower_sigkill_lockstep_abort follower_killed.sh abort)
+uvms_process_test(faults follower_sigkill_lockstep_failsafe_then_rejoin follower_killed.sh failsafe)
+uvms_process_test(faults plant_sigkill_every_controller_exits_4_nothing_left plant_killed.sh)
+# A lossy bus (UVMS_BUS_DROP, UVMS_BUS_DELAY_MS: common/bus/link_faults.h) in every process but
+# the logger. Lockstep at 5% loss: SIM_TRUTH identical to the lossless run, byte for byte.
+uvms_process_test(faults lockstep_5pct_loss_gives_identical_truth ../scenario/determinism.sh
+                  UVMS_BUS_DROP=0.05)
+# Real time at 2% loss and 20 ms delay: team_2uvms still reaches the goal, without collision
+# (a 100 s run: the object arrives after about 65 s).
+uvms_process_test(faults realtime_2pct_loss_20ms_delay_reaches_the_goal ../scenario/goal_claims.sh
+                  team_2uvms --reach-only --realtime --duration 100
+                  ENV UVMS_BUS_DROP=0.02 UVMS_BUS_DELAY_MS=20)
+# One hour of simulated time in the current (about 2.5 min on 2 cores): no NaN, grasp error
+# < 1 mm, resident memory growth < 5%.
+uvms_process_test(faults endurance_one_hour_no_nan_grasp_under_1mm_memory_flat endurance.sh TIMEOUT 900)
