@@ -1,4 +1,5 @@
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "uvms/bus/channels.h"
@@ -119,8 +120,10 @@ int LockstepClient::Run(double first_tick_timeout_s, double tick_timeout_s) {
     const auto since = std::chrono::duration<double>(now - (got_tick_ ? last_tick_wall_ : start));
     const double limit = got_tick_ ? tick_timeout_s : first_tick_timeout_s;
     if (since.count() > limit) {
+      std::ostringstream seconds;
+      seconds << limit;
       const std::string text =
-          "no " + std::string(kTickChannel) + " for " + std::to_string(limit) + " s (" +
+          "no " + std::string(kTickChannel) + " for " + seconds.str() + " s (" +
           (got_tick_ ? "last tick " + std::to_string(last_tick_) + ", sim.lockstep.tick_timeout_s"
                      : std::string("none since the start")) +
           "): the plant is gone or on another LCM URL; exiting with code 4";
