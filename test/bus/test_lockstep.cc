@@ -1,7 +1,9 @@
 // The lockstep protocol over memq:// in one process and over UDP multicast between two
 // processes on loopback: every tick reaches the step function exactly once and in order; with
 // the first publication of some ticks (and commands) dropped on purpose the run completes
-// identically; a silent controller is declared lost within the limit, with a SIM_EVENT.
+// identically, and so with sensor messages dropped (recovered by the re-publication); a silent
+// controller is declared lost within the limit, with a SIM_EVENT; the lossy-link test option
+// drops and delays what it should.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -63,10 +65,14 @@ struct MemqRun {
   std::vector<std::vector<int64_t>> stepped;  // per vehicle: ticks seen by the step function
   int republications = 0;
   int client_republished = 0;
+  int sensor_waits = 0;
 };
 
+// Ticks named by the server carry the nav utime (tick_t.nav_utime); drop_nav_of_b: ticks whose
+// first <UVMS1>_NAV publication is dropped.
 MemqRun RunMemq(int ticks, const std::set<int64_t>& drop_ticks,
-                const std::set<int64_t>& drop_cmds_of_b) {
+                const std::set<int64_t>& drop_cmds_of_b,
+                const std::set<int64_t>& drop_nav_of_b = {}) {
   lcm::LCM lcm("memq://");
   EXPECT_TRUE(lcm.good());
   const std::vector<std::string> vehicles = {"UVMS0", "UVMS1"};
@@ -93,8 +99,16 @@ MemqRun RunMemq(int ticks, const std::set<int64_t>& drop_ticks,
   EXPECT_TRUE(server.WaitForHellos().empty());
   MemqRun out;
   for (int64_t k = 0; k < ticks; ++k) {
-    const TickResult r =
-        server.RunTick(k, k * kDtUs, false, [&] { PublishSensors(&lcm, vehicles, k); });
+    int publications = 0;
+    SensorStamps stamps;
+    stamps.nav = k * kDtUs;
+    const TickResult r = server.RunTick(
+        k, k * kDtUs, false,
+        [&] {
+          const bool drop_b = publications++ == 0 && drop_nav_of_b.count(k) != 0;
+          PublishSensors(&lcm, drop_b ? std::vector<std::string>{vehicles[0]} : vehicles, k);
+        },
+        stamps);
     EXPECT_EQ(r.status, TickResult::Status::kOk) << "tick " << k;
     out.republications += r.republications;
     std::vector<double> row;
@@ -114,6 +128,7 @@ MemqRun RunMemq(int ticks, const std::set<int64_t>& drop_ticks,
   EXPECT_TRUE(b.finished());
   out.stepped = {rec[0].ticks, rec[1].ticks};
   out.client_republished = b.republished_commands();
+  out.sensor_waits = b.sensor_waits();
   return out;
 }
 
@@ -146,6 +161,69 @@ TEST(LockstepMemq, DroppedTicksAndCommandsCompleteIdentically) {
   EXPECT_EQ(lossy.republications, 8);
   // Vehicle 1 answered the re-published ticks 5 and 11 (and 20) with its cached command.
   EXPECT_GE(lossy.client_republished, 3);
+}
+
+TEST(LockstepMemq, DroppedSensorMessagesAreRecoveredByTheRepublication) {
+  const int ticks = 40;
+  const MemqRun clean = RunMemq(ticks, {}, {});
+  const MemqRun lossy = RunMemq(ticks, {}, {}, {2, 9, 30});
+  // Every step saw its own tick's reading (thrust[1] of UVMS1 is the nav x of tick k).
+  EXPECT_EQ(lossy.commands, clean.commands);
+  for (const auto& s : lossy.stepped) ExpectEveryTickOnceInOrder(s, ticks);
+  EXPECT_EQ(lossy.sensor_waits, 3);      // UVMS1 waited at the three ticks
+  EXPECT_EQ(lossy.republications, 3);    // each recovered by one re-publication
+  EXPECT_EQ(clean.sensor_waits, 0);
+}
+
+struct NavCount {
+  int n = 0;
+  void Handle(const lcm::ReceiveBuffer*, const std::string&, const nav_t*) { ++n; }
+};
+
+TEST(FaultyLink, DropsTheConfiguredFractionReproducibly) {
+  auto run = [](uint64_t seed) {
+    lcm::LCM lcm("memq://");
+    LinkFaultConfig cfg;
+    cfg.drop = 0.3;
+    cfg.seed = seed;
+    FaultyLink link(&lcm, cfg, "test");
+    NavCount count;
+    link.Subscribe("NAV", &NavCount::Handle, &count);
+    nav_t nav{};
+    for (int i = 0; i < 2000; ++i) {
+      lcm.publish("NAV", &nav);
+      link.HandleTimeout(0);
+    }
+    EXPECT_EQ(link.received(), 2000);
+    EXPECT_EQ(link.dropped() + count.n, 2000);
+    return count.n;
+  };
+  const int kept = run(7);
+  // Binomial(2000, 0.7): mean 1400, standard deviation 20.5.
+  EXPECT_NEAR(kept, 1400, 80);
+  EXPECT_EQ(run(7), kept);   // same seed, same drops
+  EXPECT_NE(run(8), kept);   // another seed, other drops (mt19937_64: the same on every machine)
+}
+
+TEST(FaultyLink, DelaysDeliveryUntilDue) {
+  lcm::LCM lcm("memq://");
+  LinkFaultConfig cfg;
+  cfg.delay_s = 0.03;
+  FaultyLink link(&lcm, cfg, "test");
+  NavCount count;
+  link.Subscribe("NAV", &NavCount::Handle, &count);
+  nav_t nav{};
+  lcm.publish("NAV", &nav);
+  link.HandleTimeout(0);  // received and queued, not delivered
+  EXPECT_EQ(count.n, 0);
+  const auto t0 = Clock::now();
+  while (count.n == 0 && Clock::now() - t0 < std::chrono::seconds(2)) link.HandleTimeout(50);
+  EXPECT_EQ(count.n, 1);
+  EXPECT_GE(Clock::now() - t0, std::chrono::milliseconds(25));
+}
+
+TEST(FaultyLink, PerfectLinkByDefault) {
+  EXPECT_FALSE(LinkFaultConfig{}.active());
 }
 
 TEST(LockstepMemq, SilentControllerIsDeclaredLostWithinTheLimit) {

@@ -7,11 +7,8 @@
 # and of each controller grows less than 5% from early (20-30% of the run, after the warm-up)
 # to late (the last 10%). Usage: endurance.sh SOURCE BUILD TMP
 set -u
-src="$1"; build="$2"; tmp="$3"
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-. "$here/lib.sh"
-rm -rf "$tmp"; mkdir -p "$tmp"
-run="$tmp/run"
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+setup "$@"
 start_run "$run" "$src/config/scenarios/team_2uvms.yaml" --duration 3600 --log-only
 plant=$(pid_of "$run" uvms_plant) || exit 1
 ctrl0=$(pid_of "$run" "uvms_ctrl --vehicle UVMS0") || exit 1

@@ -9,14 +9,12 @@
 # it, SIM_TRUTH has every sample up to the end of the run); no process of the run is left.
 # Usage: follower_killed.sh SOURCE BUILD TMP MODE
 set -u
-src="$1"; build="$2"; tmp="$3"; mode="$4"
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-. "$here/lib.sh"
-rm -rf "$tmp"; mkdir -p "$tmp"
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+setup "$@"
+mode="$4"
 limit=1.0
 cfg=$(scenario_with killed team_2uvms \
   "sim: {duration_s: 60.0, lockstep: {lost_limit_s: $limit, on_lost: $mode, rejoin: true}}")
-run="$tmp/run"
 start_run "$run" "$cfg"
 victim=$(pid_of "$run" "uvms_ctrl --vehicle UVMS1") || exit 1
 pid_of "$run" uvms_plant > /dev/null || exit 1

@@ -1,5 +1,12 @@
 # Shared by the fault tests (sourced): start a run in the background, find its processes, wait
-# for it to make progress. Expects $src (source dir), $build (build dir), $tmp (scratch dir).
+# for it to make progress.
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"   # test/faults (faults.py)
+
+# setup SOURCE BUILD TMP: sets src, build, tmp (emptied) and run="$tmp/run".
+setup() {
+  src="$1"; build="$2"; tmp="$3"; run="$tmp/run"
+  rm -rf "$tmp"; mkdir -p "$tmp"
+}
 
 # scenario_with NAME BASE YAML: writes $tmp/NAME.yaml, which includes config/scenarios/BASE.yaml
 # and adds YAML (flow-style top-level keys, e.g. "sim: {lockstep: {on_lost: failsafe}}").

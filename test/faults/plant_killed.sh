@@ -6,11 +6,8 @@
 # the log recorded so far reads (uvms_log2csv).
 # Usage: plant_killed.sh SOURCE BUILD TMP
 set -u
-src="$1"; build="$2"; tmp="$3"
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-. "$here/lib.sh"
-rm -rf "$tmp"; mkdir -p "$tmp"
-run="$tmp/run"
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+setup "$@"
 start_run "$run" "$src/config/scenarios/team_2uvms.yaml" --duration 60
 plant=$(pid_of "$run" uvms_plant) || exit 1
 wait_for_log "$run" 300000 || exit 1
