@@ -300,7 +300,8 @@ TEST(Log2Csv, ConvertsEveryUvmsChannelAndSkipsUnknownOnes) {
   // SIM_TICK: header from the fields, booleans as 0/1.
   const Csv tick = LoadCsv(out + "/SIM_TICK.csv");
   EXPECT_EQ(tick.header,
-            (std::vector<std::string>{"utime", "tick", "dt", "end", "attempt", "lockstep"}));
+            (std::vector<std::string>{"utime", "tick", "dt", "end", "attempt", "lockstep",
+                                      "nav_utime", "ft_utime", "joints_utime"}));
   ASSERT_EQ(tick.rows.size(), 3u);
   for (int k = 0; k < 3; ++k) {
     const auto& row = tick.rows[static_cast<size_t>(k)];
