@@ -89,7 +89,11 @@ on_signal() {
 }
 trap on_signal INT TERM
 
-lcm-logger --lcm-url="$url" --quiet "$out/run.lcm" > "$out/logs/lcm-logger.log" 2>&1 &
+# The logger gets a 4 MiB receive buffer (the kernel caps it at net.core.rmem_max, which
+# scripts/setup_multicast.sh raises) so that it loses nothing while descheduled for a moment.
+case "$url" in udpm://*\?*) logger_url="$url&recv_buf_size=4194304" ;;
+                udpm://*) logger_url="$url?recv_buf_size=4194304" ;; *) logger_url="$url" ;; esac
+lcm-logger --lcm-url="$logger_url" --quiet "$out/run.lcm" > "$out/logs/lcm-logger.log" 2>&1 &
 logger_pid=$!
 echo "$logger_pid lcm-logger" >> "$out/pids.txt"
 sleep 0.3

@@ -5,6 +5,9 @@
 #   224.0.0.0/4 is routed to lo (DESIGN section 6).
 # - With --test-group G (as ./run_tests.sh does), group G/32 is routed to lo so that the
 #   tests' group memberships (and IGMP) stay on loopback even where eth0 has a default route.
+# - net.core.rmem_max is raised to 4 MiB (never lowered) so that lcm-logger can have a 4 MiB
+#   receive buffer (run_scenario.sh asks for it): a logger descheduled for a moment under load
+#   then loses nothing of a lockstep run at full speed (docs/RELIABILITY.md).
 # Idempotent. Needs root (or sudo) to change anything; prints what it would do otherwise.
 set -euo pipefail
 test_group=""
@@ -34,5 +37,13 @@ if ! ip route get 239.255.76.67 >/dev/null 2>&1; then
 fi
 if [ -n "$test_group" ]; then
   $SUDO ip route replace "${test_group}/32" dev lo
+fi
+rmem=$(cat /proc/sys/net/core/rmem_max 2>/dev/null || echo 0)
+if [ "$rmem" -lt 4194304 ]; then
+  if $SUDO sysctl -q -w net.core.rmem_max=4194304 2>/dev/null; then
+    echo "setup_multicast.sh: net.core.rmem_max raised from $rmem to 4194304"
+  else
+    echo "setup_multicast.sh: note: cannot raise net.core.rmem_max ($rmem); lcm-logger keeps a smaller receive buffer"
+  fi
 fi
 echo "setup_multicast.sh: $(ip route get "${test_group:-239.255.76.67}" | head -1)"

@@ -36,7 +36,7 @@ all_dead "$run" || exit 1
 "$build/tools/uvms_log2csv" "$run/run.lcm" "$run/csv" > "$tmp/log2csv.log" 2>&1 ||
   { echo "FAIL: uvms_log2csv cannot read the log:"; tail -n 5 "$tmp/log2csv.log"; exit 1; }
 exec /usr/bin/python3 - "$run" "$run.log" "$mode" "$limit" "$run_rc" "$restarted_rc" "$victim" "$here" <<'PY'
-import math, sys
+import math, re, sys
 run, run_log, mode, limit, run_rc, restarted_rc, victim, here = sys.argv[1:]
 limit = float(limit); run_rc = int(run_rc)
 sys.path.insert(0, here)
@@ -65,13 +65,16 @@ if not lost or not cmds:
     for f in fails: print('FAIL: ' + f)
     sys.exit(1)
 t_lost = t(lost[0])
-before = [int(c['tick']) for c in cmds if int(c['tick']) >= 0 and t(c) < t_lost]
-k_last = max(before)
-check(abs(t_lost - (k_last + 1) * dt) < 1e-6,
-      'VEHICLE_LOST at t = %.3f s, expected the first unanswered tick %.1f s' % (t_lost, (k_last + 1) * dt))
+# The plant names the tick it waited for; the killed controller's last logged answer is the one
+# before it, and the loss is declared at that tick's time (the plant did not go on without it).
+k_wait = int(re.search(r'did not answer tick (\d+)', lost[0]['text']).group(1))
+k_last = max(int(c['tick']) for c in cmds if int(c['tick']) >= 0 and t(c) < t_lost)
+check(k_last == k_wait - 1, 'the last logged UVMS1_CMD is tick %d, the plant waited for %d' % (k_last, k_wait))
+check(abs(t_lost - k_wait * dt) < 1e-6,
+      'VEHICLE_LOST at t = %.3f s, expected the first unanswered tick %.1f s' % (t_lost, k_wait * dt))
 log = log_events(run + '/run.lcm')
-w_last = max(w for ch, w, p in log if ch == 'UVMS1_CMD' and w < [w for c, w, p in log if c == 'SIM_EVENT' and b'VEHICLE_LOST' in p][0])
 w_lost = [w for ch, w, p in log if ch == 'SIM_EVENT' and b'VEHICLE_LOST' in p][0]
+w_last = max(w for ch, w, p in log if ch == 'UVMS1_CMD' and w < w_lost)
 silence = w_lost - w_last
 print('killed after tick %d (t = %.1f s); VEHICLE_LOST at t = %.1f s after %.3f s of silence (limit %.1f s)'
       % (k_last, k_last * dt, t_lost, silence, limit))
