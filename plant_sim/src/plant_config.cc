@@ -103,7 +103,8 @@ PlantConfig LoadPlantConfig(const Node& root) {
   }
   if (sim.Has("lockstep")) {
     const Node l = sim["lockstep"];
-    l.CheckKeys({"retransmit_timeout_s", "lost_limit_s", "hello_timeout_s", "on_lost"});
+    l.CheckKeys({"retransmit_timeout_s", "lost_limit_s", "hello_timeout_s", "on_lost", "rejoin",
+                 "tick_timeout_s"});
     c.sim.retransmit_timeout_s = l.Has("retransmit_timeout_s")
                                      ? l["retransmit_timeout_s"].AsPositive("[s]")
                                      : c.sim.retransmit_timeout_s;
@@ -115,11 +116,16 @@ PlantConfig LoadPlantConfig(const Node& root) {
     if (c.sim.on_lost != "abort" && c.sim.on_lost != "failsafe") {
       l["on_lost"].Fail("'abort' or 'failsafe'");
     }
+    c.sim.rejoin = l.Has("rejoin") ? l["rejoin"].AsBool() : c.sim.rejoin;
+    // Read by the controllers (LoadControllerConfig); checked here too so that --check sees it.
+    c.sim.tick_timeout_s = l.Has("tick_timeout_s") ? l["tick_timeout_s"].AsPositive("[s]")
+                                                    : c.sim.tick_timeout_s;
   }
   if (sim.Has("realtime")) {
     const Node r = sim["realtime"];
-    r.CheckKeys({"stale_command_limit_s"});
+    r.CheckKeys({"stale_command_limit_s", "command_wait_s"});
     c.sim.stale_command_limit_s = r["stale_command_limit_s"].AsPositive("[s]");
+    if (r.Has("command_wait_s")) c.sim.command_wait_s = r["command_wait_s"].AsNonNegative("[s]");
   }
 
   // ---- water and current

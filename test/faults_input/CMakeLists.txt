@@ -3,9 +3,9 @@
 add_executable(uvms_inject_bad inject_bad_messages.cc)
 target_link_libraries(uvms_inject_bad PRIVATE uvms_bus)
 
-uvms_scenario_test(config_keys_missing_wrong_type_out_of_range config_cases.py LABEL faults paper_4uvms)
-uvms_scenario_test(broken_logs_into_every_tool bad_logs.sh LABEL faults)
-uvms_scenario_test(bad_messages_rejected_run_unchanged bad_messages.sh LABEL faults paper_4uvms 20)
+uvms_process_test(faults config_keys_missing_wrong_type_out_of_range config_cases.py paper_4uvms)
+uvms_process_test(faults broken_logs_into_every_tool bad_logs.sh)
+uvms_process_test(faults bad_messages_rejected_run_unchanged bad_messages.sh paper_4uvms 20)
 
 # Fuzzing (item 5): scripts/run_fuzz.sh configures and builds its own clang + libFuzzer + ASan
 # build (here build/fuzz, only the libraries the targets need) and runs each target for a fixed

@@ -29,13 +29,17 @@ constexpr const char* kUsage =
     "  --config               scenario file; the vehicle's role (leader/follower) comes from it\n"
     "  --vehicle              vehicle name, e.g. UVMS1 (channel prefix)\n"
     "  --lcm-url              LCM URL (default $UVMS_LCM_URL or udpm://239.255.76.67:7667?ttl=0)\n"
-    "  --idle-timeout S       exit with code 4 when no SIM_TICK arrives for S wall seconds (60)\n"
+    "  --idle-timeout S       exit with code 4 when the first SIM_TICK does not arrive within S\n"
+    "                         wall seconds (60); after it, sim.lockstep.tick_timeout_s applies\n"
     "  --print-subscriptions  print the channels this controller listens to and exit\n"
     "  --check                load the controller config (of NAME, or of every vehicle) and exit\n"
     "  --key-report FILE      with --check: write how the loader used each key to FILE\n"
     "  --report-compute-time  fill ctrl_status_t.step_compute_time (wall clock; makes <V>_CTRL\n"
     "                         differ between runs)\n"
-    "exit codes: 0 end of run, 2 bad config or arguments, 3 LCM unusable, 4 idle timeout\n";
+    "exit codes: 0 end of run, 2 bad config or arguments, 3 LCM unusable, 4 no SIM_TICK\n"
+    "(the plant is gone)\n"
+    "environment: UVMS_BUS_DROP, UVMS_BUS_DELAY_MS, UVMS_BUS_SEED make the bus lossy (tests;\n"
+    "docs/RELIABILITY.md)\n";
 
 void Copy6(double* dst, const uvms::ctrl::Vector6& v) {
   for (int i = 0; i < 6; ++i) dst[i] = v(i);
@@ -141,6 +145,7 @@ int main(int argc, char** argv) {
   bool failed = false;
   uvms::ctrl::ControllerOutputs last;
   int64_t last_utime = 0;
+  int64_t last_step_utime = -1;  // utime of the last tick stepped
   double compute_s = 0.0;
   // A fault of the control step: report it once, zero the actuators for the rest of the run.
   auto fault = [&](const uvms::tick_t& tick, const std::string& what) {
@@ -184,9 +189,15 @@ int main(int argc, char** argv) {
             in.torque_E(i) = s.ft->torque[i];
           }
         }
+        // The step covers the time since the last one stepped: tick.dt in lockstep, more in
+        // real time after a tick that was lost or skipped (docs/RELIABILITY.md).
+        const int64_t gap = last_step_utime >= 0 ? tick.utime - last_step_utime : 0;
+        const double dt = gap > std::llround(tick.dt * 1e6) ? static_cast<double>(gap) * 1e-6
+                                                              : tick.dt;
+        last_step_utime = tick.utime;
         const auto t0 = std::chrono::steady_clock::now();
         try {
-          last = controller->Step(in, tick.dt);
+          last = controller->Step(in, dt);
         } catch (const std::exception& e) {
           fault(tick, std::string("controller step failed: ") + e.what());
           return cmd;
@@ -239,12 +250,19 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::cerr << who << ": " << (leader ? "leader" : "follower") << " ready on " << url << std::endl;
-  const int rc = client.Run(idle_timeout);
+  const int rc = client.Run(idle_timeout, controller->config().tick_timeout_s);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   const double cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
                        1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   std::cerr << who << ": " << (rc == 0 ? "end of run" : "stopped") << " after " << client.steps()
-            << " ticks, cpu " << cpu_s << " s" << std::endl;
+            << " ticks, cpu " << cpu_s << " s";
+  if (client.link().config().active()) {
+    std::cerr << "; lossy bus: dropped " << client.link().dropped() << " of "
+              << client.link().received() << " datagrams received, " << client.sensor_waits()
+              << " tick(s) waited for a lost sensor message, " << client.republished_commands()
+              << " command(s) re-sent";
+  }
+  std::cerr << std::endl;
   return rc;
 }

@@ -5,16 +5,25 @@
 /// then for each tick k: publish the sensors due at k (a callback), publish SIM_TICK k, wait
 /// until a <V>_CMD with tick k has arrived from every vehicle. A tick whose answers are late is
 /// re-published (sensors included) after `retransmit_timeout_s` of wall-clock time; a vehicle
-/// silent for `lost_limit_s` is declared lost with a SIM_EVENT. The last tick carries the end
-/// flag. In real-time mode the server does not wait: it hands over the newest command of each
+/// silent for `lost_limit_s` is declared lost with a SIM_EVENT; with `rejoin` a lost vehicle
+/// that speaks again (a restarted controller's hello, or any command) is waited for again from
+/// the next tick on. The last tick carries the end flag. In real-time mode the server waits at
+/// most `realtime_command_wait_s` of wall time for the commands of tick k (never re-publishes),
+/// then hands over the newest command of each vehicle and reports its age. In real-time mode the server does not wait: it hands over the newest command of each
 /// vehicle and reports its age.
 ///
 /// Controller side (LockstepClient): subscribes to SIM_TICK and its own <V>_NAV, <V>_FT,
 /// <V>_JOINTS only; on each new tick calls the step function once with the newest sensor
 /// messages, publishes the command with the tick echoed; answers a re-published tick with the
-/// command it already computed (the step function runs exactly once per tick). A received
+/// command it already computed (the step function runs exactly once per tick). It steps only
+/// once it holds the sensor messages the tick names (tick_t.nav_utime, ...): in lockstep a lost
+/// sensor datagram is recovered by the re-publication, so a lossy bus gives the same run; in
+/// real time the tick is skipped (never stepped on an old reading as if it were new). A received
 /// message that fails validation (validate.h) is ignored: the last valid one is kept, the
 /// rejection is counted (rejected_messages()) and logged to stderr.
+///
+/// Both sides receive through a FaultyLink (link_faults.h): UVMS_BUS_DROP / UVMS_BUS_DELAY_MS
+/// in the environment make the link lossy and slow, as a test option.
 ///
 /// Wall-clock time is used only for the protocol's timeouts, never for control.
 #include <chrono>
@@ -27,6 +36,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "uvms/actuator_cmd_t.hpp"
+#include "uvms/bus/link_faults.h"
 #include "uvms/event_t.hpp"
 #include "uvms/joint_state_t.hpp"
 #include "uvms/nav_t.hpp"
@@ -49,7 +59,16 @@ struct LockstepServerConfig {
   double lost_limit_s = 2.0;           ///< wall time of silence after which a vehicle is lost [s]
   double hello_timeout_s = 20.0;       ///< wall time to wait for every hello [s]
   LostPolicy lost_policy = LostPolicy::kAbort;
+  bool rejoin = true;                  ///< failsafe: a lost vehicle that speaks again rejoins
+  /// Real time: wall time to wait for the commands of tick k before using the newest ones [s]
+  /// (0: do not wait, the physics of [t_k, t_k+1) then runs on the commands of tick k-1).
+  double realtime_command_wait_s = 0.0;
   std::string source = "uvms_plant";   ///< `source` of the SIM_EVENTs this server publishes
+};
+
+/// utime of the sensor messages that go with a tick (tick_t.nav_utime, ...; -1: none).
+struct SensorStamps {
+  int64_t nav = -1, ft = -1, joints = -1;
 };
 
 /// Result of one tick.
@@ -80,14 +99,17 @@ class LockstepServer {
 
   /// Publishes sensors (via `publish_sensors`, called again on each re-publication) and
   /// SIM_TICK k at simulation time `utime`, then gathers the commands for tick k.
-  /// With `end` set the tick is the last one: it is published three times, nothing is awaited.
+  /// With `end` set the tick is the last one: it is published kEndRepeats times, nothing is
+  /// awaited. `stamps` go into the tick so that a controller knows which sensors to wait for.
   TickResult RunTick(int64_t k, int64_t utime, bool end,
-                     const std::function<void()>& publish_sensors);
+                     const std::function<void()>& publish_sensors,
+                     const SensorStamps& stamps = SensorStamps{});
+  static constexpr int kEndRepeats = 5;
 
   /// Handles incoming messages for `seconds` of wall time (real-time pacing between ticks).
   void Pump(double seconds);
 
-  /// Publishes a SIM_EVENT.
+  /// Publishes a SIM_EVENT (and prints it to stderr if its severity is ERROR or FATAL).
   void PublishEvent(int64_t utime, int8_t severity, const std::string& code,
                     const std::string& vehicle, const std::string& text);
 
@@ -102,6 +124,9 @@ class LockstepServer {
   /// Lockstep round trip of every tick answered so far: wall time from the first publication of
   /// SIM_TICK k to the arrival of its last awaited command [s] (benchmarks; not for control).
   const std::vector<double>& round_trips_s() const { return round_trips_s_; }
+  /// Total re-publications of ticks so far.
+  int64_t republications() const { return republications_; }
+  const FaultyLink& link() const { return link_; }
 
   /// A command refused on arrival and not taken as an answer: one that fails CheckCommand
   /// (validate.h: wrong array lengths, non-finite numbers), or whose tick is neither the awaited
@@ -119,16 +144,20 @@ class LockstepServer {
   // Raw handlers: the datagram is decoded and checked by validate.h's Decode, not by LCM's
   // typed handler (which would allocate whatever array counts a datagram declares).
   void OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
-  void PublishTick(int64_t k, int64_t utime, bool end, int attempt);
+  void PublishTick(int64_t k, int64_t utime, bool end, int attempt, const SensorStamps& stamps);
+  bool IsLost(const std::string& v) const;
 
   lcm::LCM* lcm_;
   LockstepServerConfig config_;
+  FaultyLink link_;
   std::vector<lcm::Subscription*> subs_;
   std::map<std::string, std::string> vehicle_of_channel_;
   std::map<std::string, bool> hello_;
   std::map<std::string, actuator_cmd_t> newest_;
   std::vector<std::string> lost_;
+  std::vector<std::string> rejoining_;  // lost vehicles heard again; rejoin at the next tick
   int64_t awaited_tick_ = -1;
+  int64_t republications_ = 0;
   int stale_commands_ = 0;
   std::vector<double> round_trips_s_;
   std::vector<RejectedCommand> rejected_;
@@ -162,8 +191,10 @@ class LockstepClient {
 
   /// Blocking loop for a controller process: says hello every 0.2 s until the first tick,
   /// then serves ticks until the end flag. Returns 0 after the end tick, 4 when no tick has
-  /// arrived for `idle_timeout_s` of wall time (the plant is gone).
-  int Run(double idle_timeout_s);
+  /// arrived within `first_tick_timeout_s` of the start or, after the first tick, for
+  /// `tick_timeout_s` of wall time (the plant is gone; a SIM_EVENT PLANT_LOST says so).
+  int Run(double first_tick_timeout_s, double tick_timeout_s);
+  int Run(double idle_timeout_s) { return Run(idle_timeout_s, idle_timeout_s); }
 
   bool finished() const { return finished_; }
   int64_t last_tick() const { return last_tick_; }
@@ -171,6 +202,9 @@ class LockstepClient {
   int republished_commands() const { return republished_; }
   /// SIM_TICK / sensor messages ignored so far because they failed validation.
   int rejected_messages() const { return rejected_; }
+  /// Ticks not stepped at first because a sensor message they name had not arrived.
+  int sensor_waits() const { return sensor_waits_; }
+  const FaultyLink& link() const { return link_; }
 
   /// Test hook: return true to drop (not publish) the command for `tick`, `attempt` 0 first.
   std::function<bool(int64_t tick, int attempt)> drop_command_filter;
@@ -190,8 +224,10 @@ class LockstepClient {
   bool Accept(const lcm::ReceiveBuffer* rbuf, const std::string& channel, T* out);
   void Publish(int64_t tick, int attempt);
   bool Reject(const std::string& problem);  // true (and counted, logged) if problem is non-empty
+  bool HoldsSensorsOf(const tick_t& tick) const;
 
   lcm::LCM* lcm_;
+  FaultyLink link_;
   std::string vehicle_;
   std::string cmd_channel_;
   StepFunction step_;
@@ -200,10 +236,12 @@ class LockstepClient {
   SensorSnapshot sensors_;
   actuator_cmd_t last_cmd_{};
   int64_t last_tick_ = -1;
+  int64_t last_utime_ = 0;  // utime of the newest tick heard
   int last_attempt_ = 0;
   int steps_ = 0;
   int republished_ = 0;
   int rejected_ = 0;
+  int sensor_waits_ = 0;
   bool got_tick_ = false;
   bool finished_ = false;
   std::chrono::steady_clock::time_point last_tick_wall_{};
