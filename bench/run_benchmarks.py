@@ -67,9 +67,10 @@ def plant_figures(line):
          "loop_wall_s": num(r"in ([0-9.e+-]+) s wall", line, "wall time"),
          "plant_cpu_s": num(r"cpu ([0-9.e+-]+) s", line, "cpu")}
     f["loop_rtf"] = f["sim_s"] / f["loop_wall_s"]
-    m = re.search(r"round trip median ([0-9.e+-]+) us, p99 ([0-9.e+-]+) us", line)
+    m = re.search(r"round trip median ([0-9.e+-]+) us, p99 ([0-9.e+-]+) us, total ([0-9.e+-]+) s", line)
     if m:
         f["round_trip_median_us"], f["round_trip_p99_us"] = float(m.group(1)), float(m.group(2))
+        f["round_trip_total_s"] = float(m.group(3))
     return f
 
 
@@ -239,6 +240,7 @@ def print_table(res):
         if "round_trip_median_us" in s:
             print(f"{'5. lockstep round trip median / p99 [us]':44s} {s['round_trip_median_us']:8.0f} "
                   f"{s['round_trip_p99_us']:7.0f}")
+            print(f"{'   waiting for commands, total [s]':44s} {s['round_trip_total_s']:8.2f}")
     if "plant_alone" in res:
         p = res["plant_alone"]
         print(f"{'2. plant alone, commands of run 1':44s} {p['loop_wall_s']:8.2f} {p['loop_rtf']:7.1f} "

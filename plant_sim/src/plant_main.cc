@@ -53,13 +53,15 @@ double CpuSeconds() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-// "median X us, p99 Y us" of the lockstep round trips (empty if none).
+// "median X us, p99 Y us, total Z s" of the lockstep round trips (empty if none).
 std::string RoundTripSummary(std::vector<double> s) {
   if (s.empty()) return "";
   std::sort(s.begin(), s.end());
   auto at = [&](double q) { return s[std::min(s.size() - 1, static_cast<size_t>(q * s.size()))]; };
+  double total = 0.0;
+  for (double x : s) total += x;
   return ", lockstep round trip median " + std::to_string(at(0.5) * 1e6) + " us, p99 " +
-         std::to_string(at(0.99) * 1e6) + " us";
+         std::to_string(at(0.99) * 1e6) + " us, total " + std::to_string(total) + " s";
 }
 
 int64_t ToUtime(double t) { return static_cast<int64_t>(std::llround(t * 1e6)); }
