@@ -9,8 +9,10 @@ uvms_process_test(faults lockstep_5pct_loss_gives_identical_truth ../scenario/de
                   UVMS_BUS_DROP=0.05)
 # Real time at 2% loss and 20 ms delay: team_2uvms still reaches the goal, without collision
 # (a 100 s run: the object arrives after about 65 s).
+# SERIAL: in real time the figures depend on the CPU the processes get (on 2 cores under ctest -j2
+# next to the fuzz build the controllers missed their deadlines).
 uvms_process_test(faults realtime_2pct_loss_20ms_delay_reaches_the_goal ../scenario/goal_claims.sh
-                  team_2uvms --reach-only --realtime --duration 100
+                  SERIAL team_2uvms --reach-only --realtime --duration 100
                   ENV UVMS_BUS_DROP=0.02 UVMS_BUS_DELAY_MS=20)
 # One hour of simulated time in the current (about 2.5 min on 2 cores): no NaN, grasp error
 # < 1 mm, resident memory growth < 5%.

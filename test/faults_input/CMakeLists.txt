@@ -13,5 +13,7 @@ uvms_process_test(faults bad_messages_rejected_run_unchanged bad_messages.sh pap
 add_test(NAME faults.fuzz_config_loader_and_message_handling
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/run_fuzz.sh --runs 3000
                  --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz_runs --build-dir ${PROJECT_BINARY_DIR}/fuzz)
+# RUN_SERIAL: its clang build takes both cores; next to it, lcm-logger in other tests' runs was
+# descheduled long enough to lose datagrams.
 set_tests_properties(faults.fuzz_config_loader_and_message_handling PROPERTIES LABELS faults
-                     TIMEOUT 1200)
+                     TIMEOUT 1200 RUN_SERIAL TRUE)
