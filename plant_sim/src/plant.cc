@@ -22,6 +22,7 @@
 
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -479,6 +480,10 @@ struct Plant::Impl {
     btMultiBody* mb = nullptr;
     int link = -1;
     std::vector<CoverSphere> cover;  // in the body's (COM) frame
+    // Per cover sphere, the centre (W) and a lower bound of World::Distance there from the last
+    // query (Clearance); the world is static, so d(c) >= d_last - |c - c_last| (1-Lipschitz).
+    mutable std::vector<Eigen::Vector3d> cover_last_c;
+    mutable std::vector<double> cover_last_d;
     // Kinematics cache at the current time: COM position, rotation, linear and angular
     // velocity of the COM frame, all in W (UpdateKinematics).
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
@@ -629,14 +634,44 @@ struct Plant::Impl {
     }
   }
 
-  // min(bound, clearance of b) [m]. Each sphere's query is bounded by the best clearance so far
-  // (the same minimum, fewer BVH nodes visited).
+  // min(bound, clearance of b) [m], exactly the minimum over b's cover spheres of
+  // World::Distance(centre) - r, with fewer queries: the spheres are visited in increasing order
+  // of a lower bound of their clearance from the previous query (the world is static and
+  // Distance is 1-Lipschitz), a sphere whose bound is not below the best so far is skipped, and
+  // each query is capped at the best so far (fewer BVH nodes visited).
   double Clearance(const Body& b, double bound = 1e9) const {
+    constexpr int kMax = 32;
+    const int n = static_cast<int>(b.cover.size());
+    if (b.cover_last_d.size() != b.cover.size() || n > kMax) {
+      b.cover_last_c.assign(b.cover.size(), Eigen::Vector3d::Zero());
+      b.cover_last_d.assign(b.cover.size(), -1e9);  // no bound yet
+    }
+    std::array<Eigen::Vector3d, kMax> centre;
+    std::array<double, kMax> lower;
+    std::array<int, kMax> order;
+    const int m = std::min(n, kMax);
+    for (int i = 0; i < m; ++i) {
+      centre[i] = b.p + b.R * b.cover[i].c_B;
+      // 1e-9 m: rounding of the bound must never skip a sphere that would lower the minimum.
+      lower[i] = b.cover_last_d[i] - (centre[i] - b.cover_last_c[i]).norm() - b.cover[i].r - 1e-9;
+      order[i] = i;
+    }
+    std::sort(order.begin(), order.begin() + m, [&](int x, int y) { return lower[x] < lower[y]; });
     double c = bound;
-    for (const auto& s : b.cover) {
-      const double cap = c + s.r;
-      const double d = world->Distance(b.p + b.R * s.c_B, cap);
-      if (d < cap) c = std::min(c, d - s.r);
+    for (int j = 0; j < m; ++j) {
+      const int i = order[j];
+      if (lower[i] >= c) break;  // this and every later sphere cannot lower the minimum
+      const double r = b.cover[i].r;
+      const double cap = c + r;
+      const double d = world->Distance(centre[i], cap);  // min(cap, distance): a lower bound
+      b.cover_last_c[i] = centre[i];
+      b.cover_last_d[i] = d;
+      if (d < cap) c = std::min(c, d - r);
+    }
+    for (int i = m; i < n; ++i) {  // (more spheres than kMax: plain queries)
+      const double cap = c + b.cover[i].r;
+      const double d = world->Distance(b.p + b.R * b.cover[i].c_B, cap);
+      if (d < cap) c = std::min(c, d - b.cover[i].r);
     }
     return c;
   }
