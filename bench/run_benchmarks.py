@@ -227,34 +227,37 @@ def main():
 
 
 def print_table(res):
+    def line(label, wall=None, rtf=None, cpu=None, fig=None, fmt="8.2f"):
+        cols = [f"{label:44s}", f"{wall:{fmt}}" if wall is not None else " " * 8,
+                f"{rtf:7.1f}" if rtf is not None else " " * 7, f"{cpu:8.2f}" if cpu is not None else " " * 8]
+        if fig is not None:
+            cols.append(f" {fig['load_before']:.1f}/{fig['load_after']:.1f}")
+        print(" ".join(cols).rstrip())
+
     m = res["machine"]
     print(f"\nmachine: {m['nproc']} cores, {m['cpu']}; physics step {res['physics_step_s']:g} s; {m['date_utc']} UTC")
     print(f"{'measurement':44s} {'wall s':>8s} {'RTF':>7s} {'cpu s':>8s}  load")
     if "stack" in res:
         s = res["stack"]
-        print(f"{'1. paper, whole stack (end to end)':44s} {s['wall_s']:8.2f} {s['rtf']:7.1f} {s['cpu_total_s']:8.2f}"
-              f"  {s['load_before']:.1f}/{s['load_after']:.1f}")
-        print(f"{'   plant loop (after the hellos)':44s} {s['loop_wall_s']:8.2f} {s['loop_rtf']:7.1f}")
+        line("1. paper, whole stack (end to end)", s["wall_s"], s["rtf"], s["cpu_total_s"], s)
+        line("   plant loop (after the hellos)", s["loop_wall_s"], s["loop_rtf"])
         for p, c in s["cpu_s"].items():
-            print(f"{'     cpu ' + p:44s} {'':8s} {'':7s} {c:8.2f}")
+            line("     cpu " + p, cpu=c)
         if "round_trip_median_us" in s:
-            print(f"{'5. lockstep round trip median / p99 [us]':44s} {s['round_trip_median_us']:8.0f} "
-                  f"{s['round_trip_p99_us']:7.0f}")
-            print(f"{'   waiting for commands, total [s]':44s} {s['round_trip_total_s']:8.2f}")
+            line("5. lockstep round trip median [us]", s["round_trip_median_us"], fmt="8.0f")
+            line("   p99 [us]", s["round_trip_p99_us"], fmt="8.0f")
+            line("   waiting for commands, total [s]", s["round_trip_total_s"])
     if "plant_alone" in res:
         p = res["plant_alone"]
-        print(f"{'2. plant alone, commands of run 1':44s} {p['loop_wall_s']:8.2f} {p['loop_rtf']:7.1f} "
-              f"{p['plant_cpu_s']:8.2f}  {p['load_before']:.1f}/{p['load_after']:.1f}")
-        print(f"{'   stack overhead = loop wall 1 / wall 2':44s} {res['stack_overhead']:8.3f}")
+        line("2. plant alone, commands of run 1", p["loop_wall_s"], p["loop_rtf"], p["plant_cpu_s"], p)
+        line("   stack overhead = loop wall 1 / wall 2", res["stack_overhead"], fmt="8.3f")
     for n, t in res.get("teams", {}).items():
-        print(f"{'3. team of ' + n + ': wall s per sim s':44s} {t['wall_per_sim_s']:8.4f} {t['rtf']:7.1f} "
-              f"{t['cpu_total_s']:8.2f}  {t['load_before']:.1f}/{t['load_after']:.1f}")
+        line(f"3. team of {n}: wall s per sim s", t["wall_per_sim_s"], t["rtf"], t["cpu_total_s"], t, fmt="8.4f")
     for r, b in res.get("resolution", {}).items():
-        print(f"{'4. OctoMap ' + r + ' m: us/step, peak RSS MB':44s} {b['us_per_step']:8.1f} {b['peak_rss_mb']:7.1f} "
-              f"{'':8s}  {b['load_before']:.1f}/{b['load_after']:.1f}")
+        line(f"4. OctoMap {r} m: us/step", b["us_per_step"], fig=b, fmt="8.1f")
+        line("   peak RSS [MB]", b["peak_rss_mb"], fmt="8.1f")
     if "accuracy" in res:
-        c = res["accuracy"]
-        print(f"{'accuracy: max |p_O(h) - p_O(h/4)| [m]':44s} {c['max_object_position_diff_m']:8.4f}")
+        line("accuracy: max |p_O(h) - p_O(h/4)| [m]", res["accuracy"]["max_object_position_diff_m"], fmt="8.4f")
 
 
 if __name__ == "__main__":
