@@ -59,8 +59,9 @@ def main():
         if d > worst:
             worst, worst_t = d, t * 1e-6
         ra, rb = rot(*a[t][3:]), rot(*b[t][3:])
-        tr = sum(ra[k][i] * rb[k][i] for i in range(3) for k in range(3))
-        worst_rot = max(worst_rot, math.acos(max(-1.0, min(1.0, 0.5 * (tr - 1.0)))))
+        # |R_A - R_B|_F = 2 sqrt(2) sin(angle / 2): exact near zero, unlike acos of the trace.
+        fro = math.sqrt(sum((ra[k][i] - rb[k][i]) ** 2 for i in range(3) for k in range(3)))
+        worst_rot = max(worst_rot, 2.0 * math.asin(min(1.0, fro / (2.0 * math.sqrt(2.0)))))
     print(json.dumps({"samples": len(common), "max_object_position_diff_m": worst,
                       "at_t_s": worst_t, "max_object_orientation_diff_rad": worst_rot}))
 
