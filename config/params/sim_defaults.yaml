@@ -14,8 +14,9 @@ sim:
              rejoin: true, tick_timeout_s: 5.0}
   # real time: a command older than stale_command_limit_s triggers the failsafe; after tick k the
   # plant waits up to command_wait_s (at most half a period) for the commands of tick k before
-  # it runs the physics of the period (0: it runs them on the commands of tick k-1).
-  realtime: {stale_command_limit_s: 0.5, command_wait_s: 0.04}
+  # it runs the physics of the period (0: it runs them on the commands of tick k-1). Default: half
+  # the period, the longest wait that leaves the other half for the physics and the pacing.
+  realtime: {stale_command_limit_s: 0.5, command_wait_s: 0.05}
 sensors:
   # navigation fusion output (DVL-aided INS): small white noise on top of a smooth solution
   nav: {rate_hz: 10, position_noise_m: 0.002, rpy_noise_rad: 0.001, velocity_noise_m_s: 0.003, angular_velocity_noise_rad_s: 0.001}

@@ -41,7 +41,7 @@ struct SimSpec {
   double stale_command_limit_s = 0.5;  ///< real time: older commands trigger the failsafe [s]
   /// Real time: wall time the plant waits after tick k for the commands of tick k (at most half
   /// a period) before it runs the physics of [t_k, t_k+1) on the newest ones [s].
-  double command_wait_s = 0.04;
+  double command_wait_s = 0.05;
 };
 
 struct VehicleModel {
