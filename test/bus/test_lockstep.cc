@@ -196,7 +196,7 @@ TEST(LockstepMemq, DroppedSensorMessagesAreRecoveredByTheRepublication) {
 
 struct NavCount {
   int n = 0;
-  void Handle(const lcm::ReceiveBuffer*, const std::string&, const nav_t*) { ++n; }
+  void Handle(const lcm::ReceiveBuffer*, const std::string&) { ++n; }
 };
 
 TEST(FaultyLink, DropsTheConfiguredFractionReproducibly) {

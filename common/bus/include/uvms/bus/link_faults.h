@@ -42,8 +42,9 @@ class FaultyLink {
   FaultyLink(const FaultyLink&) = delete;
   FaultyLink& operator=(const FaultyLink&) = delete;
 
-  /// As lcm::LCM::subscribe with a raw handler method (the datagram undecoded: the lockstep
-  /// server and client decode and check it themselves, validate.h).
+  /// As lcm::LCM::subscribe with a raw handler method: the datagram undecoded, for the caller
+  /// to decode and check with validate.h (LCM's typed decode allocates whatever array counts a
+  /// datagram declares, so there is no typed variant).
   template <class Handler>
   lcm::Subscription* Subscribe(const std::string& channel,
                                void (Handler::*method)(const lcm::ReceiveBuffer*,
@@ -52,22 +53,6 @@ class FaultyLink {
     if (!config_.active()) return lcm_->subscribe(channel, method, handler);
     auto deliver = [method, handler](const lcm::ReceiveBuffer* rbuf, const std::string& ch) {
       (handler->*method)(rbuf, ch);
-    };
-    taps_.push_back(std::make_unique<Tap>(Tap{this, std::move(deliver)}));
-    return lcm_->subscribe(channel, &Tap::OnRaw, taps_.back().get());
-  }
-
-  /// As lcm::LCM::subscribe with a typed handler method.
-  template <class Msg, class Handler>
-  lcm::Subscription* Subscribe(const std::string& channel,
-                               void (Handler::*method)(const lcm::ReceiveBuffer*,
-                                                       const std::string&, const Msg*),
-                               Handler* handler) {
-    if (!config_.active()) return lcm_->subscribe(channel, method, handler);
-    auto deliver = [method, handler](const lcm::ReceiveBuffer* rbuf, const std::string& ch) {
-      Msg msg;
-      if (msg.decode(rbuf->data, 0, rbuf->data_size) < 0) return;
-      (handler->*method)(rbuf, ch, &msg);
     };
     taps_.push_back(std::make_unique<Tap>(Tap{this, std::move(deliver)}));
     return lcm_->subscribe(channel, &Tap::OnRaw, taps_.back().get());
