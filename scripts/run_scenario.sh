@@ -142,7 +142,15 @@ for i in "${!pids[@]}"; do
     [ "$fail" -ne 0 ] || fail=$rc
   fi
 done
-sleep 0.2
+# The logger may still be behind (its socket buffer holds up to 4 MiB of the run's last
+# datagrams when the machine is busy): wait until run.lcm has stopped growing for 0.3 s
+# (at most 20 s) before stopping it, so that the end of the run is in the log.
+last=-1; still=0
+for _ in $(seq 1 200); do
+  size=$(stat -c %s "$out/run.lcm" 2>/dev/null || echo 0)
+  if [ "$size" = "$last" ]; then still=$((still + 1)); [ "$still" -ge 3 ] && break; else still=0; fi
+  last=$size; sleep 0.1
+done
 # lcm-logger's CPU seconds (user + system, from /proc; it only idles from here on).
 awk -v hz="$(getconf CLK_TCK)" '{ printf "%.2f\n", ($14 + $15) / hz }' "/proc/$logger_pid/stat" \
   > "$out/logs/lcm-logger.cpu_s" 2>/dev/null

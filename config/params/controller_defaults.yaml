@@ -44,6 +44,8 @@ controller:
     angular_feedforward: 0.0           # follower: gain on the estimated rotation in v_d (eq20: 1);
                                        # 0 = followers damp rotation (departure 7)
     hold_roll_pitch: true              # followers hold the object's start roll and pitch (departure 7)
+    drag_compensation: false           # followers leave their own drag passive (theta's d, q = 0;
+                                       # departure 7); true: the paper's full regressor
   null_space:
     level_stiffness_nm: 20.0
     level_damping_nms: 10.0

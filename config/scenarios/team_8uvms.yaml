@@ -8,7 +8,7 @@ include:
   - ../params/controller_defaults.yaml
 name: team_8uvms
 seed: 20240608
-sim: {duration_s: 120.0}
+sim: {duration_s: 240.0}            # it arrives at about 100 s; the paper's run is 240 s
 object:
   size_m: [2.4, 2.4, 0.3]
   mass_kg: 60.0

@@ -3,6 +3,7 @@
 // docs/CONTROL.md). 1 is the paper's eq20: v_d follows the object's rotation. 0: v_d has no
 // angular part, so the follower damps the rotation. The translational part must not change.
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <string>
 
@@ -129,6 +130,70 @@ std::string WriteOverPaper(const std::string& name, const std::string& body) {
   std::ofstream out(path);
   out << "include:\n  - " << kPaperScenario << "\n" << body;
   return path;
+}
+
+// A follower on a vehicle held at rest for `seconds`, its F/T sensor reading the wrench of its
+// own push `push_W` (at E, in W) on the object: lambda = -push. Returns the last tick.
+ControllerOutputs HoldWithPush(const ControllerConfig& cfg, const Vector6& push_W, double seconds) {
+  UvmsController ctrl(cfg);
+  ControllerInputs in;
+  in.p_WB = Eigen::Vector3d(0.0, -1.0, 10.0);
+  in.q_m = cfg.nominal_joints;
+  const double dt = cfg.control_period_s;
+  ControllerOutputs out = ctrl.Step(in, dt);
+  const Eigen::Matrix3d R_WO = math::RotationFromRpy(out.x_object.tail<3>());
+  const Eigen::Matrix3d R_WE = R_WO * cfg.X_EO.linear().transpose();
+  in.force_E = -(R_WE.transpose() * push_W.head<3>());
+  in.torque_E = -(R_WE.transpose() * push_W.tail<3>());
+  const int n = static_cast<int>(std::lround(seconds / dt));
+  for (int k = 1; k <= n; ++k) {
+    in.t = k * dt;
+    out = ctrl.Step(in, dt);
+  }
+  return out;
+}
+
+TEST(FollowerLoad, SettlesWhereItsPushIsItsShareOfTheStaticLoad) {
+  // Departure 11. At rest, eq. external_estimate reads a follower's own push as everyone's: its
+  // desired wrench is then its own push, and eq10c adapts until that push is zero, which leaves
+  // the load to the leader. With the share in its expected load, the law is at rest (z = 0, so
+  // theta_d stops moving) exactly when the follower pushes its share c_i J^-T n_O(0), and it
+  // is not at rest when it pushes nothing. (Vehicle observer off: the vehicle is held still.)
+  ControllerConfig cfg = LoadControllerConfig(config::Node::LoadFile(kPaperScenario), "UVMS1");
+  ASSERT_TRUE(cfg.object_load_feedforward);
+  cfg.current_observer = false;
+  cfg.disturbance_observer_rate = 0.0;
+  const Vector6 share = HoldWithPush(cfg, Vector6::Zero(), 0.0).object_load_feedforward;
+  ASSERT_GT(share.head<3>().norm(), 1.0);  // 1.2 N up: a quarter of the paper frame's 4.9 N net weight
+  const ControllerOutputs at_share = HoldWithPush(cfg, share, 30.0);
+  const ControllerOutputs no_push = HoldWithPush(cfg, Vector6::Zero(), 30.0);
+  std::printf("at rest, 30 s: |z| = %.2e pushing the share (%.2f N), %.2e pushing nothing\n",
+              at_share.z.norm(), share.head<3>().norm(), no_push.z.norm());
+  EXPECT_LT(at_share.z.norm(), 1e-6);
+  EXPECT_GT(no_push.z.norm(), 1e-3);
+  // The paper's law without the share: pushing the share is not a rest point.
+  cfg.object_load_feedforward = false;
+  EXPECT_GT(HoldWithPush(cfg, share, 30.0).z.norm(), 1e-3);
+}
+
+TEST(FollowerDrag, DragEntriesOfThetaAreHeldAtZeroUnlessCompensationIsOn) {
+  // Departure 7: a follower's reference is the object's own (lagged) motion, so cancelling its
+  // own drag removes damping from the team; controller.estimator.drag_compensation: false holds
+  // theta's d and q at 0 for followers. The leader keeps the full regressor.
+  const auto root = config::Node::LoadFile(kPaperScenario);
+  const ControllerConfig follower = LoadControllerConfig(root, "UVMS1");
+  const ControllerConfig leader = LoadControllerConfig(root, "UVMS0");
+  ASSERT_FALSE(follower.follower_drag_compensation);
+  for (int j = 4; j < kNumTheta; ++j) {
+    EXPECT_EQ(follower.impedance.theta0(j), 0.0) << j;
+    EXPECT_EQ(follower.impedance.theta_max(j), 0.0) << j;
+  }
+  EXPECT_GT(leader.impedance.theta0.segment<3>(4).norm(), 1.0);
+  EXPECT_GT(leader.impedance.theta_max.segment<6>(4).minCoeff(), 0.0);
+  for (int j = 0; j < 4; ++j) EXPECT_EQ(follower.impedance.theta0(j), leader.impedance.theta0(j)) << j;
+  const std::string on = WriteOverPaper("drag_compensation_on", "controller: {estimator: {drag_compensation: true}}\n");
+  const ControllerConfig paper = LoadControllerConfig(config::Node::LoadFile(on), "UVMS1");
+  EXPECT_EQ((paper.impedance.theta0 - leader.impedance.theta0).norm(), 0.0);
 }
 
 using test::LoadError;

@@ -32,7 +32,9 @@ constexpr double kPlantStep = 1e-3;     // RK4 step of the simulated body [s]
 ImpedanceGains ConfiguredGains() {
   const auto root = config::Node::LoadFile(std::string(UVMS_SOURCE_DIR) +
                                            "/config/scenarios/paper_4uvms.yaml");
-  return LoadControllerConfig(root, "UVMS1").impedance;
+  // The leader's gains: the full regressor of eq10a (a follower's drag entries are held at 0
+  // by controller.estimator.drag_compensation: false, departure 7).
+  return LoadControllerConfig(root, "UVMS0").impedance;
 }
 
 // The true body: robot i plus its share of the object, in object coordinates. Its dynamics are

@@ -6,3 +6,4 @@ uvms_process_test(scenario disturbance_observer_matches_the_current_drag current
 uvms_process_test(scenario realtime_speed1_latency_median_under_5ms realtime_latency.sh SERIAL)
 uvms_process_test(scenario paper_4uvms_meets_the_paper_claims goal_claims.sh paper_4uvms)
 uvms_process_test(scenario team_2uvms_meets_the_paper_claims goal_claims.sh team_2uvms)
+uvms_process_test(scenario team_8uvms_reaches_the_goal goal_claims.sh team_8uvms --reach-only)

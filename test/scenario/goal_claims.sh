@@ -6,7 +6,7 @@
 # estimation error stays inside its envelope (max |e|/rho < 1).
 # Usage: goal_claims.sh SOURCE BUILD TMP SCENARIO [--reach-only] [RUN_SCENARIO_OPTIONS...]
 # (SCENARIO: a file of config/scenarios, without .yaml; the options go to run_scenario.sh, e.g.
-# --realtime). --reach-only (real time over a lossy bus, faults label): the claims are only
+# --realtime). --reach-only (real time over a lossy bus, faults label; team_8uvms): the claims are only
 # that the team reaches the goal (median error over the final 10 s within 5 cm / 0.05 rad),
 # without collision and with clearance > 0; the others are printed.
 # $UVMS_RUN_SCENARIO: the launcher (default scripts/run_scenario.sh; test/faults_hosts gives

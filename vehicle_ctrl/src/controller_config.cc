@@ -93,7 +93,8 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
     const Node e = c["estimator"];
     e.CheckKeys({"k", "rho_0", "rho_inf", "lambda", "max_substep_s", "velocity_filter_s", "reacquire",
                  "max_speed_m_s", "max_rate_rad_s", "pose_fusion_time_s", "angular_feedforward",
-                 "hold_roll_pitch"});
+                 "hold_roll_pitch", "drag_compensation"});
+    if (e.Has("drag_compensation")) cfg->follower_drag_compensation = e["drag_compensation"].AsBool();
     if (e.Has("hold_roll_pitch")) cfg->hold_roll_pitch = e["hold_roll_pitch"].AsBool();
     if (e.Has("angular_feedforward")) {
       cfg->estimate_angular_feedforward =
@@ -230,6 +231,12 @@ ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehic
 
   if (root.Has("controller")) LoadGains(root["controller"], &cfg);
   if (me.Has("controller")) LoadGains(me["controller"], &cfg);
+  if (!cfg.leader && !cfg.follower_drag_compensation) {
+    // Departure 7: the follower's drag stays passive (theta's d and q held at 0).
+    for (int j = 4; j < kNumTheta; ++j) {
+      cfg.impedance.theta0(j) = cfg.impedance.theta_min(j) = cfg.impedance.theta_max(j) = 0.0;
+    }
+  }
   if (root.Has("controller.load_share") || me.Has("controller.load_share")) {
     const Node ls = me.Has("controller.load_share") ? me["controller.load_share"]
                                                     : root["controller.load_share"];

@@ -67,6 +67,24 @@ UvmsController::UvmsController(ControllerConfig config)
 
 UvmsController::~UvmsController() = default;
 
+Eigen::Vector3d UvmsController::VehicleCurrentInertialB(const Eigen::Matrix3d& R_WB) const {
+  // vehicle_mass_diag = m + M_A per axis, so M_A + rho V = mass_diag - m + rho V.
+  const double displaced = config_.water_density * config_.vehicle_volume_m3;
+  const Eigen::Vector3d M_c =
+      config_.vehicle_mass_diag - Eigen::Vector3d::Constant(config_.vehicle_mass_kg - displaced);
+  return M_c.cwiseProduct(R_WB.transpose() * ac_hat_W_);
+}
+
+Vector6 UvmsController::ObjectCurrentInertialW(const Eigen::Matrix3d& R_WO) const {
+  Vector6 w = Vector6::Zero();
+  const auto& o = config_.object;
+  // net_weight = (m - rho V) g, so rho V = m - net_weight / g.
+  const double displaced = o.mass_kg - o.net_weight_N / config_.gravity;
+  const Eigen::Vector3d M_c = o.added_mass_O.head<3>() + Eigen::Vector3d::Constant(displaced);
+  w.head<3>() = R_WO * M_c.cwiseProduct(R_WO.transpose() * ac_hat_W_);
+  return w;
+}
+
 ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   ControllerOutputs out;
   const auto& arm = config_.arm.kinematics;
@@ -205,6 +223,16 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   ii.vdot_d = vdot_d;
   ii.lambda = lambda;
   ii.p_OE_W = p_OE_W;
+  // The object's static load (departure 11): what the robots together must apply to hold it at
+  // rest: its net weight (the restoring part of n_O), minus the current's wrench on it at this
+  // vehicle's own current estimate (ObjectCurrentWrenchW) and minus the force of the current's
+  // acceleration ((rho V + M_A) a_c, departure 14).
+  const bool follower_carries_load = !leader_ && observer_ && config_.object_load_feedforward;
+  Vector6 static_load = Vector6::Zero();
+  if (follower_carries_load) {
+    static_load = ObjectBiasW(config_.object, Vector6::Zero(), R_WO) -
+                  ObjectCurrentWrenchW(config_.object, v_O, R_WO, vc_hat_W_) - ObjectCurrentInertialW(R_WO);
+  }
   if (observer_) {
     const Vector6 zeta_i = started_ ? observer_->Step(v_O, R_WO, dt_prev_) : Vector6::Zero();
     // external_estimate, with the reading passed through the observer's own low-pass so that
@@ -222,6 +250,13 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     ii.lambda_ei = ExternalWrenchEstimate(zeta_i, jtl_filtered_);
     ii.M_Oi = config_.load_share * ObjectInertiaW(config_.object, R_WO);
     ii.n_Oi = config_.load_share * ObjectBiasW(config_.object, v_O, R_WO);
+    if (follower_carries_load) {
+      // Departure 11: eq. external_estimate reads the follower's own push as everyone's, so at
+      // rest its desired wrench is its own push and the adaptation (eq10c) drives that push to
+      // zero: the load would land on the leader. The follower expects to carry its share of
+      // the static load, so that the law settles where its push is that share.
+      ii.lambda_ei += config_.load_share * static_load;
+    }
   } else {
     ii.M_Oi.setZero();
     ii.n_Oi.setZero();
@@ -243,17 +278,17 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   // hold (departure, docs/CONTROL.md): u is scaled down, direction kept, so that the joint
   // torques J_q^T u stay within 80% of the limits.
   Vector6 u_cmd = io.u;
-  if (!leader_ && observer_ && config_.object_load_feedforward) {
+  if (follower_carries_load) {
     // Departure 11: eq. external_estimate is neutral for a follower (it reads its own push back
     // as the others'), so a follower would never take its share of a load that arrives or
     // changes after its first tick. It feeds forward c_i of the object's static load: its net
     // weight (the restoring part of n_O) and the current's wrench on it, from its own current
     // estimate and the nominal model.
-    const Vector6 load = ObjectBiasW(config_.object, Vector6::Zero(), R_WO) -
-                         ObjectCurrentWrenchW(config_.object, v_O, R_WO, vc_hat_W_);
     out.object_load_feedforward =
-        config_.load_share * math::GraspJacobianInverseTranspose(p_OE_W) * load;
-    u_cmd += out.object_load_feedforward;
+        config_.load_share * math::GraspJacobianInverseTranspose(p_OE_W) * static_load;
+    // u carries -g lambda (eq10a, departure 8): at rest the end effector's push is then
+    // u_rest / (1 - g), so (1 - g) of the share goes into u for the push to be the share.
+    u_cmd += (1.0 - config_.impedance.force_cancellation_gain) * out.object_load_feedforward;
   }
   {
     const Eigen::Vector4d tq = J.rightCols<4>().transpose() * u_cmd;
@@ -307,15 +342,20 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
       // lag acts as negative damping on the team). One Newton step per body axis on the
       // residual, scaled by a: v_c moves towards the value that explains d_raw.
       const Eigen::Vector3d vr = v - R_WB.transpose() * vc_hat_W_;
-      const Eigen::Vector3d model = CurrentForce(Dl, Dq, v, vr);
+      const Eigen::Vector3d model = CurrentForce(Dl, Dq, v, vr) + VehicleCurrentInertialB(R_WB);
       // The slope d(model)/d(v_c) per axis, Dl + 2 Dq |v_r|, taken at |v_r| >= kCurrentSlopeSpeed:
       // on an axis without linear damping (BlueROV2 sway) the slope at v_r = 0 is 0, and a
       // Newton step there turns a few newtons of residual into metres per second.
       const Eigen::Vector3d slope =
           Dl + 2.0 * Dq.cwiseProduct(vr.cwiseAbs().cwiseMax(kCurrentSlopeSpeed));
       const Eigen::Vector3d step_B = (d_raw.head<3>() - model).cwiseQuotient(slope.cwiseMax(1.0));
+      const Eigen::Vector3d vc_before = vc_hat_W_;
       vc_hat_W_ += a * (R_WB * step_B);
       if (vc_hat_W_.norm() > kMaxCurrentEstimate) vc_hat_W_ *= kMaxCurrentEstimate / vc_hat_W_.norm();
+      // The current's rate, low-passed at the observer's own rate: its acceleration pushes the
+      // vehicle with (rho V + M_A) a_c (Froude-Krylov and added mass), which the drag model alone
+      // would explain a quarter period late.
+      ac_hat_W_ += a * ((vc_hat_W_ - vc_before) / dt_prev_ - ac_hat_W_);
       d_hat_.tail<3>() += a * (d_raw.tail<3>() - d_hat_.tail<3>());
     } else {
       d_hat_ += a * (d_raw - d_hat_);
@@ -324,7 +364,7 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   if (config_.current_observer && started_) {
     // The force the estimated current exerts beyond the still-water drag, at the present velocity.
     const Eigen::Vector3d v = nu.head<3>();
-    d_hat_.head<3>() = CurrentForce(Dl, Dq, v, v - R_WB.transpose() * vc_hat_W_);
+    d_hat_.head<3>() = CurrentForce(Dl, Dq, v, v - R_WB.transpose() * vc_hat_W_) + VehicleCurrentInertialB(R_WB);
   }
   nu_prev_ = nu;
   out.vehicle_disturbance = d_hat_;

@@ -84,6 +84,9 @@ struct ControllerConfig {
   /// Follower: hold the object's roll and pitch at their values of the first tick instead of
   /// the estimate's (the estimate's yaw is still followed). false: the paper (departure 7).
   bool hold_roll_pitch = false;
+  /// Follower: compensate its own hydrodynamic drag in eq10a's regressor (theta's d and q);
+  /// false fixes them at 0 (departure 7, docs/CONTROL.md).
+  bool follower_drag_compensation = true;
   /// Follower: add c_i of the object's static load (its net weight and the current's wrench on
   /// it at the vehicle's own current estimate, ObjectCurrentWrenchW) to u as a feed-forward
   /// (departure 11). false: the paper.

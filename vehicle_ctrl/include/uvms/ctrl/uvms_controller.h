@@ -63,6 +63,11 @@ class UvmsController {
   const ControllerConfig& config() const { return config_; }
 
  private:
+  // The force of the estimated current's acceleration (Froude-Krylov + added mass,
+  // (rho V + M_A) a_c) on the vehicle, in B, and on the object, in W [N].
+  Eigen::Vector3d VehicleCurrentInertialB(const Eigen::Matrix3d& R_WB) const;
+  Vector6 ObjectCurrentInertialW(const Eigen::Matrix3d& R_WO) const;
+
   ControllerConfig config_;
   ImpedanceController impedance_;
   ThrusterAllocation allocation_;
@@ -74,6 +79,7 @@ class UvmsController {
   Vector6 a_d_filtered_ = Vector6::Zero();  // follower: its derivative (second-order filter state)
   Vector6 xdot_prev_ = Vector6::Zero();     // follower: last measured xdot_O (pose fusion)
   Eigen::Vector3d vc_hat_W_ = Eigen::Vector3d::Zero();  // estimated water current (W) [m/s]
+  Eigen::Vector3d ac_hat_W_ = Eigen::Vector3d::Zero();  // its rate, low-passed (W) [m/s^2]
   Vector6 x_O_fused_ = Vector6::Zero();    // follower: object pose fused with its velocity [m, rad]
   Vector6 jtl_filtered_ = Vector6::Zero();  // J_iO^T lambda_i through the observer's low-pass
   // Vehicle disturbance observer (body frame): previous body velocity, the body wrench the
