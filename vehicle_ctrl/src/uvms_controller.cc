@@ -67,14 +67,6 @@ UvmsController::UvmsController(ControllerConfig config)
 
 UvmsController::~UvmsController() = default;
 
-Eigen::Vector3d UvmsController::VehicleCurrentInertialB(const Eigen::Matrix3d& R_WB) const {
-  // vehicle_mass_diag = m + M_A per axis, so M_A + rho V = mass_diag - m + rho V.
-  const double displaced = config_.water_density * config_.vehicle_volume_m3;
-  const Eigen::Vector3d M_c =
-      config_.vehicle_mass_diag - Eigen::Vector3d::Constant(config_.vehicle_mass_kg - displaced);
-  return M_c.cwiseProduct(R_WB.transpose() * ac_hat_W_);
-}
-
 Vector6 UvmsController::ObjectCurrentInertialW(const Eigen::Matrix3d& R_WO) const {
   Vector6 w = Vector6::Zero();
   const auto& o = config_.object;
@@ -342,7 +334,7 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
       // lag acts as negative damping on the team). One Newton step per body axis on the
       // residual, scaled by a: v_c moves towards the value that explains d_raw.
       const Eigen::Vector3d vr = v - R_WB.transpose() * vc_hat_W_;
-      const Eigen::Vector3d model = CurrentForce(Dl, Dq, v, vr) + VehicleCurrentInertialB(R_WB);
+      const Eigen::Vector3d model = CurrentForce(Dl, Dq, v, vr);
       // The slope d(model)/d(v_c) per axis, Dl + 2 Dq |v_r|, taken at |v_r| >= kCurrentSlopeSpeed:
       // on an axis without linear damping (BlueROV2 sway) the slope at v_r = 0 is 0, and a
       // Newton step there turns a few newtons of residual into metres per second.
@@ -352,9 +344,11 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
       const Eigen::Vector3d vc_before = vc_hat_W_;
       vc_hat_W_ += a * (R_WB * step_B);
       if (vc_hat_W_.norm() > kMaxCurrentEstimate) vc_hat_W_ *= kMaxCurrentEstimate / vc_hat_W_.norm();
-      // The current's rate, low-passed at the observer's own rate: its acceleration pushes the
-      // vehicle with (rho V + M_A) a_c (Froude-Krylov and added mass), which the drag model alone
-      // would explain a quarter period late.
+      // The current's rate, low-passed at the observer's own rate. Its acceleration pushes the
+      // object with (rho V + M_A) a_c (Froude-Krylov and added mass), a quarter period ahead of
+      // the drag: the followers' static load carries their share of it (departure 11). The
+      // vehicle's own share stays in the fit above (adding it there only added the noise of
+      // this derivative to the compensation).
       ac_hat_W_ += a * ((vc_hat_W_ - vc_before) / dt_prev_ - ac_hat_W_);
       d_hat_.tail<3>() += a * (d_raw.tail<3>() - d_hat_.tail<3>());
     } else {
@@ -364,7 +358,7 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   if (config_.current_observer && started_) {
     // The force the estimated current exerts beyond the still-water drag, at the present velocity.
     const Eigen::Vector3d v = nu.head<3>();
-    d_hat_.head<3>() = CurrentForce(Dl, Dq, v, v - R_WB.transpose() * vc_hat_W_) + VehicleCurrentInertialB(R_WB);
+    d_hat_.head<3>() = CurrentForce(Dl, Dq, v, v - R_WB.transpose() * vc_hat_W_);
   }
   nu_prev_ = nu;
   out.vehicle_disturbance = d_hat_;

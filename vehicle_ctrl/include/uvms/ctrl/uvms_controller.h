@@ -63,9 +63,8 @@ class UvmsController {
   const ControllerConfig& config() const { return config_; }
 
  private:
-  // The force of the estimated current's acceleration (Froude-Krylov + added mass,
-  // (rho V + M_A) a_c) on the vehicle, in B, and on the object, in W [N].
-  Eigen::Vector3d VehicleCurrentInertialB(const Eigen::Matrix3d& R_WB) const;
+  // The force of the estimated current's acceleration on the object (Froude-Krylov + added
+  // mass, (rho V + M_A) a_c), in W [N].
   Vector6 ObjectCurrentInertialW(const Eigen::Matrix3d& R_WO) const;
 
   ControllerConfig config_;
