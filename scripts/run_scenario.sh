@@ -99,8 +99,15 @@ via() { [ -n "$launcher" ] && printf '%s\n' "$launcher" "$1"; }  # the launcher 
 # scripts/setup_multicast.sh raises) so that it loses nothing while descheduled for a moment.
 case "$url" in udpm://*\?*) logger_url="$url&recv_buf_size=4194304" ;;
                 udpm://*) logger_url="$url?recv_buf_size=4194304" ;; *) logger_url="$url" ;; esac
+# The logger runs at real-time priority (SCHED_FIFO 10) where the user may set it (root), else
+# at nice -10 where allowed, else as is: lcm-logger takes each datagram from LCM's dispatch
+# queue, which holds 30 messages per subscription (LCM's default; lcm-logger does not raise
+# it), so in lockstep on a loaded machine a logger that waits a few milliseconds for a core
+# drops messages from the middle of the run (2 cores with 4 busy loops beside the test: 5 of
+# 455 SIM_TRUTH rows lost, also at nice -10; with SCHED_FIFO none in 3 of 3).
+prio=(); if chrt -f 10 true 2>/dev/null; then prio=(chrt -f 10); elif nice -n -10 true 2>/dev/null; then prio=(nice -n -10); fi
 mapfile -t pre < <(via logger)
-"${pre[@]}" lcm-logger --lcm-url="$logger_url" --quiet "$out/run.lcm" > "$out/logs/lcm-logger.log" 2>&1 &
+"${pre[@]}" "${prio[@]}" lcm-logger --lcm-url="$logger_url" --quiet "$out/run.lcm" > "$out/logs/lcm-logger.log" 2>&1 &
 logger_pid=$!
 echo "$logger_pid lcm-logger" >> "$out/pids.txt"
 sleep 0.3
