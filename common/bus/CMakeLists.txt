@@ -2,6 +2,7 @@
 # channel names, LCM URL checks, the lockstep protocol, message validation (validate.h).
 add_library(uvms_bus STATIC
   src/channels.cc
+  src/kernel_filter.cc
   src/lcm_open.cc
   src/link_faults.cc
   src/lockstep_server.cc

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "uvms/bus/channels.h"
+#include "uvms/bus/kernel_filter.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
 #include "uvms/bus/validate.h"
@@ -248,6 +249,11 @@ int main(int argc, char** argv) {
   if (print_subscriptions) {
     for (const auto& c : client.SubscribedChannels()) std::cout << c << "\n";
     return 0;
+  }
+  // Only this vehicle's datagrams wake the process (the bus carries every vehicle's sensors).
+  if (url.rfind("udpm://", 0) == 0) {
+    const std::string why = uvms::bus::RestrictToChannels(lcm.get(), client.SubscribedChannels());
+    if (!why.empty()) std::cerr << who << ": note: no kernel channel filter (" << why << ")" << std::endl;
   }
   std::cerr << who << ": " << (leader ? "leader" : "follower") << " ready on " << url << std::endl;
   const int rc = client.Run(idle_timeout, controller->config().tick_timeout_s);

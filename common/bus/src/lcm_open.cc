@@ -12,6 +12,7 @@
 #include <iostream>
 #include <random>
 
+#include "uvms/bus/kernel_filter.h"
 #include "uvms/bus/link_faults.h"
 
 namespace uvms::bus {
@@ -101,6 +102,10 @@ std::unique_ptr<lcm::LCM> OpenLcm(const std::string& url, int self_test_timeout_
     target = ParseUdpm(url);
     CheckMulticastRoute(url, target);
   }
+  // This process's sockets on the port before the instance exists: the one it adds is its own
+  // receive socket (RestrictToChannels, kernel_filter.h).
+  const std::vector<unsigned long> sockets_before =
+      udpm ? internal::UdpSocketInodes(target.port) : std::vector<unsigned long>{};
   auto lcm = std::make_unique<lcm::LCM>(url);
   if (!lcm->good()) {
     throw LcmOpenError("LCM URL '" + url +
@@ -133,6 +138,7 @@ std::unique_ptr<lcm::LCM> OpenLcm(const std::string& url, int self_test_timeout_
                          " did not come back within " + std::to_string(self_test_timeout_ms) +
                          " ms: multicast does not reach this host's own sockets. " + kRouteFix);
     }
+    internal::RegisterUdpmSocket(lcm.get(), target.port, sockets_before);
   }
   return lcm;
 }

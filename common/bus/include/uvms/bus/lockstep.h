@@ -140,6 +140,9 @@ class LockstepServer {
   /// Returns and forgets the commands rejected so far.
   std::vector<RejectedCommand> TakeRejectedCommands();
 
+  /// The channels it subscribes to (<V>_CMD of every configured vehicle).
+  std::vector<std::string> SubscribedChannels() const;
+
  private:
   // Raw handlers: the datagram is decoded and checked by validate.h's Decode, not by LCM's
   // typed handler (which would allocate whatever array counts a datagram declares).

@@ -1,0 +1,43 @@
+#pragma once
+/// Channel filtering in the kernel for an LCM udpm:// instance (Linux).
+///
+/// Every process on a udpm:// URL receives every datagram of the bus: LCM's receive thread wakes
+/// up, reads it and only then drops it when no handler is subscribed to its channel. With one
+/// controller per vehicle, each controller thus handles the sensor datagrams of all vehicles:
+/// the team's cost grows as N^2. RestrictToChannels attaches a classic BPF socket filter to
+/// the instance's receive socket that keeps only LCM datagrams whose channel is one of a given
+/// list (plus every fragment of a fragmented message, whose channel only the first one names,
+/// and anything that is not an LCM datagram, which LCM itself then judges); the others are
+/// dropped by the kernel before they wake the process. Nothing on the bus changes: the filter
+/// drops only datagrams that LCM would have dropped itself, provided that `channels` are
+/// exactly the channels the process subscribes to (plain names, no regular expressions).
+#include <string>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+namespace uvms::bus {
+
+/// Restricts what the receive socket of `lcm` (an instance made by OpenLcm on a udpm:// URL,
+/// after at least one subscription: LCM creates that socket at the first) hands to the
+/// process to the datagrams of `channels`. Call it once every subscription is made, and only
+/// in a process that owns the instance (every subscription on it must be in `channels`).
+/// Returns "" when the filter is attached; otherwise why not (not udpm://, the socket was not
+/// found, the kernel refused it), and then nothing is changed: the instance receives
+/// everything, as without the call. UVMS_BUS_KERNEL_FILTER=0 in the environment turns it off
+/// (for comparisons: the same binaries with and without it).
+std::string RestrictToChannels(lcm::LCM* lcm, const std::vector<std::string>& channels);
+
+/// The filter program RestrictToChannels attaches (struct sock_filter words, 8 bytes each),
+/// exposed for tests; empty if the channels cannot be expressed (empty or too long a name).
+std::vector<unsigned char> ChannelFilterProgram(const std::vector<std::string>& channels);
+
+namespace internal {
+/// Called by OpenLcm: remembers which receive socket belongs to `lcm` (udpm://GROUP:PORT).
+void RegisterUdpmSocket(const lcm::LCM* lcm, int port, const std::vector<unsigned long>& before);
+/// The inodes of this process's UDP sockets bound to `port` (OpenLcm takes them before it
+/// creates an instance, so that the new one is told apart from those of other instances).
+std::vector<unsigned long> UdpSocketInodes(int port);
+}  // namespace internal
+
+}  // namespace uvms::bus
