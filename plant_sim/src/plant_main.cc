@@ -241,8 +241,9 @@ int main(int argc, char** argv) {
                                                    : uvms::bus::LostPolicy::kAbort;
   lcfg.rejoin = cfg.sim.rejoin;
   // Real time: wait for the commands of tick k at most half a (wall-clock) period.
+  // A replay (--commands-from) waits for nothing: its commands come from the log.
   lcfg.realtime_command_wait_s =
-      std::min(cfg.sim.command_wait_s, 0.5 * cfg.sim.control_period_s / opt.speed);
+      replay ? 0.0 : std::min(cfg.sim.command_wait_s, 0.5 * cfg.sim.control_period_s / opt.speed);
   LockstepServer server(lcm.get(), lcfg);
   // Only the commands wake the process (not its own sensor and truth datagrams, nor the
   // controllers' status).
