@@ -268,17 +268,15 @@ struct ArmDynamics {
 
   void Update(const btMultiBody& mb) {
     p_0 = ToEigen(mb.getBasePos());
-    auto spatial_inertia = [&](double mass, const Eigen::Matrix3d& I_c, const Eigen::Vector3d& c) {
-      const Eigen::Matrix3d S_c = Skew(c);
-      Matrix6d I6;
-      I6.topLeftCorner<3, 3>() = I_c - mass * S_c * S_c;
-      I6.topRightCorner<3, 3>() = mass * S_c;
-      I6.bottomLeftCorner<3, 3>() = -mass * S_c;
-      I6.bottomRightCorner<3, 3>() = mass * Eigen::Matrix3d::Identity();
-      return I6;
-    };
+    // A body's spatial inertia at p_0 (mass m, rotational inertia I_c about its COM c, r = c - p_0)
+    //   [[I_c - m S(r) S(r), m S(r)], [-m S(r), m 1]]
+    // is summed over links k..3 as three parts: the rotational inertia about p_0
+    // Ibar = sum (I_c + m (|r|^2 1 - r r^T)), the first moment h = sum m r and the mass; then
+    // C_k [a; b] = [Ibar a + h x b; m b - h x a] (3x3 work in place of 6x6 sums and products).
     std::array<Vector6d, 4> s_axis;
-    std::array<Matrix6d, 4> C;  // composite inertia of links k..3 at p_0
+    std::array<Eigen::Matrix3d, 4> Ibar;
+    std::array<Eigen::Vector3d, 4> h;
+    std::array<double, 4> mass;
     for (int k = 0; k < 4; ++k) {
       const btMultibodyLink& link = mb.getLink(k);
       const btTransform& Tk = link.m_cachedWorldTransform;
@@ -287,16 +285,28 @@ struct ArmDynamics {
       axis_W[k] = R_Wk * ToEigen(link.getAxisTop(0));
       pivot_W[k] = p_k - R_Wk * ToEigen(link.m_dVector);
       s_axis[k] << axis_W[k], axis_W[k].cross(p_0 - pivot_W[k]);
-      C[k] = spatial_inertia(mb.getLinkMass(k), R_Wk * ToEigen(mb.getLinkInertia(k)).asDiagonal() * R_Wk.transpose(),
-                             p_k - p_0);
+      const double m = mb.getLinkMass(k);
+      const Eigen::Vector3d r = p_k - p_0;
+      Ibar[k] = R_Wk * ToEigen(mb.getLinkInertia(k)).asDiagonal() * R_Wk.transpose();
+      Ibar[k] -= m * (r * r.transpose());
+      Ibar[k].diagonal().array() += m * r.squaredNorm();
+      h[k] = m * r;
+      mass[k] = m;
     }
-    for (int k = 2; k >= 0; --k) C[k] += C[k + 1];
+    for (int k = 2; k >= 0; --k) {
+      Ibar[k] += Ibar[k + 1];
+      h[k] += h[k + 1];
+      mass[k] += mass[k + 1];
+    }
     const Eigen::Matrix3d R_W0 = ToEigen(btMatrix3x3(mb.getWorldToBaseRot().inverse()));
-    M.topLeftCorner<6, 6>() =
-        C[0] + spatial_inertia(mb.getBaseMass(), R_W0 * ToEigen(mb.getBaseInertia()).asDiagonal() * R_W0.transpose(),
-                               Eigen::Vector3d::Zero());
+    M.topLeftCorner<3, 3>() = Ibar[0] + R_W0 * ToEigen(mb.getBaseInertia()).asDiagonal() * R_W0.transpose();
+    M.block<3, 3>(0, 3) = Skew(h[0]);
+    M.block<3, 3>(3, 0) = -Skew(h[0]);
+    M.block<3, 3>(3, 3) = (mass[0] + mb.getBaseMass()) * Eigen::Matrix3d::Identity();
     for (int j = 0; j < 4; ++j) {
-      const Vector6d Cs = C[j].lazyProduct(s_axis[j]);
+      const Eigen::Vector3d a = s_axis[j].head<3>(), b = s_axis[j].tail<3>();
+      Vector6d Cs;
+      Cs << Ibar[j] * a + h[j].cross(b), mass[j] * b - h[j].cross(a);
       M.block<6, 1>(0, 6 + j) = Cs;
       M.block<1, 6>(6 + j, 0) = Cs.transpose();
       for (int i = 0; i <= j; ++i) M(6 + i, 6 + j) = M(6 + j, 6 + i) = s_axis[i].dot(Cs);
@@ -450,6 +460,15 @@ class GraspWorld : public btMultiBodyDynamicsWorld {
     profiling_ = on;
     grasp_seconds_ = 0.0;
   }
+  // Bullet's predictUnconstraintMotion also predicts every multibody's positions at the end of
+  // the step (predictPositionsMultiDof) and sets its colliders' interpolation transforms from
+  // them (~7% of the step); only continuous collision detection and predictive contacts of
+  // rigid bodies (btRigidBody) read those, and this world has none (its bodies are multibodies;
+  // the world's chunks are static objects). Rigid bodies, if any, keep Bullet's prediction.
+  void predictUnconstraintMotion(btScalar timeStep) override {
+    btDiscreteDynamicsWorld::predictUnconstraintMotion(timeStep);
+  }
+
   void solveConstraints(btContactSolverInfo& info) override {
     btMultiBodyDynamicsWorld::solveConstraints(info);
     if (grasp_solver_ == nullptr) return;
@@ -551,6 +570,7 @@ struct Plant::Impl {
   std::unique_ptr<btBoxShape> object_shape;
   std::unique_ptr<btMultiBodyLinkCollider> object_collider;
   int object_body = -1;
+  std::vector<int> object_body_ids;  // {object_body}, for UpdateKinematics
   std::vector<Body> bodies;
 
   std::unique_ptr<CurrentModel> current;
@@ -613,7 +633,7 @@ struct Plant::Impl {
       }
     };
     for (auto& veh : vehicles) update(veh.mb.get(), veh.bodies);
-    if (object) update(object.get(), std::vector<int>{object_body});
+    if (object) update(object.get(), object_body_ids);
   }
 
   Eigen::Matrix3d EndEffectorRotation(const Vehicle& veh) const {
@@ -806,6 +826,7 @@ Plant::Plant(const PlantConfig& config) : impl_(std::make_unique<Impl>()), confi
     b.link = -1;
     b.cover = CoverBox(config.object.size_m);
     m.object_body = static_cast<int>(m.bodies.size());
+    m.object_body_ids = {m.object_body};
     m.bodies.push_back(b);
     if (direct_grasps) {
       m.grasp_solver = std::make_unique<GraspSolver>(m.object.get());
