@@ -2,7 +2,7 @@
 """The benchmarks of issue 7 (docs/PERFORMANCE.md); run through bench/run_benchmarks.sh.
 
 1. stack: the paper scenario in lockstep through the whole stack (scripts/run_scenario.sh
-   --no-video: lcm-logger, uvms_plant, one uvms_ctrl per vehicle): wall time, real-time factor,
+   --no-video: uvms_logger, uvms_plant, one uvms_ctrl per vehicle): wall time, real-time factor,
    CPU seconds per process, the lockstep round trip per tick (median, p99).
 2. plant alone: uvms_plant --commands-from the log of run 1 (the commands of run 1, nothing
    awaited, no other process): the stack's overhead is wall(1) / wall(2).
@@ -102,8 +102,8 @@ def stack_run(config, out, build, duration=None):
         if name.startswith("UVMS") and name.endswith(".log"):
             cpu["uvms_ctrl " + name[:-4]] = num(r"cpu ([0-9.e+-]+) s", last_line(os.path.join(logs, name), "end of run"),
                                                  "controller cpu")
-    with open(os.path.join(logs, "lcm-logger.cpu_s")) as fh:
-        cpu["lcm-logger"] = float(fh.read())
+    with open(os.path.join(logs, "logger.cpu_s")) as fh:
+        cpu["uvms_logger"] = float(fh.read())
     f["cpu_s"] = cpu
     f["cpu_total_s"] = sum(cpu.values())
     f["load_before"], f["load_after"] = l0, load1()

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs one scenario end to end: lcm-logger on the whole bus, the plant, one uvms_ctrl per
+# Runs one scenario end to end: uvms_logger on the whole bus, the plant, one uvms_ctrl per
 # vehicle (each its own process and log), then the exports (CSV, plots, video, summary.json).
 #
 # Usage: scripts/run_scenario.sh CONFIG --out DIR [--realtime [--speed X]] [--no-video]
@@ -8,7 +8,7 @@
 # --launcher L: start each process as `L ROLE PROGRAM ARGS...` (ROLE: logger, plant or the
 # vehicle name), e.g. in a network namespace of its own (scripts/run_netns.sh).
 # Leaves in DIR: run.lcm, logs/*.log (the last lines of plant.log and <V>.log give CPU seconds,
-# lcm-logger.cpu_s the logger's), config.yaml (the merged config it ran with), world.bt,
+# logger.cpu_s the logger's), config.yaml (the merged config it ran with), world.bt,
 # pids.txt (PID NAME of every process it started), and the exports csv/, plots/, video.mp4,
 # summary.json (none of them with --log-only).
 # Exit code: 0 on success, 2 bad config or arguments, otherwise the first failing process's
@@ -41,10 +41,10 @@ done
 [ -n "$out" ] || { echo "run_scenario.sh: error: --out DIR is required" >&2; exit 2; }
 plant="$build/plant_sim/uvms_plant"
 ctrl="$build/vehicle_ctrl/uvms_ctrl"
-for b in "$plant" "$ctrl"; do
+logger="$build/tools/uvms_logger"
+for b in "$plant" "$ctrl" "$logger"; do
   [ -x "$b" ] || { echo "run_scenario.sh: error: $b not built; run ./run_tests.sh or cmake --build build" >&2; exit 2; }
 done
-command -v lcm-logger >/dev/null || { echo "run_scenario.sh: error: lcm-logger not found (package liblcm-bin); run scripts/install_deps.sh" >&2; exit 2; }
 
 # 1. Check the config before anything starts.
 "$plant" --config "$config" --check >/dev/null || exit 2
@@ -99,18 +99,27 @@ via() { [ -n "$launcher" ] && printf '%s\n' "$launcher" "$1"; }  # the launcher 
 # scripts/setup_multicast.sh raises) so that it loses nothing while descheduled for a moment.
 case "$url" in udpm://*\?*) logger_url="$url&recv_buf_size=4194304" ;;
                 udpm://*) logger_url="$url?recv_buf_size=4194304" ;; *) logger_url="$url" ;; esac
-# The logger runs at real-time priority (SCHED_FIFO 10) where the user may set it (root), else
-# at nice -10 where allowed, else as is: lcm-logger takes each datagram from LCM's dispatch
-# queue, which holds 30 messages per subscription (LCM's default; lcm-logger does not raise
-# it), so in lockstep on a loaded machine a logger that waits a few milliseconds for a core
-# drops messages from the middle of the run (2 cores with 4 busy loops beside the test: 5 of
-# 455 SIM_TRUTH rows lost, also at nice -10; with SCHED_FIFO none in 3 of 3).
-prio=(); if chrt -f 10 true 2>/dev/null; then prio=(chrt -f 10); elif nice -n -10 true 2>/dev/null; then prio=(nice -n -10); fi
+# The recorder is uvms_logger (the log format of lcm-logger and lcm-logplayer): lcm-logger
+# takes each datagram from LCM's dispatch queue, which holds 30 messages per subscription
+# (LCM's default; lcm-logger 1.3.1 keeps it), so in a lockstep run at full speed a logger that
+# waits a few milliseconds for a core drops every message of a tick or two from the middle of
+# the run (docs/RELIABILITY.md, "The log"). uvms_logger's queue holds 50000. It runs at
+# nice -10 where the user may raise its priority.
+prio=(); nice -n -10 true 2>/dev/null && prio=(nice -n -10)
 mapfile -t pre < <(via logger)
-"${pre[@]}" "${prio[@]}" lcm-logger --lcm-url="$logger_url" --quiet "$out/run.lcm" > "$out/logs/lcm-logger.log" 2>&1 &
+"${pre[@]}" "${prio[@]}" "$logger" --lcm-url "$logger_url" "$out/run.lcm" > "$out/logs/logger.log" 2>&1 &
 logger_pid=$!
-echo "$logger_pid lcm-logger" >> "$out/pids.txt"
-sleep 0.3
+echo "$logger_pid uvms_logger" >> "$out/pids.txt"
+# Wait until it has subscribed (it says so), at most 5 s.
+for _ in $(seq 1 50); do
+  grep -q "uvms_logger: recording" "$out/logs/logger.log" 2>/dev/null && break
+  kill -0 "$logger_pid" 2>/dev/null || break
+  sleep 0.1
+done
+if ! grep -q "uvms_logger: recording" "$out/logs/logger.log" 2>/dev/null; then
+  echo "run_scenario.sh: error: uvms_logger did not start recording; its log:" >&2
+  cat "$out/logs/logger.log" >&2; stop "$logger_pid" INT; exit 3
+fi
 for v in "${vehicles[@]}"; do
   mapfile -t pre < <(via "$v")
   "${pre[@]}" "$ctrl" --config "$config" --vehicle "$v" --lcm-url "$url" > "$out/logs/$v.log" 2>&1 &
@@ -158,9 +167,9 @@ for _ in $(seq 1 200); do
   if [ "$size" = "$last" ]; then still=$((still + 1)); [ "$still" -ge 3 ] && break; else still=0; fi
   last=$size; sleep 0.1
 done
-# lcm-logger's CPU seconds (user + system, from /proc; it only idles from here on).
+# The logger's CPU seconds (user + system, from /proc; it only idles from here on).
 awk -v hz="$(getconf CLK_TCK)" '{ printf "%.2f\n", ($14 + $15) / hz }' "/proc/$logger_pid/stat" \
-  > "$out/logs/lcm-logger.cpu_s" 2>/dev/null
+  > "$out/logs/logger.cpu_s" 2>/dev/null
 stop "$logger_pid" INT
 trap - INT TERM
 wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')

@@ -27,6 +27,10 @@ add_custom_command(
   DEPENDS ${UVMS_LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/gen_csv_writers.py
   COMMENT "gen_csv_writers.py: CSV writers for the uvms types"
   VERBATIM)
+# The recorder run_scenario.sh starts (lcm-logger's format, a deep dispatch queue).
+add_executable(uvms_logger uvms_logger.cc)
+target_link_libraries(uvms_logger PRIVATE uvms_bus PkgConfig::LCM)
+
 add_executable(uvms_log2csv uvms_log2csv.cc ${UVMS_CSV_WRITERS_H})
 target_include_directories(uvms_log2csv PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(uvms_log2csv PRIVATE uvms_log_reader uvms_lcmtypes PkgConfig::LCM)
