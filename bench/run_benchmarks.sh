@@ -16,5 +16,5 @@ for ((i = 0; i < ${#args[@]}; ++i)); do
   case "${args[$i]}" in -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
 done
 [ -d "$build" ] || { echo "run_benchmarks.sh: error: $build is not configured; see README.md (Build)" >&2; exit 2; }
-cmake --build "$build" -j2 --target uvms_plant uvms_ctrl uvms_log2csv uvms_bench_plant >/dev/null
+cmake --build "$build" -j2 --target uvms_plant uvms_ctrl uvms_logger uvms_log2csv uvms_bench_plant >/dev/null
 exec /usr/bin/python3 "$root/bench/run_benchmarks.py" --build-dir "$build" "$@"
