@@ -11,6 +11,7 @@
 // Usage: uvms_logger [--lcm-url URL] [--channel REGEX] FILE
 // Stops on SIGINT or SIGTERM and then writes what it holds. Exit codes: 0 after a stop, 2 bad
 // arguments or FILE not writable, 3 LCM could not be opened, 1 a write failed (disk full).
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>

@@ -271,11 +271,7 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
   // torques J_q^T u stay within 80% of the limits.
   Vector6 u_cmd = io.u;
   if (follower_carries_load) {
-    // Departure 11: eq. external_estimate is neutral for a follower (it reads its own push back
-    // as the others'), so a follower would never take its share of a load that arrives or
-    // changes after its first tick. It feeds forward c_i of the object's static load: its net
-    // weight (the restoring part of n_O) and the current's wrench on it, from its own current
-    // estimate and the nominal model.
+    // Departure 11: the follower also feeds its share of the static load (above) forward.
     out.object_load_feedforward =
         config_.load_share * math::GraspJacobianInverseTranspose(p_OE_W) * static_load;
     // u carries -g lambda (eq10a, departure 8): at rest the end effector's push is then
