@@ -103,11 +103,11 @@ case "$url" in udpm://*\?*) logger_url="$url&recv_buf_size=4194304" ;;
 # takes each datagram from LCM's dispatch queue, which holds 30 messages per subscription
 # (LCM's default; lcm-logger 1.3.1 keeps it), so in a lockstep run at full speed a logger that
 # waits a few milliseconds for a core drops every message of a tick or two from the middle of
-# the run (docs/RELIABILITY.md, "The log"). uvms_logger's queue holds 50000. It runs at
-# nice -10 where the user may raise its priority.
-prio=(); nice -n -10 true 2>/dev/null && prio=(nice -n -10)
+# the run (docs/RELIABILITY.md, "The log"). uvms_logger's queue holds 50000 (and its socket
+# 4 MiB), so it runs at the normal priority: at nice -10 it took the cores from the controllers
+# right after each tick, and the lockstep round trip doubled (docs/PERFORMANCE.md).
 mapfile -t pre < <(via logger)
-"${pre[@]}" "${prio[@]}" "$logger" --lcm-url "$logger_url" "$out/run.lcm" > "$out/logs/logger.log" 2>&1 &
+"${pre[@]}" "$logger" --lcm-url "$logger_url" "$out/run.lcm" > "$out/logs/logger.log" 2>&1 &
 logger_pid=$!
 echo "$logger_pid uvms_logger" >> "$out/pids.txt"
 # Wait until it has subscribed (it says so), at most 5 s.

@@ -15,7 +15,6 @@
 
 #include "cmd_script.h"
 #include "uvms/bus/channels.h"
-#include "uvms/bus/kernel_filter.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
 #include "uvms/config/config.h"
@@ -245,11 +244,10 @@ int main(int argc, char** argv) {
   lcfg.realtime_command_wait_s =
       replay ? 0.0 : std::min(cfg.sim.command_wait_s, 0.5 * cfg.sim.control_period_s / opt.speed);
   LockstepServer server(lcm.get(), lcfg);
-  // Only the commands wake the process (not its own sensor and truth datagrams, nor the
-  // controllers' status).
-  if (opt.lcm_url.rfind("udpm://", 0) == 0) {
-    const std::string why = uvms::bus::RestrictToChannels(lcm.get(), server.SubscribedChannels());
-    if (!why.empty()) std::cerr << "uvms_plant: note: no kernel channel filter (" << why << ")" << std::endl;
+  // The bus is read in the thread that runs the ticks, and only the commands wake the process
+  // (not its own sensor and truth datagrams, nor the controllers' status).
+  if (const std::string why = server.ReceiveInline(); !why.empty()) {
+    std::cerr << "uvms_plant: note: " << why << std::endl;
   }
 
   std::cerr << "uvms_plant: " << cfg.name << ": " << cfg.vehicles.size() << " vehicle(s), "

@@ -308,8 +308,11 @@ TEST(LockstepMemq, SilentControllerIsDeclaredLostWithinTheLimit) {
 
 // Child process: one controller; exits with Run()'s code, or 10 + the number of ordering
 // violations seen by its step function.
+// With `inline_receive` it reads the bus as uvms_ctrl does (LockstepClient::ReceiveInline;
+// exit code 20 if that did not work).
 [[noreturn]] void ChildController(const std::string& url, const std::string& vehicle,
-                                  int silent_from, const std::set<int64_t>& drop_cmds) {
+                                  int silent_from, const std::set<int64_t>& drop_cmds,
+                                  bool inline_receive = false) {
   auto lcm = OpenLcm(url);
   int64_t expected = 0;
   int violations = 0;
@@ -324,6 +327,9 @@ TEST(LockstepMemq, SilentControllerIsDeclaredLostWithinTheLimit) {
   client.drop_command_filter = [&](int64_t k, int attempt) {
     return attempt == 0 && drop_cmds.count(k) != 0;
   };
+  if (inline_receive && (!client.ReceiveInline().empty() || !client.link().inline_receive())) {
+    ::_exit(20);
+  }
   const int rc = client.Run(10.0);
   ::_exit(rc != 0 ? rc : (violations > 0 ? 10 + violations : 0));
 }
@@ -341,12 +347,13 @@ int WaitChild(pid_t pid) {
   return -1;
 }
 
-TEST(LockstepUdp, TwoProcessesWithDropsCompleteInOrder) {
-  const std::string url = "udpm://239.255.76.67:17701?ttl=0";
+// Both sides read the bus through LCM's receive thread, or (as uvms_plant and uvms_ctrl do)
+// inline through sockets of their own with kernel filters.
+void TwoProcessesWithDrops(const std::string& url, bool inline_receive) {
   const int ticks = 100;
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
-  if (pid == 0) ChildController(url, "UVMS1", -1, {4, 50});
+  if (pid == 0) ChildController(url, "UVMS1", -1, {4, 50}, inline_receive);
 
   auto lcm = OpenLcm(url);
   LockstepServerConfig cfg;
@@ -355,6 +362,10 @@ TEST(LockstepUdp, TwoProcessesWithDropsCompleteInOrder) {
   cfg.lost_limit_s = 5.0;
   cfg.hello_timeout_s = 10.0;
   LockstepServer server(lcm.get(), cfg);
+  if (inline_receive) {
+    ASSERT_EQ(server.ReceiveInline(), "");
+    ASSERT_TRUE(server.link().inline_receive());
+  }
   const std::set<int64_t> drops = {0, 9, 10, 33, 99};
   server.drop_tick_filter = [&](int64_t k, int attempt) {
     return attempt == 0 && drops.count(k) != 0;
@@ -376,6 +387,14 @@ TEST(LockstepUdp, TwoProcessesWithDropsCompleteInOrder) {
   EXPECT_GE(republications, 7);  // 5 dropped ticks + 2 dropped commands
   server.RunTick(ticks, ticks * kDtUs, true, nullptr);
   EXPECT_EQ(WaitChild(pid), 0) << "controller exit code (10+n: n ordering violations)";
+}
+
+TEST(LockstepUdp, TwoProcessesWithDropsCompleteInOrder) {
+  TwoProcessesWithDrops("udpm://239.255.76.67:17701?ttl=0", false);
+}
+
+TEST(LockstepUdp, TwoProcessesReadingInlineWithDropsCompleteInOrder) {
+  TwoProcessesWithDrops("udpm://239.255.76.67:17705?ttl=0", true);
 }
 
 TEST(LockstepUdp, SilentControllerProcessIsDeclaredLost) {

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "uvms/bus/channels.h"
-#include "uvms/bus/kernel_filter.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
 #include "uvms/bus/validate.h"
@@ -250,10 +249,10 @@ int main(int argc, char** argv) {
     for (const auto& c : client.SubscribedChannels()) std::cout << c << "\n";
     return 0;
   }
-  // Only this vehicle's datagrams wake the process (the bus carries every vehicle's sensors).
-  if (url.rfind("udpm://", 0) == 0) {
-    const std::string why = uvms::bus::RestrictToChannels(lcm.get(), client.SubscribedChannels());
-    if (!why.empty()) std::cerr << who << ": note: no kernel channel filter (" << why << ")" << std::endl;
+  // The bus is read in this thread, and only this vehicle's datagrams wake the process (the
+  // bus carries every vehicle's sensors).
+  if (const std::string why = client.ReceiveInline(); !why.empty()) {
+    std::cerr << who << ": note: " << why << std::endl;
   }
   std::cerr << who << ": " << (leader ? "leader" : "follower") << " ready on " << url << std::endl;
   const int rc = client.Run(idle_timeout, controller->config().tick_timeout_s);

@@ -31,6 +31,8 @@ constexpr uint32_t kKeep = 0xffffffffu;
 struct Registered {
   int fd = -1;
   unsigned long inode = 0;
+  std::string group;
+  int port = 0;
 };
 
 std::mutex g_mutex;
@@ -85,12 +87,16 @@ std::vector<unsigned long> UdpSocketInodes(int port) {
   return out;
 }
 
-void RegisterUdpmSocket(const lcm::LCM* lcm, int port, const std::vector<unsigned long>& before) {
+void RegisterUdpmSocket(const lcm::LCM* lcm, const std::string& group, int port,
+                        const std::vector<unsigned long>& before) {
   Registered found;
+  found.group = group;
+  found.port = port;
   int count = 0;
   for (const auto& [fd, inode] : UdpSocketsOnPort(port)) {
     if (std::find(before.begin(), before.end(), inode) != before.end()) continue;
-    found = {fd, inode};
+    found.fd = fd;
+    found.inode = inode;
     ++count;
   }
   std::lock_guard<std::mutex> lock(g_mutex);
@@ -157,10 +163,15 @@ std::vector<unsigned char> ChannelFilterProgram(const std::vector<std::string>& 
   return bytes;
 }
 
-std::string RestrictToChannels(lcm::LCM* lcm, const std::vector<std::string>& channels) {
-  if (const char* off = std::getenv("UVMS_BUS_KERNEL_FILTER"); off != nullptr && std::string(off) == "0") {
-    return "disabled by UVMS_BUS_KERNEL_FILTER=0";
-  }
+namespace {
+
+bool FiltersOff() {
+  const char* off = std::getenv("UVMS_BUS_KERNEL_FILTER");
+  return off != nullptr && std::string(off) == "0";
+}
+
+// The receive socket registered for `lcm`, if it still exists; else why not.
+std::string LcmSocket(const lcm::LCM* lcm, Registered* out) {
   Registered r;
   {
     std::lock_guard<std::mutex> lock(g_mutex);
@@ -176,15 +187,56 @@ std::string RestrictToChannels(lcm::LCM* lcm, const std::vector<std::string>& ch
   if (!UdpSocket(r.fd, &inode, &port) || inode != r.inode) {
     return "the LCM instance's receive socket is gone";
   }
-  std::vector<unsigned char> bytes = ChannelFilterProgram(channels);
-  if (bytes.empty()) return "the channel list cannot be expressed as a socket filter";
+  *out = r;
+  return "";
+}
+
+std::string Attach(int fd, std::vector<unsigned char> bytes) {
   sock_fprog prog{};
   prog.len = static_cast<unsigned short>(bytes.size() / sizeof(sock_filter));
   prog.filter = reinterpret_cast<sock_filter*>(bytes.data());
-  if (setsockopt(r.fd, SOL_SOCKET, SO_ATTACH_FILTER, &prog, sizeof(prog)) != 0) {
+  if (setsockopt(fd, SOL_SOCKET, SO_ATTACH_FILTER, &prog, sizeof(prog)) != 0) {
     return std::string("setsockopt(SO_ATTACH_FILTER): ") + std::strerror(errno);
   }
   return "";
+}
+
+}  // namespace
+
+namespace internal {
+
+bool UdpmEndpoint(const lcm::LCM* lcm, std::string* group, int* port) {
+  Registered r;
+  if (!LcmSocket(lcm, &r).empty()) return false;
+  *group = r.group;
+  *port = r.port;
+  return true;
+}
+
+}  // namespace internal
+
+std::string RestrictSocketToChannels(int fd, const std::vector<std::string>& channels) {
+  if (FiltersOff()) return "disabled by UVMS_BUS_KERNEL_FILTER=0";
+  std::vector<unsigned char> bytes = ChannelFilterProgram(channels);
+  if (bytes.empty()) return "the channel list cannot be expressed as a socket filter";
+  return Attach(fd, std::move(bytes));
+}
+
+std::string RestrictToChannels(lcm::LCM* lcm, const std::vector<std::string>& channels) {
+  if (FiltersOff()) return "disabled by UVMS_BUS_KERNEL_FILTER=0";
+  Registered r;
+  if (std::string why = LcmSocket(lcm, &r); !why.empty()) return why;
+  return RestrictSocketToChannels(r.fd, channels);
+}
+
+std::string SilenceLcmReceiveSocket(lcm::LCM* lcm) {
+  if (FiltersOff()) return "disabled by UVMS_BUS_KERNEL_FILTER=0";
+  Registered r;
+  if (std::string why = LcmSocket(lcm, &r); !why.empty()) return why;
+  const sock_filter drop_all = Stmt(BPF_RET | BPF_K, 0);
+  std::vector<unsigned char> bytes(sizeof(drop_all));
+  std::memcpy(bytes.data(), &drop_all, sizeof(drop_all));
+  return Attach(r.fd, std::move(bytes));
 }
 
 }  // namespace uvms::bus

@@ -138,7 +138,7 @@ std::unique_ptr<lcm::LCM> OpenLcm(const std::string& url, int self_test_timeout_
                          " did not come back within " + std::to_string(self_test_timeout_ms) +
                          " ms: multicast does not reach this host's own sockets. " + kRouteFix);
     }
-    internal::RegisterUdpmSocket(lcm.get(), target.port, sockets_before);
+    internal::RegisterUdpmSocket(lcm.get(), target.group, target.port, sockets_before);
   }
   return lcm;
 }

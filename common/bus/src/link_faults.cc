@@ -1,5 +1,7 @@
 #include "uvms/bus/link_faults.h"
 
+#include "uvms/bus/kernel_filter.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -43,6 +45,71 @@ FaultyLink::FaultyLink(lcm::LCM* lcm, LinkFaultConfig config, const std::string&
   rng_.seed(config_.seed ^ h);
 }
 
+FaultyLink::~FaultyLink() {
+  for (const auto& t : taps_) {
+    if (t->sub != nullptr) lcm_->unsubscribe(t->sub);
+  }
+}
+
+void FaultyLink::Subscribe(const std::string& channel, Deliver deliver) {
+  taps_.push_back(std::make_unique<Tap>(Tap{this, channel, std::move(deliver)}));
+  Tap* tap = taps_.back().get();
+  if (receiver_) {
+    receiver_->Subscribe(channel, [tap](const lcm::ReceiveBuffer* rbuf, const std::string& ch) {
+      tap->OnRaw(rbuf, ch);
+    });
+  } else {
+    tap->sub = lcm_->subscribe(channel, &Tap::OnRaw, tap);
+  }
+}
+
+std::vector<std::string> FaultyLink::channels() const {
+  std::vector<std::string> out;
+  for (const auto& t : taps_) {
+    if (std::find(out.begin(), out.end(), t->channel) == out.end()) out.push_back(t->channel);
+  }
+  return out;
+}
+
+std::string FaultyLink::ReceiveInline() {
+  if (receiver_) return "";
+  std::string group;
+  int port = 0;
+  if (!internal::UdpmEndpoint(lcm_, &group, &port)) return "";  // not udpm://: nothing to do
+  const char* env = std::getenv("UVMS_BUS_INLINE_RECEIVE");
+  const bool keep_lcm_path = env != nullptr && std::string(env) == "0";
+  std::string notes;
+  auto note = [&notes](const std::string& n) { notes += (notes.empty() ? "" : "; ") + n; };
+  if (!keep_lcm_path) {
+    std::string why;
+    receiver_ = UdpmReceiver::Open(group, port, &why);
+    if (!receiver_) note("no inline receive socket (" + why + "), LCM's receive thread kept");
+  } else {
+    note("LCM's receive thread kept (UVMS_BUS_INLINE_RECEIVE=0)");
+  }
+  if (!receiver_) {
+    const std::string why = RestrictToChannels(lcm_, channels());
+    if (!why.empty()) note("no kernel channel filter (" + why + ")");
+    return notes;
+  }
+  // Move every subscription over: from here on LCM's instance has none of the link's.
+  for (const auto& t : taps_) {
+    if (t->sub != nullptr) lcm_->unsubscribe(t->sub);
+    t->sub = nullptr;
+    Tap* tap = t.get();
+    receiver_->Subscribe(t->channel, [tap](const lcm::ReceiveBuffer* rbuf, const std::string& ch) {
+      tap->OnRaw(rbuf, ch);
+    });
+  }
+  std::string why = RestrictSocketToChannels(receiver_->fd(), channels());
+  if (!why.empty()) note("no kernel channel filter (" + why + ")");
+  why = SilenceLcmReceiveSocket(lcm_);
+  if (!why.empty()) note("LCM's own receive socket not silenced (" + why + ")");
+  return notes;
+}
+
+int FaultyLink::Wait(int ms) { return receiver_ ? receiver_->Handle(ms) : lcm_->handleTimeout(ms); }
+
 void FaultyLink::OnRaw(const Tap& tap, const lcm::ReceiveBuffer* rbuf,
                        const std::string& channel) {
   ++received_;
@@ -79,7 +146,7 @@ int FaultyLink::DeliverDue() {
 }
 
 int FaultyLink::HandleTimeout(int ms) {
-  if (!config_.active()) return lcm_->handleTimeout(ms);
+  if (!config_.active()) return Wait(ms);
   int delivered = DeliverDue();
   if (delivered > 0) return delivered;
   int wait_ms = ms;
@@ -89,7 +156,7 @@ int FaultyLink::HandleTimeout(int ms) {
     wait_ms = std::min(wait_ms, std::max(0, static_cast<int>(std::ceil(to_due * 1e3))));
   }
   touched_ = false;
-  const int rc = lcm_->handleTimeout(wait_ms);
+  const int rc = Wait(wait_ms);
   if (rc < 0) return rc;
   delivered = DeliverDue();
   return delivered > 0 || touched_ ? 1 : 0;

@@ -18,15 +18,13 @@ LockstepClient::LockstepClient(lcm::LCM* lcm, std::string vehicle, StepFunction 
   if (!step_) throw std::invalid_argument("LockstepClient: step function is empty");
   cmd_channel_ = CmdChannel(vehicle_);
   channels_ = {kTickChannel, NavChannel(vehicle_), FtChannel(vehicle_), JointsChannel(vehicle_)};
-  subs_.push_back(link_.Subscribe(channels_[0], &LockstepClient::OnTick, this));
-  subs_.push_back(link_.Subscribe(channels_[1], &LockstepClient::OnNav, this));
-  subs_.push_back(link_.Subscribe(channels_[2], &LockstepClient::OnFt, this));
-  subs_.push_back(link_.Subscribe(channels_[3], &LockstepClient::OnJoints, this));
+  link_.Subscribe(channels_[0], &LockstepClient::OnTick, this);
+  link_.Subscribe(channels_[1], &LockstepClient::OnNav, this);
+  link_.Subscribe(channels_[2], &LockstepClient::OnFt, this);
+  link_.Subscribe(channels_[3], &LockstepClient::OnJoints, this);
 }
 
-LockstepClient::~LockstepClient() {
-  for (auto* s : subs_) lcm_->unsubscribe(s);
-}
+LockstepClient::~LockstepClient() = default;
 
 std::vector<std::string> LockstepClient::SubscribedChannels() const { return channels_; }
 

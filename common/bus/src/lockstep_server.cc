@@ -42,13 +42,11 @@ LockstepServer::LockstepServer(lcm::LCM* lcm, LockstepServerConfig config)
     hello_[v] = false;
     const std::string channel = CmdChannel(v);
     vehicle_of_channel_[channel] = v;
-    subs_.push_back(link_.Subscribe(channel, &LockstepServer::OnCommand, this));
+    link_.Subscribe(channel, &LockstepServer::OnCommand, this);
   }
 }
 
-LockstepServer::~LockstepServer() {
-  for (auto* s : subs_) lcm_->unsubscribe(s);
-}
+LockstepServer::~LockstepServer() = default;
 
 void LockstepServer::OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   const auto it = vehicle_of_channel_.find(channel);

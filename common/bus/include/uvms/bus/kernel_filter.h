@@ -28,13 +28,29 @@ namespace uvms::bus {
 /// (for comparisons: the same binaries with and without it).
 std::string RestrictToChannels(lcm::LCM* lcm, const std::vector<std::string>& channels);
 
+/// Attaches the same filter to the UDP socket `fd` (a UdpmReceiver's, udpm_receiver.h).
+/// Returns "" when attached, otherwise why not (nothing is changed then).
+/// UVMS_BUS_KERNEL_FILTER=0 turns it off as well.
+std::string RestrictSocketToChannels(int fd, const std::vector<std::string>& channels);
+
+/// Makes the receive socket of `lcm` (as for RestrictToChannels) drop every datagram, for a
+/// process that reads the bus through a UdpmReceiver of its own instead: LCM's receive thread
+/// then never wakes. Returns "" when done, otherwise why not. UVMS_BUS_KERNEL_FILTER=0 turns
+/// it off as well.
+std::string SilenceLcmReceiveSocket(lcm::LCM* lcm);
+
 /// The filter program RestrictToChannels attaches (struct sock_filter words, 8 bytes each),
 /// exposed for tests; empty if the channels cannot be expressed (empty or too long a name).
 std::vector<unsigned char> ChannelFilterProgram(const std::vector<std::string>& channels);
 
 namespace internal {
 /// Called by OpenLcm: remembers which receive socket belongs to `lcm` (udpm://GROUP:PORT).
-void RegisterUdpmSocket(const lcm::LCM* lcm, int port, const std::vector<unsigned long>& before);
+void RegisterUdpmSocket(const lcm::LCM* lcm, const std::string& group, int port,
+                        const std::vector<unsigned long>& before);
+/// The group and port of `lcm` if OpenLcm made it on a udpm:// URL and told its receive socket
+/// apart, and that socket still exists (so that a later instance at the same address is not
+/// taken for it); else false.
+bool UdpmEndpoint(const lcm::LCM* lcm, std::string* group, int* port);
 /// The inodes of this process's UDP sockets bound to `port` (OpenLcm takes them before it
 /// creates an instance, so that the new one is told apart from those of other instances).
 std::vector<unsigned long> UdpSocketInodes(int port);

@@ -20,6 +20,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "uvms/bus/udpm_receiver.h"
+
 namespace uvms::bus {
 
 struct LinkFaultConfig {
@@ -35,33 +37,56 @@ LinkFaultConfig LinkFaultConfigFromEnv();
 
 /// The receive side of one process's LCM instance, with the faults of LinkFaultConfig.
 /// Subscribe through it and handle through it (HandleTimeout in place of lcm->handleTimeout).
+/// By default the datagrams come through LCM's own receive path (its receive thread and
+/// lcm_handle); after ReceiveInline() they come through a UdpmReceiver of the link's own, read
+/// in the thread that calls HandleTimeout (udpm_receiver.h says why).
 class FaultyLink {
  public:
+  using Deliver = std::function<void(const lcm::ReceiveBuffer*, const std::string&)>;
+
   /// `salt` (e.g. the process's name) is mixed into the seed.
   FaultyLink(lcm::LCM* lcm, LinkFaultConfig config, const std::string& salt);
+  /// Unsubscribes what it subscribed on the LCM instance (which must still exist).
+  ~FaultyLink();
   FaultyLink(const FaultyLink&) = delete;
   FaultyLink& operator=(const FaultyLink&) = delete;
 
   /// As lcm::LCM::subscribe with a raw handler method: the datagram undecoded, for the caller
   /// to decode and check with validate.h (LCM's typed decode allocates whatever array counts a
-  /// datagram declares, so there is no typed variant).
+  /// datagram declares, so there is no typed variant). `channel` is an exact name.
   template <class Handler>
-  lcm::Subscription* Subscribe(const std::string& channel,
-                               void (Handler::*method)(const lcm::ReceiveBuffer*,
-                                                       const std::string&),
-                               Handler* handler) {
-    if (!config_.active()) return lcm_->subscribe(channel, method, handler);
-    auto deliver = [method, handler](const lcm::ReceiveBuffer* rbuf, const std::string& ch) {
-      (handler->*method)(rbuf, ch);
-    };
-    taps_.push_back(std::make_unique<Tap>(Tap{this, std::move(deliver)}));
-    return lcm_->subscribe(channel, &Tap::OnRaw, taps_.back().get());
+  void Subscribe(const std::string& channel,
+                 void (Handler::*method)(const lcm::ReceiveBuffer*, const std::string&),
+                 Handler* handler) {
+    Subscribe(channel, Deliver([method, handler](const lcm::ReceiveBuffer* rbuf,
+                                                  const std::string& ch) {
+                (handler->*method)(rbuf, ch);
+              }));
   }
+  void Subscribe(const std::string& channel, Deliver deliver);
 
   /// As lcm::LCM::handleTimeout(ms): waits at most `ms` for a datagram and delivers what is
   /// due (delayed datagrams included). Returns > 0 if something was delivered or dropped,
-  /// 0 on timeout, < 0 on an LCM error.
+  /// 0 on timeout, < 0 on an error of the bus.
   int HandleTimeout(int ms);
+
+  /// For a process in which this link is the only receiver on its LCM instance (uvms_ctrl,
+  /// uvms_plant; every subscription is made, and handled, through it): from now on the link
+  /// reads the bus itself (a UdpmReceiver on the instance's group and port, read in the thread
+  /// that calls HandleTimeout), its socket keeps only the subscribed channels (a kernel filter,
+  /// kernel_filter.h), and the instance's own receive socket drops everything, so that LCM's
+  /// receive thread never wakes. Subscriptions made later go to the new path too. Returns ""
+  /// when all that is done or when the instance is not a udpm:// one that OpenLcm made (there is
+  /// nothing to do then); otherwise a note of what could not be done (the link then keeps
+  /// receiving, through whichever path works). UVMS_BUS_INLINE_RECEIVE=0 in the environment
+  /// keeps LCM's receive path (with the kernel filter on its socket);
+  /// UVMS_BUS_KERNEL_FILTER=0 leaves out the filters (for comparisons: the same binaries).
+  std::string ReceiveInline();
+  /// True once ReceiveInline() has switched to the link's own socket.
+  bool inline_receive() const { return receiver_ != nullptr; }
+
+  /// The channels subscribed to, in the order of subscription.
+  std::vector<std::string> channels() const;
 
   const LinkFaultConfig& config() const { return config_; }
   int64_t received() const { return received_; }
@@ -69,12 +94,13 @@ class FaultyLink {
 
  private:
   using Clock = std::chrono::steady_clock;
-  using Deliver = std::function<void(const lcm::ReceiveBuffer*, const std::string&)>;
   struct Tap {
     FaultyLink* link;
+    std::string channel;
     Deliver deliver;
-    void OnRaw(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-      link->OnRaw(*this, rbuf, channel);
+    lcm::Subscription* sub = nullptr;  // on the LCM instance (nullptr once inline)
+    void OnRaw(const lcm::ReceiveBuffer* rbuf, const std::string& ch) {
+      link->OnRaw(*this, rbuf, ch);
     }
   };
   struct Delayed {
@@ -86,15 +112,17 @@ class FaultyLink {
   };
   void OnRaw(const Tap& tap, const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   int DeliverDue();
+  int Wait(int ms);  // one wait on the current path
 
   lcm::LCM* lcm_;
   LinkFaultConfig config_;
   std::mt19937_64 rng_;
   std::vector<std::unique_ptr<Tap>> taps_;
+  std::unique_ptr<UdpmReceiver> receiver_;
   std::deque<Delayed> queue_;  // in arrival order; one delay for all, so also in due order
   int64_t received_ = 0;
   int64_t dropped_ = 0;
-  bool touched_ = false;  // a datagram was dropped or queued during the last lcm handle call
+  bool touched_ = false;  // a datagram was dropped or queued during the last wait
 };
 
 }  // namespace uvms::bus

@@ -23,7 +23,8 @@
 /// rejection is counted (rejected_messages()) and logged to stderr.
 ///
 /// Both sides receive through a FaultyLink (link_faults.h): UVMS_BUS_DROP / UVMS_BUS_DELAY_MS
-/// in the environment make the link lossy and slow, as a test option.
+/// in the environment make the link lossy and slow, as a test option. In uvms_plant and uvms_ctrl
+/// the link reads the bus itself, in the protocol's thread (ReceiveInline, udpm_receiver.h).
 ///
 /// Wall-clock time is used only for the protocol's timeouts, never for control.
 #include <chrono>
@@ -143,6 +144,11 @@ class LockstepServer {
   /// The channels it subscribes to (<V>_CMD of every configured vehicle).
   std::vector<std::string> SubscribedChannels() const;
 
+  /// For a process whose only receiver on `lcm` is this server (uvms_plant): reads the bus in
+  /// the thread that runs the ticks, through a socket that the kernel hands only the commands
+  /// (FaultyLink::ReceiveInline). Returns "" or a note of what could not be done.
+  std::string ReceiveInline() { return link_.ReceiveInline(); }
+
  private:
   // Raw handlers: the datagram is decoded and checked by validate.h's Decode, not by LCM's
   // typed handler (which would allocate whatever array counts a datagram declares).
@@ -153,7 +159,6 @@ class LockstepServer {
   lcm::LCM* lcm_;
   LockstepServerConfig config_;
   FaultyLink link_;
-  std::vector<lcm::Subscription*> subs_;
   std::map<std::string, std::string> vehicle_of_channel_;
   std::map<std::string, bool> hello_;
   std::map<std::string, actuator_cmd_t> newest_;
@@ -188,6 +193,11 @@ class LockstepClient {
 
   /// The channels this client listens to (a follower hears nothing else).
   std::vector<std::string> SubscribedChannels() const;
+
+  /// For a process whose only receiver on `lcm` is this client (uvms_ctrl): reads the bus in
+  /// the thread that calls Run, through a socket that the kernel hands only the subscribed
+  /// channels (FaultyLink::ReceiveInline). Returns "" or a note of what could not be done.
+  std::string ReceiveInline() { return link_.ReceiveInline(); }
 
   /// Publishes the hello (<V>_CMD with tick -1).
   void SendHello();
@@ -234,7 +244,6 @@ class LockstepClient {
   std::string vehicle_;
   std::string cmd_channel_;
   StepFunction step_;
-  std::vector<lcm::Subscription*> subs_;
   std::vector<std::string> channels_;
   SensorSnapshot sensors_;
   actuator_cmd_t last_cmd_{};
