@@ -68,11 +68,12 @@ void ForEachCombination(int n, int k, F&& f) {
   }
 }
 
-// True iff A y <= b + tol (row-wise).
-bool Satisfies(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& tol,
-               const Eigen::VectorXd& y) {
-  const Eigen::VectorXd slack = b + tol - A * y;
-  return slack.minCoeff() >= 0.0;
+// True iff A y <= b_tol (row-wise; b_tol = b + tol), with `Ay` as the product's storage (the
+// vertex enumerations below call it hundreds of times per step: no allocation inside).
+bool Satisfies(const Eigen::MatrixXd& A, const Eigen::VectorXd& b_tol, const Eigen::VectorXd& y,
+               Eigen::VectorXd* Ay) {
+  Ay->noalias() = A * y;
+  return (b_tol - *Ay).minCoeff() >= 0.0;
 }
 
 }  // namespace
@@ -183,23 +184,26 @@ double ThrusterAllocation::MaxScale(const Eigen::VectorXd& t0, Eigen::VectorXd* 
   A(2 * n + 1, 0) = -1.0;
   b(2 * n + 1) = 0.0;
   const Eigen::VectorXd tol = kFeasibilityTolerance * (1.0 + b.array().abs()).matrix();
+  const Eigen::VectorXd b_tol = b + tol;
 
   // Start from the feasible point (s_naive, 0): the scaled minimum-norm solution.
   double best_s = NaiveScale(t0);
   Eigen::VectorXd best_z = Eigen::VectorXd::Zero(m);
   double best_norm = 0.0;
+  // Storage for the enumeration, allocated once (C(2n + 2, m + 1) vertices: 816 for 8 thrusters).
   Eigen::MatrixXd As(d, d);
-  Eigen::VectorXd bs(d);
+  Eigen::VectorXd bs(d), y(d), Ay(rows);
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(d, d);
+  lu.setThreshold(kPivotThreshold);
   ForEachCombination(rows, d, [&](const std::vector<int>& idx) {
     for (int r = 0; r < d; ++r) {
       As.row(r) = A.row(idx[static_cast<size_t>(r)]);
       bs(r) = b(idx[static_cast<size_t>(r)]);
     }
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(As);
-    lu.setThreshold(kPivotThreshold);
+    lu.compute(As);
     if (!lu.isInvertible()) return;
-    const Eigen::VectorXd y = lu.solve(bs);
-    if (!y.allFinite() || !Satisfies(A, b, tol, y)) return;
+    y = lu.solve(bs);
+    if (!y.allFinite() || !Satisfies(A, b_tol, y, &Ay)) return;
     const double s = std::min(y(0), 1.0);
     const double norm = y.tail(m).norm();
     if (s > best_s + kScaleTie || (s >= best_s - kScaleTie && norm < best_norm)) {
@@ -238,26 +242,31 @@ bool ThrusterAllocation::MinNormNullCoordinates(const Eigen::VectorXd& t0, doubl
   bool found = false;
   double best_norm = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_z = Eigen::VectorXd::Zero(m);
+  const Eigen::VectorXd c_tol = c + tol;
   for (int k = 0; k <= m; ++k) {
-    Eigen::MatrixXd As(k, m);
-    Eigen::VectorXd cs(k);
+    // Storage for the subsets of size k, allocated once (137 subsets for 8 thrusters).
+    Eigen::MatrixXd As(k, m), G(k, k);
+    Eigen::VectorXd cs(k), g(k), zc(m), Azc(rows);
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(k, k);
+    lu.setThreshold(kPivotThreshold);
     ForEachCombination(rows, k, [&](const std::vector<int>& idx) {
-      Eigen::VectorXd zc = Eigen::VectorXd::Zero(m);
+      zc.setZero();
       if (k > 0) {
         for (int r = 0; r < k; ++r) {
           As.row(r) = Az.row(idx[static_cast<size_t>(r)]);
           cs(r) = c(idx[static_cast<size_t>(r)]);
         }
-        Eigen::FullPivLU<Eigen::MatrixXd> lu(As * As.transpose());
-        lu.setThreshold(kPivotThreshold);
+        G.noalias() = As * As.transpose();
+        lu.compute(G);
         if (!lu.isInvertible()) return;
-        zc = As.transpose() * lu.solve(cs);
+        g = lu.solve(cs);
+        zc.noalias() = As.transpose() * g;
         if (!zc.allFinite()) return;
       }
       // Feasibility: (c + tol - Az zc) >= 0. For m = 0 this is c + tol >= 0.
-      const Eigen::VectorXd slack = (m > 0) ? Eigen::VectorXd(c + tol - Az * zc)
-                                            : Eigen::VectorXd(c + tol);
-      if (slack.minCoeff() < 0.0) return;
+      if (m > 0) Azc.noalias() = Az * zc;
+      const double min_slack = (m > 0) ? (c_tol - Azc).minCoeff() : c_tol.minCoeff();
+      if (min_slack < 0.0) return;
       const double norm = zc.norm();
       if (norm < best_norm) {
         best_norm = norm;
