@@ -20,6 +20,7 @@ import datetime
 import json
 import os
 import re
+import statistics
 import subprocess
 import sys
 import time
@@ -151,7 +152,7 @@ def main():
     ap.add_argument("--out", default="/tmp/uvms_bench", help="run directories (default /tmp/uvms_bench)")
     ap.add_argument("--build-dir", default=os.path.join(ROOT, "build"))
     ap.add_argument("--json", default=os.path.join(HERE, "results.json"))
-    ap.add_argument("--repeat", type=int, default=1, help="pairs of runs 1 and 2 (median reported)")
+    ap.add_argument("--repeat", type=int, default=5, help="pairs of runs 1 and 2 (median reported; default 5)")
     ap.add_argument("--teams", default="2,4,8,16")
     ap.add_argument("--team-duration", type=float, default=120.0, help="simulated s per team run")
     ap.add_argument("--resolutions", default="0.2,0.1,0.05")
@@ -187,6 +188,19 @@ def main():
             res["plant_alone"] = alone
             res["stack_overhead"] = res["stack"]["loop_wall_s"] / alone["loop_wall_s"]
             res["stack_overhead_repeats"] = [p[0] for p in pairs]
+            # The speed of this virtual machine's cores drifts by up to ~30% between two runs
+            # ten seconds apart, so single pairs scatter (below 1 too). Two steadier figures:
+            # the ratio of the medians of all runs 1 and all runs 2, and, within each run 1,
+            # its loop over the loop without the waiting for commands (the plant's own CPU is
+            # the same inside the stack as alone, docs/PERFORMANCE.md, fourth round).
+            med = statistics.median
+            res["stack_overhead_of_medians"] = (med(p[1]["loop_wall_s"] for p in pairs) /
+                                                med(p[2]["loop_wall_s"] for p in pairs))
+        waits = [p[1]["loop_wall_s"] / (p[1]["loop_wall_s"] - p[1]["round_trip_total_s"])
+                 for p in pairs if "round_trip_total_s" in p[1]]
+        if waits:
+            res["stack_overhead_within_run"] = statistics.median(waits)
+            res["stack_overhead_within_run_repeats"] = sorted(waits)
     if "teams" not in skip:
         res["teams"] = {}
         for n in [int(x) for x in a.teams.split(",")]:
@@ -251,6 +265,11 @@ def print_table(res):
         p = res["plant_alone"]
         line("2. plant alone, commands of run 1", p["loop_wall_s"], p["loop_rtf"], p["plant_cpu_s"], p)
         line("   stack overhead = loop wall 1 / wall 2", res["stack_overhead"], fmt="8.3f")
+        if len(res["stack_overhead_repeats"]) > 1:
+            print("     every pair: " + ", ".join(f"{x:.3f}" for x in res["stack_overhead_repeats"]))
+            line("   median of runs 1 / median of runs 2", res["stack_overhead_of_medians"], fmt="8.3f")
+    if "stack_overhead_within_run" in res:
+        line("   within run 1: loop / (loop - waiting)", res["stack_overhead_within_run"], fmt="8.3f")
     for n, t in res.get("teams", {}).items():
         line(f"3. team of {n}: wall s per sim s", t["wall_per_sim_s"], t["rtf"], t["cpu_total_s"], t, fmt="8.4f")
     for r, b in res.get("resolution", {}).items():

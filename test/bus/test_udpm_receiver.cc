@@ -223,6 +223,41 @@ TEST(UdpmReceiver, TheKernelFilterKeepsOnlyTheSubscribedChannels) {
   EXPECT_EQ(seen.messages["UVMS0_NAV"].size(), 1u);
 }
 
+// What uvms_plant and uvms_ctrl do with the LCM instance they no longer read: its socket leaves
+// the group and gets nothing, while a receiver of the same process still gets everything.
+TEST(UdpmReceiver, ASilencedLcmInstanceHearsNothingWhileTheReceiverHearsAll) {
+  const int port = 17744;
+  const std::string url = "udpm://" + std::string(kGroup) + ":" + std::to_string(port) + "?ttl=0";
+  auto quiet = OpenLcm(url);
+  Seen lcm_seen, rx_seen;
+  quiet->subscribe(".*", &Seen::Handle, &lcm_seen);
+  std::string why;
+  auto rx = UdpmReceiver::Open(kGroup, port, &why);
+  ASSERT_NE(rx, nullptr) << why;
+  rx->Subscribe("A", rx_seen.Handler());
+  auto tx = OpenLcm(url);
+  const auto p = Payload(30, 2);
+  auto exchange = [&] {
+    tx->publish("A", p.data(), static_cast<unsigned>(p.size()));
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
+    while (std::chrono::steady_clock::now() < until) {
+      quiet->handleTimeout(5);
+      rx->Handle(5);
+    }
+  };
+  exchange();
+  EXPECT_EQ(lcm_seen.messages["A"].size(), 1u);  // before: both hear it
+  EXPECT_EQ(rx_seen.messages["A"].size(), 1u);
+  ASSERT_EQ(SilenceLcmReceiveSocket(quiet.get()), "");
+  exchange();
+  exchange();
+  EXPECT_EQ(lcm_seen.messages["A"].size(), 1u) << "the silenced instance still receives";
+  EXPECT_EQ(rx_seen.messages["A"].size(), 3u);
+  // An instance that OpenLcm did not make (memq://) cannot be silenced, and says why.
+  lcm::LCM memq("memq://");
+  EXPECT_NE(SilenceLcmReceiveSocket(&memq), "");
+}
+
 TEST(UdpmReceiver, OpenSaysWhyNot) {
   std::string why;
   EXPECT_EQ(UdpmReceiver::Open("not-an-address", 17743, &why), nullptr);

@@ -230,13 +230,27 @@ std::string RestrictToChannels(lcm::LCM* lcm, const std::vector<std::string>& ch
 }
 
 std::string SilenceLcmReceiveSocket(lcm::LCM* lcm) {
-  if (FiltersOff()) return "disabled by UVMS_BUS_KERNEL_FILTER=0";
   Registered r;
   if (std::string why = LcmSocket(lcm, &r); !why.empty()) return why;
+  // Leave the group, and do not take the host's other groups either (Linux hands a socket bound
+  // to the wildcard address every group joined on the host unless IP_MULTICAST_ALL is off):
+  // the kernel then skips the socket before it copies a datagram for it, which a filter cannot
+  // do (a filter runs on the copy).
+  const int off = 0;
+  ip_mreq mreq{};
+  inet_pton(AF_INET, r.group.c_str(), &mreq.imr_multiaddr);
+  mreq.imr_interface.s_addr = htonl(INADDR_ANY);
+  if (setsockopt(r.fd, IPPROTO_IP, IP_MULTICAST_ALL, &off, sizeof(off)) == 0 &&
+      setsockopt(r.fd, IPPROTO_IP, IP_DROP_MEMBERSHIP, &mreq, sizeof(mreq)) == 0) {
+    return "";
+  }
+  // Otherwise a filter that drops everything (LCM's receive thread never wakes either).
+  const std::string left = std::strerror(errno);
   const sock_filter drop_all = Stmt(BPF_RET | BPF_K, 0);
   std::vector<unsigned char> bytes(sizeof(drop_all));
   std::memcpy(bytes.data(), &drop_all, sizeof(drop_all));
-  return Attach(r.fd, std::move(bytes));
+  const std::string why = Attach(r.fd, std::move(bytes));
+  return why.empty() ? "" : "leaving the group: " + left + "; " + why;
 }
 
 }  // namespace uvms::bus

@@ -82,6 +82,10 @@ std::unique_ptr<UdpmReceiver> UdpmReceiver::Open(const std::string& group, int p
   if (setsockopt(fd, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof(mreq)) != 0) {
     return fail("joining multicast group " + group, fd);
   }
+  // Only this group: without it Linux also hands the socket every other group joined on the
+  // host on this port (IP_MULTICAST_ALL is on by default).
+  const int off = 0;
+  setsockopt(fd, IPPROTO_IP, IP_MULTICAST_ALL, &off, sizeof(off));
   std::unique_ptr<UdpmReceiver> r(new UdpmReceiver(fd));
   r->buf_.resize(kMaxDatagram);
   return r;

@@ -33,10 +33,12 @@ std::string RestrictToChannels(lcm::LCM* lcm, const std::vector<std::string>& ch
 /// UVMS_BUS_KERNEL_FILTER=0 turns it off as well.
 std::string RestrictSocketToChannels(int fd, const std::vector<std::string>& channels);
 
-/// Makes the receive socket of `lcm` (as for RestrictToChannels) drop every datagram, for a
-/// process that reads the bus through a UdpmReceiver of its own instead: LCM's receive thread
-/// then never wakes. Returns "" when done, otherwise why not. UVMS_BUS_KERNEL_FILTER=0 turns
-/// it off as well.
+/// Makes the receive socket of `lcm` (as for RestrictToChannels) receive nothing, for a process
+/// that reads the bus through a UdpmReceiver of its own instead: the socket leaves the group
+/// (with IP_MULTICAST_ALL off, so that it does not get the host's other groups either), so the
+/// sending kernel no longer copies each datagram for it, and LCM's receive thread never wakes
+/// (if the socket cannot leave, a filter that drops everything). Returns "" when done,
+/// otherwise why not.
 std::string SilenceLcmReceiveSocket(lcm::LCM* lcm);
 
 /// The filter program RestrictToChannels attaches (struct sock_filter words, 8 bytes each),

@@ -74,8 +74,8 @@ class FaultyLink {
   /// uvms_plant; every subscription is made, and handled, through it): from now on the link
   /// reads the bus itself (a UdpmReceiver on the instance's group and port, read in the thread
   /// that calls HandleTimeout), its socket keeps only the subscribed channels (a kernel filter,
-  /// kernel_filter.h), and the instance's own receive socket drops everything, so that LCM's
-  /// receive thread never wakes. Subscriptions made later go to the new path too. Returns ""
+  /// kernel_filter.h), and the instance's own receive socket leaves the group, so that the
+  /// kernel no longer copies datagrams for it and LCM's receive thread never wakes. Subscriptions made later go to the new path too. Returns ""
   /// when all that is done or when the instance is not a udpm:// one that OpenLcm made (there is
   /// nothing to do then); otherwise a note of what could not be done (the link then keeps
   /// receiving, through whichever path works). UVMS_BUS_INLINE_RECEIVE=0 in the environment
