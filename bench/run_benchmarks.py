@@ -85,11 +85,14 @@ def scenario_config(base, out, **sim):
     return out
 
 
+AFFINITY = "auto"  # run_scenario.sh --affinity (set from --affinity)
+
+
 def stack_run(config, out, build, duration=None):
     """scripts/run_scenario.sh --no-video; returns the figures of the run."""
     l0, c0 = load1(), time.time()
     cmd = [os.path.join(ROOT, "scripts", "run_scenario.sh"), config, "--out", out, "--no-video",
-           "--build-dir", build]
+           "--build-dir", build, "--affinity", AFFINITY]
     if duration:
         cmd += ["--duration", str(duration)]
     run(cmd)
@@ -107,6 +110,8 @@ def stack_run(config, out, build, duration=None):
         cpu["uvms_logger"] = float(fh.read())
     f["cpu_s"] = cpu
     f["cpu_total_s"] = sum(cpu.values())
+    with open(os.path.join(logs, "affinity.txt")) as fh:
+        f["affinity"] = fh.read().strip()
     f["load_before"], f["load_after"] = l0, load1()
     f["elapsed_with_exports_s"] = time.time() - c0
     return f
@@ -156,8 +161,12 @@ def main():
     ap.add_argument("--teams", default="2,4,8,16")
     ap.add_argument("--team-duration", type=float, default=120.0, help="simulated s per team run")
     ap.add_argument("--resolutions", default="0.2,0.1,0.05")
+    ap.add_argument("--affinity", default="auto", choices=["auto", "shared", "none"],
+                    help="CPU placement of the whole-stack runs (scripts/run_scenario.sh --affinity)")
     ap.add_argument("--skip", default="", help="comma list of parts to skip: stack,alone,teams,resolution,accuracy")
     a = ap.parse_args()
+    global AFFINITY
+    AFFINITY = a.affinity
     skip = set(filter(None, a.skip.split(",")))
     os.makedirs(a.out, exist_ok=True)
     out = os.path.abspath(a.out)
@@ -189,18 +198,12 @@ def main():
             res["stack_overhead"] = res["stack"]["loop_wall_s"] / alone["loop_wall_s"]
             res["stack_overhead_repeats"] = [p[0] for p in pairs]
             # The speed of this virtual machine's cores drifts by up to ~30% between two runs
-            # ten seconds apart, so single pairs scatter (below 1 too). Two steadier figures:
-            # the ratio of the medians of all runs 1 and all runs 2, and, within each run 1,
-            # its loop over the loop without the waiting for commands (the plant's own CPU is
-            # the same inside the stack as alone, docs/PERFORMANCE.md, fourth round).
+            # ten seconds apart, so single pairs scatter (below 1 too); a steadier figure is the
+            # ratio of the medians of all runs 1 and of all runs 2.
             med = statistics.median
             res["stack_overhead_of_medians"] = (med(p[1]["loop_wall_s"] for p in pairs) /
                                                 med(p[2]["loop_wall_s"] for p in pairs))
-        waits = [p[1]["loop_wall_s"] / (p[1]["loop_wall_s"] - p[1]["round_trip_total_s"])
-                 for p in pairs if "round_trip_total_s" in p[1]]
-        if waits:
-            res["stack_overhead_within_run"] = statistics.median(waits)
-            res["stack_overhead_within_run_repeats"] = sorted(waits)
+        res["stack"]["affinity"] = pairs[len(pairs) // 2][1].get("affinity", "")
     if "teams" not in skip:
         res["teams"] = {}
         for n in [int(x) for x in a.teams.split(",")]:
@@ -255,6 +258,7 @@ def print_table(res):
         s = res["stack"]
         line("1. paper, whole stack (end to end)", s["wall_s"], s["rtf"], s["cpu_total_s"], s)
         line("   plant loop (after the hellos)", s["loop_wall_s"], s["loop_rtf"])
+        print("     " + s.get("affinity", ""))
         for p, c in s["cpu_s"].items():
             line("     cpu " + p, cpu=c)
         if "round_trip_median_us" in s:
@@ -268,8 +272,7 @@ def print_table(res):
         if len(res["stack_overhead_repeats"]) > 1:
             print("     every pair: " + ", ".join(f"{x:.3f}" for x in res["stack_overhead_repeats"]))
             line("   median of runs 1 / median of runs 2", res["stack_overhead_of_medians"], fmt="8.3f")
-    if "stack_overhead_within_run" in res:
-        line("   within run 1: loop / (loop - waiting)", res["stack_overhead_within_run"], fmt="8.3f")
+
     for n, t in res.get("teams", {}).items():
         line(f"3. team of {n}: wall s per sim s", t["wall_per_sim_s"], t["rtf"], t["cpu_total_s"], t, fmt="8.4f")
     for r, b in res.get("resolution", {}).items():

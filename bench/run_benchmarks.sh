@@ -5,8 +5,8 @@
 # Usage: bench/run_benchmarks.sh [--out DIR] [--build-dir DIR] [--json FILE] [--repeat N]
 #                                [--teams 2,4,8,16]
 #                                [--team-duration S] [--resolutions 0.2,0.1,0.05]
-#                                [--skip stack,alone,teams,resolution,accuracy]
-# Takes about 5 minutes on the 2-core development machine. Not a test (ctest never runs it).
+#                                [--skip stack,alone,teams,resolution,accuracy] [--affinity auto|shared|none]
+# Takes about 8 minutes on the 2-core development machine. Not a test (ctest never runs it).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build"

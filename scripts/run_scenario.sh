@@ -4,11 +4,17 @@
 #
 # Usage: scripts/run_scenario.sh CONFIG --out DIR [--realtime [--speed X]] [--no-video]
 #                                [--duration S] [--lcm-url URL] [--build-dir DIR] [--log-only]
-#                                [--launcher L]
+#                                [--launcher L] [--affinity shared|none|auto]
 # --launcher L: start each process as `L ROLE PROGRAM ARGS...` (ROLE: logger, plant or the
 # vehicle name), e.g. in a network namespace of its own (scripts/run_netns.sh).
+# --affinity shared|none|auto: `shared` runs the plant and the controllers on one core (the
+# idlest at the start) and the logger on the others: in lockstep they take turns (while the
+# plant steps every controller waits, and the other way round), so separate cores only add
+# hand-overs between cores, which cost 100-600 us each on a virtual machine whose idle vCPUs
+# halt (docs/PERFORMANCE.md, fourth round). `none` leaves placement to the kernel. `auto`
+# (default): `shared` in lockstep on a virtual machine (the CPU's `hypervisor` flag), else none.
 # Leaves in DIR: run.lcm, logs/*.log (the last lines of plant.log and <V>.log give CPU seconds,
-# logger.cpu_s the logger's), config.yaml (the merged config it ran with), world.bt,
+# logger.cpu_s the logger's, affinity.txt the CPU placement), config.yaml (the merged config it ran with), world.bt,
 # pids.txt (PID NAME of every process it started), and the exports csv/, plots/, video.mp4,
 # summary.json (none of them with --log-only).
 # Exit code: 0 on success, 2 bad config or arguments, otherwise the first failing process's
@@ -18,7 +24,7 @@ set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 build="$root/build"
-config="" out="" realtime=() video=1 duration=() url="" export=1 launcher=""
+config="" out="" realtime=() video=1 duration=() url="" export=1 launcher="" affinity=auto
 usage() { sed -n '2,/^set /p' "$0" | grep '^#' | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -31,6 +37,7 @@ while [ $# -gt 0 ]; do
     --lcm-url) url="$2"; shift 2 ;;
     --build-dir) build="$2"; shift 2 ;;
     --launcher) launcher="$2"; shift 2 ;;
+    --affinity) affinity="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "run_scenario.sh: error: unknown option '$1'" >&2; usage >&2; exit 2 ;;
     *) if [ -z "$config" ]; then config="$1"; shift; else
@@ -39,6 +46,9 @@ while [ $# -gt 0 ]; do
 done
 [ -n "$config" ] || { echo "run_scenario.sh: error: give a scenario file" >&2; usage >&2; exit 2; }
 [ -n "$out" ] || { echo "run_scenario.sh: error: --out DIR is required" >&2; exit 2; }
+case "$affinity" in shared|none|auto) ;;
+  *) echo "run_scenario.sh: error: --affinity expects shared, none or auto, got '$affinity'" >&2; exit 2 ;;
+esac
 plant="$build/plant_sim/uvms_plant"
 ctrl="$build/vehicle_ctrl/uvms_ctrl"
 logger="$build/tools/uvms_logger"
@@ -95,6 +105,29 @@ on_signal() {
 trap on_signal INT TERM
 
 via() { [ -n "$launcher" ] && printf '%s\n' "$launcher" "$1"; }  # the launcher prefix for ROLE
+# CPU placement (--affinity): the allowed CPUs, the idlest of them over 0.2 s for the plant and
+# the controllers, the others for the logger.
+lockstep_cpu=() logger_cpu=()
+if [ "$affinity" = auto ]; then
+  affinity=none
+  [ ${#realtime[@]} -eq 0 ] && grep -qw hypervisor /proc/cpuinfo 2>/dev/null && affinity=shared
+fi
+if [ "$affinity" = shared ] && command -v taskset >/dev/null; then
+  allowed=$(awk '/^Cpus_allowed_list:/ { n = split($2, part, ","); for (i = 1; i <= n; ++i) {
+              m = split(part[i], r, "-"); for (c = r[1]; c <= (m > 1 ? r[2] : r[1]); ++c) printf "%d ", c } }' /proc/self/status)
+  idle() { awk '/^cpu[0-9]/ { printf "%s %s\n", substr($1, 4), $5 + $6 }' /proc/stat; }
+  before=$(idle); sleep 0.2; after=$(idle)
+  core=$(printf '%s\n%s\n' "$before" "$after" | awk -v allowed="$allowed" '
+    BEGIN { n = split(allowed, a, " "); for (i = 1; i <= n; ++i) ok[a[i]] = 1 }
+    ($1 in ok) { if ($1 in first) { d = $2 - first[$1]; if (best == "" || d > bestd) { best = $1; bestd = d } } else first[$1] = $2 }
+    END { print best }')
+  others=$(for c in $allowed; do [ "$c" = "$core" ] || printf '%s,' "$c"; done)
+  if [ -n "$core" ] && [ -n "$others" ]; then
+    lockstep_cpu=(taskset -c "$core") logger_cpu=(taskset -c "${others%,}")
+  fi
+fi
+echo "affinity: ${affinity}${lockstep_cpu[*]:+; plant and controllers on CPU $core, logger on ${others%,}}" \
+  > "$out/logs/affinity.txt"
 # The logger gets a 4 MiB receive buffer (the kernel caps it at net.core.rmem_max, which
 # scripts/setup_multicast.sh raises) so that it loses nothing while descheduled for a moment.
 case "$url" in udpm://*\?*) logger_url="$url&recv_buf_size=4194304" ;;
@@ -107,7 +140,7 @@ case "$url" in udpm://*\?*) logger_url="$url&recv_buf_size=4194304" ;;
 # 4 MiB), so it runs at the normal priority: at nice -10 it took the cores from the controllers
 # right after each tick, and the lockstep round trip doubled (docs/PERFORMANCE.md).
 mapfile -t pre < <(via logger)
-"${pre[@]}" "$logger" --lcm-url "$logger_url" "$out/run.lcm" > "$out/logs/logger.log" 2>&1 &
+"${logger_cpu[@]}" "${pre[@]}" "$logger" --lcm-url "$logger_url" "$out/run.lcm" > "$out/logs/logger.log" 2>&1 &
 logger_pid=$!
 echo "$logger_pid uvms_logger" >> "$out/pids.txt"
 # Wait until it has subscribed (it says so), at most 5 s.
@@ -122,12 +155,12 @@ if ! grep -q "uvms_logger: recording" "$out/logs/logger.log" 2>/dev/null; then
 fi
 for v in "${vehicles[@]}"; do
   mapfile -t pre < <(via "$v")
-  "${pre[@]}" "$ctrl" --config "$config" --vehicle "$v" --lcm-url "$url" > "$out/logs/$v.log" 2>&1 &
+  "${lockstep_cpu[@]}" "${pre[@]}" "$ctrl" --config "$config" --vehicle "$v" --lcm-url "$url" > "$out/logs/$v.log" 2>&1 &
   started $! "uvms_ctrl --vehicle $v" "$out/logs/$v.log"
 done
 t0=$(date +%s.%N)
 mapfile -t pre < <(via plant)
-"${pre[@]}" "$plant" --config "$config" --lcm-url "$url" --world-out "$out/world.bt" "${realtime[@]}" "${duration[@]}" \
+"${lockstep_cpu[@]}" "${pre[@]}" "$plant" --config "$config" --lcm-url "$url" --world-out "$out/world.bt" "${realtime[@]}" "${duration[@]}" \
   > "$out/logs/plant.log" 2>&1 &
 plant_pid=$!
 echo "$plant_pid uvms_plant" >> "$out/pids.txt"

@@ -55,12 +55,16 @@ void FaultyLink::Subscribe(const std::string& channel, Deliver deliver) {
   taps_.push_back(std::make_unique<Tap>(Tap{this, channel, std::move(deliver)}));
   Tap* tap = taps_.back().get();
   if (receiver_) {
-    receiver_->Subscribe(channel, [tap](const lcm::ReceiveBuffer* rbuf, const std::string& ch) {
-      tap->OnRaw(rbuf, ch);
-    });
+    SubscribeInline(tap);
   } else {
     tap->sub = lcm_->subscribe(channel, &Tap::OnRaw, tap);
   }
+}
+
+void FaultyLink::SubscribeInline(Tap* tap) {
+  receiver_->Subscribe(tap->channel, [tap](const lcm::ReceiveBuffer* rbuf, const std::string& ch) {
+    tap->OnRaw(rbuf, ch);
+  });
 }
 
 std::vector<std::string> FaultyLink::channels() const {
@@ -96,10 +100,7 @@ std::string FaultyLink::ReceiveInline() {
   for (const auto& t : taps_) {
     if (t->sub != nullptr) lcm_->unsubscribe(t->sub);
     t->sub = nullptr;
-    Tap* tap = t.get();
-    receiver_->Subscribe(t->channel, [tap](const lcm::ReceiveBuffer* rbuf, const std::string& ch) {
-      tap->OnRaw(rbuf, ch);
-    });
+    SubscribeInline(t.get());
   }
   std::string why = RestrictSocketToChannels(receiver_->fd(), channels());
   if (!why.empty()) note("no kernel channel filter (" + why + ")");

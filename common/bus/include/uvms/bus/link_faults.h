@@ -111,6 +111,7 @@ class FaultyLink {
     int64_t recv_utime;
   };
   void OnRaw(const Tap& tap, const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void SubscribeInline(Tap* tap);  // the tap's channel on receiver_
   int DeliverDue();
   int Wait(int ms);  // one wait on the current path
 
