@@ -85,14 +85,11 @@ def scenario_config(base, out, **sim):
     return out
 
 
-AFFINITY = "auto"  # run_scenario.sh --affinity (set from --affinity)
-
-
-def stack_run(config, out, build, duration=None):
-    """scripts/run_scenario.sh --no-video; returns the figures of the run."""
+def stack_run(config, out, build, affinity, duration=None):
+    """scripts/run_scenario.sh --no-video --affinity AFFINITY; returns the figures of the run."""
     l0, c0 = load1(), time.time()
     cmd = [os.path.join(ROOT, "scripts", "run_scenario.sh"), config, "--out", out, "--no-video",
-           "--build-dir", build, "--affinity", AFFINITY]
+           "--build-dir", build, "--affinity", affinity]
     if duration:
         cmd += ["--duration", str(duration)]
     run(cmd)
@@ -165,8 +162,6 @@ def main():
                     help="CPU placement of the whole-stack runs (scripts/run_scenario.sh --affinity)")
     ap.add_argument("--skip", default="", help="comma list of parts to skip: stack,alone,teams,resolution,accuracy")
     a = ap.parse_args()
-    global AFFINITY
-    AFFINITY = a.affinity
     skip = set(filter(None, a.skip.split(",")))
     os.makedirs(a.out, exist_ok=True)
     out = os.path.abspath(a.out)
@@ -184,7 +179,7 @@ def main():
         for i in range(a.repeat):
             print(f"1. paper scenario through the stack ({i + 1}/{a.repeat}) ...", flush=True)
             d = os.path.join(out, f"paper_stack_{i}")
-            s1 = stack_run(PAPER, d, build)
+            s1 = stack_run(PAPER, d, build, a.affinity)
             s2 = None
             if "alone" not in skip:
                 print(f"2. the plant alone with the commands of run 1 ({i + 1}/{a.repeat}) ...", flush=True)
@@ -203,14 +198,13 @@ def main():
             med = statistics.median
             res["stack_overhead_of_medians"] = (med(p[1]["loop_wall_s"] for p in pairs) /
                                                 med(p[2]["loop_wall_s"] for p in pairs))
-        res["stack"]["affinity"] = pairs[len(pairs) // 2][1].get("affinity", "")
     if "teams" not in skip:
         res["teams"] = {}
         for n in [int(x) for x in a.teams.split(",")]:
             print(f"3. team of {n} through the stack ...", flush=True)
             cfg = os.path.join(out, f"team_{n}.yaml")
             run([os.path.join(HERE, "make_team.py"), str(n), cfg, "--duration", str(a.team_duration)])
-            f = stack_run(cfg, os.path.join(out, f"team_{n}"), build)
+            f = stack_run(cfg, os.path.join(out, f"team_{n}"), build, a.affinity)
             f["wall_per_sim_s"] = f["wall_s"] / f["sim_s"]
             res["teams"][str(n)] = f
     if "resolution" not in skip:
@@ -228,7 +222,7 @@ def main():
             cfg = scenario_config(PAPER, os.path.join(out, f"paper_{tag}_step.yaml"), physics_step_s=f"{step:.10g}",
                                   truth_rate_hz=10.0)
             d = os.path.join(out, f"paper_{tag}_step")
-            runs[tag] = stack_run(cfg, d, build)
+            runs[tag] = stack_run(cfg, d, build, a.affinity)
         cmp = json.loads(run([os.path.join(HERE, "compare_truth.py"),
                               os.path.join(out, "paper_default_step", "csv", "SIM_TRUTH.csv"),
                               os.path.join(out, "paper_fine_step", "csv", "SIM_TRUTH.csv")]))
@@ -258,7 +252,7 @@ def print_table(res):
         s = res["stack"]
         line("1. paper, whole stack (end to end)", s["wall_s"], s["rtf"], s["cpu_total_s"], s)
         line("   plant loop (after the hellos)", s["loop_wall_s"], s["loop_rtf"])
-        print("     " + s.get("affinity", ""))
+        print("     " + s["affinity"])
         for p, c in s["cpu_s"].items():
             line("     cpu " + p, cpu=c)
         if "round_trip_median_us" in s:
@@ -272,7 +266,6 @@ def print_table(res):
         if len(res["stack_overhead_repeats"]) > 1:
             print("     every pair: " + ", ".join(f"{x:.3f}" for x in res["stack_overhead_repeats"]))
             line("   median of runs 1 / median of runs 2", res["stack_overhead_of_medians"], fmt="8.3f")
-
     for n, t in res.get("teams", {}).items():
         line(f"3. team of {n}: wall s per sim s", t["wall_per_sim_s"], t["rtf"], t["cpu_total_s"], t, fmt="8.4f")
     for r, b in res.get("resolution", {}).items():

@@ -17,16 +17,15 @@ LockstepClient::LockstepClient(lcm::LCM* lcm, std::string vehicle, StepFunction 
   }
   if (!step_) throw std::invalid_argument("LockstepClient: step function is empty");
   cmd_channel_ = CmdChannel(vehicle_);
-  channels_ = {kTickChannel, NavChannel(vehicle_), FtChannel(vehicle_), JointsChannel(vehicle_)};
-  link_.Subscribe(channels_[0], &LockstepClient::OnTick, this);
-  link_.Subscribe(channels_[1], &LockstepClient::OnNav, this);
-  link_.Subscribe(channels_[2], &LockstepClient::OnFt, this);
-  link_.Subscribe(channels_[3], &LockstepClient::OnJoints, this);
+  link_.Subscribe(kTickChannel, &LockstepClient::OnTick, this);
+  link_.Subscribe(NavChannel(vehicle_), &LockstepClient::OnNav, this);
+  link_.Subscribe(FtChannel(vehicle_), &LockstepClient::OnFt, this);
+  link_.Subscribe(JointsChannel(vehicle_), &LockstepClient::OnJoints, this);
 }
 
 LockstepClient::~LockstepClient() = default;
 
-std::vector<std::string> LockstepClient::SubscribedChannels() const { return channels_; }
+std::vector<std::string> LockstepClient::SubscribedChannels() const { return link_.channels(); }
 
 void LockstepClient::SendHello() {
   actuator_cmd_t hello{};

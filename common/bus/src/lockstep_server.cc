@@ -98,11 +98,7 @@ void LockstepServer::OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string
   }
 }
 
-std::vector<std::string> LockstepServer::SubscribedChannels() const {
-  std::vector<std::string> out;
-  for (const auto& v : config_.vehicles) out.push_back(CmdChannel(v));
-  return out;
-}
+std::vector<std::string> LockstepServer::SubscribedChannels() const { return link_.channels(); }
 
 bool LockstepServer::IsLost(const std::string& v) const {
   return std::find(lost_.begin(), lost_.end(), v) != lost_.end();

@@ -9,8 +9,7 @@
 /// that speaks again (a restarted controller's hello, or any command) is waited for again from
 /// the next tick on. The last tick carries the end flag. In real-time mode the server waits at
 /// most `realtime_command_wait_s` of wall time for the commands of tick k (never re-publishes),
-/// then hands over the newest command of each vehicle and reports its age. In real-time mode the server does not wait: it hands over the newest command of each
-/// vehicle and reports its age.
+/// then hands over the newest command of each vehicle and reports its age.
 ///
 /// Controller side (LockstepClient): subscribes to SIM_TICK and its own <V>_NAV, <V>_FT,
 /// <V>_JOINTS only; on each new tick calls the step function once with the newest sensor
@@ -244,7 +243,6 @@ class LockstepClient {
   std::string vehicle_;
   std::string cmd_channel_;
   StepFunction step_;
-  std::vector<std::string> channels_;
   SensorSnapshot sensors_;
   actuator_cmd_t last_cmd_{};
   int64_t last_tick_ = -1;
