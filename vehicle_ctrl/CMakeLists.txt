@@ -23,3 +23,7 @@ target_link_libraries(uvms_vehicle_controller PUBLIC uvms_ctrl_core uvms_config)
 # uvms_ctrl: the process (LCM front end).
 add_executable(uvms_ctrl src/ctrl_main.cc)
 target_link_libraries(uvms_ctrl PRIVATE uvms_vehicle_controller uvms_bus)
+
+# uvms_nav: one vehicle's onboard navigation computer (the raw sensor buses -> <V>_NAV).
+add_executable(uvms_nav src/nav_main.cc)
+target_link_libraries(uvms_nav PRIVATE uvms_nav_filter uvms_config uvms_bus)

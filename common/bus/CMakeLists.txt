@@ -8,6 +8,7 @@ add_library(uvms_bus STATIC
   src/lockstep_server.cc
   src/lockstep_client.cc
   src/udpm_receiver.cc
+  src/sensor_messages.cc
   src/validate.cc)
 target_include_directories(uvms_bus PUBLIC include)
-target_link_libraries(uvms_bus PUBLIC uvms_lcmtypes PkgConfig::LCM Threads::Threads)
+target_link_libraries(uvms_bus PUBLIC uvms_lcmtypes uvms_common PkgConfig::LCM Threads::Threads)

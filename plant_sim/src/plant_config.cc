@@ -4,6 +4,7 @@
 #include <set>
 
 #include "uvms/common/rotation.h"
+#include "uvms/config/sensor_config.h"
 
 namespace uvms::plant {
 namespace {
@@ -130,9 +131,12 @@ PlantConfig LoadPlantConfig(const Node& root) {
 
   // ---- water and current
   const Node water = root["water"];
-  water.CheckKeys({"density_kg_m3", "gravity_m_s2"});
+  water.CheckKeys({"density_kg_m3", "gravity_m_s2", "sound_speed_m_s"});
   c.water.rho_water = water["density_kg_m3"].AsPositive("[kg/m^3]");
   c.water.g = water["gravity_m_s2"].AsPositive("[m/s^2]");
+  const double sound_speed =
+      water.Has("sound_speed_m_s") ? water["sound_speed_m_s"].AsPositive("[m/s]") : 1500.0;
+  c.sensors.raw.usbl.sound_speed_m_s = sound_speed;
 
   if (root.Has("current")) {
     const Node cur = root["current"];
@@ -333,12 +337,21 @@ PlantConfig LoadPlantConfig(const Node& root) {
   // ---- sensors
   if (root.Has("sensors")) {
     const Node s = root["sensors"];
-    s.CheckKeys({"nav", "ft", "joints", "altimeter"});
+    s.CheckKeys({"nav", "ft", "joints", "altimeter", "imu", "dvl", "depth", "ahrs", "usbl"});
     auto& o = c.sensors;
+    // The raw sensors of onboard navigation (every key optional; docs/NAVIGATION.md).
+    o.raw = config::LoadSensorSuite(s, sound_speed);
     if (s.Has("nav")) {
       const Node n = s["nav"];
-      n.CheckKeys({"rate_hz", "position_noise_m", "rpy_noise_rad", "velocity_noise_m_s",
-                   "angular_velocity_noise_rad_s"});
+      n.CheckKeys({"source", "rate_hz", "position_noise_m", "rpy_noise_rad", "velocity_noise_m_s",
+                   "angular_velocity_noise_rad_s", "filter"});
+      if (n.Has("source")) {
+        o.nav_source = n["source"].AsString();
+        if (o.nav_source != "plant" && o.nav_source != "onboard") {
+          n["source"].Fail("'plant' (the plant publishes <V>_NAV) or 'onboard' (raw sensors "
+                           "and one uvms_nav per vehicle)");
+        }
+      }
       o.nav_rate_hz = n.Has("rate_hz") ? n["rate_hz"].AsPositive("[Hz]") : o.nav_rate_hz;
       o.nav_position_noise_m = n.GetDouble("position_noise_m", 0.0);
       o.nav_rpy_noise_rad = n.GetDouble("rpy_noise_rad", 0.0);
@@ -348,7 +361,10 @@ PlantConfig LoadPlantConfig(const Node& root) {
     if (s.Has("ft")) {
       const Node n = s["ft"];
       n.CheckKeys({"rate_hz", "force_noise_n", "torque_noise_nm", "force_bias_std_n",
-                   "torque_bias_std_nm"});
+                   "torque_bias_std_nm", "force_bias_walk_n_per_sqrt_s",
+                   "torque_bias_walk_nm_per_sqrt_s"});
+      o.ft_force_bias_walk = n.GetDouble("force_bias_walk_n_per_sqrt_s", 0.0);
+      o.ft_torque_bias_walk = n.GetDouble("torque_bias_walk_nm_per_sqrt_s", 0.0);
       o.ft_rate_hz = n.Has("rate_hz") ? n["rate_hz"].AsPositive("[Hz]") : o.ft_rate_hz;
       o.ft_force_noise_n = n.GetDouble("force_noise_n", 0.0);
       o.ft_torque_noise_nm = n.GetDouble("torque_noise_nm", 0.0);
@@ -379,7 +395,7 @@ PlantConfig LoadPlantConfig(const Node& root) {
                          o.nav_angular_velocity_noise_rad_s, o.ft_force_noise_n,
                          o.ft_torque_noise_nm, o.ft_force_bias_std_n, o.ft_torque_bias_std_nm,
                          o.joints_position_noise_rad, o.joints_velocity_noise_rad_s,
-                         o.altimeter_noise_m}) {
+                         o.altimeter_noise_m, o.ft_force_bias_walk, o.ft_torque_bias_walk}) {
       if (!(noise >= 0.0) || !std::isfinite(noise)) s.Fail("noise standard deviations >= 0");
     }
   }

@@ -301,7 +301,8 @@ TEST(Log2Csv, ConvertsEveryUvmsChannelAndSkipsUnknownOnes) {
   const Csv tick = LoadCsv(out + "/SIM_TICK.csv");
   EXPECT_EQ(tick.header,
             (std::vector<std::string>{"utime", "tick", "dt", "end", "attempt", "lockstep",
-                                      "nav_utime", "ft_utime", "joints_utime"}));
+                                      "nav_utime", "ft_utime", "joints_utime", "imu_utime",
+                                      "dvl_utime", "depth_utime", "ahrs_utime", "usbl_utime"}));
   ASSERT_EQ(tick.rows.size(), 3u);
   for (int k = 0; k < 3; ++k) {
     const auto& row = tick.rows[static_cast<size_t>(k)];

@@ -145,6 +145,11 @@ void LockstepServer::PublishTick(int64_t k, int64_t utime, bool end, int attempt
   tick.nav_utime = stamps.nav;
   tick.ft_utime = stamps.ft;
   tick.joints_utime = stamps.joints;
+  tick.imu_utime = stamps.imu;
+  tick.dvl_utime = stamps.dvl;
+  tick.depth_utime = stamps.depth;
+  tick.ahrs_utime = stamps.ahrs;
+  tick.usbl_utime = stamps.usbl;
   lcm_->publish(kTickChannel, &tick);
 }
 

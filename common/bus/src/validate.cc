@@ -67,6 +67,13 @@ bool CountsFit(const void* data, int size, int64_t at,
   return true;
 }
 
+// One count at byte `at` followed by arrays of `bytes_per_element` bytes per counted element in
+// all: false when the count is negative or they would not fit in the datagram.
+bool CountFits(const void* data, int size, int64_t at, int64_t bytes_per_element) {
+  const int64_t n = Int32At(data, size, at);
+  return n >= 0 && at + 4 + bytes_per_element * n <= size;
+}
+
 template <typename T>
 std::string DecodeAs(const void* data, int size, const std::string& channel, bool counts_fit,
                      T* out) {
@@ -95,6 +102,32 @@ std::string Decode(const void* data, int size, const std::string& channel, nav_t
 }
 std::string Decode(const void* data, int size, const std::string& channel, wrench_t* out) {
   return DecodeAs(data, size, channel, true, out);
+}
+
+// Raw sensor types: fixed fields, then one count (sizes from lcmtypes/*.lcm; booleans 1 byte).
+std::string Decode(const void* data, int size, const std::string& channel, imu_t* out) {
+  // utime, seq, status(1) | num_samples | sample_utime, specific_force[3], angular_rate[3]
+  return DecodeAs(data, size, channel, CountFits(data, size, 8 + 8 + 8 + 1, 8 + 24 + 24), out);
+}
+std::string Decode(const void* data, int size, const std::string& channel, dvl_t* out) {
+  // utime, seq, velocity_valid(1), velocity[3], altitude | num_beams | range, velocity, valid(1)
+  return DecodeAs(data, size, channel, CountFits(data, size, 8 + 8 + 8 + 1 + 24 + 8, 8 + 8 + 1),
+                  out);
+}
+std::string Decode(const void* data, int size, const std::string& channel, depth_t* out) {
+  return DecodeAs(data, size, channel, true, out);
+}
+std::string Decode(const void* data, int size, const std::string& channel, ahrs_t* out) {
+  return DecodeAs(data, size, channel, true, out);
+}
+std::string Decode(const void* data, int size, const std::string& channel, usbl_t* out) {
+  // utime, seq | num_fixes | utime, delivery_utime, valid(1), position[3], slant_range, sigma
+  return DecodeAs(data, size, channel, CountFits(data, size, 8 + 8 + 8, 8 + 8 + 1 + 24 + 8 + 8),
+                  out);
+}
+std::string Decode(const void* data, int size, const std::string& channel, nav_status_t* out) {
+  // utime, health(1), 5 x double[3] | num_sensors | accepted, rejected (int32), last_nis
+  return DecodeAs(data, size, channel, CountFits(data, size, 8 + 8 + 1 + 120, 4 + 4 + 8), out);
 }
 
 std::string CheckCommand(const actuator_cmd_t& c, const std::string& channel) {
@@ -145,6 +178,86 @@ std::string CheckJoints(const joint_state_t& j, const std::string& channel) {
   }
   return First({Utime(j.utime, channel), Finite(j.position, channel, "position"),
                 Finite(j.velocity, channel, "velocity"), Finite(j.effort, channel, "effort")});
+}
+
+}  // namespace uvms::bus
+
+namespace uvms::bus {
+namespace {
+std::string Seq(int64_t seq, const std::string& channel) {
+  return seq < 0 ? Count(channel, "seq", seq, "a sample counter >= 0") : "";
+}
+}  // namespace
+
+std::string CheckImu(const imu_t& m, const std::string& channel) {
+  const int n = m.num_samples;
+  if (n < 0 || n > kMaxImuSamplesPerPacket || static_cast<int>(m.sample_utime.size()) != n ||
+      static_cast<int>(m.specific_force.size()) != n ||
+      static_cast<int>(m.angular_rate.size()) != n) {
+    return Count(channel, "num_samples", n,
+                 "0.." + std::to_string(kMaxImuSamplesPerPacket) + " with arrays of that length");
+  }
+  std::string p = First({Utime(m.utime, channel), Seq(m.seq, channel)});
+  for (int i = 0; i < n && p.empty(); ++i) {
+    const std::string at = "[" + std::to_string(i) + "]";
+    p = First({m.sample_utime[i] < 0 || m.sample_utime[i] > m.utime ||
+                       (i > 0 && m.sample_utime[i] <= m.sample_utime[i - 1])
+                   ? Count(channel, "sample_utime" + at, m.sample_utime[i],
+                           "increasing sample times <= utime [us]")
+                   : "",
+               Finite(m.specific_force[i].data(), 3, channel, "specific_force" + at),
+               Finite(m.angular_rate[i].data(), 3, channel, "angular_rate" + at)});
+  }
+  return p;
+}
+
+std::string CheckDvl(const dvl_t& m, const std::string& channel) {
+  if (m.num_beams != 4 || static_cast<int>(m.beam_range.size()) != 4 ||
+      static_cast<int>(m.beam_velocity.size()) != 4 || static_cast<int>(m.beam_valid.size()) != 4) {
+    return Count(channel, "num_beams", m.num_beams, "4 beams (range, velocity, valid)");
+  }
+  return First({Utime(m.utime, channel), Seq(m.seq, channel),
+                Finite(m.velocity, 3, channel, "velocity"),
+                std::isfinite(m.altitude) ? "" : NotFinite(channel, "altitude", -1, m.altitude),
+                Finite(m.beam_range, channel, "beam_range"),
+                Finite(m.beam_velocity, channel, "beam_velocity")});
+}
+
+std::string CheckDepth(const depth_t& m, const std::string& channel) {
+  return First({Utime(m.utime, channel), Seq(m.seq, channel),
+                std::isfinite(m.depth) ? "" : NotFinite(channel, "depth", -1, m.depth)});
+}
+
+std::string CheckAhrs(const ahrs_t& m, const std::string& channel) {
+  return First({Utime(m.utime, channel), Seq(m.seq, channel), Finite(m.rpy, 3, channel, "rpy")});
+}
+
+std::string CheckUsbl(const usbl_t& m, const std::string& channel) {
+  const int n = m.num_fixes;
+  if (n < 0 || n > kMaxUsblFixesPerPacket || static_cast<int>(m.fix_utime.size()) != n ||
+      static_cast<int>(m.fix_delivery_utime.size()) != n ||
+      static_cast<int>(m.fix_valid.size()) != n || static_cast<int>(m.position.size()) != n ||
+      static_cast<int>(m.slant_range.size()) != n || static_cast<int>(m.sigma.size()) != n) {
+    return Count(channel, "num_fixes", n,
+                 "0.." + std::to_string(kMaxUsblFixesPerPacket) + " with arrays of that length");
+  }
+  std::string p = First({Utime(m.utime, channel), Seq(m.seq, channel)});
+  for (int i = 0; i < n && p.empty(); ++i) {
+    const std::string at = "[" + std::to_string(i) + "]";
+    p = First({m.fix_utime[i] < 0 || m.fix_utime[i] > m.fix_delivery_utime[i] ||
+                       m.fix_delivery_utime[i] > m.utime
+                   ? Count(channel, "fix_utime" + at, m.fix_utime[i],
+                           "0 <= fix_utime <= fix_delivery_utime <= utime [us]")
+                   : "",
+               Finite(m.position[i].data(), 3, channel, "position" + at),
+               std::isfinite(m.slant_range[i]) ? ""
+                                               : NotFinite(channel, "slant_range", i, m.slant_range[i]),
+               std::isfinite(m.sigma[i]) && m.sigma[i] > 0.0
+                   ? ""
+                   : channel + ": field 'sigma" + at + "' is " + std::to_string(m.sigma[i]) +
+                         ", expected a finite accuracy > 0 [m]"});
+  }
+  return p;
 }
 
 }  // namespace uvms::bus

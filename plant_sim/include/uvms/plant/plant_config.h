@@ -13,6 +13,7 @@
 #include "uvms/common/uvms_kinematics.h"
 #include "uvms/config/config.h"
 #include "uvms/config/models.h"
+#include "uvms/common/sensor_samples.h"
 #include "uvms/plant/current_model.h"
 #include "uvms/plant/hydrodynamics.h"
 #include "uvms/plant/thrusters.h"
@@ -87,6 +88,16 @@ struct SensorSpec {
   double joints_velocity_noise_rad_s = 0.0;
   double altimeter_max_range_m = 50.0;
   double altimeter_noise_m = 0.0;
+  /// Slow random walk of the F/T bias (0: a constant bias) [N/sqrt(s)], [N m/sqrt(s)].
+  double ft_force_bias_walk = 0.0;
+  double ft_torque_bias_walk = 0.0;
+  /// sensors.nav.source: "plant" (<V>_NAV from the truth with white noise, published by the
+  /// plant) or "onboard" (the plant publishes the raw sensor buses of `raw`; one uvms_nav per
+  /// vehicle fuses them into <V>_NAV).
+  std::string nav_source = "plant";
+  bool onboard() const { return nav_source == "onboard"; }
+  /// The raw sensors (sensors.imu, .dvl, .depth, .ahrs, .usbl), published in onboard mode.
+  sensors::SensorSuiteSpec raw;
 };
 
 struct PlantConfig {

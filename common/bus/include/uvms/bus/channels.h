@@ -14,6 +14,14 @@ std::string FtChannel(const std::string& vehicle);
 std::string JointsChannel(const std::string& vehicle);
 std::string CmdChannel(const std::string& vehicle);
 std::string CtrlChannel(const std::string& vehicle);
+/// Raw sensor buses (onboard navigation): `<V>_IMU`, `<V>_DVL`, `<V>_DEPTH`, `<V>_AHRS`,
+/// `<V>_USBL`, and the navigation filter's `<V>_NAV_STATUS`.
+std::string ImuChannel(const std::string& vehicle);
+std::string DvlChannel(const std::string& vehicle);
+std::string DepthChannel(const std::string& vehicle);
+std::string AhrsChannel(const std::string& vehicle);
+std::string UsblChannel(const std::string& vehicle);
+std::string NavStatusChannel(const std::string& vehicle);
 
 /// True when `name` can prefix a channel: [A-Za-z][A-Za-z0-9_]*, at most 48 characters.
 bool IsValidVehicleName(const std::string& name);

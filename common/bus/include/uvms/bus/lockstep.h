@@ -67,8 +67,10 @@ struct LockstepServerConfig {
 };
 
 /// utime of the sensor messages that go with a tick (tick_t.nav_utime, ...; -1: none).
+/// The raw ones (imu ... usbl) are named for uvms_nav in onboard navigation mode.
 struct SensorStamps {
   int64_t nav = -1, ft = -1, joints = -1;
+  int64_t imu = -1, dvl = -1, depth = -1, ahrs = -1, usbl = -1;
 };
 
 /// Result of one tick.

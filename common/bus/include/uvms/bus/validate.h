@@ -9,6 +9,12 @@
 #include <string>
 
 #include "uvms/actuator_cmd_t.hpp"
+#include "uvms/ahrs_t.hpp"
+#include "uvms/depth_t.hpp"
+#include "uvms/dvl_t.hpp"
+#include "uvms/imu_t.hpp"
+#include "uvms/nav_status_t.hpp"
+#include "uvms/usbl_t.hpp"
 #include "uvms/joint_state_t.hpp"
 #include "uvms/nav_t.hpp"
 #include "uvms/tick_t.hpp"
@@ -30,6 +36,12 @@ std::string Decode(const void* data, int size, const std::string& channel, tick_
 std::string Decode(const void* data, int size, const std::string& channel, nav_t* out);
 std::string Decode(const void* data, int size, const std::string& channel, wrench_t* out);
 std::string Decode(const void* data, int size, const std::string& channel, joint_state_t* out);
+std::string Decode(const void* data, int size, const std::string& channel, imu_t* out);
+std::string Decode(const void* data, int size, const std::string& channel, dvl_t* out);
+std::string Decode(const void* data, int size, const std::string& channel, depth_t* out);
+std::string Decode(const void* data, int size, const std::string& channel, ahrs_t* out);
+std::string Decode(const void* data, int size, const std::string& channel, usbl_t* out);
+std::string Decode(const void* data, int size, const std::string& channel, nav_status_t* out);
 
 /// A command answering a tick (tick >= 0): 8 thrust setpoints, 4 joint torques, 0 or 4 joint
 /// references, every number finite. (A hello, tick -1, carries nothing and is not checked.)
@@ -43,4 +55,20 @@ std::string CheckWrench(const wrench_t& w, const std::string& channel);
 /// <V>_JOINTS: utime >= 0, num_joints 4 with arrays of that length, every number finite.
 std::string CheckJoints(const joint_state_t& j, const std::string& channel);
 
+
+/// Most samples an IMU packet may carry (one control period at 1 kHz, with margin) and most
+/// fixes a USBL packet may carry.
+inline constexpr int kMaxImuSamplesPerPacket = 1000;
+inline constexpr int kMaxUsblFixesPerPacket = 64;
+/// <V>_IMU: utime, seq >= 0; 0..kMaxImuSamplesPerPacket samples with increasing sample times
+/// <= utime, every number finite.
+std::string CheckImu(const imu_t& m, const std::string& channel);
+/// <V>_DVL: utime, seq >= 0; 4 beams; every number finite (ranges -1 when no return).
+std::string CheckDvl(const dvl_t& m, const std::string& channel);
+/// <V>_DEPTH, <V>_AHRS: utime, seq >= 0, finite.
+std::string CheckDepth(const depth_t& m, const std::string& channel);
+std::string CheckAhrs(const ahrs_t& m, const std::string& channel);
+/// <V>_USBL: utime, seq >= 0; fixes with 0 <= fix_utime <= fix_delivery_utime <= utime, finite
+/// positions and slant ranges, sigma > 0.
+std::string CheckUsbl(const usbl_t& m, const std::string& channel);
 }  // namespace uvms::bus

@@ -1,0 +1,412 @@
+// uvms_nav: one vehicle's onboard navigation computer on the LCM bus. A thin front end around
+// uvms::nav::NavFilter: it hears SIM_TICK and its own vehicle's raw sensor buses (<V>_IMU,
+// <V>_DVL, <V>_DEPTH, <V>_AHRS, <V>_USBL) only, and publishes <V>_NAV (nav_t, what the
+// controller reads) and <V>_NAV_STATUS at each tick that names a navigation solution.
+// Time comes from the messages; in lockstep it waits until it holds every raw message the
+// tick names (docs/ICD.md, "Onboard navigation"), so a lossy bus gives the same run.
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "uvms/bus/channels.h"
+#include "uvms/bus/lcm_open.h"
+#include "uvms/bus/link_faults.h"
+#include "uvms/bus/raw_sensor_sync.h"
+#include "uvms/bus/sensor_messages.h"
+#include "uvms/bus/validate.h"
+#include "uvms/common/cpu_time.h"
+#include "uvms/config/config.h"
+#include "uvms/config/sensor_config.h"
+#include "uvms/event_t.hpp"
+#include "uvms/nav/nav_filter.h"
+#include "uvms/nav_status_t.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: uvms_nav --config SCENARIO.yaml --vehicle NAME [--lcm-url URL] [--idle-timeout S]\n"
+    "       uvms_nav --config SCENARIO.yaml [--vehicle NAME] --check [--key-report FILE]\n"
+    "  --config        scenario file: the sensor specs (sensors.imu, .dvl, .depth, .ahrs, .usbl)\n"
+    "                  and sensors.nav.filter; water.gravity_m_s2\n"
+    "  --vehicle       vehicle name, e.g. UVMS1 (channel prefix)\n"
+    "  --lcm-url       LCM URL (default $UVMS_LCM_URL or udpm://239.255.76.67:7667?ttl=0)\n"
+    "  --idle-timeout S  exit with code 4 when the first SIM_TICK does not arrive within S wall\n"
+    "                  seconds (60); after it, sim.lockstep.tick_timeout_s applies\n"
+    "  --print-subscriptions  print the channels it listens to and exit\n"
+    "  --check         load the navigation config and exit (0 = valid)\n"
+    "exit codes: 0 end of run, 2 bad config or arguments, 3 LCM unusable, 4 no SIM_TICK\n"
+    "(the plant is gone)\n";
+
+struct NavProcessConfig {
+  uvms::nav::NavFilterConfig filter;
+  double tick_timeout_s = 5.0;
+};
+
+// The filter's config: the sensors' datasheet figures (sensors.*) and the filter's own keys
+// (sensors.nav.filter). @throws config::ConfigError naming the file and key.
+NavProcessConfig LoadNavProcessConfig(const uvms::config::Node& root) {
+  NavProcessConfig c;
+  const double g = root["water.gravity_m_s2"].AsPositive("[m/s^2]");
+  const double c_sound = root.Has("water.sound_speed_m_s")
+                             ? root["water.sound_speed_m_s"].AsPositive("[m/s]")
+                             : 1500.0;
+  uvms::sensors::SensorSuiteSpec spec;
+  if (root.Has("sensors")) spec = uvms::config::LoadSensorSuite(root["sensors"], c_sound);
+  c.filter = uvms::nav::MakeNavFilterConfig(spec, g);
+  if (root.Has("sensors.nav.filter")) {
+    const uvms::config::Node f = root["sensors.nav.filter"];
+    f.CheckKeys({"history_s", "dead_reckoning_after_s", "usbl_sigma_floor_m", "gate_dvl",
+                 "gate_depth", "gate_ahrs", "gate_usbl", "late_fixes"});
+    auto& o = c.filter;
+    if (f.Has("history_s")) o.history_s = f["history_s"].AsPositive("[s]");
+    if (f.Has("dead_reckoning_after_s")) {
+      o.dead_reckoning_after_s = f["dead_reckoning_after_s"].AsPositive("[s]");
+    }
+    if (f.Has("usbl_sigma_floor_m")) o.usbl_sigma_floor_m = f["usbl_sigma_floor_m"].AsPositive("[m]");
+    if (f.Has("gate_dvl")) o.gate_dvl = f["gate_dvl"].AsPositive("(chi-square, 3 dof)");
+    if (f.Has("gate_depth")) o.gate_depth = f["gate_depth"].AsPositive("(chi-square, 1 dof)");
+    if (f.Has("gate_ahrs")) o.gate_ahrs = f["gate_ahrs"].AsPositive("(chi-square, 3 dof)");
+    if (f.Has("gate_usbl")) o.gate_usbl = f["gate_usbl"].AsPositive("(chi-square, 3 dof)");
+    if (f.Has("late_fixes")) {
+      const std::string how = f["late_fixes"].AsString();
+      if (how != "at_measurement" && how != "at_arrival") {
+        f["late_fixes"].Fail("'at_measurement' (re-propagate from the fix's time) or "
+                             "'at_arrival' (the naive method, for comparison)");
+      }
+      o.apply_late_fixes_at_arrival = how == "at_arrival";
+    }
+  }
+  if (root.Has("sim.lockstep.tick_timeout_s")) {
+    c.tick_timeout_s = root["sim.lockstep.tick_timeout_s"].AsPositive("[s]");
+  }
+  uvms::nav::ValidateNavFilterConfig(c.filter);
+  return c;
+}
+
+// One raw sample of a tick, for applying them in time order.
+struct Pending {
+  double t;
+  int kind;  // 0 IMU, 1 DVL, 2 depth, 3 AHRS, 4 USBL: the order at equal times
+  size_t index;
+};
+
+class NavProcess {
+ public:
+  NavProcess(lcm::LCM* lcm, std::string vehicle, const NavProcessConfig& cfg)
+      : lcm_(lcm), vehicle_(std::move(vehicle)), who_("uvms_nav[" + vehicle_ + "]"),
+        cfg_(cfg), filter_(cfg.filter),
+        link_(lcm, uvms::bus::LinkFaultConfigFromEnv(), "uvms_nav:" + vehicle_) {
+    namespace bus = uvms::bus;
+    link_.Subscribe(bus::kTickChannel, &NavProcess::OnTick, this);
+    link_.Subscribe(bus::ImuChannel(vehicle_), &NavProcess::OnRaw<uvms::imu_t>, this);
+    link_.Subscribe(bus::DvlChannel(vehicle_), &NavProcess::OnRaw<uvms::dvl_t>, this);
+    link_.Subscribe(bus::DepthChannel(vehicle_), &NavProcess::OnRaw<uvms::depth_t>, this);
+    link_.Subscribe(bus::AhrsChannel(vehicle_), &NavProcess::OnRaw<uvms::ahrs_t>, this);
+    link_.Subscribe(bus::UsblChannel(vehicle_), &NavProcess::OnRaw<uvms::usbl_t>, this);
+    nav_channel_ = bus::NavChannel(vehicle_);
+    status_channel_ = bus::NavStatusChannel(vehicle_);
+  }
+
+  std::vector<std::string> SubscribedChannels() const { return link_.channels(); }
+  std::string ReceiveInline() { return link_.ReceiveInline(); }
+
+  int Run(double first_tick_timeout_s) {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    while (!finished_) {
+      const double since =
+          std::chrono::duration<double>(Clock::now() - (got_tick_ ? last_tick_wall_ : start)).count();
+      const double limit = got_tick_ ? cfg_.tick_timeout_s : first_tick_timeout_s;
+      if (since > limit) {
+        const std::string text = "no " + std::string(uvms::bus::kTickChannel) + " for " +
+                                 std::to_string(limit) +
+                                 " s: the plant is gone or on another LCM URL; exiting with code 4";
+        std::cerr << who_ << ": error: " << text << std::endl;
+        PublishEvent(uvms::event_t::SEVERITY_FATAL, "PLANT_LOST", text);
+        return 4;
+      }
+      if (link_.HandleTimeout(50) < 0) {
+        std::cerr << who_ << ": error: LCM handle failed; exiting" << std::endl;
+        return 5;
+      }
+    }
+    return 0;
+  }
+
+  void PrintSummary(std::ostream& os) const {
+    const auto h = filter_.Health();
+    os << who_ << ": " << (finished_ ? "end of run" : "stopped") << " after " << solutions_
+       << " solutions; accepted/rejected dvl " << h.dvl.accepted << "/" << h.dvl.rejected
+       << ", depth " << h.depth.accepted << "/" << h.depth.rejected << ", ahrs "
+       << h.ahrs.accepted << "/" << h.ahrs.rejected << ", usbl " << h.usbl.accepted << "/"
+       << h.usbl.rejected << " (" << h.late_fixes_replayed << " late fixes re-propagated), "
+       << rejected_messages_ << " message(s) failed validation, " << waits_
+       << " tick(s) waited for a raw message, cpu " << uvms::common::CpuSeconds() << " s";
+    if (link_.config().active()) {
+      os << "; lossy bus: dropped " << link_.dropped() << " of " << link_.received();
+    }
+    os << std::endl;
+  }
+
+ private:
+  template <class Msg>
+  void OnRaw(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    Msg m;
+    if (Reject(uvms::bus::Decode(rbuf->data, static_cast<int>(rbuf->data_size), channel, &m)) ||
+        Reject(Check(m, channel))) {
+      return;
+    }
+    sync_.Add(m);
+  }
+  static std::string Check(const uvms::imu_t& m, const std::string& c) { return uvms::bus::CheckImu(m, c); }
+  static std::string Check(const uvms::dvl_t& m, const std::string& c) { return uvms::bus::CheckDvl(m, c); }
+  static std::string Check(const uvms::depth_t& m, const std::string& c) { return uvms::bus::CheckDepth(m, c); }
+  static std::string Check(const uvms::ahrs_t& m, const std::string& c) { return uvms::bus::CheckAhrs(m, c); }
+  static std::string Check(const uvms::usbl_t& m, const std::string& c) { return uvms::bus::CheckUsbl(m, c); }
+
+  bool Reject(const std::string& problem) {
+    if (problem.empty()) return false;
+    ++rejected_messages_;
+    if (rejected_messages_ <= 10 || rejected_messages_ % 100 == 0) {
+      std::cerr << who_ << ": warning: " << problem << "; message ignored ("
+                << rejected_messages_ << " rejected so far)" << std::endl;
+    }
+    return true;
+  }
+
+  void OnTick(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    if (finished_) return;
+    uvms::tick_t tick;
+    if (Reject(uvms::bus::Decode(rbuf->data, static_cast<int>(rbuf->data_size), channel, &tick)) ||
+        Reject(uvms::bus::CheckTick(tick, channel))) {
+      return;
+    }
+    got_tick_ = true;
+    last_tick_wall_ = std::chrono::steady_clock::now();
+    if (tick.end) {
+      finished_ = true;
+      return;
+    }
+    if (tick.tick == last_tick_) {
+      // A re-published tick: the controller may have lost our solution. Send it again.
+      if (has_solution_) Publish();
+      return;
+    }
+    if (tick.tick < last_tick_) return;  // a stale duplicate
+    const bool lockstep = tick.lockstep;
+    if (lockstep && !sync_.Holds(tick)) {
+      ++waits_;  // a raw datagram of this tick was lost: the plant re-publishes them
+      return;
+    }
+    Apply(sync_.Take(tick, !lockstep));
+    last_tick_ = tick.tick;
+    if (tick.nav_utime == tick.utime && filter_.Initialised()) {
+      Solution(tick.utime);
+      Publish();
+    }
+  }
+
+  // Feeds one tick's raw samples to the filter in time order (IMU first at equal times, so
+  // that an aiding measurement at t is applied after propagating to t).
+  void Apply(const uvms::bus::RawSensorSync::Batch& b) {
+    std::vector<uvms::sensors::ImuSample> imu;
+    for (const auto& m : b.imu) {
+      const auto s = uvms::bus::FromMessage(m);
+      imu.insert(imu.end(), s.begin(), s.end());
+    }
+    std::vector<uvms::sensors::UsblFix> usbl;
+    for (const auto& m : b.usbl) {
+      const auto s = uvms::bus::FromMessage(m);
+      usbl.insert(usbl.end(), s.begin(), s.end());
+    }
+    std::vector<Pending> order;
+    for (size_t i = 0; i < imu.size(); ++i) order.push_back({imu[i].t, 0, i});
+    for (size_t i = 0; i < b.dvl.size(); ++i) order.push_back({uvms::bus::FromUtime(b.dvl[i].utime), 1, i});
+    for (size_t i = 0; i < b.depth.size(); ++i) order.push_back({uvms::bus::FromUtime(b.depth[i].utime), 2, i});
+    for (size_t i = 0; i < b.ahrs.size(); ++i) order.push_back({uvms::bus::FromUtime(b.ahrs[i].utime), 3, i});
+    for (size_t i = 0; i < usbl.size(); ++i) order.push_back({usbl[i].t_delivered, 4, i});
+    std::stable_sort(order.begin(), order.end(), [](const Pending& a, const Pending& c) {
+      return a.t < c.t || (a.t == c.t && a.kind < c.kind);
+    });
+    for (const auto& p : order) {
+      switch (p.kind) {
+        case 0: filter_.AddImu(imu[p.index]); break;
+        case 1: {
+          const auto s = uvms::bus::FromMessage(b.dvl[p.index]);
+          if (s.valid && s.altitude_m >= 0.0) altitude_ = s.altitude_m;
+          if (!s.valid) altitude_ = -1.0;
+          filter_.AddDvl(s);
+          break;
+        }
+        case 2: filter_.AddDepth(uvms::bus::FromMessage(b.depth[p.index])); break;
+        case 3: filter_.AddAhrs(uvms::bus::FromMessage(b.ahrs[p.index])); break;
+        default: filter_.AddUsbl(usbl[p.index]); break;
+      }
+    }
+  }
+
+  void Solution(int64_t utime) {
+    const auto e = filter_.Estimate();
+    nav_ = uvms::bus::ToNavMessage(utime, e.p_W, e.rpy, e.v_WB_B, e.w_WB_B, altitude_);
+    const auto h = filter_.Health();
+    status_ = uvms::nav_status_t{};
+    status_.utime = utime;
+    const bool dvl_lost = h.dvl.t_last_accepted < 0.0 ||
+                          e.t - h.dvl.t_last_accepted > cfg_.filter.dead_reckoning_after_s;
+    status_.health = h.dead_reckoning ? (dvl_lost ? uvms::nav_status_t::HEALTH_DEGRADED
+                                                  : uvms::nav_status_t::HEALTH_DEAD_RECKONING)
+                                      : uvms::nav_status_t::HEALTH_OK;
+    const auto& P = e.covariance;
+    const Eigen::Matrix3d R_WB =
+        Eigen::Matrix3d(filter_.State().q_WB.normalized().toRotationMatrix());
+    const Eigen::Matrix3d P_th_W =
+        R_WB * P.block<3, 3>(uvms::nav::kIdxTh, uvms::nav::kIdxTh) * R_WB.transpose();
+    for (int i = 0; i < 3; ++i) {
+      status_.position_std[i] = std::sqrt(std::max(0.0, P(uvms::nav::kIdxP + i, uvms::nav::kIdxP + i)));
+      status_.velocity_std[i] = std::sqrt(std::max(0.0, P(uvms::nav::kIdxV + i, uvms::nav::kIdxV + i)));
+      status_.attitude_std[i] = std::sqrt(std::max(0.0, P_th_W(i, i)));
+      status_.accel_bias[i] = filter_.State().accel_bias_B(i);
+      status_.gyro_bias[i] = filter_.State().gyro_bias_B(i);
+    }
+    status_.num_sensors = 5;
+    const uvms::nav::SensorHealth* aiding[4] = {&h.dvl, &h.depth, &h.ahrs, &h.usbl};
+    status_.accepted = {h.imu_accepted};
+    status_.rejected = {h.imu_rejected};
+    status_.last_nis = {0.0};
+    for (const auto* s : aiding) {
+      status_.accepted.push_back(s->accepted);
+      status_.rejected.push_back(s->rejected);
+      status_.last_nis.push_back(s->last_nis);
+    }
+    status_.time_since_usbl = h.usbl.t_last_accepted < 0.0 ? -1.0 : e.t - h.usbl.t_last_accepted;
+    status_.late_fixes = h.late_fixes_replayed;
+    has_solution_ = true;
+    ++solutions_;
+    // Health changes are events for the operator and the logs.
+    if (status_.health != last_health_) {
+      static const char* kNames[] = {"ok", "dead reckoning (no USBL fix accepted)",
+                                     "degraded (no USBL fix and no DVL lock)", "not initialised"};
+      const bool worse = status_.health > last_health_;
+      PublishEvent(worse ? uvms::event_t::SEVERITY_WARNING : uvms::event_t::SEVERITY_INFO,
+                   worse ? "NAV_DEGRADED" : "NAV_RECOVERED",
+                   vehicle_ + ": navigation " + kNames[status_.health] + " at t = " +
+                       std::to_string(e.t) + " s, horizontal position std " +
+                       std::to_string(h.horizontal_position_std_m) + " m");
+      last_health_ = status_.health;
+    }
+  }
+
+  void Publish() {
+    lcm_->publish(nav_channel_, &nav_);
+    lcm_->publish(status_channel_, &status_);
+  }
+
+  void PublishEvent(int8_t severity, const std::string& code, const std::string& text) {
+    uvms::event_t ev{};
+    ev.utime = has_solution_ ? nav_.utime : 0;
+    ev.severity = severity;
+    ev.source = "uvms_nav:" + vehicle_;
+    ev.code = code;
+    ev.vehicle = vehicle_;
+    ev.text = text;
+    lcm_->publish(uvms::bus::kEventChannel, &ev);
+  }
+
+  lcm::LCM* lcm_;
+  std::string vehicle_, who_;
+  NavProcessConfig cfg_;
+  uvms::nav::NavFilter filter_;
+  uvms::bus::FaultyLink link_;
+  uvms::bus::RawSensorSync sync_;
+  std::string nav_channel_, status_channel_;
+  uvms::nav_t nav_{};
+  uvms::nav_status_t status_{};
+  bool has_solution_ = false;
+  int8_t last_health_ = uvms::nav_status_t::HEALTH_OK;
+  double altitude_ = -1.0;
+  bool finished_ = false, got_tick_ = false;
+  int64_t last_tick_ = -1;
+  int64_t solutions_ = 0, waits_ = 0;
+  int rejected_messages_ = 0;
+  std::chrono::steady_clock::time_point last_tick_wall_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string config_path, vehicle, url = uvms::bus::DefaultLcmUrl(), key_report;
+  double idle_timeout = 60.0;
+  bool check = false, print_subscriptions = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "uvms_nav: error: " << a << " needs a value\n" << kUsage;
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--config") config_path = value();
+    else if (a == "--vehicle") vehicle = value();
+    else if (a == "--lcm-url") url = value();
+    else if (a == "--key-report") key_report = value();
+    else if (a == "--idle-timeout") {
+      const std::string s = value();
+      char* end = nullptr;
+      idle_timeout = std::strtod(s.c_str(), &end);
+      if (s.empty() || *end != '\0' || !(idle_timeout > 0)) {
+        std::cerr << "uvms_nav: error: --idle-timeout expects seconds > 0, got '" << s << "'\n";
+        return 2;
+      }
+    } else if (a == "--check") check = true;
+    else if (a == "--print-subscriptions") print_subscriptions = true;
+    else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
+    else {
+      std::cerr << "uvms_nav: error: unknown argument '" << a << "'\n" << kUsage;
+      return 2;
+    }
+  }
+  if (config_path.empty() || (vehicle.empty() && !check)) {
+    std::cerr << "uvms_nav: error: --config and --vehicle are required\n" << kUsage;
+    return 2;
+  }
+  if (!vehicle.empty() && !uvms::bus::IsValidVehicleName(vehicle)) {
+    std::cerr << "uvms_nav: error: --vehicle '" << vehicle
+              << "' is not a valid channel prefix ([A-Za-z][A-Za-z0-9_]*)\n";
+    return 2;
+  }
+  const std::string who = "uvms_nav[" + (vehicle.empty() ? std::string("*") : vehicle) + "]";
+  NavProcessConfig cfg;
+  if (!key_report.empty()) uvms::config::StartKeyUseLog();
+  try {
+    cfg = LoadNavProcessConfig(uvms::config::Node::LoadFile(config_path));
+    if (!key_report.empty()) uvms::config::WriteKeyUses(key_report);
+  } catch (const uvms::config::ConfigError& e) {
+    std::cerr << who << ": config error: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << who << ": config error: " << config_path << ": " << e.what() << std::endl;
+    return 2;
+  }
+  if (check) {
+    std::cout << "uvms_nav: " << config_path << ": valid navigation config\n";
+    return 0;
+  }
+  std::unique_ptr<lcm::LCM> lcm = print_subscriptions ? std::make_unique<lcm::LCM>("memq://")
+                                                      : uvms::bus::OpenLcmOrExit(url, who);
+  NavProcess nav(lcm.get(), vehicle, cfg);
+  if (print_subscriptions) {
+    for (const auto& c : nav.SubscribedChannels()) std::cout << c << "\n";
+    return 0;
+  }
+  if (const std::string why = nav.ReceiveInline(); !why.empty()) {
+    std::cerr << who << ": note: " << why << std::endl;
+  }
+  std::cerr << who << ": ready on " << url << std::endl;
+  const int rc = nav.Run(idle_timeout);
+  nav.PrintSummary(std::cerr);
+  return rc;
+}
