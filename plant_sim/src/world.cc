@@ -713,6 +713,53 @@ std::optional<double> World::RangeDown(const Eigen::Vector3d& p_W, double max_ra
   return range;
 }
 
+std::optional<double> World::CastRay(const Eigen::Vector3d& origin_W,
+                                     const Eigen::Vector3d& dir_W, double max_range_m) const {
+  if (!origin_W.allFinite()) Invalid("World::CastRay origin_W", "must be finite", Fmt(origin_W));
+  if (!dir_W.allFinite() || !(dir_W.norm() > 0.0)) {
+    Invalid("World::CastRay dir_W", "must be finite and nonzero", Fmt(dir_W));
+  }
+  RequirePositive("World::CastRay max_range_m", max_range_m);
+  octomap::OcTreeKey start;
+  if (!tree_->coordToKeyChecked(origin_W.x(), origin_W.y(), origin_W.z(), start)) {
+    return std::nullopt;
+  }
+  if (Occupied(origin_W)) return 0.0;
+  const Eigen::Vector3d d = dir_W.normalized();
+  const double res = tree_->getResolution();
+  // castRay stops when a voxel *centre* is farther than its range: ask for a voxel diagonal
+  // more so that a cube entered within max_range_m is not missed, but keep the ray's voxel
+  // centres inside the octree (the keys would wrap around at its border).
+  const double first_centre = tree_->keyToCoord(static_cast<octomap::key_type>(0));
+  const double last_centre = tree_->keyToCoord(std::numeric_limits<octomap::key_type>::max());
+  double ray_range = max_range_m + std::sqrt(3.0) * res;
+  for (int i = 0; i < 3; ++i) {
+    if (d(i) > 0.0) ray_range = std::min(ray_range, (last_centre - origin_W(i)) / d(i));
+    if (d(i) < 0.0) ray_range = std::min(ray_range, (first_centre - origin_W(i)) / d(i));
+  }
+  if (!(ray_range > 0.0)) return std::nullopt;
+  const octomap::point3d origin(static_cast<float>(origin_W.x()), static_cast<float>(origin_W.y()),
+                                static_cast<float>(origin_W.z()));
+  const octomap::point3d direction(static_cast<float>(d.x()), static_cast<float>(d.y()),
+                                   static_cast<float>(d.z()));
+  octomap::point3d end;
+  if (!tree_->castRay(origin, direction, end, /*ignoreUnknownCells=*/true, ray_range)) {
+    return std::nullopt;
+  }
+  // Entry distance into the hit voxel's cube (slab method on the finest-resolution voxel).
+  const octomap::OcTreeKey end_key = tree_->coordToKey(end);
+  double s_enter = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    if (d(i) == 0.0) continue;
+    const double c = tree_->keyToCoord(end_key[static_cast<unsigned>(i)]);
+    const double s1 = (c - 0.5 * res - origin_W(i)) / d(i);
+    const double s2 = (c + 0.5 * res - origin_W(i)) / d(i);
+    s_enter = std::max(s_enter, std::min(s1, s2));
+  }
+  if (s_enter > max_range_m) return std::nullopt;
+  return s_enter;
+}
+
 bool World::Occupied(const Eigen::Vector3d& p_W) const {
   if (!p_W.allFinite()) Invalid("World::Occupied p_W", "must be finite", Fmt(p_W));
   octomap::OcTreeKey key;

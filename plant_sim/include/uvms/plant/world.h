@@ -169,6 +169,18 @@ class World {
   /// @throws std::invalid_argument if p_W is not finite or max_range_m is not finite and > 0.
   std::optional<double> RangeDown(const Eigen::Vector3d& p_W, double max_range_m) const;
 
+  /// Range [m] along the ray origin_W + s dir_W (s >= 0, dir_W normalised internally) to the
+  /// first occupied voxel (OcTree::castRay, unknown cells treated as free): the distance at
+  /// which the ray enters that voxel's cube; 0 if origin_W is inside an occupied voxel; nullopt
+  /// if there is none within max_range_m or origin_W is outside the octree. With respect to the
+  /// solids of a WorldSpec the range is within about one voxel diagonal (sqrt(3) resolution)
+  /// of the true range, less at steep incidence on the seabed (see the CastRay tests).
+  /// The DVL beams use it (plant/sensors/world_ray_cast.h).
+  /// @throws std::invalid_argument if origin_W is not finite, dir_W is not finite and nonzero,
+  ///         or max_range_m is not finite and > 0.
+  std::optional<double> CastRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
+                                double max_range_m) const;
+
   /// True iff p_W lies in an occupied voxel (false outside the octree or in unknown space).
   /// @throws std::invalid_argument if p_W is not finite.
   bool Occupied(const Eigen::Vector3d& p_W) const;
