@@ -32,6 +32,7 @@ target_compile_features(uvms_plant_sensors PUBLIC cxx_std_17)
 add_library(uvms_plant_sim STATIC
   src/plant_config.cc
   src/plant.cc
+  src/raw_sensor_suite.cc
 )
 target_include_directories(uvms_plant_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(uvms_plant_sim PUBLIC uvms_plant_core uvms_plant_sensors uvms_world

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs one scenario end to end: uvms_logger on the whole bus, the plant, one uvms_ctrl per
-# vehicle (each its own process and log), then the exports (CSV, plots, video, summary.json).
+# vehicle and, with sensors.nav.source: onboard, one uvms_nav per vehicle (each its own process
+# and log), then the exports (CSV, plots, video, summary.json).
 #
 # Usage: scripts/run_scenario.sh CONFIG --out DIR [--realtime [--speed X]] [--no-video]
 #                                [--duration S] [--lcm-url URL] [--build-dir DIR] [--log-only]
@@ -51,6 +52,7 @@ case "$affinity" in shared|none|auto) ;;
 esac
 plant="$build/plant_sim/uvms_plant"
 ctrl="$build/vehicle_ctrl/uvms_ctrl"
+nav="$build/vehicle_ctrl/uvms_nav"
 logger="$build/tools/uvms_logger"
 for b in "$plant" "$ctrl" "$logger"; do
   [ -x "$b" ] || { echo "run_scenario.sh: error: $b not built; run ./run_tests.sh or cmake --build build" >&2; exit 2; }
@@ -62,6 +64,11 @@ mapfile -t vehicles < <("$plant" --config "$config" --list-vehicles | awk '{prin
 for v in "${vehicles[@]}"; do
   "$ctrl" --config "$config" --vehicle "$v" --print-subscriptions >/dev/null || exit 2
 done
+nav_source=$("$plant" --config "$config" --nav-source) || exit 2
+if [ "$nav_source" = onboard ]; then
+  [ -x "$nav" ] || { echo "run_scenario.sh: error: $nav not built (sensors.nav.source: onboard needs it); run ./run_tests.sh or cmake --build build" >&2; exit 2; }
+  "$nav" --config "$config" --check >/dev/null || exit 2
+fi
 
 mkdir -p "$out/logs"
 out="$(cd "$out" && pwd)"
@@ -152,6 +159,22 @@ done
 if ! grep -q "uvms_logger: recording" "$out/logs/logger.log" 2>/dev/null; then
   echo "run_scenario.sh: error: uvms_logger did not start recording; its log:" >&2
   cat "$out/logs/logger.log" >&2; stop "$logger_pid" INT; exit 3
+fi
+# Onboard navigation: one uvms_nav per vehicle (its navigation computer, on the vehicle's own
+# launcher role), each ready before the controllers say hello.
+if [ "$nav_source" = onboard ]; then
+  for v in "${vehicles[@]}"; do
+    mapfile -t pre < <(via "$v")
+    "${lockstep_cpu[@]}" "${pre[@]}" "$nav" --config "$config" --vehicle "$v" --lcm-url "$url" > "$out/logs/nav_$v.log" 2>&1 &
+    started $! "uvms_nav --vehicle $v" "$out/logs/nav_$v.log"
+  done
+  for i in "${!pids[@]}"; do
+    for _ in $(seq 1 50); do
+      grep -q ": ready on" "${logs[$i]}" 2>/dev/null && break
+      kill -0 "${pids[$i]}" 2>/dev/null || break
+      sleep 0.1
+    done
+  done
 fi
 for v in "${vehicles[@]}"; do
   mapfile -t pre < <(via "$v")

@@ -1374,6 +1374,17 @@ TruthSample Plant::Truth() const {
   return t;
 }
 
+Plant::HullKinematics Plant::Hull(int v) const {
+  const Impl& m = *impl_;
+  const Impl::Body& hull = m.bodies[m.vehicles.at(v).bodies[0]];
+  HullKinematics k;
+  k.p_WB = hull.p;
+  k.R_WB = hull.R;
+  k.v_WB_W = hull.v;
+  k.w_WB_B = hull.R.transpose() * hull.w;
+  return k;
+}
+
 EnergySample Plant::Energy() const {
   const Impl& m = *impl_;
   EnergySample e;

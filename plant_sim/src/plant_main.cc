@@ -17,8 +17,10 @@
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
+#include "uvms/bus/sensor_messages.h"
 #include "uvms/config/config.h"
 #include "uvms/plant/plant.h"
+#include "uvms/plant/raw_sensor_suite.h"
 #include "uvms/truth_t.hpp"
 
 namespace {
@@ -43,6 +45,7 @@ constexpr const char* kUsage =
     "               published as in lockstep, nothing is awaited (benchmarks: the plant alone)\n"
     "  --check      load the scenario, build the world and the start, then exit (0 = valid)\n"
     "  --list-vehicles  print 'NAME ROLE' per vehicle and exit\n"
+    "  --nav-source     print sensors.nav.source (plant or onboard) and exit\n"
     "  --key-report F   with --check: write how the loader used each key to F (test/faults_input)\n"
     "exit codes: 0 done, 2 bad config or arguments, 3 LCM unusable, 4 a controller never said\n"
     "hello, 5 a controller was lost (on_lost: abort), 130/143 interrupted\n"
@@ -83,6 +86,7 @@ struct Options {
   std::string commands_from;
   bool check = false;
   bool list_vehicles = false;
+  bool nav_source = false;
   std::string key_report;
 };
 
@@ -115,6 +119,7 @@ bool ParseArgs(int argc, char** argv, Options* o) {
     else if (a == "--commands-from") o->commands_from = value("--commands-from");
     else if (a == "--check") o->check = true;
     else if (a == "--list-vehicles") o->list_vehicles = true;
+    else if (a == "--nav-source") o->nav_source = true;
     else if (a == "--key-report") o->key_report = value("--key-report");
     else if (a == "-h" || a == "--help") { std::cout << kUsage; std::exit(0); }
     else {
@@ -186,6 +191,10 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "uvms_plant: config error: " << opt.config << ": " << e.what() << std::endl;
     return 2;
+  }
+  if (opt.nav_source) {
+    std::cout << cfg.sensors.nav_source << "\n";
+    return 0;
   }
   if (opt.list_vehicles) {
     for (const auto& v : cfg.vehicles) std::cout << v.name << " " << v.role << "\n";
@@ -280,6 +289,26 @@ int main(int argc, char** argv) {
   };
   publish_truth(plant->Truth(), 0);
 
+  // Onboard navigation: the raw sensor buses of every vehicle, sampled after every physics
+  // step; each tick publishes those of (t_{k-1}, t_k] (docs/ICD.md, "Onboard navigation").
+  const bool onboard = cfg.sensors.onboard();
+  std::unique_ptr<uvms::plant::RawSensorSuite> raw_suite;
+  if (onboard) {
+    raw_suite = std::make_unique<uvms::plant::RawSensorSuite>(cfg, plant->world());
+    raw_suite->Sample(*plant);
+  }
+  struct RawMessages {
+    std::vector<uvms::imu_t> imu;
+    std::vector<uvms::dvl_t> dvl;
+    std::vector<uvms::depth_t> depth;
+    std::vector<uvms::ahrs_t> ahrs;
+    std::vector<uvms::usbl_t> usbl;
+    int64_t imu_seq = 0, dvl_seq = 0, depth_seq = 0, ahrs_seq = 0, usbl_seq = 0;
+  };
+  std::vector<RawMessages> raw(n);
+  uvms::plant::FtDriftSet ft_drift(cfg);
+  const bool ft_drifts = cfg.sensors.ft_force_bias_walk > 0.0 || cfg.sensors.ft_torque_bias_walk > 0.0;
+
   // Sensor messages of tick k, built once so that a re-publication repeats them exactly.
   std::vector<uvms::nav_t> nav(n);
   std::vector<uvms::wrench_t> ft(n);
@@ -297,7 +326,7 @@ int main(int argc, char** argv) {
     const bool nd = due(cfg.sensors.nav_rate_hz, k), fd = due(cfg.sensors.ft_rate_hz, k),
                jd = due(cfg.sensors.joints_rate_hz, k);
     for (int v = 0; v < n; ++v) {
-      if (nd) {
+      if (nd && !onboard) {
         const auto r = plant->ReadNav(v);
         nav[v].utime = utime;
         Copy3(nav[v].position, r.p_WB);
@@ -307,7 +336,12 @@ int main(int argc, char** argv) {
         nav[v].altitude = r.altitude;
       }
       if (fd) {
-        const auto r = plant->ReadFt(v);
+        auto r = plant->ReadFt(v);
+        if (ft_drifts) {
+          const auto [bias_force, bias_torque] = ft_drift.Step(v, k > 0 ? 1.0 / cfg.sensors.ft_rate_hz : 0.0);
+          r.force_E += bias_force;
+          r.torque_E += bias_torque;
+        }
         ft[v].utime = utime;
         Copy3(ft[v].force, r.force_E);
         Copy3(ft[v].torque, r.torque_E);
@@ -321,9 +355,31 @@ int main(int argc, char** argv) {
         joints[v].effort.assign(r.tau.data(), r.tau.data() + 4);
       }
     }
-    if (nd) stamps.nav = utime;
+    if (nd) stamps.nav = utime;  // onboard: uvms_nav publishes it, from the raw sensors up to t_k
     if (fd) stamps.ft = utime;
     if (jd) stamps.joints = utime;
+    if (onboard) {
+      auto samples = raw_suite->Take(plant->time());
+      for (int v = 0; v < n; ++v) {
+        auto& m = raw[v];
+        const auto& s = samples[v];
+        m.imu = {uvms::bus::ToImuMessage(s.imu, m.imu_seq++, utime)};
+        m.usbl = {uvms::bus::ToUsblMessage(s.usbl, m.usbl_seq++, utime)};
+        m.dvl.clear();
+        m.depth.clear();
+        m.ahrs.clear();
+        for (const auto& x : s.dvl) m.dvl.push_back(uvms::bus::ToDvlMessage(x, m.dvl_seq++));
+        for (const auto& x : s.depth) m.depth.push_back(uvms::bus::ToDepthMessage(x, m.depth_seq++));
+        for (const auto& x : s.ahrs) m.ahrs.push_back(uvms::bus::ToAhrsMessage(x, m.ahrs_seq++));
+      }
+      // Every vehicle samples at the same times: one stamp per kind names them all.
+      const auto& m0 = raw[0];
+      stamps.imu = m0.imu.back().utime;
+      stamps.usbl = m0.usbl.back().utime;
+      if (!m0.dvl.empty()) stamps.dvl = m0.dvl.back().utime;
+      if (!m0.depth.empty()) stamps.depth = m0.depth.back().utime;
+      if (!m0.ahrs.empty()) stamps.ahrs = m0.ahrs.back().utime;
+    }
     // The first publication of tick k carries the sensors due at k; a re-publication repeats
     // the newest of every kind, so that a controller that lost one (or restarted) gets it.
     int publications = 0;
@@ -331,7 +387,17 @@ int main(int argc, char** argv) {
       const bool all = publications++ > 0;
       for (int v = 0; v < n; ++v) {
         const std::string& name = cfg.vehicles[v].name;
-        if (nd || (all && stamps.nav >= 0)) lcm->publish(uvms::bus::NavChannel(name), &nav[v]);
+        if (onboard) {
+          // Every raw message of the tick, on a re-publication too (uvms_nav needs them all).
+          const auto& m = raw[v];
+          for (const auto& x : m.imu) lcm->publish(uvms::bus::ImuChannel(name), &x);
+          for (const auto& x : m.dvl) lcm->publish(uvms::bus::DvlChannel(name), &x);
+          for (const auto& x : m.depth) lcm->publish(uvms::bus::DepthChannel(name), &x);
+          for (const auto& x : m.ahrs) lcm->publish(uvms::bus::AhrsChannel(name), &x);
+          for (const auto& x : m.usbl) lcm->publish(uvms::bus::UsblChannel(name), &x);
+        } else if (nd || (all && stamps.nav >= 0)) {
+          lcm->publish(uvms::bus::NavChannel(name), &nav[v]);
+        }
         if (fd || (all && stamps.ft >= 0)) lcm->publish(uvms::bus::FtChannel(name), &ft[v]);
         if (jd || (all && stamps.joints >= 0)) {
           lcm->publish(uvms::bus::JointsChannel(name), &joints[v]);
@@ -410,6 +476,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < substeps; ++i) {
       truth.clear();
       plant->Advance(1, &truth);
+      if (raw_suite) raw_suite->Sample(*plant);
       for (const auto& s : truth) publish_truth(s, k + 1);
     }
   }

@@ -4,6 +4,10 @@
 # run) and stays there over the final 30 s (one period of the paper's current), it never
 # collides, the team's covering ball keeps clearance > 0 the whole way, and every follower's
 # estimation error stays inside its envelope (max |e|/rho < 1).
+# With onboard navigation (sensors.nav.source: onboard) the 5 cm / 0.05 rad are judged in truth
+# and widened, at each instant, by no more than the leader's own error of the object pose at that
+# moment (its <V>_CTRL x_object against SIM_TRUTH: what no controller can see, since the leader
+# steers the object where its own navigation says the goal is).
 # Usage: goal_claims.sh SOURCE BUILD TMP SCENARIO [--reach-only] [RUN_SCENARIO_OPTIONS...]
 # (SCENARIO: a file of config/scenarios, without .yaml; the options go to run_scenario.sh, e.g.
 # --realtime). --reach-only (real time over a lossy bus, faults label; team_8uvms): the claims are only
@@ -28,11 +32,30 @@ TOL_P, TOL_R, WINDOW = 0.05, 0.05, 30.0
 gp, Rg = s['goal']['position'], rot_rpy(s['goal']['rpy'])
 truth = list(csv.DictReader(open(run + '/csv/SIM_TRUTH.csv')))
 t_end = float(truth[-1]['utime']) * 1e-6
-wp = wr = 0.0; n = 0; last_p, last_r = [], []
+onboard = s.get('navigation', {}).get('source') == 'onboard'
+# The leader's own error of the object pose at each tick (onboard navigation only).
+leader_err = {}
+if onboard:
+    for c in csv.DictReader(open(run + '/csv/%s_CTRL.csv' % s['leader'])):
+        leader_err[int(c['utime'])] = [float(c['x_object_%d' % j]) for j in range(6)]
+def widening(x):
+    # (position, orientation) widening at truth sample x: the leader's error at the newest tick.
+    if not onboard: return 0.0, 0.0
+    u = int(float(x['utime']))
+    u -= u % 100000
+    b = leader_err.get(u)
+    if b is None: return 0.0, 0.0
+    pt = [float(x['object_position_%d' % j]) for j in range(3)]
+    rt = rot_rpy([float(x['object_rpy_%d' % j]) for j in range(3)])
+    return math.dist(b[:3], pt), rotation_angle(rot_rpy(b[3:]).T @ rt)
+wp = wr = 0.0; n = 0; last_p, last_r = [], []; widen_p = widen_r = 0.0; excess_p = excess_r = -1.0
 for x in truth:
     if float(x['utime']) * 1e-6 < t_end - WINDOW: continue
     p = math.dist([float(x['object_position_%d' % j]) for j in range(3)], gp)
     r = rotation_angle(rot_rpy([float(x['object_rpy_%d' % j]) for j in range(3)]).T @ Rg)
+    dp, dr = widening(x)
+    widen_p, widen_r = max(widen_p, dp), max(widen_r, dr)
+    excess_p, excess_r = max(excess_p, p - dp), max(excess_r, r - dr)
     wp, wr = max(wp, p), max(wr, r)
     n += 1
     if float(x['utime']) * 1e-6 >= t_end - 10.0: last_p.append(p); last_r.append(r)
@@ -45,6 +68,10 @@ print('%s: final %.4f m / %.4f rad; final %.0f s (%d samples): max %.4f m / %.4f
          WINDOW, n, wp, wr, clear, s['collisions'], ratio, s['max_grasp_constraint_error_m'],
          s['real_time_factor']))
 print('median over the final 10 s: %.4f m / %.4f rad' % (mp, mr))
+if onboard:
+    print('onboard navigation: the leader\'s own object-pose error over the final %.0f s up to '
+          '%.4f m / %.4f rad; truth error less that error: max %.4f m / %.4f rad'
+          % (WINDOW, widen_p, widen_r, excess_p, excess_r))
 fails = []
 if reach_only:
     if not (mp < TOL_P and mr < TOL_R): fails.append('the team did not reach the goal (median error over the final 10 s outside 5 cm / 0.05 rad)')
@@ -52,10 +79,14 @@ if reach_only:
     if clear is None or clear <= 0.0: fails.append('team-ball clearance %s <= 0' % clear)
     for f in fails: print('FAIL: ' + f)
     sys.exit(1 if fails else 0)
-if not s['reached_goal']: fails.append('the final error is outside 5 cm / 0.05 rad')
 if n < 100: fails.append('fewer than 100 truth samples in the final window')
-if wp >= TOL_P: fails.append('position error %.4f m >= 5 cm within the final %.0f s' % (wp, WINDOW))
-if wr >= TOL_R: fails.append('orientation error %.4f rad >= 0.05 within the final %.0f s' % (wr, WINDOW))
+if onboard:
+    if excess_p >= TOL_P: fails.append('position error less the leader\'s navigation error %.4f m >= 5 cm within the final %.0f s' % (excess_p, WINDOW))
+    if excess_r >= TOL_R: fails.append('orientation error less the leader\'s navigation error %.4f rad >= 0.05 within the final %.0f s' % (excess_r, WINDOW))
+else:
+    if not s['reached_goal']: fails.append('the final error is outside 5 cm / 0.05 rad')
+    if wp >= TOL_P: fails.append('position error %.4f m >= 5 cm within the final %.0f s' % (wp, WINDOW))
+    if wr >= TOL_R: fails.append('orientation error %.4f rad >= 0.05 within the final %.0f s' % (wr, WINDOW))
 if s['collisions'] != 0: fails.append('%d collisions' % s['collisions'])
 if clear is None or clear <= 0.0: fails.append('team-ball clearance %s <= 0' % clear)
 if ratio is None or ratio >= 1.0: fails.append('a follower left its envelope (max |e|/rho %s)' % ratio)

@@ -111,6 +111,16 @@ class Plant {
   TruthSample Truth() const;
   EnergySample Energy() const;
 
+  /// The hull of vehicle v now, cheaply (no clearance queries): what the raw sensor models
+  /// sample at every physics step (raw_sensor_suite.h).
+  struct HullKinematics {
+    Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();      ///< body origin (CoG) in W [m]
+    Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();  ///< [-]
+    Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();    ///< velocity of the origin, in W [m/s]
+    Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();    ///< angular velocity, in B [rad/s]
+  };
+  HullKinematics Hull(int v) const;
+
   /// The world (OctoMap) the plant collides with.
   const World& world() const;
 

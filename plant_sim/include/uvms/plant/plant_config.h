@@ -97,7 +97,7 @@ struct SensorSpec {
   std::string nav_source = "plant";
   bool onboard() const { return nav_source == "onboard"; }
   /// The raw sensors (sensors.imu, .dvl, .depth, .ahrs, .usbl), published in onboard mode.
-  sensors::SensorSuiteSpec raw;
+  uvms::sensors::SensorSuiteSpec raw;
 };
 
 struct PlantConfig {
