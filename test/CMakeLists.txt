@@ -27,7 +27,7 @@ function(uvms_process_test label name script)
 endfunction()
 
 foreach(dir math bus config control physics_unit physics_world physics scenario tools faults
-        faults_input faults_hosts)
+        faults_input faults_hosts nav)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

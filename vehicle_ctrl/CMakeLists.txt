@@ -23,3 +23,4 @@ target_link_libraries(uvms_vehicle_controller PUBLIC uvms_ctrl_core uvms_config)
 # uvms_ctrl: the process (LCM front end).
 add_executable(uvms_ctrl src/ctrl_main.cc)
 target_link_libraries(uvms_ctrl PRIVATE uvms_vehicle_controller uvms_bus)
+add_subdirectory(nav)  # uvms_nav_filter: the onboard navigation filter (vehicle_ctrl/nav)
