@@ -248,6 +248,28 @@ inline UpdateResult Feed(NavFilter& filter, const Event& e) {
   return UpdateResult::kRejectedInvalid;
 }
 
+/// Feeds every event to @p filter; calls on_imu(event) after each IMU event.
+template <class OnImu>
+void RunEvents(NavFilter& filter, const std::vector<Event>& events, OnImu on_imu) {
+  for (const Event& e : events) {
+    Feed(filter, e);
+    if (e.kind == Kind::kImu) on_imu(e);
+  }
+}
+
+/// Is the IMU event at a whole multiple of @p period_s (to 1e-9 s)?
+inline bool AtPeriod(const Event& e, double period_s) {
+  const double r = e.imu.t / period_s;
+  return std::abs(r - std::round(r)) < 1e-9 / period_s;
+}
+
+/// Squared horizontal error over the filter's horizontal variance P_xx + P_yy.
+inline double HorizontalErrorRatio2(const NavFilter& filter, const Event& imu_event) {
+  const Eigen::Vector2d e = (imu_event.truth.p_W - filter.State().p_W).head<2>();
+  const Matrix15d& P = filter.Covariance();
+  return e.squaredNorm() / (P(0, 0) + P(1, 1));
+}
+
 /// The 15-dim error (truth minus estimate, attitude as the body-frame rotation vector
 /// Log(R_est^T R_true)) of @p filter against an IMU event's truth.
 inline Vector15d ErrorState(const NavFilter& filter, const Event& imu_event) {
