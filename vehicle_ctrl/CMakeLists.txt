@@ -24,6 +24,8 @@ target_link_libraries(uvms_vehicle_controller PUBLIC uvms_ctrl_core uvms_config)
 add_executable(uvms_ctrl src/ctrl_main.cc)
 target_link_libraries(uvms_ctrl PRIVATE uvms_vehicle_controller uvms_bus)
 
+add_subdirectory(nav)  # uvms_nav_filter: the onboard navigation filter (vehicle_ctrl/nav)
+
 # uvms_nav: one vehicle's onboard navigation computer (the raw sensor buses -> <V>_NAV).
 add_executable(uvms_nav src/nav_main.cc)
 target_link_libraries(uvms_nav PRIVATE uvms_nav_filter uvms_config uvms_bus)
