@@ -75,15 +75,24 @@ bool LockstepClient::Accept(const lcm::ReceiveBuffer* rbuf, const std::string& c
 
 void LockstepClient::OnNav(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   nav_t m;
-  if (Accept(rbuf, channel, &m)) KeepNewest(&sensors_.nav, m);
+  if (Accept(rbuf, channel, &m)) {
+    KeepNewest(&sensors_.nav, m);
+    StepWaitingTick();
+  }
 }
 void LockstepClient::OnFt(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   wrench_t m;
-  if (Accept(rbuf, channel, &m)) KeepNewest(&sensors_.ft, m);
+  if (Accept(rbuf, channel, &m)) {
+    KeepNewest(&sensors_.ft, m);
+    StepWaitingTick();
+  }
 }
 void LockstepClient::OnJoints(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   joint_state_t m;
-  if (Accept(rbuf, channel, &m)) KeepNewest(&sensors_.joints, m);
+  if (Accept(rbuf, channel, &m)) {
+    KeepNewest(&sensors_.joints, m);
+    StepWaitingTick();
+  }
 }
 
 bool LockstepClient::HoldsSensorsOf(const tick_t& tick) const {
@@ -117,13 +126,27 @@ void LockstepClient::OnTick(const lcm::ReceiveBuffer* rbuf, const std::string& c
   }
   if (msg->tick < last_tick_) return;  // a stale duplicate of an older tick
   if (!HoldsSensorsOf(*msg)) {
-    // A sensor datagram of this tick was lost: stepping now would use an older reading as if
-    // it were new (and change the run). Stay silent: in lockstep the plant re-publishes the
-    // tick with its sensors; in real time it holds the last command and the next tick is
-    // stepped over the whole interval.
-    ++sensor_waits_;
+    // A sensor message of this tick is missing: stepping now would use an older reading as if
+    // it were new (and change the run). Wait for it: it may come after the tick (uvms_nav
+    // publishes <V>_NAV once it has the tick), or be lost; then in lockstep the plant
+    // re-publishes the tick with its sensors, and in real time it holds the last command and
+    // the next tick is stepped over the whole interval.
+    if (!waiting_ || waiting_->tick != msg->tick) ++sensor_waits_;
+    waiting_ = *msg;
     return;
   }
+  StepTick(*msg);
+}
+
+void LockstepClient::StepWaitingTick() {
+  if (!waiting_ || finished_ || !HoldsSensorsOf(*waiting_)) return;
+  const tick_t tick = *waiting_;
+  StepTick(tick);
+}
+
+void LockstepClient::StepTick(const tick_t& tick) {
+  const tick_t* msg = &tick;
+  waiting_.reset();
   last_cmd_ = step_(*msg, sensors_);
   last_cmd_.tick = msg->tick;
   last_cmd_.utime = msg->utime;

@@ -239,6 +239,11 @@ class LockstepClient {
   void Publish(int64_t tick, int attempt);
   bool Reject(const std::string& problem);  // true (and counted, logged) if problem is non-empty
   bool HoldsSensorsOf(const tick_t& tick) const;
+  // Steps a new tick whose sensors are all held, publishes the command.
+  void StepTick(const tick_t& tick);
+  // A sensor message arrived: step the tick that waits for it, if it now holds them all.
+  void StepWaitingTick();
+  std::optional<tick_t> waiting_;  // the newest tick not stepped yet for a missing sensor
 
   lcm::LCM* lcm_;
   FaultyLink link_;
