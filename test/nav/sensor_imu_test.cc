@@ -12,6 +12,7 @@
 #include "sensor_test_util.h"
 #include "uvms/common/random.h"
 #include "uvms/common/rotation.h"
+#include "uvms/plant/sensors/sensor_streams.h"
 
 namespace uvms::plant::sensors {
 namespace {
@@ -151,6 +152,22 @@ TEST(SensorImu, SameSeedSameDrawsDifferentStreamsIndependent) {
               "(bound %.4f)\n", rc, rd, bound);
   EXPECT_LT(std::abs(rc), bound);
   EXPECT_LT(std::abs(rd), bound);
+}
+
+// The stream seeds of the six sensors of three vehicles are all distinct, and distinct from
+// the plant's older streams 1-4.
+TEST(SensorStreams, SeedsDistinct) {
+  std::vector<uint64_t> seeds;
+  for (uint64_t v = 0; v < 3; ++v) {
+    for (uint64_t old = 1; old <= 4; ++old) seeds.push_back(random::MixSeed(123, v, old));
+    for (SensorStream s : {SensorStream::kImu, SensorStream::kDvl, SensorStream::kDepth,
+                           SensorStream::kAhrs, SensorStream::kUsbl, SensorStream::kFtDrift}) {
+      seeds.push_back(SensorSeed(123, v, s));
+    }
+  }
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    for (size_t j = i + 1; j < seeds.size(); ++j) EXPECT_NE(seeds[i], seeds[j]) << i << " " << j;
+  }
 }
 
 TEST(SensorImu, RefusesBadSpec) {
