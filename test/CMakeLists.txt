@@ -26,8 +26,8 @@ function(uvms_process_test label name script)
   endif()
 endfunction()
 
-foreach(dir math bus config control physics_unit physics_world physics scenario tools faults
-        faults_input faults_hosts nav)
+foreach(dir math bus config control physics_unit physics_world physics nav scenario tools faults
+        faults_input faults_hosts)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
