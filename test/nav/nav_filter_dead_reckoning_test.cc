@@ -1,5 +1,6 @@
 /// Dead reckoning (no USBL), USBL recovery and DVL dropout of the navigation filter on the
 /// synthetic trajectory of nav_filter_test_generator.h.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>

@@ -1,7 +1,9 @@
 /// Late USBL fixes: applied at their measurement time by replaying the history, they beat the
 /// naive application at arrival on a fast-turning trajectory with 0.5 s latency; and, with no
 /// other measurement in between, replaying gives exactly the in-order result.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <vector>
 

@@ -1,5 +1,6 @@
 /// Robustness of the navigation filter: USBL outliers (5 m off) and non-finite samples are
 /// rejected and counted, and never change the state.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
