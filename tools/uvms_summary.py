@@ -277,6 +277,92 @@ def finite(x):
     return x if math.isfinite(x) else None
 
 
+# ---- navigation and internal force --------------------------------------------------------------
+
+def navigation_summary(cfg, csv_dir, truth, truth_names, leader_name):
+    """How far each vehicle's navigation (<V>_NAV) was from the truth (SIM_TRUTH at the same
+    utime), the leader's own error of the object pose (<V>_CTRL x_object against SIM_TRUTH: what
+    no controller can see), and the internal (squeeze) force between the robots: at each tick,
+    the rms over the vehicles of |f_i - mean_j f_j|, f_i the F/T force each one measured, in W
+    (<V>_CTRL measured_wrench), i.e. the part of the grasp forces that cancels in the object."""
+    source = str(get(cfg, "sensors.nav.source", default="plant", required=False))
+    t_u = np.rint(truth["utime"]).astype(np.int64)
+    row_of = {int(u): i for i, u in enumerate(t_u)}
+    per_vehicle = {}
+    for vi, name in enumerate(truth_names):
+        path = os.path.join(csv_dir, f"{name}_NAV.csv")
+        if not os.path.isfile(path):
+            continue
+        nav, n = read_csv(path)
+        if n == 0:
+            continue
+        rows, idx = [], []
+        for k, u in enumerate(np.rint(nav["utime"]).astype(np.int64)):
+            if int(u) in row_of:
+                rows.append(row_of[int(u)])
+                idx.append(k)
+        if not rows:
+            continue
+        p_nav = np.stack([nav[f"position_{j}"][idx] for j in range(3)], axis=1)
+        p_true = np.stack([truth[f"vehicle_position_{vi}_{j}"][rows] for j in range(3)], axis=1)
+        e = p_nav - p_true
+        dyaw = nav["rpy_2"][idx] - truth[f"vehicle_rpy_{vi}_2"][rows]
+        dyaw = (dyaw + math.pi) % (2.0 * math.pi) - math.pi
+        norm = np.linalg.norm(e, axis=1)
+        per_vehicle[name] = {
+            "position_error_rms_m": finite(np.sqrt(np.mean(norm ** 2))),
+            "position_error_max_m": finite(np.max(norm)),
+            "horizontal_error_rms_m": finite(np.sqrt(np.mean(np.sum(e[:, :2] ** 2, axis=1)))),
+            "depth_error_rms_m": finite(np.sqrt(np.mean(e[:, 2] ** 2))),
+            "heading_error_rms_rad": finite(np.sqrt(np.mean(dyaw ** 2))),
+            "final_position_error_m": finite(norm[-1]),
+        }
+    out = {"source": source, "per_vehicle": per_vehicle}
+    worst = [v["position_error_rms_m"] for v in per_vehicle.values() if v["position_error_rms_m"] is not None]
+    out["max_position_error_rms_m"] = finite(max(worst)) if worst else None
+    # The leader's own error of the object pose at its last tick.
+    path = os.path.join(csv_dir, f"{leader_name}_CTRL.csv")
+    if os.path.isfile(path) and "object_position_0" in truth:
+        ctrl, n = read_csv(path)
+        us = np.rint(ctrl["utime"]).astype(np.int64) if n else []
+        last = [k for k, u in enumerate(us) if int(u) in row_of]
+        if last:
+            k, r = last[-1], row_of[int(us[last[-1]])]
+            pb = np.array([ctrl[f"x_object_{j}"][k] for j in range(3)])
+            pt = np.array([truth[f"object_position_{j}"][r] for j in range(3)])
+            Rb = rot_rpy([ctrl[f"x_object_{j}"][k] for j in range(3, 6)])
+            Rt = rot_rpy([truth[f"object_rpy_{j}"][r] for j in range(3)])
+            out["leader"] = leader_name
+            out["leader_final_object_error_m"] = finite(np.linalg.norm(pb - pt))
+            out["leader_final_object_error_rad"] = finite(rotation_angle(Rb.T @ Rt))
+    return out
+
+
+def internal_force_summary(csv_dir, names):
+    forces = {}
+    for name in names:
+        path = os.path.join(csv_dir, f"{name}_CTRL.csv")
+        if not os.path.isfile(path):
+            return None
+        ctrl, n = read_csv(path)
+        if n == 0 or "measured_wrench_0" not in ctrl:
+            return None
+        forces[name] = {int(u): np.array([ctrl[f"measured_wrench_{j}"][k] for j in range(3)])
+                        for k, u in enumerate(np.rint(ctrl["utime"]).astype(np.int64))}
+    if len(forces) < 2:
+        return None
+    common = set.intersection(*[set(f) for f in forces.values()])
+    squeeze = []
+    for u in sorted(common):
+        f = np.stack([forces[nm][u] for nm in names])
+        squeeze.append(float(np.sqrt(np.mean(np.sum((f - f.mean(axis=0)) ** 2, axis=1)))))
+    if not squeeze:
+        return None
+    q = np.array(squeeze)
+    return {"median_n": finite(np.median(q)), "p95_n": finite(np.percentile(q, 95)),
+            "max_n": finite(np.max(q)), "ticks": len(q)}
+
+
 # ---- summary ---------------------------------------------------------------------------------
 
 def summarize(run_dir, config_path, lcm_url, wall_time):
@@ -366,6 +452,8 @@ def summarize(run_dir, config_path, lcm_url, wall_time):
                 events[code] = events.get(code, 0) + 1
 
     wall = float(wall_time)
+    navigation = navigation_summary(cfg, csv_dir, truth, truth_names, leaders[0][0])
+    squeeze = internal_force_summary(csv_dir, [v[0] for v in vehicles]) if has_object else None
     return {
         "scenario": cfg.get("name", os.path.splitext(os.path.basename(config_path))[0]),
         "config": os.path.abspath(config_path),
@@ -395,6 +483,9 @@ def summarize(run_dir, config_path, lcm_url, wall_time):
         "team_radius_source": R_source,
         "lcm_url": lcm_url,
         "events": events,
+        "leader": leaders[0][0],
+        "navigation": navigation,
+        "internal_force": squeeze,
     }
 
 

@@ -431,6 +431,157 @@ TEST(LockstepUdp, SilentControllerProcessIsDeclaredLost) {
   EXPECT_EQ(WaitChild(pid), 0) << "a silent controller still exits 0 on the end tick";
 }
 
+// ---- a tick whose sensor message arrives after it (uvms_nav publishes <V>_NAV once it has the
+// tick): the client steps it when the message arrives, without a re-publication ---------------
+
+struct CmdLog {
+  std::vector<actuator_cmd_t> cmds;
+  void Handle(const lcm::ReceiveBuffer*, const std::string&, const actuator_cmd_t* c) {
+    cmds.push_back(*c);
+  }
+};
+
+tick_t TickNaming(int64_t k, int attempt, int64_t nav_utime, int64_t ft_utime = -1) {
+  tick_t t{};
+  t.utime = k * kDtUs;
+  t.tick = k;
+  t.dt = 0.1;
+  t.attempt = attempt;
+  t.lockstep = true;
+  t.nav_utime = nav_utime;
+  t.ft_utime = ft_utime;
+  t.joints_utime = -1;
+  t.imu_utime = t.dvl_utime = t.depth_utime = t.ahrs_utime = t.usbl_utime = -1;
+  return t;
+}
+
+nav_t NavAt(int64_t utime, double x) {
+  nav_t nav{};
+  nav.utime = utime;
+  nav.position[0] = x;
+  return nav;
+}
+
+template <class Msg>
+void Send(lcm::LCM* lcm, const std::string& channel, const Msg& msg) {
+  lcm->publish(channel, &msg);
+}
+
+void Drain(lcm::LCM* lcm) {
+  while (lcm->handleTimeout(0) > 0) {
+  }
+}
+
+TEST(LockstepMemq, TickWaitingForItsNavIsSteppedOnceWhenTheNavArrives) {
+  lcm::LCM lcm("memq://");
+  ASSERT_TRUE(lcm.good());
+  CmdLog log;
+  lcm.subscribe(CmdChannel("UVMS1"), &CmdLog::Handle, &log);
+  Recorder rec;
+  std::vector<double> nav_seen;  // nav x handed to each step
+  LockstepClient c(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+    nav_seen.push_back(s.nav ? s.nav->position[0] : -1.0);
+    return rec.Step(t, s);
+  });
+
+  // Tick 0 names NAV utime 0, not here yet: not stepped, no command.
+  Send(&lcm, kTickChannel, TickNaming(0, 0, 0));
+  Drain(&lcm);
+  EXPECT_EQ(c.steps(), 0);
+  EXPECT_EQ(c.sensor_waits(), 1);
+  EXPECT_TRUE(log.cmds.empty());
+
+  // Tick 0's NAV arrives: stepped exactly once, with that NAV, and the command is published.
+  Send(&lcm, NavChannel("UVMS1"), NavAt(0, 42.0));
+  Drain(&lcm);
+  ASSERT_EQ(c.steps(), 1);
+  EXPECT_EQ(rec.ticks, std::vector<int64_t>{0});
+  EXPECT_EQ(nav_seen, std::vector<double>{42.0});
+  ASSERT_EQ(log.cmds.size(), 1u);
+  EXPECT_EQ(log.cmds[0].tick, 0);
+  EXPECT_EQ(log.cmds[0].utime, 0);
+  EXPECT_EQ(c.republished_commands(), 0);
+  EXPECT_EQ(c.last_tick(), 0);
+}
+
+TEST(LockstepMemq, LateNavStepsTheTickOnceAndARepublishedTickGetsTheSameCommand) {
+  lcm::LCM lcm("memq://");
+  ASSERT_TRUE(lcm.good());
+  CmdLog log;
+  lcm.subscribe(CmdChannel("UVMS1"), &CmdLog::Handle, &log);
+  Recorder rec;
+  std::vector<double> nav_seen;
+  LockstepClient c(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+    nav_seen.push_back(s.nav ? s.nav->position[0] : -1.0);
+    return rec.Step(t, s);
+  });
+
+  for (int64_t k = 0; k < 4; ++k) {
+    SCOPED_TRACE(k);
+    const size_t cmds_before = log.cmds.size();
+    // The tick first, its NAV after it.
+    Send(&lcm, kTickChannel, TickNaming(k, 0, k * kDtUs));
+    Drain(&lcm);
+    EXPECT_EQ(c.steps(), k) << "stepped before its NAV arrived";
+    EXPECT_EQ(log.cmds.size(), cmds_before);
+    EXPECT_EQ(c.sensor_waits(), k + 1);
+
+    Send(&lcm, NavChannel("UVMS1"), NavAt(k * kDtUs, 10.0 + static_cast<double>(k)));
+    Drain(&lcm);
+    ASSERT_EQ(c.steps(), k + 1) << "not stepped when the NAV arrived";
+    ASSERT_EQ(nav_seen.size(), static_cast<size_t>(k + 1));
+    EXPECT_EQ(nav_seen.back(), 10.0 + static_cast<double>(k));  // with that NAV
+    ASSERT_EQ(log.cmds.size(), cmds_before + 1);
+    const actuator_cmd_t answer = log.cmds.back();
+    EXPECT_EQ(answer.tick, k);
+    EXPECT_EQ(answer.thrust[1], 10.0 + static_cast<double>(k));
+    EXPECT_EQ(answer.thrust[2], static_cast<double>(k + 1));
+
+    // The NAV re-published (with the tick, by the plant): no second step, no second answer.
+    Send(&lcm, NavChannel("UVMS1"), NavAt(k * kDtUs, 10.0 + static_cast<double>(k)));
+    Drain(&lcm);
+    EXPECT_EQ(c.steps(), k + 1);
+    EXPECT_EQ(log.cmds.size(), cmds_before + 1);
+
+    // The tick re-published (the answer was late or lost): the same command, no new step.
+    Send(&lcm, kTickChannel, TickNaming(k, 1, k * kDtUs));
+    Drain(&lcm);
+    EXPECT_EQ(c.steps(), k + 1);
+    ASSERT_EQ(log.cmds.size(), cmds_before + 2);
+    EXPECT_EQ(log.cmds.back().tick, k);
+    EXPECT_EQ(log.cmds.back().thrust, answer.thrust);
+    EXPECT_EQ(log.cmds.back().joint_torque, answer.joint_torque);
+    EXPECT_EQ(c.republished_commands(), k + 1);
+  }
+  EXPECT_EQ(rec.ticks, (std::vector<int64_t>{0, 1, 2, 3}));
+  EXPECT_EQ(c.rejected_messages(), 0);
+}
+
+TEST(LockstepMemq, TickWaitingForTwoSensorsIsSteppedWhenTheLastArrives) {
+  lcm::LCM lcm("memq://");
+  CmdLog log;
+  lcm.subscribe(CmdChannel("UVMS1"), &CmdLog::Handle, &log);
+  Recorder rec;
+  LockstepClient c(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+    EXPECT_TRUE(s.nav && s.ft) << "stepped without both named sensors";
+    return rec.Step(t, s);
+  });
+  Send(&lcm, kTickChannel, TickNaming(0, 0, 0, 0));
+  Drain(&lcm);
+  Send(&lcm, NavChannel("UVMS1"), NavAt(0, 1.0));
+  Drain(&lcm);
+  EXPECT_EQ(c.steps(), 0);  // FT still missing
+  EXPECT_TRUE(log.cmds.empty());
+  wrench_t ft{};
+  ft.utime = 0;
+  Send(&lcm, FtChannel("UVMS1"), ft);
+  Drain(&lcm);
+  EXPECT_EQ(c.steps(), 1);
+  ASSERT_EQ(log.cmds.size(), 1u);
+  EXPECT_EQ(log.cmds[0].tick, 0);
+  EXPECT_EQ(c.sensor_waits(), 1);
+}
+
 TEST(LockstepClientApi, SubscribesOnlyToTickAndItsOwnChannels) {
   lcm::LCM lcm("memq://");
   LockstepClient c(&lcm, "UVMS2", [](const tick_t&, const SensorSnapshot&) {

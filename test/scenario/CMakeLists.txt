@@ -7,3 +7,9 @@ uvms_process_test(scenario realtime_speed1_latency_median_under_5ms realtime_lat
 uvms_process_test(scenario paper_4uvms_meets_the_paper_claims goal_claims.sh paper_4uvms)
 uvms_process_test(scenario team_2uvms_meets_the_paper_claims goal_claims.sh team_2uvms)
 uvms_process_test(scenario team_8uvms_reaches_the_goal goal_claims.sh team_8uvms --reach-only)
+# Onboard navigation (sensors.nav.source: onboard, the "typical" grade): raw sensor buses, one
+# uvms_nav per vehicle; the claims judged in truth, widened by the leader's own navigation error.
+uvms_process_test(scenario paper_4uvms_onboard_meets_the_paper_claims goal_claims.sh paper_4uvms_onboard)
+uvms_process_test(scenario team_2uvms_onboard_meets_the_paper_claims goal_claims.sh team_2uvms_onboard)
+uvms_process_test(scenario two_lockstep_onboard_runs_give_identical_truth_and_nav determinism.sh
+                  ENV UVMS_DETERMINISM_SCENARIO=team_2uvms_onboard)

@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Two lockstep runs of one scenario (through the real processes on loopback) give identical
 # SIM_TRUTH, value for value (%.17g CSV of every field).
+# $UVMS_DETERMINISM_SCENARIO names the scenario (default team_2uvms); every <V>_NAV.csv of the
+# two runs must be identical too (onboard navigation: uvms_nav's output).
 # Usage: determinism.sh SOURCE BUILD TMP [VAR=VALUE...]: the VAR=VALUE settings are the
 # environment of the second run only (e.g. UVMS_BUS_DROP=0.05, a lossy bus: faults label); then
 # every process of that run must report that it dropped datagrams.
 set -u
 src="$1"; build="$2"; tmp="$3"; shift 3
 rm -rf "$tmp"; mkdir -p "$tmp"
-cfg="$src/config/scenarios/team_2uvms.yaml"
+cfg="$src/config/scenarios/${UVMS_DETERMINISM_SCENARIO:-team_2uvms}.yaml"
 for r in a b; do
   settings=(); [ "$r" = a ] || settings=("$@")
   env "${settings[@]}" "$src/scripts/run_scenario.sh" "$cfg" --out "$tmp/$r" --duration 15 --no-video \
@@ -24,6 +26,12 @@ a="$tmp/a/csv/SIM_TRUTH.csv"; b="$tmp/b/csv/SIM_TRUTH.csv"
 [ -s "$a" ] && [ -s "$b" ] || { echo "FAIL: no SIM_TRUTH.csv"; exit 1; }
 rows=$(($(wc -l < "$a") - 1))
 [ "$rows" -ge 400 ] || { echo "FAIL: only $rows truth rows (expected 15 s x 30 Hz)"; exit 1; }
+for nav in "$tmp/a/csv/"*_NAV.csv; do
+  [ -e "$nav" ] || continue
+  cmp -s "$nav" "$tmp/b/csv/$(basename "$nav")" ||
+    { echo "FAIL: $(basename "$nav") differs between two runs of one config"; exit 1; }
+  echo "identical $(basename "$nav"): $(($(wc -l < "$nav") - 1)) rows"
+done
 if cmp -s "$a" "$b"; then
   echo "identical SIM_TRUTH: $rows rows, $(head -1 "$a" | tr ',' '\n' | wc -l) columns"
 else
