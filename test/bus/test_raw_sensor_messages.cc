@@ -24,7 +24,9 @@ std::atomic<bool> g_track{false};
 std::atomic<size_t> g_largest{0};
 }  // namespace
 
-void* operator new(size_t n) {
+// Not inlined: GCC would otherwise pair the inlined malloc/free with new/delete expressions and
+// warn (-Wmismatched-new-delete) about its own replacement.
+__attribute__((noinline)) void* operator new(size_t n) {
   if (g_track.load()) {
     size_t prev = g_largest.load();
     while (n > prev && !g_largest.compare_exchange_weak(prev, n)) {
@@ -33,8 +35,8 @@ void* operator new(size_t n) {
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 namespace uvms::bus {
 namespace {
@@ -274,10 +276,10 @@ TEST(RawSensorMessages, CheckImuRejectsWrongCountsAndBadTimes) {
   ExpectNames(CheckImu(m, "UVMS0_IMU"), "UVMS0_IMU", "num_samples");
   m = good;
   m.specific_force[0].resize(2);  // an inner array of the wrong length
-  EXPECT_NE(CheckImu(m, "UVMS0_IMU"), "");
+  ExpectNames(CheckImu(m, "UVMS0_IMU"), "UVMS0_IMU", "num_samples");
   m = good;
   m.angular_rate[2].resize(4);
-  EXPECT_NE(CheckImu(m, "UVMS0_IMU"), "");
+  ExpectNames(CheckImu(m, "UVMS0_IMU"), "UVMS0_IMU", "num_samples");
   {
     std::vector<sensors::ImuSample> many(kMaxImuSamplesPerPacket + 1);
     for (size_t i = 0; i < many.size(); ++i) many[i].t = 1e-4 * static_cast<double>(i + 1);
@@ -390,7 +392,7 @@ TEST(RawSensorMessages, CheckUsblRejectsNonFiniteNumbersBadTimesAndSigma) {
   ExpectNames(CheckUsbl(m, "UVMS0_USBL"), "UVMS0_USBL", "num_fixes");
   m = good;
   m.position[0].resize(2);  // an inner array of the wrong length
-  EXPECT_NE(CheckUsbl(m, "UVMS0_USBL"), "");
+  ExpectNames(CheckUsbl(m, "UVMS0_USBL"), "UVMS0_USBL", "num_fixes");
   m = good;
   m.num_fixes = kMaxUsblFixesPerPacket + 1;
   ExpectNames(CheckUsbl(m, "UVMS0_USBL"), "UVMS0_USBL", "num_fixes");
@@ -442,10 +444,10 @@ void ExpectForgedCountsRefused(const Msg& valid, size_t at, int32_t count,
 
 TEST(RawSensorMessages, DecodeRefusesA40ByteImuDatagramDeclaring2To31Samples) {
   std::vector<uint8_t> b = Encode(ToImuMessage({}, 0, 0));
-  ASSERT_EQ(b.size(), 37u);  // fingerprint 8, utime 8, seq 8, status 1, num_samples 4
+  ASSERT_EQ(b.size(), 29u);  // fingerprint 8, utime 8, seq 8, status 1, num_samples 4
   b.resize(40, 0);
   for (const uint32_t forged : {0x80000000u, 0x7fffffffu}) {
-    PutInt32(&b, 33, forged);
+    PutInt32(&b, 25, forged);
     size_t largest = 0;
     const std::string problem = DecodeTracked<imu_t>(b, "UVMS1_IMU", &largest);
     EXPECT_TRUE(Contains(problem, "UVMS1_IMU: 40 bytes do not decode as uvms.imu_t"));

@@ -187,15 +187,25 @@ namespace {
 std::string Seq(int64_t seq, const std::string& channel) {
   return seq < 0 ? Count(channel, "seq", seq, "a sample counter >= 0") : "";
 }
+// Every row of a [n][3] array has 3 elements (a decoded message's do; one built by hand may
+// not, and the checks and FromMessage read 3 of each).
+bool Rows3(const std::vector<std::vector<double>>& v) {
+  for (const auto& row : v) {
+    if (row.size() != 3) return false;
+  }
+  return true;
+}
 }  // namespace
 
 std::string CheckImu(const imu_t& m, const std::string& channel) {
   const int n = m.num_samples;
   if (n < 0 || n > kMaxImuSamplesPerPacket || static_cast<int>(m.sample_utime.size()) != n ||
       static_cast<int>(m.specific_force.size()) != n ||
-      static_cast<int>(m.angular_rate.size()) != n) {
+      static_cast<int>(m.angular_rate.size()) != n || !Rows3(m.specific_force) ||
+      !Rows3(m.angular_rate)) {
     return Count(channel, "num_samples", n,
-                 "0.." + std::to_string(kMaxImuSamplesPerPacket) + " with arrays of that length");
+                 "0.." + std::to_string(kMaxImuSamplesPerPacket) +
+                     " with arrays of that length (rows of 3)");
   }
   std::string p = First({Utime(m.utime, channel), Seq(m.seq, channel)});
   for (int i = 0; i < n && p.empty(); ++i) {
@@ -237,9 +247,11 @@ std::string CheckUsbl(const usbl_t& m, const std::string& channel) {
   if (n < 0 || n > kMaxUsblFixesPerPacket || static_cast<int>(m.fix_utime.size()) != n ||
       static_cast<int>(m.fix_delivery_utime.size()) != n ||
       static_cast<int>(m.fix_valid.size()) != n || static_cast<int>(m.position.size()) != n ||
-      static_cast<int>(m.slant_range.size()) != n || static_cast<int>(m.sigma.size()) != n) {
+      static_cast<int>(m.slant_range.size()) != n || static_cast<int>(m.sigma.size()) != n ||
+      !Rows3(m.position)) {
     return Count(channel, "num_fixes", n,
-                 "0.." + std::to_string(kMaxUsblFixesPerPacket) + " with arrays of that length");
+                 "0.." + std::to_string(kMaxUsblFixesPerPacket) +
+                     " with arrays of that length (positions of 3)");
   }
   std::string p = First({Utime(m.utime, channel), Seq(m.seq, channel)});
   for (int i = 0; i < n && p.empty(); ++i) {
