@@ -2,7 +2,7 @@
 # Makes UDP multicast work on this host for the LCM bus, staying on loopback.
 # - lo gets the MULTICAST flag.
 # - Where no interface route covers multicast (a machine with only a loopback interface),
-#   224.0.0.0/4 is routed to lo (DESIGN section 6).
+#   224.0.0.0/4 is routed to lo: LCM's UDP multicast needs a route (README, "Build and test").
 # - With --test-group G (as ./run_tests.sh does), group G/32 is routed to lo so that the
 #   tests' group memberships (and IGMP) stay on loopback even where eth0 has a default route.
 # - net.core.rmem_max is raised to 4 MiB (never lowered) so that lcm-logger can have a 4 MiB

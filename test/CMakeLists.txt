@@ -1,6 +1,6 @@
 # Tests, by ctest label: math, bus, config, control, physics, scenario, tools, faults.
 # LCM ports: every test that uses UDP multicast has its own port (17700-17799; faults 17800-17859)
-# so that `ctest -j` never mixes two tests on one group and port (DESIGN section 6).
+# so that `ctest -j` never mixes two tests on one group and port (README, "Build and test").
 
 # End-to-end tests through the real processes on loopback (labels scenario, faults).
 # uvms_process_test(LABEL NAME SCRIPT [SERIAL] [TIMEOUT S] [ENV VAR=VALUE...] [ARGS...]) runs

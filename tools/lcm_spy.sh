@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Starts lcm-spy with the project's types jar so that it decodes every uvms message.
 # Debian's /usr/bin/lcm-spy passes -Xincgc, which Java 17 refuses; this launches
-# lcm.spy.Spy with java directly (DESIGN section 6).
+# lcm.spy.Spy with java directly.
 #
 # Usage: tools/lcm_spy.sh [--lcm-url URL] [--build-dir DIR] [--check]
 #   --check   only find java, lcm.jar and uvms_types.jar, print them, exit 0 (or 1 naming

@@ -1,5 +1,5 @@
 # uvms_ctrl_core: the controller laws as Eigen-only classes with explicit state and
-# Step(inputs, dt) -> outputs. No LCM, no files, no clock, no globals (DESIGN section 2).
+# Step(inputs, dt) -> outputs. No LCM, no files, no clock, no globals (docs/CONTROL.md).
 add_library(uvms_ctrl_core STATIC
   src/navigation_function.cc
   src/prescribed_performance_estimator.cc

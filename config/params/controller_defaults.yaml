@@ -28,7 +28,7 @@ controller:
   theta_d0: [0, 0, -0.86, 0, 0, 0]
   theta_d_min: [-60, -60, -60, -20, -20, -20]
   theta_d_max: [60, 60, 60, 20, 20, 20]
-  force_cancellation_gain: 0.5         # departure: the paper's 1 integrates sensor noise (DESIGN 6)
+  force_cancellation_gain: 0.5         # departure: the paper's 1 integrates sensor noise (departure 8)
   internal_wrench: [0, 0, 0, 0, 0, 0]
   object_load_feedforward: true        # followers carry c_i of the object's weight and current drag (departure 11)
   disturbance_observer_rate: 3.0      # vehicle disturbance observer [1/s] (departure 14)
@@ -38,7 +38,7 @@ controller:
     rho_0: [5, 4, 4, 1, 1, 1]
     rho_inf: 0.03
     lambda: 1.0
-    max_substep_s: 0.02                # DESIGN section 6: the 0.1 s Euler step leaves the funnel
+    max_substep_s: 0.02                # the 0.1 s Euler step leaves the funnel (departure 7)
     velocity_filter_s: 0.2             # follower v_d filter (departure 7)
     pose_fusion_time_s: 1.0            # follower pose fusion before eq12 (departure 7)
     angular_feedforward: 0.0           # follower: gain on the estimated rotation in v_d (eq20: 1);

@@ -1,4 +1,4 @@
-# Sea water and gravity (DESIGN section 5).
+# Sea water and gravity (docs/MODEL.md section 8).
 water:
   density_kg_m3: 1027.0     # sea water, ITTC / UNESCO typical value at 10 C, 35 PSU
   gravity_m_s2: 9.81        # standard gravity, rounded

@@ -61,7 +61,7 @@ TEST(ControllerConfigTest, PaperScenarioLeaderHasItsMissionFollowerHasNone) {
 
   // What both read from config/params/controller_defaults.yaml that docs/CONTROL.md relies on:
   // the paper's 0.1 s and Table II estimator, the estimator sub-step, a force-cancellation
-  // gain below 1 (DESIGN section 6), K_mu T_s well below 2, the joint-servo arm mode.
+  // gain below 1 (departure 8), K_mu T_s well below 2, the joint-servo arm mode.
   for (const ControllerConfig* c : {&leader, &follower}) {
     EXPECT_DOUBLE_EQ(c->control_period_s, 0.1);
     EXPECT_DOUBLE_EQ(c->estimator.k(0), 1.2);

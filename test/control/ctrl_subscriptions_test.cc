@@ -1,5 +1,5 @@
 // The real uvms_ctrl process: a controller hears SIM_TICK and its own <V>_* sensor channels
-// only (DESIGN section 4), and an unknown vehicle name is a configuration error (exit 2).
+// only (docs/ICD.md, "Channels"), and an unknown vehicle name is a configuration error (exit 2).
 #include <sys/wait.h>
 
 #include <array>

@@ -115,7 +115,7 @@ TEST(NavigationFunctionTest, DirectionIsPositiveMultipleOfGradPhi) {
 
 TEST(NavigationFunctionTest, GradPhiUnderflowsFarFromGoalButDirectionDoesNot) {
   const NavigationFunction nf(PaperLikeWorld());
-  // 16 m from the goal, in free space (the DESIGN trap).
+  // 16 m from the goal, in free space (docs/CONTROL.md departure 6, vanishing gradient).
   const Eigen::Vector3d x(4.0, 0.0, 5.0);
   ASSERT_NEAR((x - nf.config().p_W_goal).norm(), 16.0, 1e-12);
   ASSERT_GT(nf.Clearance(x), 0.1);

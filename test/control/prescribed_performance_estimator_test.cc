@@ -215,7 +215,7 @@ TEST(PrescribedPerformanceEstimatorTest, TracksSmoothTrajectoryInsideFunnelAtPap
   }
 }
 
-// DESIGN section 6: the linearised gain of eq12 is 2k/rho_inf = 80 1/s, so one Euler step of
+// docs/CONTROL.md departure 7: the linearised gain of eq12 is 2k/rho_inf = 80 1/s, so one Euler step of
 // 0.1 s per control period (gain * h = 8 > 2) is unstable once rho has shrunk.
 TEST(PrescribedPerformanceEstimatorTest, OneEulerStepPerPeriodLeavesFunnel) {
   const Reference ref;

@@ -1,4 +1,4 @@
-// The added-mass trap (DESIGN.md section 6): folding M_A into a scalar-mass rigid body plus
+// The added-mass trap (docs/MODEL.md section 3): folding M_A into a scalar-mass rigid body plus
 // FoldedHydroWrench reproduces Fossen's model, and is stable with a lagged acceleration, while
 // "-M_A * lagged acceleration" on the rigid mass diverges.
 

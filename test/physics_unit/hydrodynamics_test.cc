@@ -1,5 +1,5 @@
 // Hydrodynamics pure functions against hand-computed values (BlueROV2 Heavy figures of
-// von Benzon et al. 2022, DESIGN.md section 5; sea water 1027 kg/m^3, g = 9.81 m/s^2).
+// von Benzon et al. 2022, docs/MODEL.md sections 6 and 8; sea water 1027 kg/m^3, g = 9.81 m/s^2).
 
 #include "uvms/plant/hydrodynamics.h"
 

@@ -87,7 +87,7 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
   }
   if (c.Has("K_mu")) cfg->K_mu = Vector6::Constant(c["K_mu"].AsPositive("[1/s]"));
   if (cfg->K_mu.maxCoeff() * cfg->control_period_s >= 1.0) {
-    c["K_mu"].Fail("K_mu * control_period_s well below 2 (DESIGN section 6); this code asks < 1");
+    c["K_mu"].Fail("K_mu * control_period_s well below 2 (docs/CONTROL.md departure 12); this code asks < 1");
   }
   if (c.Has("estimator")) {
     const Node e = c["estimator"];

@@ -100,7 +100,7 @@ void CheckGainTimesStep(const Vector6d& k_mu, double dt, const std::string& who,
       throw std::invalid_argument(
           who + ": K_mu(" + std::to_string(j) + ") * dt = " + Num(k_mu(j)) + " 1/s * " +
           Num(dt) + " s (" + what + ") = " + Num(kdt) +
-          " >= 2: the discrete momentum observer needs K_mu dt < 2 (DESIGN section 6) and "
+          " >= 2: the discrete momentum observer needs K_mu dt < 2 (docs/CONTROL.md departure 12) and "
           "should keep it well below 1 (default K_mu = 3 1/s at dt = 0.1 s). Lower "
           "momentum_observer.k_mu or the control period.");
     }

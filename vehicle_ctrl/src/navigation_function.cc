@@ -240,7 +240,7 @@ Eigen::Vector3d NavigationFunction::DirectionFrom(const Eigen::Vector3d& x,
   return (x - config_.p_W_goal) - (Gamma(x) / (2.0 * config_.k)) * sum;
 }
 
-// Why Direction() may replace grad phi (DESIGN section 6). With D = gamma^k + beta, the
+// Why Direction() may replace grad phi (docs/CONTROL.md departure 6). With D = gamma^k + beta, the
 // gradient of eq8 is (see GradPhi)
 //   grad phi = D^(-1/k-1) (beta grad gamma - (gamma/k) grad beta).
 // In free space every beta_i > 0, so beta > 0 and grad beta / beta = sum_i grad beta_i/beta_i
@@ -266,7 +266,7 @@ double NavigationFunction::DirectionFactor(const Eigen::Vector3d& x) const {
 }
 
 Eigen::Vector3d NavigationFunction::DesiredVelocity(const Eigen::Vector3d& x) const {
-  // eq9 (position part, DESIGN remedy): v = -K_NF d(x), saturated to |v| <= v_max.
+  // eq9 (position part, Direction() for grad phi): v = -K_NF d(x), saturated to |v| <= v_max.
   const Eigen::Vector3d v = -config_.k_nf * Direction(x);
   const double speed = v.norm();
   if (speed > config_.v_max) return v * (config_.v_max / speed);

@@ -13,7 +13,7 @@
 ///                                                           (Sec. 8.3, relative-velocity model)
 ///   nu = [v_WB_B; w_WB_B],  nu_r = nu - nu_c,  nu_c = [R_WB^T v_WC_W; 0]  (irrotational current)
 ///
-/// Conventions (DESIGN.md section 3): world W is NED (z down, depth positive), body B is
+/// Conventions (docs/MODEL.md section 1): world W is NED (z down, depth positive), body B is
 /// x forward, y starboard, z down. A 6-vector wrench is [F_B; M_B]: force [N] and moment [N m]
 /// expressed in B, the moment taken about the body origin Bo. A 6-vector velocity is
 /// [v; w]: linear velocity of Bo [m/s] and angular velocity [rad/s], expressed in B.
@@ -22,7 +22,7 @@
 /// The force functions do not validate their inputs (they run every physics sub-step): call
 /// ValidateHydroParams() once when the parameters are loaded from the config.
 ///
-/// How to use the added mass (DESIGN.md section 6, "added mass" trap): never apply
+/// How to use the added mass (docs/MODEL.md section 3, the folding scheme): never apply
 /// -M_A * (acceleration of the previous step) as a force on a body whose simulated mass is the
 /// rigid-body mass m: the discrete loop a_k = (F - M_A a_{k-1}) / m has the eigenvalue -M_A/m,
 /// which is -1.38 in heave for the BlueROV2 (18.686 kg / 13.5 kg), so it diverges. Instead:
@@ -68,7 +68,7 @@ struct HydroParams {
 
 /// The surrounding water and gravity.
 struct HydroEnvironment {
-  /// Water density [kg/m^3] (sea water, DESIGN.md section 5).
+  /// Water density [kg/m^3] (sea water, docs/MODEL.md section 8).
   double rho_water = 1027.0;
   /// Gravitational acceleration [m/s^2], acting along +z of NED.
   double g = 9.81;

@@ -30,7 +30,8 @@ struct ImpedanceGains {
   /// Desired object impedance for y_cmd [kg, kg m^2 | N s/m, N m s/rad | N/m, N m/rad].
   Vector6 M_dO = Vector6::Ones(), D_dO = Vector6::Constant(2.0), K_dO = Vector6::Ones();
   /// Desired robot impedance (w_i, eq32) -> K_f = M_d^-1, K_g = K_f D_d, K_p = K_f K_d, and
-  /// F + Y = K_g, F Y = K_p (needs K_g^2 >= 4 K_p per axis, DESIGN section 6).
+  /// F + Y = K_g, F Y = K_p (needs K_g^2 >= 4 K_p per axis for real F, Y;
+  /// docs/CONTROL.md departure 5).
   Vector6 M_d = Vector6::Constant(100.0), D_d = Vector6::Constant(283.0),
           K_d = Vector6::Constant(200.0);
   /// Which root of s^2 - K_g s + K_p is F on each axis (the other is Y): the larger (false,
@@ -50,8 +51,8 @@ struct ImpedanceGains {
   /// Initial estimates theta_hat(0), theta_hat_d(0).
   Vector10 theta0 = Vector10::Zero();
   Vector6 theta_d0 = Vector6::Zero();
-  /// Gain on the measured-force cancellation -lambda_i of eq10a (the paper has 1; DESIGN
-  /// section 6: at 10 Hz the internal-force mode then has an eigenvalue of exactly 1).
+  /// Gain on the measured-force cancellation -lambda_i of eq10a (the paper has 1; docs/CONTROL.md
+  /// departure 8: at 10 Hz the internal-force mode then has an eigenvalue of exactly 1).
   double force_cancellation_gain = 0.5;
   /// Desired internal wrench lambda^d_int,i [N, N m] (W, at the grasp point).
   Vector6 lambda_int = Vector6::Zero();

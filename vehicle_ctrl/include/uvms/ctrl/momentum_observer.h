@@ -57,7 +57,7 @@
 /// p = (1 - K dt/2)/(1 + K dt/2) (Tustin): |p| < 1 for every K dt > 0, so the update is
 /// unconditionally stable, and Delta mu is the measured momentum change (exact), so a constant
 /// wrench is recovered exactly in steady state. An explicit-Euler discretisation would have the
-/// pole 1 - K dt and need K dt < 2 (DESIGN section 6); here K dt >= 2 still gives p <= 0, an
+/// pole 1 - K dt and need K dt < 2 (docs/CONTROL.md departure 12); here K dt >= 2 still gives p <= 0, an
 /// estimate that alternates sign each sample, so K dt >= 2 is refused all the same and K dt
 /// should stay well below 1 (default 3 1/s x 0.1 s = 0.3: p = 0.739 vs exp(-0.3) = 0.741).
 
@@ -135,7 +135,7 @@ class MomentumObserver {
  public:
   /// Largest |R^T R - I| entry accepted for R_WO [-].
   static constexpr double kRotationTolerance = 1e-6;
-  /// The discrete observer requires K_mu(j) * dt < kMaxGainTimesStep [-] (DESIGN section 6).
+  /// The discrete observer requires K_mu(j) * dt < kMaxGainTimesStep [-] (docs/CONTROL.md departure 12).
   static constexpr double kMaxGainTimesStep = 2.0;
 
   /// @throws std::invalid_argument naming the field if the model is invalid

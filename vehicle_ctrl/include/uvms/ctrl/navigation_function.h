@@ -2,7 +2,7 @@
 
 /// @file
 /// The leader's safe-navigation law: the Rimon-Koditschek navigation function of the paper
-/// (eq8), its gradient field (eq9) made usable at the paper's k = 12 (DESIGN section 6), and a
+/// (eq8), its gradient field (eq9) made usable at the paper's k = 12 (docs/CONTROL.md departure 6), and a
 /// propagator of the leader's desired object trajectory x^d_{O_L}(t) with
 /// d/dt x^d_{O_L} = v^d_{O_L}.
 ///
@@ -46,7 +46,7 @@ struct NavigationFunctionConfig {
 };
 
 /// Rimon-Koditschek navigation function (paper eq8) on a sphere world, with the leader's
-/// desired velocity field (paper eq9, in the DESIGN's underflow-free form).
+/// desired velocity field (paper eq9, in the underflow-free form of Direction()).
 ///
 /// Every query at a point x requires x in the free space, i.e. every beta_i(x) > 0; otherwise
 /// it throws std::domain_error naming the violated constraint and its penetration depth.
@@ -87,13 +87,13 @@ class NavigationFunction {
 
   /// Analytic gradient of eq8 [1/m]:
   ///   grad phi = (beta grad gamma - (gamma/k) grad beta) (gamma^k + beta)^(-1/k - 1).
-  /// This is the literal gradient. For k = 12 it collapses once gamma^k >> beta (DESIGN
-  /// section 6 trap): in the tests' world |grad phi| is 0.7 1/m at 2 m from the goal, 4e-5 at
+  /// This is the literal gradient. For k = 12 it collapses once gamma^k >> beta (the
+  /// vanishing gradient, docs/CONTROL.md departure 6): in the tests' world |grad phi| is 0.7 1/m at 2 m from the goal, 4e-5 at
   /// 3 m, 1e-11 at 5 m and 2e-24 at 16 m. Do not drive the object with it; use Direction().
   /// @throws std::domain_error if x is not in the free space.
   Eigen::Vector3d GradPhi(const Eigen::Vector3d& x) const;
 
-  /// The DESIGN's remedy [m]: a direction with the integral curves of grad phi,
+  /// The remedy for the vanishing gradient [m]: a direction with the integral curves of grad phi,
   ///   d(x) = (x - x_d) - (gamma / (2k)) sum_{i=0..M} grad(beta_i) / beta_i,
   /// with grad phi = DirectionFactor(x) * d(x) and DirectionFactor(x) > 0 in free space.
   /// d(x_d) = 0. @throws std::domain_error if x is not in the free space.
@@ -103,7 +103,7 @@ class NavigationFunction {
   /// GradPhi(x) = c(x) Direction(x). @throws std::domain_error outside the free space.
   double DirectionFactor(const Eigen::Vector3d& x) const;
 
-  /// Leader's desired object velocity (eq9 with the DESIGN remedy) [m/s], in W:
+  /// Leader's desired object velocity (eq9 with Direction() for grad phi) [m/s], in W:
   ///   v(x) = -K_NF d(x), scaled down (direction kept) so that |v| <= v_max.
   /// This is the time derivative of the position part of x^d_{O_L}; eq9's J_O^{-1} (the map
   /// to the object's body velocity) is applied by the caller. v(x_d) = 0.

@@ -39,7 +39,7 @@ struct PrescribedPerformanceConfig {
   /// eq12 gains k_j [m/s or rad/s], > 0. The linearised gain of eq12 is 2 k_j / rho_j [1/s],
   /// 80 1/s at rho_inf with the defaults.
   Vector6d k{Vector6d::Constant(1.2)};
-  /// Longest integration sub-step [s], > 0. DESIGN section 6: at 80 1/s an Euler step of
+  /// Longest integration sub-step [s], > 0. docs/CONTROL.md departure 7: at 80 1/s an Euler step of
   /// 0.1 s leaves the funnel. The local gain is 2k/(rho (1 - r^2)), r = e/rho; at rho_inf and
   /// h = 0.02 s RK4 is stable for |r| < 0.65 (h G < 2.79), Euler for |r| < 0.45 (h G < 2).
   double max_substep{0.02};

@@ -1,5 +1,6 @@
 #pragma once
-/// The lockstep protocol of DESIGN section 4, with no knowledge of physics or control law.
+/// The lockstep protocol (docs/ICD.md, "Lockstep protocol"), with no knowledge of physics or
+/// control law.
 ///
 /// Plant side (LockstepServer): wait for every controller's hello (a <V>_CMD with tick -1),
 /// then for each tick k: publish the sensors due at k (a callback), publish SIM_TICK k, wait
