@@ -20,7 +20,7 @@ add_library(uvms_plant_sim STATIC
 )
 target_include_directories(uvms_plant_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(uvms_plant_sim PUBLIC uvms_plant_core uvms_world uvms_common uvms_config
-                      uvms_bullet)
+                      uvms_bus_defaults uvms_bullet)
 
 add_executable(uvms_plant src/plant_main.cc)
 target_link_libraries(uvms_plant PRIVATE uvms_plant_sim uvms_bus uvms_cmd_script)

@@ -1,5 +1,10 @@
 # uvms_bus: the only code that includes the generated lcmtypes (besides the mains and tools):
 # channel names, LCM URL checks, the lockstep protocol, message validation (validate.h).
+# uvms_bus_defaults: the protocol's default timeouts (lockstep_defaults.h), header only and
+# without LCM, for the plant's and the controllers' config loaders as well.
+add_library(uvms_bus_defaults INTERFACE)
+target_include_directories(uvms_bus_defaults INTERFACE defaults/include)
+
 add_library(uvms_bus STATIC
   src/channels.cc
   src/kernel_filter.cc
@@ -10,4 +15,4 @@ add_library(uvms_bus STATIC
   src/udpm_receiver.cc
   src/validate.cc)
 target_include_directories(uvms_bus PUBLIC include)
-target_link_libraries(uvms_bus PUBLIC uvms_lcmtypes PkgConfig::LCM Threads::Threads)
+target_link_libraries(uvms_bus PUBLIC uvms_bus_defaults uvms_lcmtypes PkgConfig::LCM Threads::Threads)

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "uvms/bus/lockstep_defaults.h"
 #include "uvms/common/uvms_kinematics.h"
 #include "uvms/config/config.h"
 #include "uvms/config/models.h"
@@ -31,13 +32,14 @@ struct SimSpec {
   /// constraints' linear system each step) or "bullet" (btMultiBodyFixedConstraint rows in
   /// Bullet's sequential-impulse solver, solver_iterations iterations; for cross-checks).
   std::string grasp_solver = "direct";
-  // Lockstep protocol (docs/ICD.md).
-  double retransmit_timeout_s = 0.05;
-  double lost_limit_s = 2.0;
-  double hello_timeout_s = 20.0;
+  // Lockstep protocol (docs/ICD.md); the defaults are uvms/bus/lockstep_defaults.h.
+  double retransmit_timeout_s = bus::kDefaultRetransmitTimeoutS;
+  double lost_limit_s = bus::kDefaultLostLimitS;
+  double hello_timeout_s = bus::kDefaultHelloTimeoutS;
   std::string on_lost = "abort";    ///< "abort" or "failsafe"
   bool rejoin = true;               ///< failsafe: a lost controller that speaks again rejoins
-  double tick_timeout_s = 5.0;      ///< a controller with no SIM_TICK for this long exits 4 [s]
+  /// a controller with no SIM_TICK for this long exits 4 [s]
+  double tick_timeout_s = bus::kDefaultTickTimeoutS;
   double stale_command_limit_s = 0.5;  ///< real time: older commands trigger the failsafe [s]
   /// Real time: wall time the plant waits after tick k for the commands of tick k (at most half
   /// a period) before it runs the physics of [t_k, t_k+1) on the newest ones [s].

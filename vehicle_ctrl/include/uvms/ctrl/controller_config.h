@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "uvms/bus/lockstep_defaults.h"
 #include "uvms/config/config.h"
 #include "uvms/config/models.h"
 #include "uvms/ctrl/impedance_controller.h"
@@ -96,7 +97,7 @@ struct ControllerConfig {
   double control_period_s = 0.1;
   /// sim.lockstep.tick_timeout_s: with no SIM_TICK for this long after the first one (wall
   /// time) the plant is gone and the controller exits 4 [s].
-  double tick_timeout_s = 5.0;
+  double tick_timeout_s = bus::kDefaultTickTimeoutS;
   /// Arm mode: true = joint-servo (the arm's firmware holds the nominal joints; the vehicle's
   /// thrusters produce the end-effector wrench), false = joint torques from J^T u.
   bool arm_servo = true;

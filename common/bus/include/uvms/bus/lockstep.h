@@ -38,6 +38,7 @@
 
 #include "uvms/actuator_cmd_t.hpp"
 #include "uvms/bus/link_faults.h"
+#include "uvms/bus/lockstep_defaults.h"
 #include "uvms/event_t.hpp"
 #include "uvms/joint_state_t.hpp"
 #include "uvms/nav_t.hpp"
@@ -56,9 +57,10 @@ struct LockstepServerConfig {
   std::vector<std::string> vehicles;   ///< vehicle names; channels <V>_CMD are listened to
   double dt = 0.1;                     ///< control period [s]
   bool lockstep = true;                ///< false: real-time mode (no waiting)
-  double retransmit_timeout_s = 0.05;  ///< wall time before a tick is re-published [s]
-  double lost_limit_s = 2.0;           ///< wall time of silence after which a vehicle is lost [s]
-  double hello_timeout_s = 20.0;       ///< wall time to wait for every hello [s]
+  /// wall time before a tick is re-published [s]
+  double retransmit_timeout_s = kDefaultRetransmitTimeoutS;
+  double lost_limit_s = kDefaultLostLimitS;  ///< wall time of silence: a vehicle is lost [s]
+  double hello_timeout_s = kDefaultHelloTimeoutS;  ///< wall time to wait for every hello [s]
   LostPolicy lost_policy = LostPolicy::kAbort;
   bool rejoin = true;                  ///< failsafe: a lost vehicle that speaks again rejoins
   /// Real time: wall time to wait for the commands of tick k before using the newest ones [s]
