@@ -9,15 +9,15 @@
 #include "uvms/plant/sensors/dvl_model.h"
 #include "uvms/plant/sensors/ft_drift.h"
 #include "uvms/plant/sensors/imu_model.h"
+#include "uvms/plant/sensors/sensor_streams.h"
 #include "uvms/plant/sensors/usbl_model.h"
 #include "uvms/plant/sensors/world_ray_cast.h"
 
 namespace uvms::plant {
 
 namespace {
-// Stream ids of the raw sensors (b of MixSeed(seed, vehicle, b)); 1..4 are the plant's own.
-enum Stream : uint64_t { kImu = 11, kDvl = 12, kDepth = 13, kAhrs = 14, kUsbl = 15,
-                         kInitialFix = 16, kFtDrift = 17 };
+using plant::sensors::SensorSeed;
+using plant::sensors::SensorStream;
 
 // A periodic schedule: due at t = n / rate (n = 0, 1, ...), taken at the first sample time at
 // or after it (1e-9 s of rounding allowed).
@@ -34,12 +34,12 @@ struct Schedule {
 
 struct RawSensorSuite::Vehicle {
   Vehicle(const uvms::sensors::SensorSuiteSpec& s, const World& world, double g, uint64_t seed, int v)
-      : imu(s.imu, g, random::MixSeed(seed, v, kImu)),
-        dvl(s.dvl, plant::sensors::MakeWorldRayCast(world), random::MixSeed(seed, v, kDvl)),
-        depth(s.depth, random::MixSeed(seed, v, kDepth)),
-        ahrs(s.ahrs, random::MixSeed(seed, v, kAhrs)),
-        usbl(s.usbl, random::MixSeed(seed, v, kUsbl)),
-        initial_fix_noise(random::MixSeed(seed, v, kInitialFix)) {
+      : imu(s.imu, g, SensorSeed(seed, v, SensorStream::kImu)),
+        dvl(s.dvl, plant::sensors::MakeWorldRayCast(world), SensorSeed(seed, v, SensorStream::kDvl)),
+        depth(s.depth, SensorSeed(seed, v, SensorStream::kDepth)),
+        ahrs(s.ahrs, SensorSeed(seed, v, SensorStream::kAhrs)),
+        usbl(s.usbl, SensorSeed(seed, v, SensorStream::kUsbl)),
+        initial_fix_noise(SensorSeed(seed, v, SensorStream::kInitialFix)) {
     imu_at.period = 1.0 / s.imu.rate_hz;
     dvl_at.period = 1.0 / s.dvl.rate_hz;
     depth_at.period = 1.0 / s.depth.rate_hz;
@@ -124,7 +124,7 @@ struct FtDriftSet::Impl {
 FtDriftSet::FtDriftSet(const PlantConfig& config) : impl_(std::make_unique<Impl>()) {
   for (size_t v = 0; v < config.vehicles.size(); ++v) {
     impl_->drift.emplace_back(config.sensors.ft_force_bias_walk, config.sensors.ft_torque_bias_walk,
-                              random::MixSeed(config.seed, v, kFtDrift));
+                              SensorSeed(config.seed, v, SensorStream::kFtDrift));
   }
 }
 FtDriftSet::~FtDriftSet() = default;

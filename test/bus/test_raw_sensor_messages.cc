@@ -417,7 +417,7 @@ std::string DecodeTracked(const std::vector<uint8_t>& bytes, const std::string& 
 }
 
 // `valid` encodes a message with `count` elements whose count field is at byte `at` (the
-// layouts in validate.cc): it decodes; with the count patched to count + 1, to 2^31 - 1 and to
+// layouts in validate.cc): it decodes; with the count patched to count + 1, 2^20, 2^31 - 1 and
 // 2^31 (negative as int32) it is refused with a problem naming the channel, and nothing large
 // is allocated.
 template <class Msg>
@@ -428,8 +428,8 @@ void ExpectForgedCountsRefused(const Msg& valid, size_t at, int32_t count,
   ASSERT_EQ(GetInt32(bytes, at), count) << "the count is not at byte " << at;
   size_t largest = 0;
   ASSERT_EQ(DecodeTracked<Msg>(bytes, channel, &largest), "");
-  for (const uint32_t forged : {static_cast<uint32_t>(count + 1), 0x7fffffffu, 0x80000000u,
-                                0xffffffffu}) {
+  for (const uint32_t forged :
+       {static_cast<uint32_t>(count + 1), 1u << 20, 0x7fffffffu, 0x80000000u, 0xffffffffu}) {
     std::vector<uint8_t> b = bytes;
     PutInt32(&b, at, forged);
     const std::string problem = DecodeTracked<Msg>(b, channel, &largest);
@@ -450,9 +450,24 @@ TEST(RawSensorMessages, DecodeRefusesA40ByteImuDatagramDeclaring2To31Samples) {
     PutInt32(&b, 25, forged);
     size_t largest = 0;
     const std::string problem = DecodeTracked<imu_t>(b, "UVMS1_IMU", &largest);
-    EXPECT_TRUE(Contains(problem, "UVMS1_IMU: 40 bytes do not decode as uvms.imu_t"));
+    EXPECT_TRUE(Contains(problem, "UVMS1_IMU: 40 bytes do not decode as imu_t"));
     EXPECT_LT(largest, size_t{1} << 16) << "allocated " << largest;
   }
+}
+
+// The measurement can fail: LCM's generated decode on its own, handed a count of 2^20, asks
+// for the memory (8 MB for sample_utime) before it finds that the datagram is too short.
+TEST(RawSensorMessages, UnguardedGeneratedDecodeAllocatesForAForgedCount) {
+  std::vector<uint8_t> b = Encode(ToImuMessage({}, 0, 0));
+  b.resize(40, 0);
+  PutInt32(&b, 25, 1u << 20);
+  imu_t out;
+  g_largest = 0;
+  g_track = true;
+  const int rc = out.decode(b.data(), 0, static_cast<int>(b.size()));
+  g_track = false;
+  EXPECT_LT(rc, 0);
+  EXPECT_GE(g_largest.load(), size_t{8} << 20);
 }
 
 TEST(RawSensorMessages, DecodeRefusesForgedCountsOfEveryRawType) {

@@ -4,6 +4,7 @@
 // also after they were taken; with allow_gaps (real time) missing messages are skipped and
 // counted.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -239,6 +240,22 @@ TEST(RawSensorSync, AllowGapsTakesWhatIsHeldWhenTheNamedMessageIsMissing) {
   sync.Add(Imu(3));
   EXPECT_EQ(Seqs(sync.Take(ImuTick(3), true).imu), V{3});
   EXPECT_EQ(sync.skipped(), 1);  // seq 2
+}
+
+TEST(RawSensorSync, TheLargestSeqDoesNotWrapTheCounter) {
+  // A (checked, seq >= 0) message with seq 2^63 - 1: taking it would make the next expected
+  // seq overflow, and every earlier seq would then be taken again.
+  RawSensorSync sync;
+  sync.Add(Imu(0));
+  imu_t last = Imu(1);
+  last.seq = std::numeric_limits<int64_t>::max();
+  sync.Add(last);
+  EXPECT_EQ(Seqs(sync.Take(ImuTick(1), true).imu), V{0});
+  sync.Add(Imu(0));  // a re-publication of what was taken
+  EXPECT_TRUE(sync.Take(ImuTick(2), true).imu.empty());
+  sync.Add(Imu(1));
+  EXPECT_EQ(Seqs(sync.Take(ImuTick(2), true).imu), V{1});
+  EXPECT_EQ(sync.skipped(), 0);
 }
 
 }  // namespace

@@ -7,7 +7,7 @@ add_library(uvms_fuzz_plant_config STATIC
   ${PROJECT_SOURCE_DIR}/plant_sim/src/world.cc
   ${PROJECT_SOURCE_DIR}/plant_sim/src/current_model.cc)
 target_include_directories(uvms_fuzz_plant_config PUBLIC ${PROJECT_SOURCE_DIR}/plant_sim/include)
-target_link_libraries(uvms_fuzz_plant_config PUBLIC uvms_config uvms_common octomap)
+target_link_libraries(uvms_fuzz_plant_config PUBLIC uvms_config uvms_common uvms_bus_defaults octomap)
 
 add_executable(uvms_fuzz_config fuzz_config.cc)
 target_link_libraries(uvms_fuzz_config PRIVATE uvms_fuzz_plant_config uvms_vehicle_controller)

@@ -9,17 +9,24 @@
 #include <vector>
 
 #include "uvms/actuator_cmd_t.hpp"
+#include "uvms/ahrs_t.hpp"
 #include "uvms/config/config.h"
+#include "uvms/depth_t.hpp"
+#include "uvms/dvl_t.hpp"
+#include "uvms/imu_t.hpp"
 #include "uvms/joint_state_t.hpp"
+#include "uvms/nav_status_t.hpp"
 #include "uvms/nav_t.hpp"
 #include "uvms/tick_t.hpp"
+#include "uvms/usbl_t.hpp"
 #include "uvms/wrench_t.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-// Selectors as in fuzz_messages.cc: 0 CMD, 1 NAV, 2 FT, 3 JOINTS, 4 SIM_TICK.
+// Selectors as in fuzz_messages.cc: 0 CMD, 1 NAV, 2 FT, 3 JOINTS, 4 SIM_TICK, 5 IMU, 6 DVL,
+// 7 DEPTH, 8 AHRS, 9 USBL, 10 NAV_STATUS.
 template <typename T>
 void Append(std::vector<uint8_t>* out, uint8_t selector, const T& msg) {
   std::vector<uint8_t> buf(static_cast<size_t>(msg.getEncodedSize()));
@@ -82,6 +89,82 @@ int main(int argc, char** argv) {
   servo.num_joint_refs = 4;
   servo.joint_position = {0.0, 2.5, 1.5, 0.0};
 
+  // Raw sensor messages of ticks 0 and 1 (dt 0.1 s) and the tick naming them.
+  auto imu = [](int64_t seq) {
+    uvms::imu_t m{};
+    m.seq = seq;
+    m.utime = seq * 100000;
+    m.status = uvms::imu_t::STATUS_OK;
+    m.num_samples = 2;
+    m.sample_utime = {m.utime - 5000, m.utime};
+    m.specific_force = {{0.0, 0.1, -9.81}, {0.01, 0.1, -9.8}};
+    m.angular_rate = {{0.0, 0.0, 0.01}, {0.0, 0.001, 0.01}};
+    return m;
+  };
+  uvms::imu_t imu0 = imu(0), imu1 = imu(1), imu2 = imu(2);
+  imu0.num_samples = 1;  // the first packet: only the sample at t = 0
+  imu0.sample_utime = {0};
+  imu0.specific_force.resize(1);
+  imu0.angular_rate.resize(1);
+  uvms::dvl_t dvl{};
+  dvl.utime = 100000;
+  dvl.seq = 0;
+  dvl.velocity_valid = true;
+  dvl.velocity[0] = 0.3;
+  dvl.altitude = 4.5;
+  dvl.num_beams = 4;
+  dvl.beam_range = {4.9, 5.0, -1.0, 4.8};
+  dvl.beam_velocity = {0.2, -0.2, 0.0, 0.21};
+  dvl.beam_valid = {true, true, false, true};
+  uvms::depth_t depth{};
+  depth.utime = 100000;
+  depth.valid = true;
+  depth.depth = 10.02;
+  uvms::ahrs_t ahrs{};
+  ahrs.utime = 100000;
+  ahrs.valid = true;
+  ahrs.rpy[2] = 0.5;
+  uvms::usbl_t usbl0{};  // the first packet: the initial fix at t = 0
+  usbl0.utime = 0;
+  usbl0.num_fixes = 1;
+  usbl0.fix_utime = {0};
+  usbl0.fix_delivery_utime = {0};
+  usbl0.fix_valid = {1};
+  usbl0.position = {{1.0, 0.0, 10.0}};
+  usbl0.slant_range = {10.05};
+  usbl0.sigma = {0.1};
+  uvms::usbl_t usbl1{};  // an empty packet
+  usbl1.utime = 100000;
+  usbl1.seq = 1;
+  uvms::usbl_t usbl2 = usbl0;  // two fixes, the second one flagged bad
+  usbl2.utime = 200000;
+  usbl2.seq = 2;
+  usbl2.num_fixes = 2;
+  usbl2.fix_utime = {120000, 150000};
+  usbl2.fix_delivery_utime = {190000, 200000};
+  usbl2.fix_valid = {1, 0};
+  usbl2.position = {{1.02, 0.0, 10.0}, {1.5, 0.3, 9.0}};
+  usbl2.slant_range = {10.06, 9.2};
+  usbl2.sigma = {0.1, 0.1};
+  uvms::nav_status_t status{};
+  status.utime = 100000;
+  status.health = uvms::nav_status_t::HEALTH_OK;
+  status.num_sensors = 5;
+  status.accepted = {2, 1, 1, 1, 1};
+  status.rejected = {0, 0, 0, 0, 0};
+  status.last_nis = {0.0, 1.2, 0.3, 0.8, 2.1};
+  status.time_since_usbl = 0.1;
+  auto raw_tick = [&](int64_t k, bool lockstep) {
+    uvms::tick_t t = tick;
+    t.utime = k * 100000;
+    t.tick = k;
+    t.lockstep = lockstep;
+    t.nav_utime = t.ft_utime = t.joints_utime = -1;
+    t.imu_utime = t.usbl_utime = k * 100000;
+    t.dvl_utime = t.depth_utime = t.ahrs_utime = k >= 1 ? 100000 : -1;
+    return t;
+  };
+
   auto records = [](auto... add) {  // each `add` appends one record
     std::vector<uint8_t> b;
     (add(&b), ...);
@@ -98,6 +181,24 @@ int main(int argc, char** argv) {
       {"nav_tick", records(rec(1, nav), rec(4, tick))},
       {"joints_tick", records(rec(3, joints), rec(4, tick))},
       {"ft", records(rec(2, ft))},
+      {"raw_sensors_ticks",
+       records(rec(5, imu0), rec(9, usbl0), rec(4, raw_tick(0, true)), rec(5, imu1),
+               rec(6, dvl), rec(7, depth), rec(8, ahrs), rec(9, usbl1), rec(4, raw_tick(1, true)),
+               rec(10, status), rec(5, imu2), rec(9, usbl2), rec(4, raw_tick(2, true)))},
+      // IMU 1 and USBL 1 arrive after the tick that names them (seq gap until then).
+      {"raw_sensors_late",
+       records(rec(5, imu0), rec(9, usbl0), rec(5, imu2), rec(6, dvl), rec(7, depth),
+               rec(8, ahrs), rec(4, raw_tick(1, true)), rec(5, imu1), rec(9, usbl1),
+               rec(4, raw_tick(1, true)), rec(4, raw_tick(1, true)))},
+      // Real time: IMU 1 lost, skipped over.
+      {"raw_sensors_realtime_gap",
+       records(rec(5, imu0), rec(5, imu2), rec(9, usbl0), rec(9, usbl2),
+               rec(4, raw_tick(2, false)), rec(5, imu1))},
+      {"imu", records(rec(5, imu1))},
+      {"dvl", records(rec(6, dvl))},
+      {"depth_ahrs", records(rec(7, depth), rec(8, ahrs))},
+      {"usbl_two_fixes", records(rec(9, usbl2))},
+      {"nav_status", records(rec(10, status))},
   };
   for (const auto& [name, bytes] : seeds) Write(out / "messages" / (name + ".bin"), bytes);
   std::cout << "uvms_fuzz_seeds: seeds in " << out << "\n";

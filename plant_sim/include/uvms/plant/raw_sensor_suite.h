@@ -4,9 +4,8 @@
 /// after every physics step at their own rates, and the F/T bias drift. No LCM: the front end
 /// publishes what Take() hands over (docs/ICD.md, "Onboard navigation").
 ///
-/// Seeds: stream (vehicle index, 11..16) of the scenario seed, one per sensor and vehicle, so
-/// that adding a sensor never changes another's draws (the plant's own nav, F/T and joint noise
-/// use streams 1..4).
+/// Seeds: one stream per sensor and vehicle (sensors/sensor_streams.h), so that adding a
+/// sensor never changes another's draws (the plant's own nav, F/T and joint noise use 1..4).
 #include <memory>
 #include <vector>
 
@@ -52,7 +51,7 @@ class RawSensorSuite {
 };
 
 /// F/T bias drift of every vehicle (sensors.ft.force_bias_walk_n_per_sqrt_s, ...), stepped at
-/// each F/T reading; stream (vehicle index, 17).
+/// each F/T reading; its own stream per vehicle (SensorStream::kFtDrift).
 class FtDriftSet {
  public:
   FtDriftSet(const PlantConfig& config);

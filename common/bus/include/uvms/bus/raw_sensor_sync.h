@@ -7,6 +7,7 @@
 /// costs time (the filter sees the same messages in the same order: the run is the same).
 #include <cstdint>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -72,7 +73,10 @@ class RawSensorSync {
     int64_t skipped = 0;
 
     void Add(const Msg& m) {
-      if (m.seq >= next_seq) pending.emplace(m.seq, m);
+      // The largest seq is ignored: next_seq = seq + 1 after taking it would overflow.
+      if (m.seq >= next_seq && m.seq < std::numeric_limits<int64_t>::max()) {
+        pending.emplace(m.seq, m);
+      }
     }
     // The seq of the held message with `utime`, or -1.
     int64_t SeqOf(int64_t utime) const {

@@ -16,6 +16,7 @@ enum class SensorStream : uint64_t {
   kAhrs = 13,
   kUsbl = 14,
   kFtDrift = 15,
+  kInitialFix = 16,  ///< the surveyed launch fix of RawSensorSuite (raw_sensor_suite.h)
 };
 
 /// The seed of `stream` of vehicle `vehicle_index` in a scenario seeded `scenario_seed`.
