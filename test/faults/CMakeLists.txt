@@ -17,3 +17,8 @@ uvms_process_test(faults realtime_2pct_loss_20ms_delay_reaches_the_goal ../scena
 # One hour of simulated time in the current (about 2.5 min on 2 cores): no NaN, grasp error
 # < 1 mm, resident memory growth < 5%.
 uvms_process_test(faults endurance_one_hour_no_nan_grasp_under_1mm_memory_flat endurance.sh TIMEOUT 900)
+# Onboard navigation: a killed uvms_nav is named and its vehicle declared lost; a lossy bus in
+# lockstep gives the same truth and the same <V>_NAV as the lossless run.
+uvms_process_test(faults nav_sigkill_lockstep_vehicle_lost_and_named nav_killed.sh)
+uvms_process_test(faults lockstep_5pct_loss_onboard_gives_identical_truth_and_nav ../scenario/determinism.sh
+                  UVMS_BUS_DROP=0.05 ENV UVMS_DETERMINISM_SCENARIO=team_2uvms_onboard)
