@@ -62,11 +62,16 @@ add_subdirectory(lcmtypes)      # uvms_lcmtypes (C++ headers), uvms_types.jar
 add_subdirectory(common)        # uvms_common: Eigen-only math and kinematics
 add_subdirectory(common/bus)    # uvms_bus: message conversion, lockstep protocol, URL checks
 add_subdirectory(common/config) # uvms_config: YAML scenarios with includes and precise errors
+add_subdirectory(common/replay) # uvms_replay: LCM logs read back, <V>_CMD replay by tick
 foreach(dir plant_sim vehicle_ctrl tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
+# Dependencies point one way: nothing under plant_sim/ or vehicle_ctrl/ links a tools target
+# (cmake/check_layering.cmake; the configuration fails naming the link path otherwise).
+include(check_layering)
+uvms_check_layering(PRODUCT_DIRS plant_sim vehicle_ctrl FORBIDDEN_DIRS tools)
 add_subdirectory(test)
 # Benchmarks (not tests): build/bench/uvms_bench_plant, see docs/PERFORMANCE.md.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)

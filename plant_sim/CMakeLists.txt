@@ -23,4 +23,4 @@ target_link_libraries(uvms_plant_sim PUBLIC uvms_plant_core uvms_world uvms_comm
                       uvms_bus_defaults uvms_bullet)
 
 add_executable(uvms_plant src/plant_main.cc)
-target_link_libraries(uvms_plant PRIVATE uvms_plant_sim uvms_bus uvms_cmd_script)
+target_link_libraries(uvms_plant PRIVATE uvms_plant_sim uvms_bus uvms_replay)

@@ -1,15 +1,14 @@
 # Tools: one block per tool. Python and shell tools (icd.py, lcm_spy.sh) need no build.
 
-# uvms_log_reader: the strict LCM log reader of every tool that reads a log (log_reader.h).
-add_library(uvms_log_reader STATIC log_reader.cc)
-target_include_directories(uvms_log_reader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The strict LCM log reader of every tool that reads a log and the <V>_CMD replay are
+# uvms_replay (common/replay), which uvms_plant links as well.
 
 # uvms_cmd_player: plays <V>_CMD in lockstep in place of the controllers (CSV script or LCM
 # log; format in `uvms_cmd_player --help`). The parsing is its own library, unit-tested
 # without LCM processes (test/tools/).
 add_library(uvms_cmd_script STATIC cmd_script.cc)
 target_include_directories(uvms_cmd_script PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(uvms_cmd_script PUBLIC uvms_bus uvms_lcmtypes PkgConfig::LCM PRIVATE uvms_log_reader)
+target_link_libraries(uvms_cmd_script PUBLIC uvms_replay uvms_bus uvms_lcmtypes PkgConfig::LCM)
 add_executable(uvms_cmd_player uvms_cmd_player.cc)
 target_link_libraries(uvms_cmd_player PRIVATE uvms_cmd_script uvms_bus)
 
@@ -33,7 +32,7 @@ target_link_libraries(uvms_logger PRIVATE uvms_bus PkgConfig::LCM)
 
 add_executable(uvms_log2csv uvms_log2csv.cc ${UVMS_CSV_WRITERS_H})
 target_include_directories(uvms_log2csv PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(uvms_log2csv PRIVATE uvms_log_reader uvms_lcmtypes PkgConfig::LCM)
+target_link_libraries(uvms_log2csv PRIVATE uvms_replay uvms_lcmtypes PkgConfig::LCM)
 
 # uvms_render: the SIM_TRUTH of a log (or of the live bus, --live) -> an MP4 video, off-screen:
 # OpenGL through OSMesa (no display, no GPU), HUD through OpenCV, H.264 through libavcodec (libx264).
@@ -54,5 +53,5 @@ target_link_libraries(uvms_render_video PUBLIC opencv_core opencv_imgproc opencv
                       PRIVATE PkgConfig::LIBAV)
 add_executable(uvms_render uvms_render.cc render_gl.cc ${UVMS_CSV_WRITERS_H})
 target_include_directories(uvms_render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)  # Decode()
-target_link_libraries(uvms_render PRIVATE uvms_render_scene uvms_render_video uvms_log_reader
+target_link_libraries(uvms_render PRIVATE uvms_render_scene uvms_render_video uvms_replay
                       uvms_bus uvms_lcmtypes PkgConfig::OSMESA)

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Scripted actuator commands for `uvms_cmd_player`: a CSV script (zero-order hold in
-/// simulation time) or the `<V>_CMD` messages of a recorded LCM log (replayed by tick number).
+/// simulation time) or the `<V>_CMD` messages of a recorded LCM log (replayed by tick number;
+/// LoggedCommands, in common/replay since uvms_plant --commands-from uses it too).
 /// Pure data and parsing: no network, no clock. The player answers each SIM_TICK with
 /// CommandFor(vehicle, tick, utime) of one of these sources.
 ///
@@ -29,48 +30,28 @@
 #include <vector>
 
 #include "uvms/actuator_cmd_t.hpp"
+#include "uvms/replay/logged_commands.h"
 
 namespace uvms::tools {
 
 /// Thruster setpoints per CSV row (BlueROV2 Heavy) [-].
-inline constexpr int kScriptThrusters = 8;
+inline constexpr int kScriptThrusters = replay::kCommandThrusters;
 /// Joint torque setpoints per CSV row (Alpha 5 class arm) [-].
-inline constexpr int kScriptJoints = 4;
+inline constexpr int kScriptJoints = replay::kCommandJoints;
 
 /// The exact CSV header line.
 std::string CsvHeader();
 
 /// Any problem with a script or log file. what() names the file (and line, column or log
 /// event), says what is wrong and what is expected.
-class CmdScriptError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// One answer of a command source.
-struct ScriptedCommand {
-  /// The command to publish; its `tick` and `utime` are the queried ones.
-  actuator_cmd_t cmd{};
-  /// True when the script has no entry for this tick: CSV, the tick is before the vehicle's
-  /// first row (cmd is zero); log, no command of that tick was recorded (cmd is the recorded
-  /// command of the closest earlier tick, or zero if there is none).
-  bool missing = false;
-};
-
-/// Where the commands come from.
-class CommandSource {
- public:
-  virtual ~CommandSource() = default;
-
-  /// The command of `vehicle` for tick `tick` at simulation time `utime_us` [us].
-  /// A pure function of its arguments (the same query gives the same answer in any order).
-  /// @throws std::out_of_range if `vehicle` is not one of vehicles().
-  virtual ScriptedCommand CommandFor(const std::string& vehicle, int64_t tick,
-                                     int64_t utime_us) const = 0;
-
-  /// The vehicles this source has commands for, in the order given at load time.
-  virtual const std::vector<std::string>& vehicles() const = 0;
-};
+using CmdScriptError = replay::ReplayError;
+// The command-source interface and the log replay are shared with uvms_plant --commands-from
+// (common/replay).
+using replay::CommandSource;
+using replay::LoggedCommands;
+using replay::LogOptionNames;
+using replay::ScriptedCommand;
+using replay::ZeroCommand;
 
 /// A CSV script (format in the file comment), looked up by simulation time.
 class CsvCommandScript final : public CommandSource {
@@ -104,34 +85,5 @@ class CsvCommandScript final : public CommandSource {
   std::vector<std::string> vehicles_;
   std::map<std::string, std::vector<Row>> rows_;
 };
-
-/// The `<V>_CMD` messages of a recorded LCM log (lcm-logger's format), looked up by tick.
-class LoggedCommands final : public CommandSource {
- public:
-  /// Reads `<V>_CMD` of every vehicle in `vehicles` from the log file `path` with
-  /// lcm::LogFile (no network). Hellos (tick < 0) are skipped; when a tick was recorded more
-  /// than once (a command re-sent after a re-published tick) the first one is kept. Other
-  /// channels and other vehicles are ignored.
-  /// @throws CmdScriptError naming the file for a missing/unreadable log, a `<V>_CMD` event
-  ///         that does not decode as uvms.actuator_cmd_t (with its event number), or a vehicle
-  ///         without any recorded command (listing the `*_CMD` channels the log has).
-  static LoggedCommands Load(const std::string& path, const std::vector<std::string>& vehicles);
-
-  /// Exact match on tick; else the recorded command of the closest earlier tick (held), with
-  /// `missing` set; zero with `missing` set before the first recorded tick.
-  ScriptedCommand CommandFor(const std::string& vehicle, int64_t tick,
-                             int64_t utime_us) const override;
-  const std::vector<std::string>& vehicles() const override { return vehicles_; }
-
-  /// The recorded commands of `vehicle` by tick. @throws std::out_of_range if unknown.
-  const std::map<int64_t, actuator_cmd_t>& commands(const std::string& vehicle) const;
-
- private:
-  std::vector<std::string> vehicles_;
-  std::map<std::string, std::map<int64_t, actuator_cmd_t>> commands_;
-};
-
-/// A zero command: 8 thrusts and 4 joint torques, all 0, with `tick` and `utime` set.
-actuator_cmd_t ZeroCommand(int64_t tick, int64_t utime_us);
 
 }  // namespace uvms::tools

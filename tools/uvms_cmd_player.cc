@@ -182,7 +182,7 @@ int DoMain(int argc, char** argv) {
           CsvCommandScript::Load(options.csv, options.vehicles));
     } else {
       source =
-          std::make_unique<LoggedCommands>(LoggedCommands::Load(options.log, options.vehicles));
+          std::make_unique<LoggedCommands>(LoggedCommands::Load(options.log, options.vehicles, {"--log", "--vehicles"}));
     }
   } catch (const CmdScriptError& e) {
     std::cerr << kProcess << ": error: " << e.what() << std::endl;

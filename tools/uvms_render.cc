@@ -43,13 +43,13 @@
 
 #include <opencv2/core.hpp>
 
-#include "log_reader.h"
 #include "render_gl.h"
 #include "render_scene.h"
 #include "render_video.h"
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/config/config.h"
+#include "uvms/replay/log_reader.h"
 #include "uvms/tools/csv_writers.h"  // generated: Decode() with the array counts checked
 #include "uvms/truth_t.hpp"
 
@@ -705,11 +705,11 @@ std::unique_ptr<render::VoxelWorld> LoadWorld(const Options& opt) {
 }
 
 int RunLog(const Options& opt) {
-  uvms::tools::LogReader log(opt.log);
+  uvms::replay::LogReader log(opt.log);
   std::vector<TruthSample> samples;
   std::map<std::string, long> channels;
   long bad = 0;
-  for (const uvms::tools::LogEvent* ev = log.Next(); ev != nullptr; ev = log.Next()) {
+  for (const uvms::replay::LogEvent* ev = log.Next(); ev != nullptr; ev = log.Next()) {
     ++channels[ev->channel];
     if (ev->channel != opt.channel) continue;
     uvms::truth_t msg;

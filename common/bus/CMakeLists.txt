@@ -1,4 +1,4 @@
-# uvms_bus: the only code that includes the generated lcmtypes (besides the mains and tools):
+# uvms_bus: the code that includes the generated lcmtypes (besides uvms_replay, the mains and tools):
 # channel names, LCM URL checks, the lockstep protocol, message validation (validate.h).
 # uvms_bus_defaults: the protocol's default timeouts (lockstep_defaults.h), header only and
 # without LCM, for the plant's and the controllers' config loaders as well.

@@ -13,12 +13,12 @@
 #include <string>
 #include <thread>
 
-#include "cmd_script.h"
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
 #include "uvms/config/config.h"
 #include "uvms/plant/plant.h"
+#include "uvms/replay/logged_commands.h"
 #include "uvms/truth_t.hpp"
 
 namespace {
@@ -207,19 +207,15 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::unique_ptr<uvms::tools::LoggedCommands> replay;
+  std::unique_ptr<uvms::replay::LoggedCommands> replay;
   if (!opt.commands_from.empty()) {
     std::vector<std::string> names;
     for (const auto& v : cfg.vehicles) names.push_back(v.name);
     try {
-      replay = std::make_unique<uvms::tools::LoggedCommands>(
-          uvms::tools::LoggedCommands::Load(opt.commands_from, names));
+      replay = std::make_unique<uvms::replay::LoggedCommands>(uvms::replay::LoggedCommands::Load(
+          opt.commands_from, names, {"--commands-from", "the scenario's vehicles"}));
     } catch (const std::exception& e) {
-      // The loader is uvms_cmd_player's, whose option is --log.
-      std::string what = e.what();
-      const auto at = what.find("--log FILE");
-      if (at != std::string::npos) what.replace(at, 10, "--commands-from FILE");
-      std::cerr << "uvms_plant: error: --commands-from: " << what << std::endl;
+      std::cerr << "uvms_plant: error: --commands-from: " << e.what() << std::endl;
       return 2;
     }
   }

@@ -19,6 +19,8 @@ namespace uvms::tools {
 namespace {
 
 const std::vector<std::string> kTwo = {"UVMS0", "UVMS1"};
+// How uvms_cmd_player names the log and the vehicle list in its messages.
+const LogOptionNames kPlayer = {"--log", "--vehicles"};
 
 std::string Header() {
   return "t,vehicle,thrust_0,thrust_1,thrust_2,thrust_3,thrust_4,thrust_5,thrust_6,thrust_7,"
@@ -279,7 +281,7 @@ class LoggedCommandsTest : public ::testing::Test {
 };
 
 TEST_F(LoggedCommandsTest, ReplaysRecordedCommandsByTick) {
-  const LoggedCommands s = LoggedCommands::Load(path_, kTwo);
+  const LoggedCommands s = LoggedCommands::Load(path_, kTwo, kPlayer);
   EXPECT_EQ(s.commands("UVMS0").size(), 4u);  // hello skipped, tick 2 absent
   EXPECT_EQ(s.commands("UVMS1").size(), 5u);
   for (int64_t k = 0; k < 5; ++k) {
@@ -295,7 +297,7 @@ TEST_F(LoggedCommandsTest, ReplaysRecordedCommandsByTick) {
 }
 
 TEST_F(LoggedCommandsTest, MissingTickHoldsThePreviousCommand) {
-  const LoggedCommands s = LoggedCommands::Load(path_, kTwo);
+  const LoggedCommands s = LoggedCommands::Load(path_, kTwo, kPlayer);
   const ScriptedCommand held = s.CommandFor("UVMS0", 2, 200000);
   EXPECT_TRUE(held.missing);
   EXPECT_EQ(held.cmd.tick, 2);  // echoes the tick being answered
@@ -309,24 +311,48 @@ TEST_F(LoggedCommandsTest, MissingTickHoldsThePreviousCommand) {
 
 TEST_F(LoggedCommandsTest, VehicleNotInTheLogIsAnError) {
   try {
-    LoggedCommands::Load(path_, {"UVMS0", "UVMS2"});
+    LoggedCommands::Load(path_, {"UVMS0", "UVMS2"}, kPlayer);
     FAIL() << "no error for a vehicle without commands";
   } catch (const CmdScriptError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find(path_ + ": no UVMS2_CMD command"), std::string::npos) << m;
     EXPECT_NE(m.find("UVMS0_CMD, UVMS1_CMD, UVMS9_CMD"), std::string::npos) << m;
+    EXPECT_NE(m.find("check --vehicles"), std::string::npos) << m;
+  }
+}
+
+// The messages name the caller's options, not the player's (uvms_plant --commands-from).
+TEST_F(LoggedCommandsTest, ErrorsNameTheCallersOptions) {
+  const LogOptionNames plant = {"--commands-from", "the scenario's vehicles"};
+  try {
+    LoggedCommands::Load(path_, {"UVMS0", "UVMS2"}, plant);
+    FAIL() << "no error for a vehicle without commands";
+  } catch (const CmdScriptError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("check the scenario's vehicles"), std::string::npos) << m;
+    EXPECT_EQ(m.find("--vehicles"), std::string::npos) << m;
+  }
+  const std::string missing = TempPath("none_plant.lcm");
+  try {
+    LoggedCommands::Load(missing, kTwo, plant);
+    FAIL() << "no error for a missing log";
+  } catch (const CmdScriptError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("(--commands-from FILE)"), std::string::npos) << m;
+    EXPECT_EQ(m.find("--log"), std::string::npos) << m;
   }
 }
 
 TEST(LoggedCommandsErrors, MissingFileAndUndecodableEvent) {
   const std::string missing = TempPath("none.lcm");
   try {
-    LoggedCommands::Load(missing, kTwo);
+    LoggedCommands::Load(missing, kTwo, kPlayer);
     FAIL() << "no error for a missing log";
   } catch (const CmdScriptError& e) {
     EXPECT_NE(std::string(e.what()).find(missing + ": no such file"),
               std::string::npos)
         << e.what();
+    EXPECT_NE(std::string(e.what()).find("(--log FILE)"), std::string::npos) << e.what();
   }
 
   const std::string path = TempPath("garbage.lcm");
@@ -337,7 +363,7 @@ TEST(LoggedCommandsErrors, MissingFileAndUndecodableEvent) {
     WriteEvent(&log, "UVMS0_CMD", tick, 1);
   }
   try {
-    LoggedCommands::Load(path, {"UVMS0"});
+    LoggedCommands::Load(path, {"UVMS0"}, kPlayer);
     FAIL() << "no error for an undecodable event";
   } catch (const CmdScriptError& e) {
     const std::string m = e.what();

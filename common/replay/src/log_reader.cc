@@ -1,10 +1,10 @@
-#include "log_reader.h"
+#include "uvms/replay/log_reader.h"
 
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 
-namespace uvms::tools {
+namespace uvms::replay {
 namespace {
 
 constexpr uint32_t kMagic = 0xEDA1DA01u;
@@ -119,4 +119,4 @@ const LogEvent* LogReader::Next() {
   return &event_;
 }
 
-}  // namespace uvms::tools
+}  // namespace uvms::replay

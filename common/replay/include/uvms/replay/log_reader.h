@@ -1,16 +1,16 @@
 #pragma once
 /// A strict reader of LCM log files (the lcm-logger format: per event a big-endian header
 /// magic 0xEDA1DA01, int64 event number, int64 timestamp [us], int32 channel length, int32 data
-/// length, then the channel name and the data), for every tool that reads a log. Unlike
-/// lcm::LogFile (LCM 1.3.1), which skips damage silently and crashes on a huge data length, it
-/// stops at the first defect and says what and where: a truncated last event, a missing event
+/// length, then the channel name and the data), for every program that reads a log (the tools,
+/// and uvms_plant --commands-from through logged_commands.h). Unlike lcm::LogFile (LCM 1.3.1),
+/// which skips damage silently and crashes on a huge data length, it stops at the first defect and says what and where: a truncated last event, a missing event
 /// header (corrupted bytes), a length out of range, an event number that does not increase.
 #include <cstdint>
 #include <fstream>
 #include <string>
 #include <vector>
 
-namespace uvms::tools {
+namespace uvms::replay {
 
 /// One event; the same member names as lcm::LogEvent.
 struct LogEvent {
@@ -45,4 +45,4 @@ class LogReader {
   std::string error_;
 };
 
-}  // namespace uvms::tools
+}  // namespace uvms::replay

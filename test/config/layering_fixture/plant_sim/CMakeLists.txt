@@ -1,0 +1,2 @@
+add_library(fx_plant_lib INTERFACE)
+target_link_libraries(fx_plant_lib INTERFACE fx_common)
