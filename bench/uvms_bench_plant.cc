@@ -11,7 +11,6 @@
 // thruster pair, 1 N down on the verticals), so that the team moves and the grasp constraints
 // carry load, as in a run.
 #include <sys/resource.h>
-#include <time.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
 #include "uvms/plant/plant.h"
 #include "uvms/plant/plant_config.h"
@@ -101,11 +101,7 @@ PlantConfig MakeTeam(const PlantConfig& base, int n) {
   return c;
 }
 
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+using uvms::cpu::ThreadSeconds;
 
 struct Result {
   double us_per_step = 0;      // median over blocks, wall clock
@@ -129,12 +125,12 @@ Result RunScene(const PlantConfig& cfg, const Options& o) {
   std::vector<double> blocks, cpu_blocks;
   plant.EnableProfiling(true);
   for (int k = 0; k < o.repeats; ++k) {
-    const double c0 = ThreadCpuSeconds();
+    const double c0 = ThreadSeconds();
     const auto b0 = std::chrono::steady_clock::now();
     plant.Advance(o.steps, nullptr);
     blocks.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - b0).count() /
                      o.steps);
-    cpu_blocks.push_back((ThreadCpuSeconds() - c0) * 1e6 / o.steps);
+    cpu_blocks.push_back((ThreadSeconds() - c0) * 1e6 / o.steps);
   }
   const auto prof = plant.Profile();
   std::sort(blocks.begin(), blocks.end());

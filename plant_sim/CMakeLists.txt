@@ -1,5 +1,5 @@
 # uvms_plant_core: the plant's pure-physics library (hydrodynamics as pure functions, current
-# models, thrusters). Eigen only: no Bullet, no LCM, no files, no clock, no globals.
+# models, thrusters). Eigen and uvms_common only: no Bullet, no LCM, no files, no clock, no globals.
 # Bullet-based sources and the uvms_plant executable are added by the lead.
 add_library(uvms_plant_core STATIC
   src/hydrodynamics.cc
@@ -7,7 +7,7 @@ add_library(uvms_plant_core STATIC
   src/thrusters.cc
 )
 target_include_directories(uvms_plant_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(uvms_plant_core PUBLIC Eigen3::Eigen)
+target_link_libraries(uvms_plant_core PUBLIC uvms_common Eigen3::Eigen)
 target_compile_features(uvms_plant_core PUBLIC cxx_std_17)
 
 # uvms_world: OctoMap world and its Bullet collision shape.

@@ -49,7 +49,7 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavuti
 # HUD, edge smoothing and the MP4 writer: a library, so that the edge smoothing is unit-tested.
 add_library(uvms_render_video STATIC render_video.cc)
 target_include_directories(uvms_render_video PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(uvms_render_video PUBLIC opencv_core opencv_imgproc opencv_imgcodecs
+target_link_libraries(uvms_render_video PUBLIC uvms_common opencv_core opencv_imgproc opencv_imgcodecs
                       PRIVATE PkgConfig::LIBAV)
 add_executable(uvms_render uvms_render.cc render_gl.cc ${UVMS_CSV_WRITERS_H})
 target_include_directories(uvms_render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)  # Decode()

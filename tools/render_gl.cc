@@ -12,12 +12,13 @@
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
+#include "uvms/common/constants.h"
 #include "uvms/common/rotation.h"
 
 namespace uvms::tools::render {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::uvms::math::kPi;
 
 // Colours (linear RGB in [0, 1]).
 struct Rgb {

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <octomap/OcTree.h>
 
+#include "uvms/common/constants.h"
 #include "uvms/common/rotation.h"
 #include "uvms/config/config.h"
 #include "uvms/config/models.h"
@@ -15,7 +16,7 @@
 namespace uvms::tools::render {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::uvms::math::kPi;
 
 // Camera rig geometry (see CameraRig in render_scene.h).
 constexpr double kChaseBack_m = 7.0;

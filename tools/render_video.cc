@@ -19,6 +19,8 @@ extern "C" {
 #include <libavutil/opt.h>
 }
 
+#include "uvms/common/cpu_time.h"
+
 namespace uvms::tools::render {
 namespace {
 
@@ -255,11 +257,7 @@ std::string AvError(int err) {
   return buf;
 }
 
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using uvms::cpu::ThreadSeconds;
 
 }  // namespace
 
@@ -420,15 +418,15 @@ void VideoSink::Work() {
     std::string error;
     if (!failed) {
       const auto ws = std::chrono::steady_clock::now();
-      const double cs = ThreadCpuSeconds();
+      const double cs = ThreadSeconds();
       if (smooth_edges_) SmoothEdges(&rgba, &edge_scratch);
       auto w0 = std::chrono::steady_clock::now();
-      double c0 = ThreadCpuSeconds();
+      double c0 = ThreadSeconds();
       t.smooth_s = std::chrono::duration<double>(w0 - ws).count();
       t.smooth_cpu_s = c0 - cs;
       DrawHud(hud, &rgba, true);
       auto w1 = std::chrono::steady_clock::now();
-      double c1 = ThreadCpuSeconds();
+      double c1 = ThreadSeconds();
       t.hud_s = std::chrono::duration<double>(w1 - w0).count();
       t.hud_cpu_s = c1 - c0;
       if (first && !snapshot_.empty()) {
@@ -439,7 +437,7 @@ void VideoSink::Work() {
                     << std::endl;
         }
         w1 = std::chrono::steady_clock::now();
-        c1 = ThreadCpuSeconds();
+        c1 = ThreadSeconds();
       }
       first = false;
       // RGBA -> I420 with OpenCV (BT.601, limited range, as decoders assume for untagged
@@ -459,14 +457,14 @@ void VideoSink::Work() {
         }
       }
       const auto w2 = std::chrono::steady_clock::now();
-      const double c2 = ThreadCpuSeconds();
+      const double c2 = ThreadSeconds();
       if (!ok) error = "out of memory for the encoder's frame (av_frame_make_writable)";
       e.frame->pts = e.next_pts++;
       if (ok) e.Send(e.frame, &error);
       t.convert_s = std::chrono::duration<double>(w2 - w1).count();
       t.convert_cpu_s = c2 - c1;
       t.encode_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w2).count();
-      t.encode_cpu_s = ThreadCpuSeconds() - c2;
+      t.encode_cpu_s = ThreadSeconds() - c2;
     }
     lock.lock();
     free_.push_back(std::move(rgba));

@@ -48,6 +48,7 @@
 #include "render_video.h"
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lcm_open.h"
+#include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
 #include "uvms/replay/log_reader.h"
 #include "uvms/tools/csv_writers.h"  // generated: Decode() with the array counts checked
@@ -403,21 +404,16 @@ struct Clocks {
   double wall = 0.0, thread = 0.0, process = 0.0, llvmpipe = 0.0;
   double machine = 0.0;  // Full(): CPU time of all processes, all cores (/proc/stat) [s]
 
-  static double Cpu(clockid_t id) {
-    timespec ts{};
-    clock_gettime(id, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  }
   static Clocks Now() {
     Clocks c;
     c.wall = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
                  .count();
-    c.thread = Cpu(CLOCK_THREAD_CPUTIME_ID);
+    c.thread = uvms::cpu::ThreadSeconds();
     return c;
   }
   static Clocks Full() {
     Clocks c = Now();
-    c.process = Cpu(CLOCK_PROCESS_CPUTIME_ID);
+    c.process = uvms::cpu::ClockSeconds(CLOCK_PROCESS_CPUTIME_ID);
     const double tick = static_cast<double>(sysconf(_SC_CLK_TCK));
     std::ifstream stat("/proc/stat");
     std::string cpu;

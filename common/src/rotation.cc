@@ -6,11 +6,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "uvms/common/constants.h"
+
 namespace uvms {
 namespace math {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadToDeg = 180.0 / kPi;
 }  // namespace
 
@@ -26,13 +27,6 @@ void ThrowIfNearGimbalLock(double pitch, std::string_view caller) {
   throw std::domain_error(msg.str());
 }
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& a) {
-  Eigen::Matrix3d S;
-  S << 0.0, -a.z(), a.y(),
-       a.z(), 0.0, -a.x(),
-       -a.y(), a.x(), 0.0;
-  return S;
-}
 
 Eigen::Vector3d Unskew(const Eigen::Matrix3d& S) {
   return 0.5 * Eigen::Vector3d(S(2, 1) - S(1, 2), S(0, 2) - S(2, 0), S(1, 0) - S(0, 1));

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "uvms/common/constants.h"
 #include "uvms/common/euler_jacobian.h"
 #include "uvms/common/rotation.h"
 
@@ -12,7 +13,6 @@ namespace math {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Names of the entries of q and zeta, for error messages.
 constexpr const char* kConfigNames[kUvmsDofs] = {

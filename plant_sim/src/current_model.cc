@@ -5,10 +5,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "uvms/common/constants.h"
+
 namespace uvms::plant {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::uvms::math::kPi;
 // Largest grid index GaussMarkovCurrent generates (1e9 points of 0.1 s = 3 years).
 constexpr double kMaxGridIndex = 1e9;
 // Below this mu dt [-] the exact variance formula is replaced by its limit sigma^2 dt.

@@ -1,8 +1,6 @@
 // uvms_plant: the ocean and the hardware on the LCM bus. A thin front end around
 // uvms::plant::Plant: parse flags, load the scenario, run the lockstep (or real-time) loop,
 // convert readings and commands to and from the bus types (docs/ICD.md).
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <csignal>
 #include <chrono>
@@ -16,6 +14,7 @@
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
+#include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
 #include "uvms/plant/plant.h"
 #include "uvms/replay/logged_commands.h"
@@ -49,12 +48,8 @@ constexpr const char* kUsage =
     "environment: UVMS_BUS_DROP, UVMS_BUS_DELAY_MS, UVMS_BUS_SEED make the bus lossy (tests;\n"
     "docs/RELIABILITY.md)\n";
 
-double CpuSeconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
+// CPU seconds of this process (user + system).
+constexpr auto& CpuSeconds = uvms::cpu::ProcessSeconds;
 
 // "median X us, p99 Y us, total Z s" of the lockstep round trips (empty if none).
 std::string RoundTripSummary(std::vector<double> s) {

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "test_utilities/eigen_compare.h"
+#include "uvms/common/constants.h"
 #include "uvms/common/grasp.h"
 #include "uvms/config/config.h"
 #include "uvms/ctrl/controller_config.h"
@@ -23,7 +24,7 @@ namespace ctrl {
 namespace {
 
 using test::CompareMatrices;
-constexpr double kPi = 3.14159265358979323846;
+using ::uvms::math::kPi;
 constexpr double kControlPeriod = 0.1;  // paper Sec. IV [s]
 constexpr double kPlantStep = 1e-3;     // RK4 step of the simulated body [s]
 

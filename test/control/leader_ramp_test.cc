@@ -11,6 +11,7 @@
 
 #include "control/paper_like_world.h"
 #include "test_utilities/eigen_compare.h"
+#include "uvms/common/constants.h"
 #include "uvms/ctrl/navigation_function.h"
 
 namespace uvms {
@@ -18,7 +19,7 @@ namespace ctrl {
 namespace {
 
 using test::CompareMatrices;
-constexpr double kPi = 3.14159265358979323846;
+using ::uvms::math::kPi;
 constexpr double kRamp = 10.0;  // T [s]
 constexpr double kT0 = 3.0;     // start time, not 0: the ramp is measured from Reset [s]
 

@@ -13,6 +13,7 @@
 #include "control/paper_like_world.h"
 #include "test_utilities/eigen_compare.h"
 #include "test_utilities/thrown_message.h"
+#include "uvms/common/constants.h"
 
 namespace uvms {
 namespace ctrl {
@@ -21,7 +22,7 @@ namespace {
 using test::ThrownMessage;
 
 using test::CompareMatrices;
-constexpr double kPi = 3.14159265358979323846;
+using ::uvms::math::kPi;
 
 using test_world::PaperLikeWorld;
 

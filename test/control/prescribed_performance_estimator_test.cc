@@ -11,6 +11,7 @@
 
 #include "test_utilities/eigen_compare.h"
 #include "test_utilities/thrown_message.h"
+#include "uvms/common/constants.h"
 
 namespace uvms {
 namespace ctrl {
@@ -19,7 +20,7 @@ namespace {
 using test::ThrownMessage;
 
 using test::CompareMatrices;
-constexpr double kPi = 3.14159265358979323846;
+using ::uvms::math::kPi;
 
 double Wrap(double a) {
   double r = std::remainder(a, 2.0 * kPi);

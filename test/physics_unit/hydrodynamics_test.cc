@@ -12,13 +12,14 @@
 #include <gtest/gtest.h>
 
 #include "test_utilities/eigen_compare.h"
+#include "uvms/common/constants.h"
 
 namespace uvms::plant {
 namespace {
 
 using uvms::test::CompareMatrices;
 
-constexpr double kPi = 3.14159265358979323846;
+using ::uvms::math::kPi;
 
 HydroParams BlueRov2() {
   HydroParams p;

@@ -8,12 +8,13 @@
 
 #include <Eigen/Core>
 
+#include "uvms/common/constants.h"
 #include "uvms/common/rotation.h"
 
 namespace uvms {
 namespace test {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::uvms::math::kPi;
 constexpr double kDeg = kPi / 180.0;
 
 /// Each component uniform in [-scale, scale].

@@ -29,6 +29,7 @@
 
 #include "render_scene.h"
 #include "render_video.h"
+#include "uvms/common/constants.h"
 #include "uvms/truth_t.hpp"
 
 #ifndef UVMS_RENDER_PATH
@@ -43,7 +44,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kPi = 3.14159265358979323846;
+using ::uvms::math::kPi;
 
 // $UVMS_RENDER overrides the binary built with the tests.
 std::string RenderPath() {

@@ -1,7 +1,6 @@
 // uvms_ctrl: one vehicle's controller on the LCM bus. A thin front end around
 // uvms::ctrl::UvmsController: it hears SIM_TICK and its own <V>_NAV, <V>_FT, <V>_JOINTS only,
 // answers every tick with <V>_CMD and reports <V>_CTRL. Time comes from the messages.
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cmath>
@@ -14,6 +13,7 @@
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
 #include "uvms/bus/validate.h"
+#include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
 #include "uvms/ctrl/controller_config.h"
 #include "uvms/ctrl/uvms_controller.h"
@@ -256,10 +256,7 @@ int main(int argc, char** argv) {
   }
   std::cerr << who << ": " << (leader ? "leader" : "follower") << " ready on " << url << std::endl;
   const int rc = client.Run(idle_timeout, controller->config().tick_timeout_s);
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  const double cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-                       1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  const double cpu_s = uvms::cpu::ProcessSeconds();
   std::cerr << who << ": " << (rc == 0 ? "end of run" : "stopped") << " after " << client.steps()
             << " ticks, cpu " << cpu_s << " s";
   if (client.link().config().active()) {

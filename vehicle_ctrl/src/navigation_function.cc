@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "error_text.h"
+#include "uvms/common/constants.h"
 
 namespace uvms {
 namespace ctrl {
@@ -21,7 +22,7 @@ constexpr int kMinLeaderSubsteps = 10;
 // Relative slack so that a dt that is a multiple of max_substep (up to rounding) is not split
 // into one extra sub-step.
 constexpr double kSubstepSlack = 1e-9;
-constexpr double kPi = 3.14159265358979323846;
+using ::uvms::math::kPi;
 
 // Wraps an angle [rad] to (-pi, pi]. (uvms::math::WrapAngle has the same convention.)
 double Wrap(double angle) {

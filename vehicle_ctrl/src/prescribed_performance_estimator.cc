@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "error_text.h"
+#include "uvms/common/constants.h"
 
 namespace uvms {
 namespace ctrl {
@@ -15,7 +16,7 @@ namespace {
 
 using detail::Num;
 
-constexpr double kPi = 3.14159265358979323846;
+using ::uvms::math::kPi;
 constexpr int kFirstAngleAxis = 3;  // x = [p (0..2); roll, pitch, yaw (3..5)]
 // Relative slack so that dt an exact multiple of max_substep (up to rounding) is not split
 // into one extra sub-step.

@@ -33,8 +33,15 @@ inline constexpr double kGimbalLockCos = 0.0087265354983739347;  // sin(0.5 deg)
 /// +-90 deg pitch, and what to do. @p pitch in rad.
 void ThrowIfNearGimbalLock(double pitch, std::string_view caller);
 
-/// The skew-symmetric (cross-product) matrix: Skew(a) * b = a x b.
-Eigen::Matrix3d Skew(const Eigen::Vector3d& a);
+/// The skew-symmetric (cross-product) matrix: Skew(a) * b = a x b. Inline: the plant's grasp
+/// solve builds several per grasp and physics step.
+inline Eigen::Matrix3d Skew(const Eigen::Vector3d& a) {
+  Eigen::Matrix3d S;
+  S << 0.0, -a.z(), a.y(),
+       a.z(), 0.0, -a.x(),
+       -a.y(), a.x(), 0.0;
+  return S;
+}
 
 /// Inverse of Skew: returns a with Skew(a) = the skew-symmetric part of @p S, i.e.
 /// a = 0.5 * [S(2,1) - S(1,2); S(0,2) - S(2,0); S(1,0) - S(0,1)]. For a skew-symmetric S
