@@ -17,6 +17,13 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/world.cmake)
 add_library(uvms_plant_sim STATIC
   src/plant_config.cc
   src/plant.cc
+  src/plant_impl.cc
+  src/plant_build.cc
+  src/plant_step.cc
+  src/plant_readings.cc
+  src/grasp_solver.cc
+  src/arm_dynamics.cc
+  src/cover_spheres.cc
 )
 target_include_directories(uvms_plant_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(uvms_plant_sim PUBLIC uvms_plant_core uvms_world uvms_common uvms_config
