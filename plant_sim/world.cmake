@@ -1,6 +1,6 @@
 # uvms_world: the plant's obstacle world (OctoMap OcTree rasterised from spheres, boxes and a
-# seabed, or loaded from a .bt; exact clearance queries; altimeter ray) and its Bullet
-# collision shape. No LCM, no clock.
+# seabed, or loaded from a .bt; exact clearance queries; altimeter ray) and the collision
+# geometry the plant gives Bullet (world_bullet.h). No LCM, no clock.
 #
 # include()d from plant_sim/CMakeLists.txt. Finds its own packages when the includer has not:
 #   octomap      CMake config /usr/share/octomap/octomap-config.cmake   -> target octomap

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +12,7 @@
 #include "plant_impl.h"
 #include "uvms/common/placement.h"
 #include "uvms/common/rotation.h"
+#include "uvms/plant/world_bullet.h"
 
 namespace uvms::plant {
 
@@ -141,41 +141,18 @@ void Plant::Impl::CreateDynamicsWorld(const PlantConfig& config) {
   dyn->getSolverInfo().m_globalCfm = 0.0;
 }
 
-// The world as static triangle meshes with a BVH each, one per cube of kWorldChunkM (by leaf
-// centre): the broadphase then pairs a body only with the chunks its AABB overlaps (usually
-// none), where one mesh spanning the whole world overlapped every body's AABB and cost a
-// narrow-phase BVH query per body and step.
+// The world's collision chunks (world_bullet.h) as static collision objects, in key order.
 void Plant::Impl::AddWorldChunks() {
-  std::map<std::array<int64_t, 3>, std::unique_ptr<btTriangleMesh>> chunks;  // ordered: deterministic
-  for (const auto& leaf : world->OccupiedLeaves()) {
-    std::array<int64_t, 3> key;
-    for (int i = 0; i < 3; ++i) key[i] = static_cast<int64_t>(std::floor(leaf.center_W(i) / kWorldChunkM));
-    auto& mesh = chunks[key];
-    if (!mesh) mesh = std::make_unique<btTriangleMesh>(true, false);
-    const double a = 0.5 * leaf.edge_m;
-    Eigen::Vector3d v[8];
-    for (int i = 0; i < 8; ++i) {
-      v[i] = leaf.center_W + a * Eigen::Vector3d((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1);
-    }
-    static constexpr int kFaces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
-                                         {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
-    for (const auto& f : kFaces) {
-      mesh->addTriangle(ToBtVec(v[f[0]]), ToBtVec(v[f[1]]), ToBtVec(v[f[2]]), false);
-      mesh->addTriangle(ToBtVec(v[f[0]]), ToBtVec(v[f[2]]), ToBtVec(v[f[3]]), false);
-    }
-  }
-  for (auto& [key, mesh] : chunks) {
-    auto shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), true, true);
+  world_chunks = MakeCollisionChunks(*world, kWorldChunkM);
+  for (const auto& chunk : world_chunks) {
     auto obj = std::make_unique<btCollisionObject>();
-    obj->setCollisionShape(shape.get());
+    obj->setCollisionShape(chunk.shape.get());
     obj->setWorldTransform(btTransform::getIdentity());
     obj->setUserIndex(kWorldGroup);
     // Static and never active: Bullet then skips its AABB update every step (it treats a plain
     // btCollisionObject as active); the team's bodies never sleep, so contacts still happen.
     obj->setCollisionFlags(obj->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
     obj->setActivationState(ISLAND_SLEEPING);
-    world_meshes.push_back(std::move(mesh));
-    world_mesh_shapes.push_back(std::move(shape));
     dyn->addCollisionObject(obj.get(), kWorldGroup, kTeamGroup);
     world_objects.push_back(std::move(obj));
   }

@@ -372,7 +372,6 @@ VehicleModel LoadVehicleModel(const Node& n, const HydroEnvironment& /*water*/) 
   return m;
 }
 
-
 PlantConfig LoadPlantConfig(const Node& root) {
   // Every top-level key of a scenario (after its includes are merged): a misspelt section
   // would otherwise be ignored silently and the run would use the defaults.

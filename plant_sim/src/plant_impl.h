@@ -4,8 +4,6 @@
 // it (plant_build.cc) and advance it (plant_step.cc); the readings are in plant_readings.cc.
 // Internal to the plant (plant_sim/src).
 #include <btBulletDynamicsCommon.h>
-#include <BulletCollision/CollisionShapes/btBvhTriangleMeshShape.h>
-#include <BulletCollision/CollisionShapes/btTriangleMesh.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
@@ -26,6 +24,7 @@
 #include "grasp_solver.h"
 #include "uvms/common/random.h"
 #include "uvms/plant/plant.h"
+#include "uvms/plant/world_bullet.h"
 
 namespace uvms::plant {
 namespace internal {
@@ -98,14 +97,11 @@ struct Plant::Impl {
   PlantConfig cfg;
   std::unique_ptr<World> world;
   // The occupied OctoMap leaves as static triangle meshes with a BVH, one per chunk of
-  // kWorldChunkM: a body is tested only against the chunks its AABB overlaps, and within them
-  // only against the triangles near it. (A compound of 10^4 boxes costs O(children) per body
-  // and step in btCompoundCollisionAlgorithm; 10^4 separate objects cost O(objects) per step in
-  // the AABB update and island manager. Both measured at > 1 ms per step for the paper's
-  // scene. One mesh for the whole world overlaps every body's AABB: a narrow-phase query per
-  // body and step.)
-  std::vector<std::unique_ptr<btTriangleMesh>> world_meshes;
-  std::vector<std::unique_ptr<btBvhTriangleMeshShape>> world_mesh_shapes;
+  // kWorldChunkM (world_bullet.h), and their collision objects: a body is tested only against
+  // the chunks its AABB overlaps, and within them only against the triangles near it. (10^4
+  // separate objects cost O(objects) per step in the AABB update and island manager; measured
+  // at > 1 ms per step for the paper's scene.)
+  std::vector<WorldCollisionChunk> world_chunks;
   std::vector<std::unique_ptr<btCollisionObject>> world_objects;
 
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;

@@ -1,4 +1,5 @@
-# Tests of uvms_world (OctoMap world, distance queries, .bt I/O, Bullet collision shape).
+# Tests of uvms_world (OctoMap world, distance queries, .bt I/O, the plant's Bullet collision
+# chunks).
 # Label: physics. Run with: ctest -L physics
 include(GoogleTest)
 

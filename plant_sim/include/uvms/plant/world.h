@@ -138,7 +138,8 @@ class World {
   std::size_t MemoryUsageBytes() const;
 
   /// Every occupied leaf of the pruned tree, in OctoMap's leaf-iterator order. The boxes are
-  /// exactly the collision geometry of MakeCollisionShape and the geometry Distance measures.
+  /// exactly the plant's collision geometry (their faces, MakeCollisionChunks in
+  /// world_bullet.h) and the geometry Distance measures.
   const std::vector<OccupiedBox>& OccupiedLeaves() const { return leaves_; }
 
   /// Euclidean distance from p_W to the surface of the nearest occupied voxel [m]; 0 if p_W is

@@ -1,61 +1,49 @@
 #pragma once
 
 /// @file
-/// The OctoMap world as Bullet collision geometry: boxes in one compound shape. Bullet must be
-/// the double-precision build (pkg-config bullet-float64).
+/// The OctoMap world as Bullet collision geometry, as the plant uses it: the faces of the
+/// occupied leaves (World::OccupiedLeaves()) as static triangle meshes with a BVH, one mesh per
+/// cube of `chunk_m` (a leaf belongs to the cube of its centre). The broadphase then pairs a
+/// body only with the chunks its AABB overlaps (usually none), and within a chunk the BVH finds
+/// the triangles near it. (A compound of 10^4 boxes costs O(children) per body and step in
+/// btCompoundCollisionAlgorithm; one mesh spanning the whole world overlaps every body's AABB:
+/// a narrow-phase query per body and step.) Bullet must be the double-precision build
+/// (pkg-config bullet-float64).
 
 #ifndef BT_USE_DOUBLE_PRECISION
 #error "world_bullet.h needs Bullet's double-precision build (pkg-config bullet-float64)"
 #endif
 
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
-#include <BulletCollision/CollisionShapes/btBoxShape.h>
-#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/CollisionShapes/btBvhTriangleMeshShape.h>
+#include <BulletCollision/CollisionShapes/btTriangleMesh.h>
 
 #include "uvms/plant/world.h"
 
 namespace uvms::plant {
 
-/// Default collision margin of each box [m]. Bullet rounds a box's edges and corners with
-/// this radius (its outer extent is unchanged); Bullet's own default, 0.04 m, would round a
-/// 0.1 m voxel almost into a sphere.
-inline constexpr double kDefaultWorldCollisionMarginM = 0.01;
-
-/// How the occupied leaves become children of the compound.
-enum class WorldCollisionLayout {
-  /// One box per occupied leaf: children correspond one to one to World::OccupiedLeaves().
-  kOneBoxPerLeaf,
-  /// Face-adjacent leaves of equal size merged greedily into larger boxes (runs along x, then
-  /// y, then z). The same solid with far fewer children. Worth it because Bullet's
-  /// btCompoundCollisionAlgorithm walks an array of *all* children for every body whose AABB
-  /// overlaps the compound's (two loops per pair per step), even with the AABB tree: on the
-  /// paper's world (1.1e4 to 2.5e5 leaves, depending on how the seabed falls on the voxel
-  /// grid) that costs 0.6 to 14 ms per collision pass for 21 bodies, against ~0.01 ms merged.
-  kMergedBoxes,
+/// One cube of the world's collision geometry. The shape points into the mesh: keep both
+/// alive (and the chunk in one piece) as long as a btCollisionObject uses `shape`; moving the
+/// chunk keeps the pointers valid.
+struct WorldCollisionChunk {
+  /// floor(leaf centre / chunk_m) per axis, the same for every leaf of the chunk.
+  std::array<int64_t, 3> key{};
+  /// Two triangles per face of each leaf (12 per leaf), in W. Declared before `shape` so that
+  /// the shape is destroyed first.
+  std::unique_ptr<btTriangleMesh> mesh;
+  /// The mesh with its BVH (quantized AABB compression); its frame is W: give its collision
+  /// object the identity transform.
+  std::unique_ptr<btBvhTriangleMeshShape> shape;
 };
 
-/// A compound collision shape of the world and the child shapes it points to. The compound
-/// does not own its children, so keep this object alive (and in one piece) as long as any
-/// btCollisionObject uses `compound`. Moving it keeps every pointer valid.
-struct WorldCollisionShape {
-  /// One shared box per distinct child size (for kOneBoxPerLeaf: per leaf edge length
-  /// resolution * 2^k). Declared before `compound` so that the compound is destroyed first.
-  std::vector<std::unique_ptr<btBoxShape>> boxes;
-  /// The children, each an axis-aligned box at its centre in W with identity rotation (the
-  /// compound's frame is W: give its collision object the identity transform); for
-  /// kOneBoxPerLeaf child i is World::OccupiedLeaves()[i]. The dynamic AABB tree is enabled
-  /// (and optimised top-down), so a body's contacts are sought only among the children near it.
-  std::unique_ptr<btCompoundShape> compound;
-};
-
-/// Builds the collision shape of `world`.
-/// @param margin_m collision margin of every box [m], finite, > 0 and < resolution / 2.
-/// @param layout one child per leaf (default) or merged boxes.
-/// @throws std::invalid_argument if margin_m is out of range.
-WorldCollisionShape MakeCollisionShape(
-    const World& world, double margin_m = kDefaultWorldCollisionMarginM,
-    WorldCollisionLayout layout = WorldCollisionLayout::kOneBoxPerLeaf);
+/// The world's collision chunks, ordered by key (deterministic: the order in which the plant
+/// adds them to Bullet's world). No chunk for a world without occupied leaves.
+/// @param chunk_m edge of the cubes [m], finite and > 0 (a broadphase granularity only).
+/// @throws std::invalid_argument if chunk_m is out of range.
+std::vector<WorldCollisionChunk> MakeCollisionChunks(const World& world, double chunk_m);
 
 }  // namespace uvms::plant
