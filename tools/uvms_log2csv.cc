@@ -1,10 +1,11 @@
 // uvms_log2csv LOG OUTDIR: an LCM log file -> one CSV per channel, OUTDIR/<CHANNEL>.csv.
 //
 // Reads the log directly with the strict uvms::replay::LogReader (no network, no LCM
-// instance). A channel's type is the uvms type whose fingerprint (T::getHash()) equals the first 8 bytes of its first
-// message; channels of any other type are skipped with a note on stderr. The per-type writers
-// are generated from lcmtypes/*.lcm at build time (tools/gen_csv_writers.py), so a field added
-// to a .lcm file shows up here without touching this file.
+// instance). A channel's type is the uvms type whose fingerprint (T::getHash()) equals the
+// first 8 bytes of its first message; channels of any other type are skipped with a note on
+// stderr. The per-type writers are generated from lcmtypes/*.lcm at build time
+// (tools/gen_csv_writers.py), so a field added to a .lcm file shows up here without touching
+// this file.
 //
 // CSV conventions (docs in `uvms_log2csv --help`):
 //   - one row per message, in log order; the columns are the message's fields, in .lcm order;
