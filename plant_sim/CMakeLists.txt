@@ -1,5 +1,5 @@
 # uvms_plant_core: the plant's pure-physics library (hydrodynamics as pure functions, current
-# models, thrusters). Eigen only: no Bullet, no LCM, no files, no clock, no globals.
+# models, thrusters). Eigen and uvms_common only: no Bullet, no LCM, no files, no clock, no globals.
 # Bullet-based sources and the uvms_plant executable are added by the lead.
 add_library(uvms_plant_core STATIC
   src/hydrodynamics.cc
@@ -7,7 +7,7 @@ add_library(uvms_plant_core STATIC
   src/thrusters.cc
 )
 target_include_directories(uvms_plant_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(uvms_plant_core PUBLIC Eigen3::Eigen)
+target_link_libraries(uvms_plant_core PUBLIC uvms_common Eigen3::Eigen)
 target_compile_features(uvms_plant_core PUBLIC cxx_std_17)
 
 # uvms_world: OctoMap world and its Bullet collision shape.
@@ -32,6 +32,13 @@ target_compile_features(uvms_plant_sensors PUBLIC cxx_std_17)
 add_library(uvms_plant_sim STATIC
   src/plant_config.cc
   src/plant.cc
+  src/plant_impl.cc
+  src/plant_build.cc
+  src/plant_step.cc
+  src/plant_readings.cc
+  src/grasp_solver.cc
+  src/arm_dynamics.cc
+  src/cover_spheres.cc
   src/raw_sensor_suite.cc
 )
 target_include_directories(uvms_plant_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -39,4 +46,4 @@ target_link_libraries(uvms_plant_sim PUBLIC uvms_plant_core uvms_plant_sensors u
                       uvms_common uvms_config uvms_bus_defaults uvms_bullet)
 
 add_executable(uvms_plant src/plant_main.cc)
-target_link_libraries(uvms_plant PRIVATE uvms_plant_sim uvms_bus uvms_cmd_script)
+target_link_libraries(uvms_plant PRIVATE uvms_plant_sim uvms_bus uvms_replay)

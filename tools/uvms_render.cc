@@ -43,13 +43,14 @@
 
 #include <opencv2/core.hpp>
 
-#include "log_reader.h"
 #include "render_gl.h"
 #include "render_scene.h"
 #include "render_video.h"
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lcm_open.h"
+#include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
+#include "uvms/replay/log_reader.h"
 #include "uvms/tools/csv_writers.h"  // generated: Decode() with the array counts checked
 #include "uvms/truth_t.hpp"
 
@@ -403,21 +404,16 @@ struct Clocks {
   double wall = 0.0, thread = 0.0, process = 0.0, llvmpipe = 0.0;
   double machine = 0.0;  // Full(): CPU time of all processes, all cores (/proc/stat) [s]
 
-  static double Cpu(clockid_t id) {
-    timespec ts{};
-    clock_gettime(id, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  }
   static Clocks Now() {
     Clocks c;
     c.wall = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
                  .count();
-    c.thread = Cpu(CLOCK_THREAD_CPUTIME_ID);
+    c.thread = uvms::cpu::ThreadSeconds();
     return c;
   }
   static Clocks Full() {
     Clocks c = Now();
-    c.process = Cpu(CLOCK_PROCESS_CPUTIME_ID);
+    c.process = uvms::cpu::ClockSeconds(CLOCK_PROCESS_CPUTIME_ID);
     const double tick = static_cast<double>(sysconf(_SC_CLK_TCK));
     std::ifstream stat("/proc/stat");
     std::string cpu;
@@ -705,11 +701,11 @@ std::unique_ptr<render::VoxelWorld> LoadWorld(const Options& opt) {
 }
 
 int RunLog(const Options& opt) {
-  uvms::tools::LogReader log(opt.log);
+  uvms::replay::LogReader log(opt.log);
   std::vector<TruthSample> samples;
   std::map<std::string, long> channels;
   long bad = 0;
-  for (const uvms::tools::LogEvent* ev = log.Next(); ev != nullptr; ev = log.Next()) {
+  for (const uvms::replay::LogEvent* ev = log.Next(); ev != nullptr; ev = log.Next()) {
     ++channels[ev->channel];
     if (ev->channel != opt.channel) continue;
     uvms::truth_t msg;

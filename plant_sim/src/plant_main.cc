@@ -1,8 +1,6 @@
 // uvms_plant: the ocean and the hardware on the LCM bus. A thin front end around
 // uvms::plant::Plant: parse flags, load the scenario, run the lockstep (or real-time) loop,
 // convert readings and commands to and from the bus types (docs/ICD.md).
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <csignal>
 #include <chrono>
@@ -13,14 +11,15 @@
 #include <string>
 #include <thread>
 
-#include "cmd_script.h"
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
 #include "uvms/bus/sensor_messages.h"
+#include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
 #include "uvms/plant/plant.h"
 #include "uvms/plant/raw_sensor_suite.h"
+#include "uvms/replay/logged_commands.h"
 #include "uvms/truth_t.hpp"
 
 namespace {
@@ -52,12 +51,8 @@ constexpr const char* kUsage =
     "environment: UVMS_BUS_DROP, UVMS_BUS_DELAY_MS, UVMS_BUS_SEED make the bus lossy (tests;\n"
     "docs/RELIABILITY.md)\n";
 
-double CpuSeconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
+// CPU seconds of this process (user + system).
+constexpr auto& CpuSeconds = uvms::cpu::ProcessSeconds;
 
 // "median X us, p99 Y us, total Z s" of the lockstep round trips (empty if none).
 std::string RoundTripSummary(std::vector<double> s) {
@@ -216,19 +211,15 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::unique_ptr<uvms::tools::LoggedCommands> replay;
+  std::unique_ptr<uvms::replay::LoggedCommands> replay;
   if (!opt.commands_from.empty()) {
     std::vector<std::string> names;
     for (const auto& v : cfg.vehicles) names.push_back(v.name);
     try {
-      replay = std::make_unique<uvms::tools::LoggedCommands>(
-          uvms::tools::LoggedCommands::Load(opt.commands_from, names));
+      replay = std::make_unique<uvms::replay::LoggedCommands>(uvms::replay::LoggedCommands::Load(
+          opt.commands_from, names, {"--commands-from", "the scenario's vehicles"}));
     } catch (const std::exception& e) {
-      // The loader is uvms_cmd_player's, whose option is --log.
-      std::string what = e.what();
-      const auto at = what.find("--log FILE");
-      if (at != std::string::npos) what.replace(at, 10, "--commands-from FILE");
-      std::cerr << "uvms_plant: error: --commands-from: " << what << std::endl;
+      std::cerr << "uvms_plant: error: --commands-from: " << e.what() << std::endl;
       return 2;
     }
   }

@@ -144,7 +144,7 @@ class NavProcess {
        << h.ahrs.accepted << "/" << h.ahrs.rejected << ", usbl " << h.usbl.accepted << "/"
        << h.usbl.rejected << " (" << h.late_fixes_replayed << " late fixes re-propagated), "
        << rejected_messages_ << " message(s) failed validation, " << waits_
-       << " tick(s) waited for a raw message, cpu " << uvms::common::CpuSeconds() << " s";
+       << " tick(s) waited for a raw message, cpu " << uvms::cpu::ProcessSeconds() << " s";
     if (link_.config().active()) {
       os << "; lossy bus: dropped " << link_.dropped() << " of " << link_.received();
     }
