@@ -22,7 +22,6 @@ sensors:
   ahrs: {rate_hz: 10, roll_pitch_noise_deg: 0.01, heading_noise_deg: 0.05, heading_bias_std_deg: 0.02}
   usbl:
     rate_hz: 1
-    transceiver_position_m: [10.0, 0.0, 0.0]
     noise_fraction_of_range: 0.002
     noise_floor_m: 0.01
     bias_std_m: 0.0

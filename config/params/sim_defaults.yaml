@@ -1,4 +1,7 @@
-# Simulation settings shared by the scenarios.
+# Simulation settings shared by the scenarios. The raw sensors of onboard navigation default to
+# the "typical" grade (used only with sensors.nav.source: onboard; docs/NAVIGATION.md).
+include:
+  - sensors_typical.yaml
 sim:
   physics_step_s: 0.001     # Bullet step
   control_period_s: 0.1     # the paper's sampling time

@@ -41,3 +41,5 @@ vehicles:
   - {name: UVMS1, role: follower, grasp_point_m: [ 0.6, -0.6, 0.0]}
   - {name: UVMS2, role: follower, grasp_point_m: [-0.6, -0.6, 0.0]}
   - {name: UVMS3, role: follower, grasp_point_m: [-0.6,  0.6, 0.0]}
+sensors:                    # onboard navigation only: the USBL transceiver on the ship, above the route
+  usbl: {transceiver_position_m: [10.0, 0.0, 0.0]}

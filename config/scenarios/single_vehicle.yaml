@@ -31,3 +31,5 @@ vehicles:
       workspace: {center_m: [3.0, 0.0, 10.0], radius_m: 8.0}
       obstacles: *obstacles
       max_speed_m_s: 0.15
+sensors:                    # onboard navigation only: the USBL transceiver on the ship, above the route
+  usbl: {transceiver_position_m: [3.0, 0.0, 0.0]}

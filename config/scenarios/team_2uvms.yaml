@@ -35,3 +35,5 @@ vehicles:
       obstacles: *obstacles
       max_speed_m_s: 0.15
   - {name: UVMS1, role: follower, grasp_point_m: [-0.6, -0.6, 0.0]}
+sensors:                    # onboard navigation only: the USBL transceiver on the ship, above the route
+  usbl: {transceiver_position_m: [4.0, 0.0, 0.0]}

@@ -47,3 +47,5 @@ vehicles:
   - {name: UVMS5, role: follower, grasp_point_m: [-1.2, 0.0, 0.0]}
   - {name: UVMS6, role: follower, grasp_point_m: [-1.2, 1.2, 0.0]}
   - {name: UVMS7, role: follower, grasp_point_m: [0.0, 1.2, 0.0]}
+sensors:                    # onboard navigation only: the USBL transceiver on the ship, above the route
+  usbl: {transceiver_position_m: [5.0, 0.0, 0.0]}

@@ -3,7 +3,7 @@
 # paper's current (the team carries the object to the goal in about 60 s, then holds it there
 # against the current for the rest of the hour). Checks: no NaN or infinity in SIM_TRUTH or in
 # any <V>_CMD / <V>_CTRL; the grasp constraint error below 1 mm in every SIM_TRUTH sample; no
-# collision; the resident memory (VmRSS from /proc, sampled every 2 s of wall time) of the plant
+# collision; the resident memory (VmRSS from /proc, sampled every 0.5 s of wall time) of the plant
 # and of each controller grows less than 5% from early (20-30% of the run, after the warm-up)
 # to late (the last 10%). Usage: endurance.sh SOURCE BUILD TMP
 set -u
@@ -19,7 +19,7 @@ rss() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status" 2>/dev/null; }
 while kill -0 "$plant" 2>/dev/null; do
   line="$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }') $(rss "$plant") $(rss "$ctrl0") $(rss "$ctrl1")"
   [ "$(echo "$line" | wc -w)" -eq 4 ] && echo "$line" >> "$tmp/rss.txt"
-  sleep 2
+  sleep 0.5
 done
 wait "$run_pid" || { echo "FAIL: the run failed:"; tail -n 20 "$run.log"; exit 1; }
 grep -h 'finished' "$run/logs/plant.log"

@@ -6,6 +6,8 @@
 // tick names (docs/ICD.md, "Onboard navigation"), so a lossy bus gives the same run.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <deque>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -43,6 +45,10 @@ constexpr const char* kUsage =
 struct NavProcessConfig {
   uvms::nav::NavFilterConfig filter;
   double tick_timeout_s = 5.0;
+  /// The angular rate reported in <V>_NAV: the mean of the newest n gyro samples less the
+  /// estimated bias (1: the newest sample). Averaging n samples divides the white noise by
+  /// sqrt(n) and delays the rate by (n - 1) / 2 sample periods.
+  int rate_average_samples = 1;
 };
 
 // The filter's config: the sensors' datasheet figures (sensors.*) and the filter's own keys
@@ -59,7 +65,7 @@ NavProcessConfig LoadNavProcessConfig(const uvms::config::Node& root) {
   if (root.Has("sensors.nav.filter")) {
     const uvms::config::Node f = root["sensors.nav.filter"];
     f.CheckKeys({"history_s", "dead_reckoning_after_s", "usbl_sigma_floor_m", "gate_dvl",
-                 "gate_depth", "gate_ahrs", "gate_usbl", "late_fixes"});
+                 "gate_depth", "gate_ahrs", "gate_usbl", "late_fixes", "rate_average_samples"});
     auto& o = c.filter;
     if (f.Has("history_s")) o.history_s = f["history_s"].AsPositive("[s]");
     if (f.Has("dead_reckoning_after_s")) {
@@ -70,6 +76,11 @@ NavProcessConfig LoadNavProcessConfig(const uvms::config::Node& root) {
     if (f.Has("gate_depth")) o.gate_depth = f["gate_depth"].AsPositive("(chi-square, 1 dof)");
     if (f.Has("gate_ahrs")) o.gate_ahrs = f["gate_ahrs"].AsPositive("(chi-square, 3 dof)");
     if (f.Has("gate_usbl")) o.gate_usbl = f["gate_usbl"].AsPositive("(chi-square, 3 dof)");
+    if (f.Has("rate_average_samples")) {
+      const double n = f["rate_average_samples"].AsInRange(1, 1000, "(gyro samples)");
+      if (n != std::floor(n)) f["rate_average_samples"].Fail("a whole number of gyro samples, 1-1000");
+      c.rate_average_samples = static_cast<int>(n);
+    }
     if (f.Has("late_fixes")) {
       const std::string how = f["late_fixes"].AsString();
       if (how != "at_measurement" && how != "at_arrival") {
@@ -222,6 +233,13 @@ class NavProcess {
       const auto s = uvms::bus::FromMessage(m);
       usbl.insert(usbl.end(), s.begin(), s.end());
     }
+    for (const auto& x : imu) {
+      if (!x.valid || !x.angular_rate_B.allFinite()) continue;
+      recent_rates_B_.push_back(x.angular_rate_B);
+      while (static_cast<int>(recent_rates_B_.size()) > cfg_.rate_average_samples) {
+        recent_rates_B_.pop_front();
+      }
+    }
     std::vector<Pending> order;
     for (size_t i = 0; i < imu.size(); ++i) order.push_back({imu[i].t, 0, i});
     for (size_t i = 0; i < b.dvl.size(); ++i) order.push_back({uvms::bus::FromUtime(b.dvl[i].utime), 1, i});
@@ -250,7 +268,13 @@ class NavProcess {
 
   void Solution(int64_t utime) {
     const auto e = filter_.Estimate();
-    nav_ = uvms::bus::ToNavMessage(utime, e.p_W, e.rpy, e.v_WB_B, e.w_WB_B, altitude_);
+    Eigen::Vector3d w_B = e.w_WB_B;
+    if (cfg_.rate_average_samples > 1 && !recent_rates_B_.empty()) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (const auto& w : recent_rates_B_) sum += w;
+      w_B = sum / static_cast<double>(recent_rates_B_.size()) - filter_.State().gyro_bias_B;
+    }
+    nav_ = uvms::bus::ToNavMessage(utime, e.p_W, e.rpy, e.v_WB_B, w_B, altitude_);
     const auto h = filter_.Health();
     status_ = uvms::nav_status_t{};
     status_.utime = utime;
@@ -327,6 +351,7 @@ class NavProcess {
   bool has_solution_ = false;
   int8_t last_health_ = uvms::nav_status_t::HEALTH_OK;
   double altitude_ = -1.0;
+  std::deque<Eigen::Vector3d> recent_rates_B_;  // the newest gyro samples (rate_average_samples)
   bool finished_ = false, got_tick_ = false;
   int64_t last_tick_ = -1;
   int64_t solutions_ = 0, waits_ = 0;
