@@ -62,6 +62,7 @@ add_subdirectory(lcmtypes)      # uvms_lcmtypes (C++ headers), uvms_types.jar
 add_subdirectory(common)        # uvms_common: Eigen-only math and kinematics
 add_subdirectory(common/bus)    # uvms_bus: message conversion, lockstep protocol, URL checks
 add_subdirectory(common/config) # uvms_config: YAML scenarios with includes and precise errors
+add_subdirectory(common/acomms) # uvms_acomms_channel: the acoustic channel model (docs/COMMS.md)
 foreach(dir plant_sim vehicle_ctrl tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -40,3 +40,8 @@ target_link_libraries(uvms_plant_sim PUBLIC uvms_plant_core uvms_plant_sensors u
 
 add_executable(uvms_plant src/plant_main.cc)
 target_link_libraries(uvms_plant PRIVATE uvms_plant_sim uvms_bus uvms_cmd_script)
+
+# uvms_acomms: the acoustic channel between the vehicles' modems as a lockstep client (the
+# water between the modems; docs/COMMS.md).
+add_executable(uvms_acomms src/acomms_main.cc)
+target_link_libraries(uvms_acomms PRIVATE uvms_acomms_channel uvms_config uvms_bus)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs one scenario end to end: uvms_logger on the whole bus, the plant, one uvms_ctrl per
-# vehicle and, with sensors.nav.source: onboard, one uvms_nav per vehicle (each its own process
-# and log), then the exports (CSV, plots, video, summary.json).
+# vehicle, with sensors.nav.source: onboard one uvms_nav per vehicle, and with a `comms:`
+# section one uvms_acomms (the acoustic channel; each its own process and log), then the
+# exports (CSV, plots, video, summary.json).
 #
 # Usage: scripts/run_scenario.sh CONFIG --out DIR [--realtime [--speed X]] [--no-video]
 #                                [--duration S] [--lcm-url URL] [--build-dir DIR] [--log-only]
@@ -53,6 +54,7 @@ esac
 plant="$build/plant_sim/uvms_plant"
 ctrl="$build/vehicle_ctrl/uvms_ctrl"
 nav="$build/vehicle_ctrl/uvms_nav"
+acomms="$build/plant_sim/uvms_acomms"
 logger="$build/tools/uvms_logger"
 for b in "$plant" "$ctrl" "$logger"; do
   [ -x "$b" ] || { echo "run_scenario.sh: error: $b not built; run ./run_tests.sh or cmake --build build" >&2; exit 2; }
@@ -68,6 +70,12 @@ nav_source=$("$plant" --config "$config" --nav-source) || exit 2
 if [ "$nav_source" = onboard ]; then
   [ -x "$nav" ] || { echo "run_scenario.sh: error: $nav not built (sensors.nav.source: onboard needs it); run ./run_tests.sh or cmake --build build" >&2; exit 2; }
   "$nav" --config "$config" --check >/dev/null || exit 2
+fi
+
+comms=$("$plant" --config "$config" --comms) || exit 2
+if [ "$comms" = acoustic ]; then
+  [ -x "$acomms" ] || { echo "run_scenario.sh: error: $acomms not built (a comms: section needs it); run ./run_tests.sh or cmake --build build" >&2; exit 2; }
+  "$acomms" --config "$config" --check >/dev/null || exit 2
 fi
 
 mkdir -p "$out/logs"
@@ -174,6 +182,19 @@ if [ "$nav_source" = onboard ]; then
       kill -0 "${pids[$i]}" 2>/dev/null || break
       sleep 0.1
     done
+  done
+fi
+# Acoustic communication: one uvms_acomms (the water between the modems, on the plant's
+# launcher role), ready before the controllers say hello.
+if [ "$comms" = acoustic ]; then
+  mapfile -t pre < <(via plant)
+  "${lockstep_cpu[@]}" "${pre[@]}" "$acomms" --config "$config" --lcm-url "$url" > "$out/logs/acomms.log" 2>&1 &
+  acomms_pid=$!
+  started "$acomms_pid" "uvms_acomms" "$out/logs/acomms.log"
+  for _ in $(seq 1 50); do
+    grep -q ": ready on" "$out/logs/acomms.log" 2>/dev/null && break
+    kill -0 "$acomms_pid" 2>/dev/null || break
+    sleep 0.1
   done
 fi
 for v in "${vehicles[@]}"; do

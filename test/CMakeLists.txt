@@ -26,7 +26,7 @@ function(uvms_process_test label name script)
   endif()
 endfunction()
 
-foreach(dir math bus config control physics_unit physics_world physics nav scenario tools faults
+foreach(dir math bus config control physics_unit physics_world physics nav comms scenario tools faults
         faults_input faults_hosts)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

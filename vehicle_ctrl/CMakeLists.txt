@@ -18,7 +18,7 @@ add_library(uvms_vehicle_controller STATIC
   src/uvms_controller.cc
 )
 target_include_directories(uvms_vehicle_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(uvms_vehicle_controller PUBLIC uvms_ctrl_core uvms_config uvms_bus_defaults)
+target_link_libraries(uvms_vehicle_controller PUBLIC uvms_ctrl_core uvms_config uvms_bus_defaults uvms_acomms_channel)
 
 # uvms_ctrl: the process (LCM front end).
 add_executable(uvms_ctrl src/ctrl_main.cc)

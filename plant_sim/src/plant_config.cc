@@ -72,8 +72,11 @@ PlantConfig LoadPlantConfig(const Node& root) {
   // Every top-level key of a scenario (after its includes are merged): a misspelt section
   // would otherwise be ignored silently and the run would use the defaults.
   root.CheckKeys({"name", "seed", "sim", "water", "current", "world", "vehicle_model", "arm_model",
-                  "object", "vehicles", "sensors", "controller"});
+                  "object", "vehicles", "sensors", "controller", "comms"});
   PlantConfig c;
+  // Acoustic communication (docs/COMMS.md): the channel itself is uvms_acomms's; the plant only
+  // needs to know that there is one (tick_t.modem_utime, SIM_MODEM_GEOMETRY).
+  c.comms = root.Has("comms") && root["comms"].GetBool("enabled", true);
   c.source_file = root.file();
   c.name = root.GetString("name", "scenario");
   c.seed = static_cast<uint64_t>(root["seed"].AsInt());

@@ -21,6 +21,7 @@
 #include "uvms/config/config.h"
 #include "uvms/plant/plant.h"
 #include "uvms/plant/raw_sensor_suite.h"
+#include "uvms/modem_geometry_t.hpp"
 #include "uvms/truth_t.hpp"
 
 namespace {
@@ -46,6 +47,7 @@ constexpr const char* kUsage =
     "  --check      load the scenario, build the world and the start, then exit (0 = valid)\n"
     "  --list-vehicles  print 'NAME ROLE' per vehicle and exit\n"
     "  --nav-source     print sensors.nav.source (plant or onboard) and exit\n"
+    "  --comms          print 'acoustic' if the scenario has a comms section (uvms_acomms), else 'none'\n"
     "  --key-report F   with --check: write how the loader used each key to F (test/faults_input)\n"
     "exit codes: 0 done, 2 bad config or arguments, 3 LCM unusable, 4 a controller never said\n"
     "hello, 5 a controller was lost (on_lost: abort), 130/143 interrupted\n"
@@ -87,6 +89,7 @@ struct Options {
   bool check = false;
   bool list_vehicles = false;
   bool nav_source = false;
+  bool comms = false;
   std::string key_report;
 };
 
@@ -120,6 +123,7 @@ bool ParseArgs(int argc, char** argv, Options* o) {
     else if (a == "--check") o->check = true;
     else if (a == "--list-vehicles") o->list_vehicles = true;
     else if (a == "--nav-source") o->nav_source = true;
+    else if (a == "--comms") o->comms = true;
     else if (a == "--key-report") o->key_report = value("--key-report");
     else if (a == "-h" || a == "--help") { std::cout << kUsage; std::exit(0); }
     else {
@@ -194,6 +198,10 @@ int main(int argc, char** argv) {
   }
   if (opt.nav_source) {
     std::cout << cfg.sensors.nav_source << "\n";
+    return 0;
+  }
+  if (opt.comms) {
+    std::cout << (cfg.comms ? "acoustic" : "none") << "\n";
     return 0;
   }
   if (opt.list_vehicles) {
@@ -316,6 +324,7 @@ int main(int argc, char** argv) {
   // utime of the newest of each kind published so far: tick_t.nav_utime, ... name them so
   // that a controller that lost one waits for the re-publication (docs/RELIABILITY.md).
   uvms::bus::SensorStamps stamps;
+  uvms::modem_geometry_t geometry{};  // acoustic communication: the modems at t_k
 
   const auto wall0 = std::chrono::steady_clock::now();
   int exit_code = 0;
@@ -355,6 +364,19 @@ int main(int argc, char** argv) {
         joints[v].effort.assign(r.tau.data(), r.tau.data() + 4);
       }
     }
+    if (cfg.comms) {
+      // Acoustic communication: every tick names the <V>_MODEM_RX of t_k, and the modems'
+      // positions at t_k go to uvms_acomms with the sensors (again with a re-publication).
+      stamps.modem = utime;
+      geometry.utime = utime;
+      geometry.tick = k;
+      geometry.num_modems = n;
+      geometry.position.assign(static_cast<size_t>(n), std::vector<double>(3, 0.0));
+      const auto now = plant->Truth();
+      for (int v = 0; v < n; ++v) {
+        for (int i = 0; i < 3; ++i) geometry.position[v][i] = now.p_WB[v](i);
+      }
+    }
     if (nd) stamps.nav = utime;  // onboard: uvms_nav publishes it, from the raw sensors up to t_k
     if (fd) stamps.ft = utime;
     if (jd) stamps.joints = utime;
@@ -385,6 +407,7 @@ int main(int argc, char** argv) {
     int publications = 0;
     auto publish_sensors = [&] {
       const bool all = publications++ > 0;
+      if (cfg.comms) lcm->publish(uvms::bus::kModemGeometryChannel, &geometry);
       for (int v = 0; v < n; ++v) {
         const std::string& name = cfg.vehicles[v].name;
         if (onboard) {

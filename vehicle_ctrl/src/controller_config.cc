@@ -36,7 +36,23 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
   c.CheckKeys({"load_share", "M_dO", "D_dO", "K_dO", "M_d", "D_d", "K_d", "F_root", "K", "Gamma", "Gamma_d",
                "theta0", "theta_min", "theta_max", "theta_d0", "theta_d_min", "theta_d_max",
                "force_cancellation_gain", "internal_wrench", "K_mu", "object_load_feedforward", "estimator", "null_space",
-               "arm_mode", "disturbance_observer_rate", "disturbance_observer_model"});
+               "arm_mode", "disturbance_observer_rate", "disturbance_observer_model",
+               "communication", "explicit"});
+  if (c.Has("communication")) {
+    const std::string m = c["communication"].AsString();
+    if (m != "lean" && m != "explicit") {
+      c["communication"].Fail("'lean' (the paper: nothing is sent) or 'explicit' (the leader "
+                              "broadcasts its trajectory over the acoustic channel)");
+    }
+    cfg->explicit_comms = m == "explicit";
+  }
+  if (c.Has("explicit")) {
+    const Node x = c["explicit"];
+    x.CheckKeys({"period_s", "offset_s", "max_age_s"});
+    if (x.Has("period_s")) cfg->explicit_period_s = x["period_s"].AsInRange(1e-3, 3600.0, "[s]");
+    if (x.Has("offset_s")) cfg->explicit_offset_s = x["offset_s"].AsInRange(0.0, 3600.0, "[s]");
+    if (x.Has("max_age_s")) cfg->explicit_max_age_s = x["max_age_s"].AsPositive("[s]");
+  }
   if (c.Has("disturbance_observer_model")) {
     const std::string m = c["disturbance_observer_model"].AsString();
     if (m != "current" && m != "wrench") c["disturbance_observer_model"].Fail("'current' or 'wrench'");
@@ -231,6 +247,14 @@ ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehic
 
   if (root.Has("controller")) LoadGains(root["controller"], &cfg);
   if (me.Has("controller")) LoadGains(me["controller"], &cfg);
+  cfg.vehicle_index = index;
+  cfg.comms = root.Has("comms") && root["comms"].GetBool("enabled", true);
+  if (cfg.explicit_comms && !cfg.comms) {
+    (me.Has("controller.communication") ? me["controller.communication"]
+                                        : root["controller.communication"])
+        .Fail("a `comms:` section (an acoustic channel, e.g. include ../params/modem_*.yaml) "
+              "for explicit communication, or 'lean'");
+  }
   if (!cfg.leader && !cfg.follower_drag_compensation) {
     // Departure 7: the follower's drag stays passive (theta's d and q held at 0).
     for (int j = 4; j < kNumTheta; ++j) {

@@ -19,6 +19,7 @@
 #include "uvms/ctrl/uvms_controller.h"
 #include "uvms/ctrl_status_t.hpp"
 #include "uvms/event_t.hpp"
+#include "uvms/modem_packet_t.hpp"
 
 namespace {
 
@@ -160,8 +161,35 @@ int main(int argc, char** argv) {
     lcm->publish(uvms::bus::kEventChannel, &ev);
     std::cerr << who << ": error: " << ev.text << std::endl;
   };
+  // Acoustic communication (a `comms:` section): the modem's packets. <V>_MODEM_TX goes out
+  // every tick after the command (empty in lean mode); the newest is re-sent whenever a tick
+  // cannot be stepped yet (uvms_acomms may be waiting for it, docs/ICD.md).
+  const auto& ccfg = controller->config();
+  uvms::modem_packet_t tx{};
+  bool has_tx = false;
+  int64_t tx_seq = 0;
+  int32_t frames_sent = 0, frames_received = 0;
+  std::vector<uint8_t> outgoing;  // the frame the controller handed its modem at this tick
+  const std::string tx_channel = uvms::bus::ModemTxChannel(vehicle);
   uvms::bus::LockstepClient client(
       lcm.get(), vehicle, [&](const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s) {
+        outgoing.clear();
+        if (ccfg.comms && s.modem_rx && s.modem_rx->utime == tick.utime) {
+          std::vector<std::vector<uint8_t>> payloads;
+          size_t at = 0;
+          const auto& rx = *s.modem_rx;
+          for (int i = 0; i < rx.num_frames; ++i) {
+            const size_t len = static_cast<size_t>(rx.frame_bytes[i]);
+            if (rx.src[i] != ccfg.vehicle_index &&
+                (rx.dst[i] == uvms::modem_packet_t::DST_BROADCAST || rx.dst[i] == ccfg.vehicle_index)) {
+              payloads.emplace_back(rx.data.begin() + static_cast<std::ptrdiff_t>(at),
+                                    rx.data.begin() + static_cast<std::ptrdiff_t>(at + len));
+            }
+            at += len;
+          }
+          frames_received += static_cast<int32_t>(payloads.size());
+          if (ccfg.explicit_comms) controller->ReceiveFrames(payloads);
+        }
         uvms::actuator_cmd_t cmd{};
         cmd.num_thrusters = 8;
         cmd.thrust.assign(8, 0.0);
@@ -198,6 +226,7 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         try {
           last = controller->Step(in, dt);
+          outgoing = controller->TakeOutgoingFrame();
         } catch (const std::exception& e) {
           fault(tick, std::string("controller step failed: ") + e.what());
           return cmd;
@@ -221,6 +250,25 @@ int main(int argc, char** argv) {
         return out;
       });
   client.after_command = [&](const uvms::tick_t& tick) {
+    if (ccfg.comms) {
+      tx = uvms::modem_packet_t{};
+      tx.utime = tick.utime;
+      tx.seq = tx_seq++;
+      tx.tick = tick.tick;
+      if (!outgoing.empty()) {
+        tx.src.push_back(ccfg.vehicle_index);
+        tx.dst.push_back(uvms::modem_packet_t::DST_BROADCAST);
+        tx.send_utime.push_back(tick.utime);
+        tx.arrival_utime.push_back(-1);
+        tx.frame_bytes.push_back(static_cast<int32_t>(outgoing.size()));
+        tx.data = outgoing;
+        ++frames_sent;
+      }
+      tx.num_frames = static_cast<int32_t>(tx.src.size());
+      tx.num_bytes = static_cast<int32_t>(tx.data.size());
+      has_tx = true;
+      lcm->publish(tx_channel, &tx);
+    }
     if (last_utime != tick.utime) return;
     uvms::ctrl_status_t st{};
     st.utime = tick.utime;
@@ -243,8 +291,18 @@ int main(int argc, char** argv) {
     Copy6(st.vehicle_disturbance, last.vehicle_disturbance);
     st.step_compute_time = report_compute ? compute_s : 0.0;
     st.rejected_msg_count = client.rejected_messages();
+    st.desired_source = static_cast<int8_t>(last.desired_source);
+    st.comm_age = last.comm_age;
+    st.frames_sent = frames_sent;
+    st.frames_received = frames_received;
     lcm->publish(uvms::bus::CtrlChannel(vehicle), &st);
   };
+  if (ccfg.comms) {
+    client.EnableModem(ccfg.team_size);
+    client.on_tick_not_stepped = [&](const uvms::tick_t&) {
+      if (has_tx) lcm->publish(tx_channel, &tx);
+    };
+  }
   if (print_subscriptions) {
     for (const auto& c : client.SubscribedChannels()) std::cout << c << "\n";
     return 0;

@@ -67,6 +67,23 @@ UvmsController::UvmsController(ControllerConfig config)
 
 UvmsController::~UvmsController() = default;
 
+int UvmsController::ReceiveFrames(const std::vector<std::vector<uint8_t>>& payloads) {
+  int n = 0;
+  for (const auto& p : payloads) {
+    acomms::TrajectoryState s;
+    if (!acomms::DecodeTrajectoryState(p, &s)) continue;
+    ++n;
+    if (!leader_ && (!leader_state_ || s.t >= leader_state_->t)) leader_state_ = s;
+  }
+  return n;
+}
+
+std::vector<uint8_t> UvmsController::TakeOutgoingFrame() {
+  std::vector<uint8_t> out;
+  out.swap(outgoing_);
+  return out;
+}
+
 Vector6 UvmsController::ObjectCurrentInertialW(const Eigen::Matrix3d& R_WO) const {
   Vector6 w = Vector6::Zero();
   const auto& o = config_.object;
@@ -138,6 +155,21 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     vdot_d = Jinv * s.acceleration +
              math::ObjectRepresentationJacobianInverseDot(rpy_d, s.velocity.tail<3>()) * s.velocity;
     leader_->Step(dt, scale);
+    out.desired_source = ControllerOutputs::DesiredSource::kPlan;
+    if (config_.explicit_comms) {
+      // Explicit baseline: one frame with (t, x_d, xdot_d) per slot t = offset + m period.
+      const double since = in.t - config_.explicit_offset_s;
+      const int64_t slot = since < -1e-9 ? -1
+                                         : static_cast<int64_t>(std::floor(since / config_.explicit_period_s + 1e-6));
+      if (slot >= 0 && slot > last_slot_) {
+        last_slot_ = slot;
+        acomms::TrajectoryState st;
+        st.t = in.t;
+        st.x = s.pose;
+        st.xdot = s.velocity;
+        outgoing_ = acomms::EncodeTrajectoryState(st);
+      }
+    }
   } else {
     // eq20 uses the measured orientation eta_2,O.
     const Vector6 xdot_O = math::ObjectRepresentationJacobian(rpy_O) * v_O;
@@ -202,6 +234,28 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
     v_d = v_d_filtered_;
     const PrescribedPerformanceOutput next = estimator_->Step(x_in, xdot_O, dt);
     xddot_estimate_ = next.xhat_ddot_mean;
+    out.desired_source = ControllerOutputs::DesiredSource::kEstimator;
+    if (config_.explicit_comms && leader_state_) {
+      // Explicit baseline (docs/CONTROL.md): the leader's state, extrapolated at constant
+      // velocity over its age, replaces the estimate while it is fresh; the estimator runs on
+      // underneath, so that it is current when the frames stop.
+      const double age = in.t - leader_state_->t;
+      out.comm_age = age;
+      if (age >= 0.0 && age < config_.explicit_max_age_s) {
+        Vector6 x_e = leader_state_->x + age * leader_state_->xdot;
+        for (int j = 3; j < 6; ++j) x_e(j) = math::WrapAngle(x_e(j));
+        const Vector6 xdot_e = leader_state_->xdot;
+        out.x_desired = x_e;
+        out.xdot_desired = xdot_e;
+        out.xddot_desired = Vector6::Zero();
+        out.desired_source = ControllerOutputs::DesiredSource::kLeaderFrame;
+        p_d = x_e.head<3>();
+        R_d = math::RotationFromRpy(x_e.tail<3>());
+        const Matrix6 Jinv_e = math::ObjectRepresentationJacobianInverse(x_e.tail<3>());
+        v_d = Jinv_e * xdot_e;
+        vdot_d = math::ObjectRepresentationJacobianInverseDot(x_e.tail<3>(), xdot_e.tail<3>()) * xdot_e;
+      }
+    }
   }
 
   // ---- object model share and external wrench (momen_obj, lowpass, external_estimate)

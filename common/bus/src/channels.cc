@@ -15,6 +15,8 @@ std::string DepthChannel(const std::string& vehicle) { return vehicle + "_DEPTH"
 std::string AhrsChannel(const std::string& vehicle) { return vehicle + "_AHRS"; }
 std::string UsblChannel(const std::string& vehicle) { return vehicle + "_USBL"; }
 std::string NavStatusChannel(const std::string& vehicle) { return vehicle + "_NAV_STATUS"; }
+std::string ModemTxChannel(const std::string& vehicle) { return vehicle + "_MODEM_TX"; }
+std::string ModemRxChannel(const std::string& vehicle) { return vehicle + "_MODEM_RX"; }
 
 bool IsValidVehicleName(const std::string& name) {
   if (name.empty() || name.size() > 48) return false;

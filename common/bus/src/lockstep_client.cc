@@ -52,6 +52,9 @@ std::string Check(const wrench_t& m, const std::string& channel) { return CheckW
 std::string Check(const joint_state_t& m, const std::string& channel) {
   return CheckJoints(m, channel);
 }
+std::string Check(const modem_packet_t& m, const std::string& channel) {
+  return CheckModemPacket(m, channel, true, 0);
+}
 
 // Keeps the newest reading: a late duplicate of an older one (a re-publication overtaken on
 // a slow link) does not replace it.
@@ -95,9 +98,24 @@ void LockstepClient::OnJoints(const lcm::ReceiveBuffer* rbuf, const std::string&
   }
 }
 
+void LockstepClient::EnableModem(int num_modems) {
+  if (num_modems_ > 0) return;
+  num_modems_ = num_modems > 0 ? num_modems : 1;
+  link_.Subscribe(ModemRxChannel(vehicle_), &LockstepClient::OnModemRx, this);
+}
+
+void LockstepClient::OnModemRx(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  modem_packet_t m;
+  if (!Accept(rbuf, channel, &m)) return;
+  if (const std::string bad = CheckModemPacket(m, channel, true, num_modems_); Reject(bad)) return;
+  KeepNewest(&sensors_.modem_rx, m);
+  StepWaitingTick();
+}
+
 bool LockstepClient::HoldsSensorsOf(const tick_t& tick) const {
   return Holds(sensors_.nav, tick.nav_utime) && Holds(sensors_.ft, tick.ft_utime) &&
-         Holds(sensors_.joints, tick.joints_utime);
+         Holds(sensors_.joints, tick.joints_utime) &&
+         (num_modems_ == 0 || Holds(sensors_.modem_rx, tick.modem_utime));
 }
 
 void LockstepClient::Publish(int64_t tick, int attempt) {
@@ -122,6 +140,7 @@ void LockstepClient::OnTick(const lcm::ReceiveBuffer* rbuf, const std::string& c
     // A re-published tick: our command was lost or late. Answer again, do not step again.
     ++republished_;
     Publish(last_tick_, ++last_attempt_);
+    if (on_tick_not_stepped) on_tick_not_stepped(*msg);
     return;
   }
   if (msg->tick < last_tick_) return;  // a stale duplicate of an older tick
@@ -133,6 +152,7 @@ void LockstepClient::OnTick(const lcm::ReceiveBuffer* rbuf, const std::string& c
     // the next tick is stepped over the whole interval.
     if (!waiting_ || waiting_->tick != msg->tick) ++sensor_waits_;
     waiting_ = *msg;
+    if (on_tick_not_stepped) on_tick_not_stepped(*msg);
     return;
   }
   StepTick(*msg);

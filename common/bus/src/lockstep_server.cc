@@ -150,6 +150,7 @@ void LockstepServer::PublishTick(int64_t k, int64_t utime, bool end, int attempt
   tick.depth_utime = stamps.depth;
   tick.ahrs_utime = stamps.ahrs;
   tick.usbl_utime = stamps.usbl;
+  tick.modem_utime = stamps.modem;
   lcm_->publish(kTickChannel, &tick);
 }
 

@@ -130,6 +130,19 @@ std::string Decode(const void* data, int size, const std::string& channel, nav_s
   return DecodeAs(data, size, channel, CountFits(data, size, 8 + 8 + 1 + 120, 4 + 4 + 8), out);
 }
 
+std::string Decode(const void* data, int size, const std::string& channel, modem_packet_t* out) {
+  // utime, seq, tick | num_frames | src, dst (int32), send, arrival (int64), frame_bytes (int32)
+  // | num_bytes | data (1 byte each)
+  const int64_t at = 8 + 8 + 8 + 8;
+  bool fits = CountFits(data, size, at, 4 + 4 + 8 + 8 + 4);
+  if (fits) fits = CountFits(data, size, at + 4 + 28 * Int32At(data, size, at), 1);
+  return DecodeAs(data, size, channel, fits, out);
+}
+std::string Decode(const void* data, int size, const std::string& channel, modem_geometry_t* out) {
+  // utime, tick | num_modems | position[3]
+  return DecodeAs(data, size, channel, CountFits(data, size, 8 + 8 + 8, 24), out);
+}
+
 std::string CheckCommand(const actuator_cmd_t& c, const std::string& channel) {
   if (c.num_thrusters != kNumThrusters || static_cast<int>(c.thrust.size()) != c.num_thrusters) {
     return Count(channel, "num_thrusters", c.num_thrusters, "8 thruster setpoints");
@@ -268,6 +281,62 @@ std::string CheckUsbl(const usbl_t& m, const std::string& channel) {
                    ? ""
                    : channel + ": field 'sigma" + at + "' is " + std::to_string(m.sigma[i]) +
                          ", expected a finite accuracy > 0 [m]"});
+  }
+  return p;
+}
+
+std::string CheckModemPacket(const modem_packet_t& m, const std::string& channel, bool rx,
+                             int num_modems) {
+  const int n = m.num_frames;
+  if (n < 0 || n > kMaxModemFramesPerPacket || static_cast<int>(m.src.size()) != n ||
+      static_cast<int>(m.dst.size()) != n || static_cast<int>(m.send_utime.size()) != n ||
+      static_cast<int>(m.arrival_utime.size()) != n || static_cast<int>(m.frame_bytes.size()) != n) {
+    return Count(channel, "num_frames", n,
+                 "0.." + std::to_string(kMaxModemFramesPerPacket) + " with arrays of that length");
+  }
+  if (m.num_bytes < 0 || m.num_bytes > kMaxModemBytesPerPacket ||
+      static_cast<int>(m.data.size()) != m.num_bytes) {
+    return Count(channel, "num_bytes", m.num_bytes,
+                 "0.." + std::to_string(kMaxModemBytesPerPacket) + " with data of that length");
+  }
+  std::string p = First({Utime(m.utime, channel),
+                         m.seq < 0 ? Count(channel, "seq", m.seq, "a counter >= 0") : "",
+                         m.tick < 0 ? Count(channel, "tick", m.tick, "a tick >= 0") : ""});
+  int64_t total = 0;
+  const std::string modems =
+      num_modems > 0 ? "in 0.." + std::to_string(num_modems - 1) : std::string(">= 0");
+  for (int i = 0; i < n && p.empty(); ++i) {
+    const std::string at = "[" + std::to_string(i) + "]";
+    const bool src_ok = m.src[i] >= 0 && (num_modems <= 0 || m.src[i] < num_modems);
+    const bool dst_ok = m.dst[i] == modem_packet_t::DST_BROADCAST ||
+                        (m.dst[i] >= 0 && (num_modems <= 0 || m.dst[i] < num_modems));
+    p = First({src_ok ? "" : Count(channel, "src" + at, m.src[i], "a vehicle index " + modems),
+               dst_ok ? "" : Count(channel, "dst" + at, m.dst[i],
+                                   "-1 (broadcast) or a vehicle index " + modems),
+               m.frame_bytes[i] < 1 ? Count(channel, "frame_bytes" + at, m.frame_bytes[i], ">= 1 [bytes]") : "",
+               m.send_utime[i] < 0 ? Count(channel, "send_utime" + at, m.send_utime[i], ">= 0 [us]") : "",
+               rx && (m.arrival_utime[i] < m.send_utime[i] || m.arrival_utime[i] > m.utime)
+                   ? Count(channel, "arrival_utime" + at, m.arrival_utime[i],
+                           "send_utime <= arrival_utime <= utime [us]")
+                   : ""});
+    total += m.frame_bytes[i];
+  }
+  if (p.empty() && total != m.num_bytes) {
+    p = Count(channel, "num_bytes", m.num_bytes, "the sum of frame_bytes (" + std::to_string(total) + ")");
+  }
+  return p;
+}
+
+std::string CheckModemGeometry(const modem_geometry_t& m, const std::string& channel) {
+  if (m.num_modems < 1 || m.num_modems > kMaxModems ||
+      static_cast<int>(m.position.size()) != m.num_modems || !Rows3(m.position)) {
+    return Count(channel, "num_modems", m.num_modems,
+                 "1.." + std::to_string(kMaxModems) + " with positions of 3");
+  }
+  std::string p = First({Utime(m.utime, channel),
+                         m.tick < 0 ? Count(channel, "tick", m.tick, "a tick >= 0") : ""});
+  for (int i = 0; i < m.num_modems && p.empty(); ++i) {
+    p = Finite(m.position[i].data(), 3, channel, "position[" + std::to_string(i) + "]");
   }
   return p;
 }

@@ -121,6 +121,9 @@ struct PlantConfig {
   ObjectModel object;
   std::vector<VehicleSpec> vehicles;
   SensorSpec sensors;
+  /// A `comms:` section (comms.enabled, default true): uvms_acomms runs the acoustic channel; the
+  /// plant names <V>_MODEM_RX in every tick and publishes SIM_MODEM_GEOMETRY.
+  bool comms = false;
 };
 
 /// Parses and validates the plant's part of a scenario.

@@ -98,6 +98,21 @@ struct ControllerConfig {
   /// sim.lockstep.tick_timeout_s: with no SIM_TICK for this long after the first one (wall
   /// time) the plant is gone and the controller exits 4 [s].
   double tick_timeout_s = bus::kDefaultTickTimeoutS;
+
+  /// Index of this vehicle in the scenario's vehicle list (its modem's number).
+  int vehicle_index = 0;
+  /// The scenario has an acoustic channel (a `comms:` section, comms.enabled): the controller
+  /// listens to <V>_MODEM_RX and publishes <V>_MODEM_TX every tick.
+  bool comms = false;
+  /// controller.communication: false = lean (the paper's; nothing is sent), true = the explicit
+  /// baseline (docs/CONTROL.md, "Explicit communication baseline").
+  bool explicit_comms = false;
+  /// controller.explicit: the leader broadcasts its trajectory state every period_s, at
+  /// t = offset_s + m period_s (a TDMA slot); a follower uses a received state while its age is
+  /// below max_age_s, else its estimator [s].
+  double explicit_period_s = 1.0;
+  double explicit_offset_s = 0.0;
+  double explicit_max_age_s = 5.0;
   /// Arm mode: true = joint-servo (the arm's firmware holds the nominal joints; the vehicle's
   /// thrusters produce the end-effector wrench), false = joint torques from J^T u.
   bool arm_servo = true;

@@ -6,10 +6,14 @@
 ///            (desired_wrench, eq32-eq38, eq10a-eq10c), tau = J^T u + null-space term,
 ///            thruster allocation, joint torques.
 /// Explicit state; Step(inputs, dt); time only from the inputs.
+#include <cstdint>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
+#include "uvms/acomms/frame_codec.h"
 #include "uvms/ctrl/controller_config.h"
 #include "uvms/ctrl/impedance_controller.h"
 #include "uvms/ctrl/momentum_observer.h"
@@ -48,6 +52,11 @@ struct ControllerOutputs {
   double theta_norm = 0.0, theta_d_norm = 0.0;
   bool thrust_saturated = false;
   Vector6 vehicle_disturbance = Vector6::Zero();  ///< d_hat, body frame [N, N m]
+  /// Where x_desired came from this step.
+  enum class DesiredSource { kPlan, kEstimator, kLeaderFrame };
+  DesiredSource desired_source = DesiredSource::kPlan;
+  /// Explicit follower: age of the newest leader state held, -1 if none [s].
+  double comm_age = -1.0;
 };
 
 class UvmsController {
@@ -61,6 +70,14 @@ class UvmsController {
   ControllerOutputs Step(const ControllerInputs& in, double dt);
 
   const ControllerConfig& config() const { return config_; }
+
+  /// Explicit communication (config().explicit_comms), before Step: the payloads the modem
+  /// delivered this tick. A follower keeps the newest leader trajectory state among them;
+  /// anything else is ignored. Returns how many were trajectory states.
+  int ReceiveFrames(const std::vector<std::vector<uint8_t>>& payloads);
+  /// Explicit communication, after Step: the frame the leader hands its modem at this tick
+  /// (empty: none this tick).
+  std::vector<uint8_t> TakeOutgoingFrame();
 
  private:
   // The force of the estimated current's acceleration on the object (Froude-Krylov + added
@@ -90,6 +107,10 @@ class UvmsController {
   bool started_ = false;
   bool actuators_free_ = true;  // the last u reached the actuators unscaled (anti-windup)
   Eigen::Vector2d roll_pitch_hold_ = Eigen::Vector2d::Zero();  // follower: held object roll, pitch
+  // Explicit communication baseline.
+  std::optional<acomms::TrajectoryState> leader_state_;  // follower: newest leader state held
+  std::vector<uint8_t> outgoing_;                        // leader: the frame of this tick
+  int64_t last_slot_ = -1;                               // leader: last send slot used
 };
 
 }  // namespace uvms::ctrl

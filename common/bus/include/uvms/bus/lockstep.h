@@ -41,6 +41,7 @@
 #include "uvms/bus/lockstep_defaults.h"
 #include "uvms/event_t.hpp"
 #include "uvms/joint_state_t.hpp"
+#include "uvms/modem_packet_t.hpp"
 #include "uvms/nav_t.hpp"
 #include "uvms/tick_t.hpp"
 #include "uvms/wrench_t.hpp"
@@ -74,6 +75,8 @@ struct LockstepServerConfig {
 struct SensorStamps {
   int64_t nav = -1, ft = -1, joints = -1;
   int64_t imu = -1, dvl = -1, depth = -1, ahrs = -1, usbl = -1;
+  /// tick_t.modem_utime: t_k on every tick of a scenario with acoustic communication.
+  int64_t modem = -1;
 };
 
 /// Result of one tick.
@@ -180,6 +183,9 @@ struct SensorSnapshot {
   std::optional<nav_t> nav;
   std::optional<wrench_t> ft;
   std::optional<joint_state_t> joints;
+  /// <V>_MODEM_RX of the tick (acoustic communication, EnableModem): the frames delivered to
+  /// this vehicle's modem in (t_{k-1}, t_k].
+  std::optional<modem_packet_t> modem_rx;
 };
 
 /// Step function of a controller: computes the command for `tick` (its tick and utime fields
@@ -206,6 +212,10 @@ class LockstepClient {
   /// Publishes the hello (<V>_CMD with tick -1).
   void SendHello();
 
+  /// Acoustic communication (a `comms:` section): also listens to <V>_MODEM_RX and steps a
+  /// tick only once it holds the packet the tick names (tick_t.modem_utime). Call before Run.
+  void EnableModem(int num_modems);
+
   /// Blocking loop for a controller process: says hello every 0.2 s until the first tick,
   /// then serves ticks until the end flag. Returns 0 after the end tick, 4 when no tick has
   /// arrived within `first_tick_timeout_s` of the start or, after the first tick, for
@@ -227,6 +237,10 @@ class LockstepClient {
   std::function<bool(int64_t tick, int attempt)> drop_command_filter;
   /// Called after the command of a new tick has been published (e.g. to publish <V>_CTRL).
   std::function<void(const tick_t& tick)> after_command;
+  /// Called when a tick arrives that is not stepped now (it waits for a sensor message, or it
+  /// was answered already), after the command is re-sent if it was: e.g. to re-send the newest
+  /// <V>_MODEM_TX, which the channel may be waiting for.
+  std::function<void(const tick_t& tick)> on_tick_not_stepped;
   /// Test hook: once false, the client stops answering (a silent controller).
   std::function<bool(int64_t tick)> answer_filter;
 
@@ -236,6 +250,7 @@ class LockstepClient {
   void OnNav(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void OnFt(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void OnJoints(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void OnModemRx(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   /// Decodes and validates a datagram; false (counted, logged) if it is refused.
   template <typename T>
   bool Accept(const lcm::ReceiveBuffer* rbuf, const std::string& channel, T* out);
@@ -254,6 +269,7 @@ class LockstepClient {
   std::string cmd_channel_;
   StepFunction step_;
   SensorSnapshot sensors_;
+  int num_modems_ = 0;  // > 0: acoustic communication enabled
   actuator_cmd_t last_cmd_{};
   int64_t last_tick_ = -1;
   int64_t last_utime_ = 0;  // utime of the newest tick heard

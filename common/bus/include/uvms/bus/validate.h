@@ -16,6 +16,8 @@
 #include "uvms/nav_status_t.hpp"
 #include "uvms/usbl_t.hpp"
 #include "uvms/joint_state_t.hpp"
+#include "uvms/modem_geometry_t.hpp"
+#include "uvms/modem_packet_t.hpp"
 #include "uvms/nav_t.hpp"
 #include "uvms/tick_t.hpp"
 #include "uvms/wrench_t.hpp"
@@ -42,6 +44,8 @@ std::string Decode(const void* data, int size, const std::string& channel, depth
 std::string Decode(const void* data, int size, const std::string& channel, ahrs_t* out);
 std::string Decode(const void* data, int size, const std::string& channel, usbl_t* out);
 std::string Decode(const void* data, int size, const std::string& channel, nav_status_t* out);
+std::string Decode(const void* data, int size, const std::string& channel, modem_packet_t* out);
+std::string Decode(const void* data, int size, const std::string& channel, modem_geometry_t* out);
 
 /// A command answering a tick (tick >= 0): 8 thrust setpoints, 4 joint torques, 0 or 4 joint
 /// references, every number finite. (A hello, tick -1, carries nothing and is not checked.)
@@ -71,4 +75,17 @@ std::string CheckAhrs(const ahrs_t& m, const std::string& channel);
 /// <V>_USBL: utime, seq >= 0; fixes with 0 <= fix_utime <= fix_delivery_utime <= utime, finite
 /// positions and slant ranges, sigma > 0.
 std::string CheckUsbl(const usbl_t& m, const std::string& channel);
+
+/// Most frames one modem packet may carry, most payload bytes in one packet, and most modems.
+inline constexpr int kMaxModemFramesPerPacket = 256;
+inline constexpr int kMaxModemBytesPerPacket = 65536;
+inline constexpr int kMaxModems = 64;
+/// <V>_MODEM_TX / <V>_MODEM_RX: utime, seq, tick >= 0; 0..kMaxModemFramesPerPacket frames with
+/// arrays of that length; src in [0, num_modems), dst -1 or in [0, num_modems) (num_modems <= 0:
+/// only >= 0 checked); frame_bytes >= 1 summing to num_bytes = data's length; send_utime >= 0;
+/// RX (`rx`): send_utime <= arrival_utime <= utime.
+std::string CheckModemPacket(const modem_packet_t& m, const std::string& channel, bool rx,
+                             int num_modems);
+/// SIM_MODEM_GEOMETRY: utime, tick >= 0; 1..kMaxModems rows of 3 finite numbers.
+std::string CheckModemGeometry(const modem_geometry_t& m, const std::string& channel);
 }  // namespace uvms::bus

@@ -1,0 +1,421 @@
+// uvms_acomms: the water between the vehicles' acoustic modems (docs/COMMS.md, docs/ICD.md
+// "Acoustic communication"). A lockstep client like uvms_nav: it hears SIM_TICK, the modems'
+// positions (SIM_MODEM_GEOMETRY, from the plant) and every vehicle's <V>_MODEM_TX, runs the
+// channel model (common/acomms, uvms::acomms::AcousticChannel) and publishes every vehicle's
+// <V>_MODEM_RX for each tick. Time comes from the messages.
+//
+// Tick k (lockstep): it steps once it holds SIM_MODEM_GEOMETRY of t_k and, for k >= 1, the
+// <V>_MODEM_TX of tick k-1 of every vehicle. It then transmits the frames of tick k-1 with the
+// positions at t_{k-1} (held from the previous tick), delivers every reception that ends in
+// (t_{k-1}, t_k] and publishes <V>_MODEM_RX (utime t_k) for every vehicle, possibly empty. A
+// re-published tick gets the same packets again; a lost <V>_MODEM_TX comes back because a
+// controller that cannot step a tick re-sends its newest one. In real time it steps each tick
+// at once with what it holds.
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "uvms/acomms/channel.h"
+#include "uvms/bus/channels.h"
+#include "uvms/bus/lcm_open.h"
+#include "uvms/bus/link_faults.h"
+#include "uvms/bus/validate.h"
+#include "uvms/common/cpu_time.h"
+#include "uvms/config/config.h"
+#include "uvms/event_t.hpp"
+#include "uvms/modem_geometry_t.hpp"
+#include "uvms/modem_packet_t.hpp"
+#include "uvms/tick_t.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: uvms_acomms --config SCENARIO.yaml [--lcm-url URL] [--idle-timeout S]\n"
+    "       uvms_acomms --config SCENARIO.yaml --check [--key-report FILE]\n"
+    "  --config        scenario file with a `comms:` section (comms.modem, comms.loss_rate),\n"
+    "                  water.sound_speed_m_s, seed, vehicles\n"
+    "  --lcm-url       LCM URL (default $UVMS_LCM_URL or udpm://239.255.76.67:7667?ttl=0)\n"
+    "  --idle-timeout S  exit with code 4 when the first SIM_TICK does not arrive within S wall\n"
+    "                  seconds (60); after it, sim.lockstep.tick_timeout_s applies\n"
+    "  --print-subscriptions  print the channels it listens to and exit\n"
+    "  --check         load the comms config and exit (0 = valid)\n"
+    "exit codes: 0 end of run, 2 bad config or arguments, 3 LCM unusable, 4 no SIM_TICK\n"
+    "(the plant is gone)\n";
+
+struct AcommsConfig {
+  uvms::acomms::ChannelConfig channel;
+  std::vector<std::string> vehicles;
+  double tick_timeout_s = 5.0;
+};
+
+// @throws config::ConfigError naming the file and key.
+AcommsConfig LoadAcommsConfig(const uvms::config::Node& root) {
+  AcommsConfig c;
+  const uvms::config::Node vs = root["vehicles"];
+  if (!vs.IsSequence() || vs.size() == 0) vs.Fail("a list of vehicles");
+  for (size_t i = 0; i < vs.size(); ++i) c.vehicles.push_back(vs[i].GetString("name", "UVMS" + std::to_string(i)));
+  if (!root.Has("comms")) root.Fail("a `comms:` section (uvms_acomms runs the acoustic channel)");
+  const uvms::config::Node cm = root["comms"];
+  cm.CheckKeys({"enabled", "modem", "loss_rate"});
+  auto& ch = c.channel;
+  ch.num_modems = static_cast<int>(c.vehicles.size());
+  ch.seed = static_cast<uint64_t>(root["seed"].AsInt());
+  ch.sound_speed_m_s = root.Has("water.sound_speed_m_s")
+                           ? root["water.sound_speed_m_s"].AsPositive("[m/s]")
+                           : 1500.0;
+  if (cm.Has("loss_rate")) {
+    ch.loss_rate = cm["loss_rate"].AsInRange(0.0, 0.99, "(a probability; 0.99 at most)");
+  }
+  const uvms::config::Node m = cm["modem"];
+  m.CheckKeys({"name", "source", "bit_rate_bps", "max_payload_bytes", "header_bytes",
+               "overhead_s", "max_range_m", "range_loss_width_m"});
+  auto& spec = ch.modem;
+  spec.name = m.GetString("name", "modem");
+  const std::string source = m.GetString("source", "");  // documentation only (docs/COMMS.md)
+  (void)source;
+  spec.bit_rate_bps = m["bit_rate_bps"].AsPositive("[bit/s]");
+  spec.max_payload_bytes = static_cast<int>(m["max_payload_bytes"].AsInRange(1, 65536, "[bytes]"));
+  if (m.Has("header_bytes")) {
+    spec.header_bytes = static_cast<int>(m["header_bytes"].AsInRange(0, 4096, "[bytes]"));
+  }
+  if (m.Has("overhead_s")) spec.overhead_s = m["overhead_s"].AsNonNegative("[s]");
+  spec.max_range_m = m["max_range_m"].AsPositive("[m]");
+  spec.range_loss_width_m = m.Has("range_loss_width_m") ? m["range_loss_width_m"].AsPositive("[m]")
+                                                        : 0.1 * spec.max_range_m;
+  if (root.Has("sim.lockstep.tick_timeout_s")) {
+    c.tick_timeout_s = root["sim.lockstep.tick_timeout_s"].AsPositive("[s]");
+  }
+  try {
+    uvms::acomms::AcousticChannel probe(ch);
+  } catch (const std::invalid_argument& e) {
+    cm.Fail(std::string("a valid acoustic channel (") + e.what() + ")");
+  }
+  return c;
+}
+
+class AcommsProcess {
+ public:
+  AcommsProcess(lcm::LCM* lcm, const AcommsConfig& cfg)
+      : lcm_(lcm), cfg_(cfg), channel_(cfg.channel),
+        link_(lcm, uvms::bus::LinkFaultConfigFromEnv(), "uvms_acomms") {
+    namespace bus = uvms::bus;
+    link_.Subscribe(bus::kTickChannel, &AcommsProcess::OnTick, this);
+    link_.Subscribe(bus::kModemGeometryChannel, &AcommsProcess::OnGeometry, this);
+    for (size_t v = 0; v < cfg_.vehicles.size(); ++v) {
+      const std::string ch = bus::ModemTxChannel(cfg_.vehicles[v]);
+      vehicle_of_channel_[ch] = static_cast<int>(v);
+      link_.Subscribe(ch, &AcommsProcess::OnTx, this);
+      rx_channels_.push_back(bus::ModemRxChannel(cfg_.vehicles[v]));
+    }
+    tx_.resize(cfg_.vehicles.size());
+  }
+
+  std::vector<std::string> SubscribedChannels() const { return link_.channels(); }
+  std::string ReceiveInline() { return link_.ReceiveInline(); }
+
+  int Run(double first_tick_timeout_s) {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    while (!finished_) {
+      const double since =
+          std::chrono::duration<double>(Clock::now() - (got_tick_ ? last_tick_wall_ : start)).count();
+      const double limit = got_tick_ ? cfg_.tick_timeout_s : first_tick_timeout_s;
+      if (since > limit) {
+        const std::string text = "no " + std::string(uvms::bus::kTickChannel) + " for " +
+                                 std::to_string(limit) +
+                                 " s: the plant is gone or on another LCM URL; exiting with code 4";
+        std::cerr << "uvms_acomms: error: " << text << std::endl;
+        PublishEvent(uvms::event_t::SEVERITY_FATAL, "PLANT_LOST", "", text);
+        return 4;
+      }
+      if (link_.HandleTimeout(50) < 0) {
+        std::cerr << "uvms_acomms: error: LCM handle failed; exiting" << std::endl;
+        return 5;
+      }
+    }
+    return 0;
+  }
+
+  void PrintSummary(std::ostream& os) const {
+    const auto& s = channel_.stats();
+    os << "uvms_acomms: " << (finished_ ? "end of run" : "stopped") << " after " << steps_
+       << " ticks; modem " << cfg_.channel.modem.name << "; frames_sent " << s.frames_sent
+       << " bytes_sent " << s.bytes_sent << " delivered " << s.delivered << " lost_collision "
+       << s.lost_collision << " lost_half_duplex " << s.lost_half_duplex << " lost_random "
+       << s.lost_random << " refused " << s.refused << "; " << rejected_
+       << " message(s) failed validation, " << waits_ << " tick(s) waited, cpu "
+       << uvms::common::CpuSeconds() << " s";
+    if (link_.config().active()) {
+      os << "; lossy bus: dropped " << link_.dropped() << " of " << link_.received();
+    }
+    os << std::endl;
+  }
+
+ private:
+  bool Reject(const std::string& problem) {
+    if (problem.empty()) return false;
+    ++rejected_;
+    if (rejected_ <= 10 || rejected_ % 100 == 0) {
+      std::cerr << "uvms_acomms: warning: " << problem << "; message ignored (" << rejected_
+                << " rejected so far)" << std::endl;
+    }
+    return true;
+  }
+
+  void OnGeometry(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    uvms::modem_geometry_t m;
+    if (Reject(uvms::bus::Decode(rbuf->data, static_cast<int>(rbuf->data_size), channel, &m)) ||
+        Reject(uvms::bus::CheckModemGeometry(m, channel))) {
+      return;
+    }
+    if (m.num_modems != cfg_.channel.num_modems) {
+      Reject(channel + ": field 'num_modems' is " + std::to_string(m.num_modems) + ", expected " +
+             std::to_string(cfg_.channel.num_modems) + " (the scenario's vehicles)");
+      return;
+    }
+    if (m.tick <= last_tick_) return;  // already used
+    geometry_[m.tick] = m;
+    TryStep();
+  }
+
+  void OnTx(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    uvms::modem_packet_t m;
+    if (Reject(uvms::bus::Decode(rbuf->data, static_cast<int>(rbuf->data_size), channel, &m)) ||
+        Reject(uvms::bus::CheckModemPacket(m, channel, false, cfg_.channel.num_modems))) {
+      return;
+    }
+    const int v = vehicle_of_channel_.at(channel);
+    for (int i = 0; i < m.num_frames; ++i) {
+      if (m.src[i] != v) {
+        Reject(channel + ": field 'src[" + std::to_string(i) + "]' is " + std::to_string(m.src[i]) +
+               ", expected " + std::to_string(v) + " (the channel's own vehicle)");
+        return;
+      }
+    }
+    if (m.tick < last_tick_) return;  // frames of tick k-1 are used at tick k
+    tx_[static_cast<size_t>(v)].emplace(m.tick, m);
+    TryStep();
+  }
+
+  void OnTick(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    if (finished_) return;
+    uvms::tick_t tick;
+    if (Reject(uvms::bus::Decode(rbuf->data, static_cast<int>(rbuf->data_size), channel, &tick)) ||
+        Reject(uvms::bus::CheckTick(tick, channel))) {
+      return;
+    }
+    got_tick_ = true;
+    last_tick_wall_ = std::chrono::steady_clock::now();
+    if (tick.end) {
+      finished_ = true;
+      return;
+    }
+    if (tick.tick == last_tick_) {
+      PublishRx();  // a re-published tick: a controller may have lost its packet
+      return;
+    }
+    if (tick.tick < last_tick_) return;
+    if (!waiting_ || waiting_->tick != tick.tick) {
+      waiting_ = tick;
+      if (!Ready(tick)) ++waits_;
+    }
+    TryStep();
+  }
+
+  bool Ready(const uvms::tick_t& tick) const {
+    if (!tick.lockstep) return geometry_.count(tick.tick) > 0;
+    if (geometry_.count(tick.tick) == 0) return false;
+    if (tick.tick == 0) return true;
+    for (const auto& q : tx_) {
+      if (q.count(tick.tick - 1) == 0) return false;
+    }
+    return true;
+  }
+
+  void TryStep() {
+    if (!waiting_ || !Ready(*waiting_)) return;
+    const uvms::tick_t tick = *waiting_;
+    waiting_.reset();
+    Step(tick);
+  }
+
+  void Step(const uvms::tick_t& tick) {
+    const int n = cfg_.channel.num_modems;
+    // 1. The frames handed over up to tick k-1, sent from where the modems were then.
+    if (has_prev_positions_) {
+      for (int v = 0; v < n; ++v) {
+        auto& q = tx_[static_cast<size_t>(v)];
+        for (auto it = q.begin(); it != q.end() && it->first < tick.tick;) {
+          Transmit(v, it->second);
+          it = q.erase(it);
+        }
+      }
+    }
+    // 2. Every reception that ends by t_k.
+    const auto deliveries = channel_.DeliverUpTo(tick.utime);
+    rx_.assign(static_cast<size_t>(n), uvms::modem_packet_t{});
+    for (int v = 0; v < n; ++v) {
+      auto& p = rx_[static_cast<size_t>(v)];
+      p.utime = tick.utime;
+      p.seq = rx_seq_;
+      p.tick = tick.tick;
+    }
+    ++rx_seq_;
+    for (const auto& d : deliveries) {
+      auto& p = rx_[static_cast<size_t>(d.receiver)];
+      p.src.push_back(d.src);
+      p.dst.push_back(d.dst);
+      p.send_utime.push_back(d.send_utime);
+      p.arrival_utime.push_back(d.arrival_utime);
+      p.frame_bytes.push_back(static_cast<int32_t>(d.payload.size()));
+      p.data.insert(p.data.end(), d.payload.begin(), d.payload.end());
+    }
+    for (auto& p : rx_) {
+      p.num_frames = static_cast<int32_t>(p.src.size());
+      p.num_bytes = static_cast<int32_t>(p.data.size());
+    }
+    // 3. Where the modems are now, for the frames of this tick.
+    const auto& g = geometry_.at(tick.tick);
+    prev_positions_.clear();
+    for (int v = 0; v < n; ++v) {
+      prev_positions_.emplace_back(g.position[v][0], g.position[v][1], g.position[v][2]);
+    }
+    has_prev_positions_ = true;
+    geometry_.erase(geometry_.begin(), geometry_.upper_bound(tick.tick));
+    last_tick_ = tick.tick;
+    ++steps_;
+    PublishRx();
+  }
+
+  void Transmit(int v, const uvms::modem_packet_t& m) {
+    size_t offset = 0;
+    for (int i = 0; i < m.num_frames; ++i) {
+      uvms::acomms::Frame f;
+      f.src = v;
+      f.dst = m.dst[i];
+      f.hand_utime = m.send_utime[i];
+      const size_t len = static_cast<size_t>(m.frame_bytes[i]);
+      f.payload.assign(m.data.begin() + static_cast<std::ptrdiff_t>(offset),
+                       m.data.begin() + static_cast<std::ptrdiff_t>(offset + len));
+      offset += len;
+      const std::string why = channel_.Transmit(f, prev_positions_);
+      if (!why.empty()) {
+        const std::string text = cfg_.vehicles[static_cast<size_t>(v)] + ": " + why;
+        std::cerr << "uvms_acomms: error: " << text << std::endl;
+        PublishEvent(uvms::event_t::SEVERITY_ERROR, "MODEM_FRAME_REFUSED",
+                     cfg_.vehicles[static_cast<size_t>(v)], text);
+      }
+    }
+  }
+
+  void PublishRx() {
+    for (size_t v = 0; v < rx_.size(); ++v) lcm_->publish(rx_channels_[v], &rx_[v]);
+  }
+
+  void PublishEvent(int8_t severity, const std::string& code, const std::string& vehicle,
+                    const std::string& text) {
+    uvms::event_t ev{};
+    ev.utime = rx_.empty() ? 0 : rx_[0].utime;
+    ev.severity = severity;
+    ev.source = "uvms_acomms";
+    ev.code = code;
+    ev.vehicle = vehicle;
+    ev.text = text;
+    lcm_->publish(uvms::bus::kEventChannel, &ev);
+  }
+
+  lcm::LCM* lcm_;
+  AcommsConfig cfg_;
+  uvms::acomms::AcousticChannel channel_;
+  uvms::bus::FaultyLink link_;
+  std::map<std::string, int> vehicle_of_channel_;
+  std::vector<std::string> rx_channels_;
+  std::vector<std::map<int64_t, uvms::modem_packet_t>> tx_;  // per vehicle, by tick
+  std::map<int64_t, uvms::modem_geometry_t> geometry_;        // by tick
+  std::vector<Eigen::Vector3d> prev_positions_;
+  bool has_prev_positions_ = false;
+  std::vector<uvms::modem_packet_t> rx_;  // the packets of the last tick stepped
+  std::optional<uvms::tick_t> waiting_;
+  int64_t rx_seq_ = 0;
+  int64_t last_tick_ = -1;
+  int64_t steps_ = 0, waits_ = 0;
+  int rejected_ = 0;
+  bool finished_ = false, got_tick_ = false;
+  std::chrono::steady_clock::time_point last_tick_wall_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string config_path, url = uvms::bus::DefaultLcmUrl(), key_report;
+  double idle_timeout = 60.0;
+  bool check = false, print_subscriptions = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "uvms_acomms: error: " << a << " needs a value\n" << kUsage;
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--config") config_path = value();
+    else if (a == "--lcm-url") url = value();
+    else if (a == "--key-report") key_report = value();
+    else if (a == "--idle-timeout") {
+      const std::string s = value();
+      char* end = nullptr;
+      idle_timeout = std::strtod(s.c_str(), &end);
+      if (s.empty() || *end != '\0' || !(idle_timeout > 0)) {
+        std::cerr << "uvms_acomms: error: --idle-timeout expects seconds > 0, got '" << s << "'\n";
+        return 2;
+      }
+    } else if (a == "--check") check = true;
+    else if (a == "--print-subscriptions") print_subscriptions = true;
+    else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
+    else {
+      std::cerr << "uvms_acomms: error: unknown argument '" << a << "'\n" << kUsage;
+      return 2;
+    }
+  }
+  if (config_path.empty()) {
+    std::cerr << "uvms_acomms: error: --config is required\n" << kUsage;
+    return 2;
+  }
+  AcommsConfig cfg;
+  if (!key_report.empty()) uvms::config::StartKeyUseLog();
+  try {
+    cfg = LoadAcommsConfig(uvms::config::Node::LoadFile(config_path));
+    if (!key_report.empty()) uvms::config::WriteKeyUses(key_report);
+  } catch (const uvms::config::ConfigError& e) {
+    std::cerr << "uvms_acomms: config error: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "uvms_acomms: config error: " << config_path << ": " << e.what() << std::endl;
+    return 2;
+  }
+  if (check) {
+    std::cout << "uvms_acomms: " << config_path << ": valid comms config (modem "
+              << cfg.channel.modem.name << ", " << cfg.channel.num_modems << " modems)\n";
+    return 0;
+  }
+  std::unique_ptr<lcm::LCM> lcm = print_subscriptions ? std::make_unique<lcm::LCM>("memq://")
+                                                      : uvms::bus::OpenLcmOrExit(url, "uvms_acomms");
+  AcommsProcess proc(lcm.get(), cfg);
+  if (print_subscriptions) {
+    for (const auto& c : proc.SubscribedChannels()) std::cout << c << "\n";
+    return 0;
+  }
+  if (const std::string why = proc.ReceiveInline(); !why.empty()) {
+    std::cerr << "uvms_acomms: note: " << why << std::endl;
+  }
+  std::cerr << "uvms_acomms: ready on " << url << " (modem " << cfg.channel.modem.name << ", "
+            << cfg.channel.modem.bit_rate_bps << " bit/s, " << cfg.channel.modem.max_payload_bytes
+            << " B frames, loss rate " << cfg.channel.loss_rate << ")" << std::endl;
+  const int rc = proc.Run(idle_timeout);
+  proc.PrintSummary(std::cerr);
+  return rc;
+}
