@@ -359,7 +359,8 @@ def internal_force_summary(csv_dir, names):
     if not squeeze:
         return None
     q = np.array(squeeze)
-    return {"median_n": finite(np.median(q)), "p95_n": finite(np.percentile(q, 95)),
+    return {"rms_n": finite(np.sqrt(np.mean(q ** 2))),
+            "median_n": finite(np.median(q)), "p95_n": finite(np.percentile(q, 95)),
             "max_n": finite(np.max(q)), "ticks": len(q)}
 
 

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,7 +60,7 @@ AcommsConfig LoadAcommsConfig(const uvms::config::Node& root) {
   for (size_t i = 0; i < vs.size(); ++i) c.vehicles.push_back(vs[i].GetString("name", "UVMS" + std::to_string(i)));
   if (!root.Has("comms")) root.Fail("a `comms:` section (uvms_acomms runs the acoustic channel)");
   const uvms::config::Node cm = root["comms"];
-  cm.CheckKeys({"enabled", "modem", "loss_rate"});
+  cm.CheckKeys({"enabled", "modem", "loss_rate", "outages_s"});
   auto& ch = c.channel;
   ch.num_modems = static_cast<int>(c.vehicles.size());
   ch.seed = static_cast<uint64_t>(root["seed"].AsInt());
@@ -68,6 +69,15 @@ AcommsConfig LoadAcommsConfig(const uvms::config::Node& root) {
                            : 1500.0;
   if (cm.Has("loss_rate")) {
     ch.loss_rate = cm["loss_rate"].AsInRange(0.0, 0.99, "(a probability; 0.99 at most)");
+  }
+  if (cm.Has("outages_s")) {
+    const uvms::config::Node o = cm["outages_s"];
+    if (!o.IsSequence()) o.Fail("a list of [from, to] simulation times [s]");
+    for (size_t i = 0; i < o.size(); ++i) {
+      const auto ft = o[i].AsDoubles(2);
+      if (!(ft[0] >= 0.0 && ft[1] > ft[0])) o[i].Fail("[from, to] with 0 <= from < to [s]");
+      ch.outages.emplace_back(uvms::acomms::ToUtime(ft[0]), uvms::acomms::ToUtime(ft[1]));
+    }
   }
   const uvms::config::Node m = cm["modem"];
   m.CheckKeys({"name", "source", "bit_rate_bps", "max_payload_bytes", "header_bytes",
@@ -145,7 +155,7 @@ class AcommsProcess {
        << " ticks; modem " << cfg_.channel.modem.name << "; frames_sent " << s.frames_sent
        << " bytes_sent " << s.bytes_sent << " delivered " << s.delivered << " lost_collision "
        << s.lost_collision << " lost_half_duplex " << s.lost_half_duplex << " lost_random "
-       << s.lost_random << " refused " << s.refused << "; " << rejected_
+       << s.lost_random << " lost_outage " << s.lost_outage << " refused " << s.refused << "; " << rejected_
        << " message(s) failed validation, " << waits_ << " tick(s) waited, cpu "
        << uvms::common::CpuSeconds() << " s";
     if (link_.config().active()) {

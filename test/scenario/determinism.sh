@@ -2,8 +2,9 @@
 # Two lockstep runs of one scenario (through the real processes on loopback) give identical
 # SIM_TRUTH, value for value (%.17g CSV of every field).
 # $UVMS_DETERMINISM_SCENARIO names the scenario (default team_2uvms); every <V>_NAV.csv of the
-# two runs must be identical too (onboard navigation: uvms_nav's output), once the repeated rows
-# of re-published solutions (a lossy bus) are left out.
+# two runs must be identical too (onboard navigation: uvms_nav's output), and so must every
+# <V>_MODEM_RX.csv (acoustic communication: uvms_acomms's output), once the repeated rows of
+# re-published messages (a lossy bus) are left out.
 # Usage: determinism.sh SOURCE BUILD TMP [VAR=VALUE...]: the VAR=VALUE settings are the
 # environment of the second run only (e.g. UVMS_BUS_DROP=0.05, a lossy bus: faults label); then
 # every process of that run must report that it dropped datagrams.
@@ -27,7 +28,7 @@ a="$tmp/a/csv/SIM_TRUTH.csv"; b="$tmp/b/csv/SIM_TRUTH.csv"
 [ -s "$a" ] && [ -s "$b" ] || { echo "FAIL: no SIM_TRUTH.csv"; exit 1; }
 rows=$(($(wc -l < "$a") - 1))
 [ "$rows" -ge 400 ] || { echo "FAIL: only $rows truth rows (expected 15 s x 30 Hz)"; exit 1; }
-for nav in "$tmp/a/csv/"*_NAV.csv; do
+for nav in "$tmp/a/csv/"*_NAV.csv "$tmp/a/csv/"*_MODEM_RX.csv; do
   [ -e "$nav" ] || continue
   cmp -s <(awk '!seen[$0]++' "$nav") <(awk '!seen[$0]++' "$tmp/b/csv/$(basename "$nav")") ||
     { echo "FAIL: $(basename "$nav") differs between two runs of one config"; exit 1; }

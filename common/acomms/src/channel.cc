@@ -34,6 +34,9 @@ AcousticChannel::AcousticChannel(ChannelConfig config) : config_(std::move(confi
   if (!(m.range_loss_width_m > 0.0)) fail("modem.range_loss_width_m must be > 0");
   if (!(config_.sound_speed_m_s > 0.0)) fail("sound_speed_m_s must be > 0");
   if (!(config_.loss_rate >= 0.0 && config_.loss_rate < 1.0)) fail("loss_rate must be in [0, 1)");
+  for (const auto& [from, to] : config_.outages) {
+    if (from < 0 || to <= from) fail("an outage must have 0 <= from < to");
+  }
   const int n = config_.num_modems;
   link_rng_.reserve(static_cast<size_t>(n * n));
   for (int s = 0; s < n; ++s) {
@@ -141,12 +144,18 @@ std::vector<Delivery> AcousticChannel::DeliverUpTo(int64_t utime) {
         }
       }
     }
+    if (cause == LossCause::kNone) {
+      for (const auto& [from, to] : config_.outages) {
+        if (a.d.arrival_utime >= from && a.d.arrival_utime < to) cause = LossCause::kOutage;
+      }
+    }
     if (cause == LossCause::kNone && a.random_loss) cause = LossCause::kRandom;
     const bool addressed = a.d.dst == kBroadcast || a.d.dst == a.d.receiver;
     switch (cause) {
       case LossCause::kCollision: ++stats_.lost_collision; break;
       case LossCause::kHalfDuplex: ++stats_.lost_half_duplex; break;
       case LossCause::kRandom: ++stats_.lost_random; break;
+      case LossCause::kOutage: ++stats_.lost_outage; break;
       case LossCause::kNone:
         if (addressed) {
           ++stats_.delivered;

@@ -11,6 +11,7 @@
 /// sound; it is delivered at the end of that interval (its last bit) unless
 ///  - another reception at r overlaps it in time (a collision: both are lost),
 ///  - r itself transmits during it (half duplex: a modem that sends cannot hear),
+///  - it ends inside a configured outage (ChannelConfig::outages),
 ///  - the draw of its link says it is lost: p_loss = 1 - (1 - loss_rate) (1 - p_range(d_sr)),
 ///    p_range(d) = 1 / (1 + exp(-(d - max_range_m) / range_loss_width_m)), a logistic that is
 ///    1/2 at the modem's stated maximum range and negligible well inside it.
@@ -45,6 +46,9 @@ struct ChannelConfig {
   double sound_speed_m_s = 1500.0; ///< c [m/s]
   double loss_rate = 0.0;          ///< fixed loss probability of every reception, in [0, 1) [-]
   uint64_t seed = 1;               ///< the scenario seed (link streams: MixSeed(seed, ...))
+  /// Outages [from, to) in simulation time (e.g. a noise burst, a shadow): every reception
+  /// that ends inside one is lost [us].
+  std::vector<std::pair<int64_t, int64_t>> outages;
 };
 
 /// Destination of a frame that every modem may receive.
@@ -67,12 +71,13 @@ struct Delivery {
 };
 
 /// Why a reception did not become a delivery.
-enum class LossCause { kNone, kCollision, kHalfDuplex, kRandom };
+enum class LossCause { kNone, kCollision, kHalfDuplex, kRandom, kOutage };
 
 struct ChannelStats {
   int64_t frames_sent = 0, bytes_sent = 0;     ///< frames (payload bytes) transmitted
   int64_t delivered = 0;                       ///< receptions delivered
   int64_t lost_collision = 0, lost_half_duplex = 0, lost_random = 0;  ///< receptions lost
+  int64_t lost_outage = 0;                     ///< receptions lost in an outage
   int64_t refused = 0;                         ///< frames refused (too large, bad modem)
 };
 
