@@ -8,14 +8,14 @@
 #
 # Usage: bench/compare_comms.sh [--out DIR] [--build-dir DIR] [--scenarios "paper_4uvms team_8uvms"]
 #          [--presets "4800bps 640bps 200bps"] [--losses "0 0.1 0.3"] [--seeds "1 2 3"]
-#          [--duration S]
+#          [--duration S] [--fresh]
 # Not a ctest: the full set is 2 scenarios x (1 + 3 x 3) x seeds runs.
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 build="$root/build" out="$root/build/compare_comms"
 scenarios="paper_4uvms team_8uvms" presets="4800bps 640bps 200bps" losses="0 0.1 0.3" seeds="1 2 3"
-duration=()
+duration=() fresh=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
@@ -25,6 +25,7 @@ while [ $# -gt 0 ]; do
     --losses) losses="$2"; shift 2 ;;
     --seeds) seeds="$2"; shift 2 ;;
     --duration) duration=(--duration "$2"); shift 2 ;;
+    --fresh) fresh=1; shift ;;
     -h|--help) sed -n '2,/^set /p' "$0" | grep '^#' | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "compare_comms.sh: error: unknown argument '$1'" >&2; exit 2 ;;
   esac
@@ -32,16 +33,25 @@ done
 mkdir -p "$out/configs" "$out/runs"
 out="$(cd "$out" && pwd)"
 results="$out/results.jsonl"
-: > "$results"
+# Runs already in results.jsonl are kept (a call with more seeds adds to them); --fresh starts over.
+[ "$fresh" -eq 1 ] && : > "$results"
+touch "$results"
 
 # run NAME YAML_TEXT META_JSON: one run, its figures appended to results.jsonl.
 run() {
   local name="$1" yaml="$2" meta="$3"
   local cfg="$out/configs/$name.yaml" dir="$out/runs/$name"
   printf '%s\n' "$yaml" > "$cfg"
+  if grep -q "\"run\": \"$name\"" "$results" 2>/dev/null; then
+    echo "compare_comms: $name: kept from an earlier call"; return
+  fi
   rm -rf "$dir"
-  if "$root/scripts/run_scenario.sh" "$cfg" --out "$dir" --no-video --build-dir "$build" "${duration[@]}" \
-       > "$out/runs/$name.log" 2>&1; then
+  # Only the log, then the CSV export and the summary (no plots, no video: the figures only).
+  if "$root/scripts/run_scenario.sh" "$cfg" --out "$dir" --log-only --build-dir "$build" "${duration[@]}" \
+       > "$out/runs/$name.log" 2>&1 &&
+     "$build/tools/uvms_log2csv" "$dir/run.lcm" "$dir/csv" >> "$out/runs/$name.log" 2>&1 &&
+     /usr/bin/python3 "$root/tools/uvms_summary.py" --run "$dir" --config "$cfg" --lcm-url none \
+       --wall-time "$(cat "$dir/wall_time_s.txt")" >> "$out/runs/$name.log" 2>&1; then
     local m
     m=$(/usr/bin/python3 "$here/comms_metrics.py" "$dir") || m='{"error": "metrics failed"}'
     # Only the figures are kept: the exports of a run are large.

@@ -54,27 +54,29 @@ for v in ("UVMS1", "UVMS2", "UVMS3"):
     print(f"{v}: on a frame, x_desired within {1000 * worst:.2f} mm of the leader's plan")
     if worst > 0.005:
         fail.append(f"{v}: x_desired {1000 * worst:.2f} mm from the leader's plan (> 5 mm)")
-# Delays.
-geo, _ = read_csv(os.path.join(csv, "SIM_MODEM_GEOMETRY.csv"))
-gpos = {int(u): np.array([[geo[f"position_{m}_{i}"][k] for i in range(3)] for m in range(4)])
-        for k, u in enumerate(np.rint(geo["utime"]).astype(np.int64))}
+# Delays (plain csv: the frame columns are empty on rows with fewer frames).
+import csv as csvmod
+def rows(name):
+    with open(os.path.join(csv, name), newline="") as f:
+        return list(csvmod.DictReader(f))
+gpos = {}
+for r in rows("SIM_MODEM_GEOMETRY.csv"):
+    gpos[int(r["utime"])] = np.array([[float(r[f"position_{m}_{i}"]) for i in range(3)] for m in range(4)])
 c_sound = 1500.0
 bits, header, overhead = 4800.0, 8, 0.08
 checked, worst = 0, 0.0
 for v in range(1, 4):
-    rx, n = read_csv(os.path.join(csv, f"UVMS{v}_MODEM_RX.csv"))
     seen = set()
-    for k in range(n):
-        for i in range(int(rx["num_frames"][k])):
-            s = int(rx[f"send_utime_{i}"][k]); a = int(rx[f"arrival_utime_{i}"][k])
+    for r in rows(f"UVMS{v}_MODEM_RX.csv"):
+        for i in range(int(r["num_frames"])):
+            s = int(r[f"send_utime_{i}"]); a = int(r[f"arrival_utime_{i}"])
             if (s, a) in seen:
                 continue
             seen.add((s, a))
             p = gpos[s]
-            rng = np.linalg.norm(p[int(rx[f"src_{i}"][k])] - p[v])
-            expect = rng / c_sound + overhead + 8.0 * (header + int(rx[f"frame_bytes_{i}"][k])) / bits
-            err = abs((a - s) * 1e-6 - expect)
-            worst = max(worst, err)
+            rng = np.linalg.norm(p[int(r[f"src_{i}"])] - p[v])
+            expect = rng / c_sound + overhead + 8.0 * (header + int(r[f"frame_bytes_{i}"])) / bits
+            worst = max(worst, abs((a - s) * 1e-6 - expect))
             checked += 1
 print(f"delays: {checked} frames, |arrival - send - (range / c + airtime)| <= {worst * 1e6:.1f} us")
 if checked < 300:
