@@ -42,9 +42,10 @@ run() {
   local name="$1" yaml="$2" meta="$3"
   local cfg="$out/configs/$name.yaml" dir="$out/runs/$name"
   printf '%s\n' "$yaml" > "$cfg"
-  if grep -q "\"run\": \"$name\"" "$results" 2>/dev/null; then
+  if grep "\"run\": \"$name\"" "$results" 2>/dev/null | grep -qv '"error"'; then
     echo "compare_comms: $name: kept from an earlier call"; return
   fi
+  grep -v "\"run\": \"$name\"" "$results" > "$results.tmp"; mv "$results.tmp" "$results"
   rm -rf "$dir"
   # Only the log, then the CSV export and the summary (no plots, no video: the figures only).
   if "$root/scripts/run_scenario.sh" "$cfg" --out "$dir" --log-only --build-dir "$build" "${duration[@]}" \

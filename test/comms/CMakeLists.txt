@@ -18,3 +18,6 @@ uvms_process_test(comms lockstep_5pct_loss_with_the_acoustic_channel_is_identica
 # the leader's trajectory again after it; every delivered frame's delay is range / c + airtime.
 uvms_process_test(comms explicit_follower_falls_back_and_resumes_delay_is_range_over_c_plus_airtime
                   explicit_fallback.sh)
+# Lean against explicit over the slowest modem: the direction docs/COMMS.md's table shows, with
+# margins from its measurements.
+uvms_process_test(comms lean_vs_explicit_over_the_slowest_modem_as_measured lean_vs_explicit.sh)
