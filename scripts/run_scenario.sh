@@ -158,8 +158,9 @@ mapfile -t pre < <(via logger)
 "${logger_cpu[@]}" "${pre[@]}" "$logger" --lcm-url "$logger_url" "$out/run.lcm" > "$out/logs/logger.log" 2>&1 &
 logger_pid=$!
 echo "$logger_pid uvms_logger" >> "$out/pids.txt"
-# Wait until it has subscribed (it says so), at most 5 s.
-for _ in $(seq 1 50); do
+# Wait until it has subscribed (it says so), at most 15 s (on a loaded machine 5 s was not
+# always enough).
+for _ in $(seq 1 150); do
   grep -q "uvms_logger: recording" "$out/logs/logger.log" 2>/dev/null && break
   kill -0 "$logger_pid" 2>/dev/null || break
   sleep 0.1

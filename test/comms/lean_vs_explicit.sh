@@ -8,9 +8,9 @@
 # Usage: lean_vs_explicit.sh SOURCE BUILD TMP
 set -u
 src="$1"; build="$2"; tmp="$3"
-SQUEEZE_RATIO=__SQUEEZE_RATIO__
-FINAL_MARGIN_M=__FINAL_MARGIN_M__
-TRACKING_RATIO=__TRACKING_RATIO__
+SQUEEZE_RATIO=0.66
+FINAL_MARGIN_M=0.013
+TRACKING_RATIO=1.98
 rm -rf "$tmp"; mkdir -p "$tmp"
 printf 'include: [%s]\nseed: 1\n' "$src/config/scenarios/paper_4uvms.yaml" > "$tmp/lean.yaml"
 printf 'include: [%s]\nseed: 1\n' "$src/config/scenarios/paper_4uvms_explicit.yaml" > "$tmp/explicit.yaml"
