@@ -27,6 +27,10 @@ def main():
     for r in rows:
         key = (r["scenario"], r["mode"], r["preset"], r["loss"])
         groups.setdefault(key, []).append(r)
+    order = {"4800bps": 0, "640bps": 1, "200bps": 2}
+    scen = list(OrderedDict.fromkeys(k[0] for k in groups))
+    groups = OrderedDict(sorted(groups.items(), key=lambda kv: (
+        scen.index(kv[0][0]), kv[0][1] != "lean", order.get(kv[0][2], -1), float(kv[0][3]))))
     lines = ["| scenario | mode | modem | extra loss | seeds | " +
              " | ".join(f[1] for f in FIGURES) + " |",
              "|---|---|---|---|---|" + "---|" * len(FIGURES)]
