@@ -63,6 +63,7 @@ add_subdirectory(common)        # uvms_common: Eigen-only math and kinematics
 add_subdirectory(common/bus)    # uvms_bus: message conversion, lockstep protocol, URL checks
 add_subdirectory(common/config) # uvms_config: YAML scenarios with includes and precise errors
 add_subdirectory(common/replay) # uvms_replay: LCM logs read back, <V>_CMD replay by tick
+add_subdirectory(common/acomms) # uvms_acomms_channel: the acoustic channel model (docs/COMMS.md)
 foreach(dir plant_sim vehicle_ctrl tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
