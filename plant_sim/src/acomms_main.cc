@@ -157,7 +157,7 @@ class AcommsProcess {
        << s.lost_collision << " lost_half_duplex " << s.lost_half_duplex << " lost_random "
        << s.lost_random << " lost_outage " << s.lost_outage << " refused " << s.refused << "; " << rejected_
        << " message(s) failed validation, " << waits_ << " tick(s) waited, cpu "
-       << uvms::common::CpuSeconds() << " s";
+       << uvms::cpu::ProcessSeconds() << " s";
     if (link_.config().active()) {
       os << "; lossy bus: dropped " << link_.dropped() << " of " << link_.received();
     }

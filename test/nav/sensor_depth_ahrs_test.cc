@@ -1,6 +1,7 @@
 /// DepthModel and AhrsModel: exact values without noise, noise statistics, the heading bias,
 /// the heading wrap, determinism.
 #include <cmath>
+#include "uvms/common/constants.h"
 #include <stdexcept>
 #include <vector>
 
@@ -19,7 +20,7 @@ using uvms::sensors::AhrsSample;
 using uvms::sensors::AhrsSpec;
 using uvms::sensors::DepthSpec;
 
-constexpr double kPi = 3.14159265358979323846;
+using uvms::math::kPi;
 
 TEST(SensorDepth, OffsetAndNoise) {
   DepthSpec spec;

@@ -2,6 +2,7 @@
 /// altitude without noise at various attitudes, validity with 2 and 3 beams, the altitude
 /// window, noise, dropout rate, scale factor, and the fixed draw order.
 #include "uvms/plant/sensors/dvl_model.h"
+#include "uvms/common/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -22,7 +23,7 @@ namespace {
 using uvms::sensors::DvlSample;
 using uvms::sensors::DvlSpec;
 
-constexpr double kPi = 3.14159265358979323846;
+using uvms::math::kPi;
 
 /// A horizontal seabed z_W = depth: the exact range along the ray.
 RayCastFn FlatSeabed(double depth) {

@@ -1,4 +1,5 @@
 #include "uvms/acomms/frame_codec.h"
+#include "uvms/common/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +7,7 @@
 namespace uvms::acomms {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using uvms::math::kPi;
 
 int64_t Quantise(double v, double resolution, int64_t lo, int64_t hi) {
   if (!std::isfinite(v)) return 0;

@@ -1,4 +1,5 @@
 #include "uvms/plant/sensors/ahrs_model.h"
+#include "uvms/common/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +9,7 @@
 namespace uvms::plant::sensors {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using uvms::math::kPi;
 
 /// Wraps to (-pi, pi].
 double Wrap(double a) {
