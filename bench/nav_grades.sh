@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # The table of docs/NAVIGATION.md: the paper scenario with each sensor grade on onboard
 # navigation (and the plant's own white-noise <V>_NAV for reference), one lockstep run each.
-# Usage: bench/nav_grades.sh [OUT_DIR] [SCENARIO]   (default /tmp/uvms_nav_grades, paper_4uvms)
+# Usage: bench/nav_grades.sh [OUT_DIR] [SCENARIO] [SEED]   (default /tmp/uvms_nav_grades,
+# paper_4uvms, the scenario's own seed); $GRADES: the grades (default "plant survey typical
+# typical_adis16448 poor"; "plant" is the plant's own white-noise <V>_NAV).
 # Prints per grade: navigation error (rms over the run and vehicles, truth vs <V>_NAV), the
 # paper's claims (final 30 s object error in truth, the same less the leader's own error),
 # collisions, team-ball clearance, max |e|/rho, and the internal squeeze force.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-out="${1:-/tmp/uvms_nav_grades}"; scenario="${2:-paper_4uvms}"
+out="${1:-/tmp/uvms_nav_grades}"; scenario="${2:-paper_4uvms}"; seed="${3:-}"
 mkdir -p "$out"
-for grade in plant survey typical poor; do
+for grade in ${GRADES:-plant survey typical typical_adis16448 poor}; do
   cfg="$out/$grade.yaml"
   if [ "$grade" = plant ]; then
     printf 'include: [%s/config/scenarios/%s.yaml]\n' "$root" "$scenario" > "$cfg"
@@ -17,6 +19,7 @@ for grade in plant survey typical poor; do
     printf 'include: [%s/config/scenarios/%s.yaml, %s/config/params/sensors_%s.yaml]\nsensors: {nav: {source: onboard}}\n' \
       "$root" "$scenario" "$root" "$grade" > "$cfg"
   fi
+  [ -z "$seed" ] || printf 'seed: %s\n' "$seed" >> "$cfg"
   "$root/scripts/run_scenario.sh" "$cfg" --out "$out/$grade" --no-video > "$out/$grade.log" 2>&1 ||
     { echo "$grade: run failed (see $out/$grade.log)"; continue; }
   sed -n '/^exec \/usr\/bin\/python3/,$p' "$root/test/scenario/goal_claims.sh" | sed '1d;$d' > "$out/claims.py"
