@@ -232,6 +232,7 @@ TEST(RawSensorMessages, NavStatusDecodes) {
   m.accepted = {10, 2, 4, 1, 0};
   m.rejected = {0, 1, 0, 0, 3};
   m.last_nis = {0.0, 1.5, 0.2, 0.7, 9.1};
+  m.last_innovation = {{0, 0, 0}, {0.01, -0.02, 0.0}, {0.03, 0, 0}, {1e-3, 2e-3, -1e-3}, {0.4, -0.1, 0.2}};
   m.time_since_usbl = -1.0;
   m.late_fixes = 2;
   const auto bytes = Encode(m);
@@ -240,6 +241,7 @@ TEST(RawSensorMessages, NavStatusDecodes) {
   EXPECT_EQ(d.accepted, m.accepted);
   EXPECT_EQ(d.rejected, m.rejected);
   EXPECT_EQ(d.last_nis, m.last_nis);
+  EXPECT_EQ(d.last_innovation, m.last_innovation);
   EXPECT_EQ(d.late_fixes, 2);
 }
 
@@ -482,6 +484,7 @@ TEST(RawSensorMessages, DecodeRefusesForgedCountsOfEveryRawType) {
   ns.accepted.assign(5, 1);
   ns.rejected.assign(5, 0);
   ns.last_nis.assign(5, 0.5);
+  ns.last_innovation.assign(5, std::vector<double>(3, 0.1));
   ExpectForgedCountsRefused(ns, 8 + 8 + 1 + 120, 5, "UVMS0_NAV_STATUS");
 }
 

@@ -153,6 +153,7 @@ int main(int argc, char** argv) {
   status.accepted = {2, 1, 1, 1, 1};
   status.rejected = {0, 0, 0, 0, 0};
   status.last_nis = {0.0, 1.2, 0.3, 0.8, 2.1};
+  status.last_innovation.assign(5, std::vector<double>(3, 0.01));
   status.time_since_usbl = 0.1;
   auto raw_tick = [&](int64_t k, bool lockstep) {
     uvms::tick_t t = tick;

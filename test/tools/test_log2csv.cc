@@ -302,7 +302,8 @@ TEST(Log2Csv, ConvertsEveryUvmsChannelAndSkipsUnknownOnes) {
   EXPECT_EQ(tick.header,
             (std::vector<std::string>{"utime", "tick", "dt", "end", "attempt", "lockstep",
                                       "nav_utime", "ft_utime", "joints_utime", "imu_utime",
-                                      "dvl_utime", "depth_utime", "ahrs_utime", "usbl_utime"}));
+                                      "dvl_utime", "depth_utime", "ahrs_utime", "usbl_utime",
+                                      "modem_utime"}));
   ASSERT_EQ(tick.rows.size(), 3u);
   for (int k = 0; k < 3; ++k) {
     const auto& row = tick.rows[static_cast<size_t>(k)];

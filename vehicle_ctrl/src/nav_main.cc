@@ -300,10 +300,14 @@ class NavProcess {
     status_.accepted = {h.imu_accepted};
     status_.rejected = {h.imu_rejected};
     status_.last_nis = {0.0};
+    status_.last_innovation = {{0.0, 0.0, 0.0}};
     for (const auto* s : aiding) {
       status_.accepted.push_back(s->accepted);
       status_.rejected.push_back(s->rejected);
       status_.last_nis.push_back(s->last_nis);
+      std::vector<double> innovation(3, 0.0);
+      for (int i = 0; i < std::min(3, s->last_innovation_dim); ++i) innovation[i] = s->last_innovation(i);
+      status_.last_innovation.push_back(innovation);
     }
     status_.time_since_usbl = h.usbl.t_last_accepted < 0.0 ? -1.0 : e.t - h.usbl.t_last_accepted;
     status_.late_fixes = h.late_fixes_replayed;

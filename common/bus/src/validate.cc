@@ -126,8 +126,10 @@ std::string Decode(const void* data, int size, const std::string& channel, usbl_
                   out);
 }
 std::string Decode(const void* data, int size, const std::string& channel, nav_status_t* out) {
-  // utime, health(1), 5 x double[3] | num_sensors | accepted, rejected (int32), last_nis
-  return DecodeAs(data, size, channel, CountFits(data, size, 8 + 8 + 1 + 120, 4 + 4 + 8), out);
+  // utime, health(1), 5 x double[3] | num_sensors | accepted, rejected (int32), last_nis,
+  // last_innovation[3]
+  return DecodeAs(data, size, channel, CountFits(data, size, 8 + 8 + 1 + 120, 4 + 4 + 8 + 24),
+                  out);
 }
 
 std::string Decode(const void* data, int size, const std::string& channel, modem_packet_t* out) {
