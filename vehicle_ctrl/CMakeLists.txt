@@ -6,6 +6,7 @@ add_library(uvms_ctrl_core STATIC
   src/thruster_allocation.cc
   src/momentum_observer.cc
   src/impedance_controller.cc
+  src/vehicle_disturbance_observer.cc
 )
 target_include_directories(uvms_ctrl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(uvms_ctrl_core PUBLIC uvms_common Eigen3::Eigen)

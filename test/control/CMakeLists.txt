@@ -1,9 +1,10 @@
 # Control-law unit tests (label: control): navigation function + leader trajectory (eq8, eq9),
 # the prescribed-performance estimator (eq11, performane:function, eq12, eq13), thruster
-# allocation, the object-momentum observer (momen_obj, lowpass, external_estimate), and the
-# leader's start-up ramp.
+# allocation, the object-momentum observer (momen_obj, lowpass, external_estimate), the
+# leader's start-up ramp, and the vehicle disturbance observer (departure 14).
 foreach(name navigation_function_test prescribed_performance_estimator_test
-             thruster_allocation_test momentum_observer_test leader_ramp_test)
+             thruster_allocation_test momentum_observer_test leader_ramp_test
+             vehicle_disturbance_observer_test)
   add_executable(${name} ${name}.cc)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(${name} PRIVATE uvms_ctrl_core GTest::gtest GTest::gtest_main)

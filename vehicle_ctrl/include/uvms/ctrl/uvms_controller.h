@@ -4,7 +4,8 @@
 ///  follower: prescribed-performance estimate of it (Sec. III.C, eq11-eq13, eq20)
 ///  both:     momentum observer (momen_obj, lowpass, external_estimate), adaptive impedance law
 ///            (desired_wrench, eq32-eq38, eq10a-eq10c), tau = J^T u + null-space term,
-///            thruster allocation, joint torques.
+///            vehicle disturbance observer (VehicleDisturbanceObserver), thruster allocation,
+///            joint torques.
 /// Explicit state; Step(inputs, dt); time only from the inputs.
 #include <cstdint>
 #include <memory>
@@ -12,12 +13,15 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "uvms/acomms/frame_codec.h"
+#include "uvms/common/eigen_types.h"
 #include "uvms/ctrl/controller_config.h"
 #include "uvms/ctrl/impedance_controller.h"
 #include "uvms/ctrl/momentum_observer.h"
 #include "uvms/ctrl/thruster_allocation.h"
+#include "uvms/ctrl/vehicle_disturbance_observer.h"
 
 namespace uvms::ctrl {
 
@@ -80,6 +84,56 @@ class UvmsController {
   std::vector<uint8_t> TakeOutgoingFrame();
 
  private:
+  // What the vehicle knows of itself and of the object at this tick (the first step of Step).
+  struct OwnState {
+    math::Matrix6x10d J;          // geometric Jacobian (eq222)
+    Eigen::Isometry3d X_WE;       // end effector pose
+    Eigen::Matrix3d R_WO;         // object attitude through the rigid grasp
+    Eigen::Vector3d p_O;          // object position (W) [m]
+    Eigen::Vector3d p_OE_W;       // l_i: grasp point relative to the object, W [m]
+    Eigen::Vector3d rpy_O;        // object roll, pitch, yaw [rad]
+    Vector6 v_O;                  // object velocity [pdot; omega], W
+    Vector6 x_O;                  // object pose [p_O; rpy_O]
+    Vector6 lambda;               // F/T reading in W (object on E, about E) [N; N m]
+  };
+  // The desired object motion the impedance law tracks.
+  struct DesiredMotion {
+    Eigen::Vector3d p_d;
+    Eigen::Matrix3d R_d;
+    Vector6 v_d, vdot_d;  // W [m/s, rad/s], [m/s^2, rad/s^2]
+  };
+
+  // Own state: q, zeta, end effector, the object through the rigid grasp (eq4) and the F/T
+  // reading rotated to W (lambda_i of eq6).
+  OwnState OwnKinematics(const ControllerInputs& in, ControllerOutputs* out) const;
+  // First tick: starts the leader plan, the estimator and the momentum observer at x_O, v_O.
+  void StartLaws(const OwnState& s, double t);
+  // Leader: the plan (eq8, eq9), slowed for a lagging team; advances the plan by dt.
+  DesiredMotion LeaderDesired(const OwnState& s, double t, double dt, ControllerOutputs* out);
+  // Leader, explicit baseline: the frame of this tick's slot, if any.
+  void LeaderSendFrame(const LeaderTrajectorySample& sample, double t);
+  // Follower: the estimate (eq12, eq13, eq20), filtered; or the leader's frame while fresh.
+  DesiredMotion FollowerDesired(const OwnState& s, double t, double dt, ControllerOutputs* out);
+  // Follower: the object pose fused with its velocity (complementary filter) or the raw pose.
+  Vector6 FusedObjectPose(const Vector6& x_O, const Vector6& xdot_O);
+  // Follower: eq20's v_d bounded and through the second-order filter; its derivative in a_d.
+  void FilterDesiredVelocity(const Eigen::Vector3d& rpy_O, const Vector6& xhat_dot, double dt);
+  // Follower, explicit baseline: replaces *d by the leader's extrapolated state while fresh.
+  void ApplyLeaderFrame(double t, DesiredMotion* d, ControllerOutputs* out) const;
+  // The object's static load a follower carries a share of (departure 11), W [N; N m].
+  Vector6 StaticLoad(const OwnState& s) const;
+  // Object model share and external wrench (momen_obj, lowpass, external_estimate) into *ii.
+  void ObjectShare(const OwnState& s, const Vector6& static_load, ImpedanceInputs* ii);
+  // u with the follower's load feed-forward, scaled to the joint-torque limits (departure 13).
+  Vector6 FeasibleWrench(const OwnState& s, const Vector6& u, const Vector6& static_load,
+                         ControllerOutputs* out);
+  // The vehicle disturbance observer's sample of this tick; returns d_hat (B).
+  Vector6 VehicleDisturbance(const ControllerInputs& in, const OwnState& s);
+  // Arm mode: the servo references, or the null-space term added to *tau.
+  void ArmAndNullSpace(const ControllerInputs& in, const OwnState& s, math::Vector10d* tau,
+                       ControllerOutputs* out) const;
+  // Body wrench minus d_hat to the thrusters; joint torques within their limits.
+  void Actuate(const math::Vector10d& tau, const Vector6& d_hat, ControllerOutputs* out);
   // The force of the estimated current's acceleration on the object (Froude-Krylov + added
   // mass, (rho V + M_A) a_c), in W [N].
   Vector6 ObjectCurrentInertialW(const Eigen::Matrix3d& R_WO) const;
@@ -94,15 +148,12 @@ class UvmsController {
   Vector6 v_d_filtered_ = Vector6::Zero();  // follower: filtered desired velocity (W)
   Vector6 a_d_filtered_ = Vector6::Zero();  // follower: its derivative (second-order filter state)
   Vector6 xdot_prev_ = Vector6::Zero();     // follower: last measured xdot_O (pose fusion)
-  Eigen::Vector3d vc_hat_W_ = Eigen::Vector3d::Zero();  // estimated water current (W) [m/s]
-  Eigen::Vector3d ac_hat_W_ = Eigen::Vector3d::Zero();  // its rate, low-passed (W) [m/s^2]
   Vector6 x_O_fused_ = Vector6::Zero();    // follower: object pose fused with its velocity [m, rad]
   Vector6 jtl_filtered_ = Vector6::Zero();  // J_iO^T lambda_i through the observer's low-pass
-  // Vehicle disturbance observer (body frame): previous body velocity, the body wrench the
-  // thrusters were asked for and the arm's reaction, and the filtered disturbance estimate.
-  Vector6 nu_prev_ = Vector6::Zero();
+  // Vehicle disturbance observer (d_hat in B, the current v_c and its rate in W), and the body
+  // wrench the thrusters achieved over the last interval (its input).
+  VehicleDisturbanceObserver disturbance_;
   Vector6 tau_thr_prev_ = Vector6::Zero();
-  Vector6 d_hat_ = Vector6::Zero();
   double dt_prev_ = 0.0;
   bool started_ = false;
   bool actuators_free_ = true;  // the last u reached the actuators unscaled (anti-windup)
