@@ -18,6 +18,8 @@
 #include "uvms/ctrl/vehicle_disturbance_observer.h"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <functional>
 #include <stdexcept>
 
@@ -120,9 +122,9 @@ VehicleDisturbanceObserverConfig Config(const VehicleNominalModel& m, double rat
   return c;
 }
 
-// Runs `steps` samples: at each, the observer reads the plant; then the plant advances by kT
+// Simulates `steps` samples: at each, the observer reads the plant; then the plant advances by kT
 // under tau_thr + tau_arm + d(t). Calls `check(k, t_k, estimate)` after sample k.
-void Run(Plant* plant, VehicleDisturbanceObserver* obs, int steps, const Vector6d& tau_thr, const Vector6d& tau_arm,
+void Simulate(Plant* plant, VehicleDisturbanceObserver* obs, int steps, const Vector6d& tau_thr, const Vector6d& tau_arm,
          const std::function<Vector6d(double)>& disturbance,
          const std::function<void(int, double, const VehicleDisturbanceEstimate&)>& check) {
   for (int k = 0; k <= steps; ++k) {
@@ -135,6 +137,12 @@ void Run(Plant* plant, VehicleDisturbanceObserver* obs, int steps, const Vector6
     check(k, t, obs->Step(in, kT));
     plant->Advance(tau_thr + tau_arm + disturbance(t));
   }
+}
+
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
 }
 
 constexpr double kRate = 2.0;  // [1/s]; 1/rate = 5 samples
@@ -152,13 +160,17 @@ TEST(VehicleDisturbanceObserverTest, ConvergesAtItsFirstOrderRateOnEachAxis) {
     double ratio = NAN;
     Vector6d final_error = Vector6d::Constant(NAN);
     const int steps = static_cast<int>(std::lround(60.0 / kT));
-    Run(&plant, &obs, steps, Vector6d::Zero(), Vector6d::Zero(), [&](double) { return d; },
+    Simulate(&plant, &obs, steps, Vector6d::Zero(), Vector6d::Zero(), [&](double) { return d; },
         [&](int k, double, const VehicleDisturbanceEstimate& e) {
-          if (k == 0) EXPECT_TRUE(e.d_B.isZero(0.0)) << "the first sample only initialises";
+          if (k == 0) {
+            EXPECT_TRUE(e.d_B.isZero(0.0)) << "the first sample only initialises";
+          }
           if (k == kSamplesPerTimeConstant) ratio = (e.d_B(j) - d(j)) / (0.0 - d(j));
           if (k == steps) final_error = e.d_B - d;
         });
     SCOPED_TRACE("axis " + std::to_string(j));
+    RecordProperty("ratio_axis_" + std::to_string(j), Num(ratio));
+    RecordProperty("final_error_axis_" + std::to_string(j), Num(final_error.cwiseAbs().maxCoeff()));
     EXPECT_GE(ratio, std::exp(-1.0) - kRateBand - 1e-9);
     EXPECT_LE(ratio, std::exp(-1.0) + 1e-9);
     // At 60 s the plant's transient left e^{-12} of its bias, far below 1e-6 of |d|.
@@ -180,10 +192,11 @@ TEST(VehicleDisturbanceObserverTest, ConvergesToAConstantWrenchOnTheNonlinearHul
   tau_thr(0) += 5.0;
   Vector6d final_error = Vector6d::Constant(NAN);
   const int steps = static_cast<int>(std::lround(60.0 / kT));
-  Run(&plant, &obs, steps, tau_thr, tau_arm, [&](double) { return d; },
+  Simulate(&plant, &obs, steps, tau_thr, tau_arm, [&](double) { return d; },
       [&](int k, double, const VehicleDisturbanceEstimate& e) {
         if (k == steps) final_error = e.d_B - d;
       });
+  RecordProperty("final_error", Num(final_error.cwiseAbs().maxCoeff()));
   EXPECT_GT(plant.nu.norm(), 0.1) << "the vehicle moves (so C and D matter)";
   // Steady state: nu changes by less than 1e-9 per sample by then (time constants <= 2 s),
   // so the residual's bias is below 1e-6 N.
@@ -201,11 +214,12 @@ TEST(VehicleDisturbanceObserverTest, ZeroDisturbanceGivesZero) {
     VehicleDisturbanceObserver obs(Config(plant.p, 3.0, model));
     const Vector6d tau_thr = plant.Restoring();
     double worst = 0.0, worst_current = 0.0;
-    Run(&plant, &obs, 300, tau_thr, Vector6d::Zero(), [](double) { return Vector6d::Zero(); },
+    Simulate(&plant, &obs, 300, tau_thr, Vector6d::Zero(), [](double) { return Vector6d::Zero(); },
         [&](int, double, const VehicleDisturbanceEstimate& e) {
           worst = std::max(worst, e.d_B.cwiseAbs().maxCoeff());
           worst_current = std::max(worst_current, e.current_W.norm() + e.current_rate_W.norm());
         });
+    RecordProperty("worst", Num(worst));
     // Rounding only: the weight is ~135 N, so 1e-9 N is ~1e-11 of it.
     EXPECT_LT(plant.nu.cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LT(worst, 1e-9);
@@ -224,13 +238,16 @@ TEST(VehicleDisturbanceObserverTest, TracksAStepInTheDisturbance) {
   const auto d = [&](double t) { return t < k_step * kT - 1e-9 ? d1 : d2; };
   double before = NAN, ratio = NAN, after = NAN;
   const int steps = k_step + 600;
-  Run(&plant, &obs, steps, Vector6d::Zero(), Vector6d::Zero(), d,
+  Simulate(&plant, &obs, steps, Vector6d::Zero(), Vector6d::Zero(), d,
       [&](int k, double, const VehicleDisturbanceEstimate& e) {
         // The sample at k_step still reads the interval before the step.
         if (k == k_step) before = e.d_B(0) - d1(0);
         if (k == k_step + kSamplesPerTimeConstant) ratio = (e.d_B(0) - d2(0)) / (d1(0) - d2(0));
         if (k == steps) after = e.d_B(0) - d2(0);
       });
+  RecordProperty("before", Num(before));
+  RecordProperty("ratio", Num(ratio));
+  RecordProperty("after", Num(after));
   // Before the step: the bias left is d1 T/(2 tau_p) e^{-8} = 2e-5 N.
   EXPECT_LT(std::abs(before), 1e-4);
   // The band, plus what was left before the step (relative to the 10 N step).

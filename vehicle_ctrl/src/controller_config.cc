@@ -139,6 +139,135 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
   }
 }
 
+// The nominal vehicle model (vehicle_model) for the vehicle disturbance observer and the
+// null-space weight, and the water.
+void LoadVehicleModel(const Node& root, const Node& vm, ControllerConfig* cfg) {
+  const double m = vm["mass_kg"].AsPositive("[kg]");
+  const auto A = vm["added_mass"].AsDoubles(6);
+  cfg->vehicle_mass_diag = Eigen::Vector3d(m + A[0], m + A[1], m + A[2]);
+  const Eigen::Vector3d I = vm["inertia_kg_m2"].AsVector3();
+  cfg->vehicle_inertia_diag = I + Eigen::Vector3d(A[3], A[4], A[5]);
+  cfg->vehicle_mass_kg = m + (vm.Has("ballast_kg") ? vm["ballast_kg"].AsNonNegative("[kg]") : 0.0);
+  cfg->vehicle_volume_m3 = vm["volume_m3"].AsNonNegative("[m^3]");
+  cfg->vehicle_cob_m = vm["cob_m"].AsVector3();
+  cfg->vehicle_linear_damping = config::AsNonNegative6(vm["linear_damping"]);
+  cfg->vehicle_quadratic_damping = config::AsNonNegative6(vm["quadratic_damping"]);
+  cfg->water_density = root["water.density_kg_m3"].AsPositive("[kg/m^3]");
+  cfg->gravity = root["water.gravity_m_s2"].AsPositive("[m/s^2]");
+}
+
+// The object (or, without one, the end effector as the controlled "object"): its nominal
+// model, start pose and the grasp X_EO of this vehicle (`me`).
+void LoadObject(const Node& root, const Node& me, ControllerConfig* cfg) {
+  cfg->has_object = root.Has("object");
+  Eigen::Isometry3d X_WO0 = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d grasp_O = Eigen::Vector3d::Zero();
+  if (cfg->has_object) {
+    const Node o = root["object"];
+    ObjectNominalModel& on = cfg->object;
+    cfg->object_size_m = o["size_m"].AsVector3();
+    on.mass_kg = o["mass_kg"].AsPositive("[kg]");
+    const double volume = o["volume_m3"].AsNonNegative("[m^3]");
+    const double rho = root["water.density_kg_m3"].AsPositive("[kg/m^3]");
+    const double g = root["water.gravity_m_s2"].AsPositive("[m/s^2]");
+    on.net_weight_N = on.mass_kg * g - rho * g * volume;
+    const Eigen::Vector3d& s = cfg->object_size_m;
+    on.inertia_O_kg_m2 = on.mass_kg / 12.0 *
+                       Eigen::Vector3d(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
+                                       s.x() * s.x() + s.y() * s.y());
+    on.added_mass_O = config::AsNonNegative6(o["added_mass"]);
+    on.linear_damping_O = config::AsNonNegative6(o["linear_damping"]);
+    on.quadratic_damping_O = config::AsNonNegative6(o["quadratic_damping"]);
+    X_WO0.translation() = o["initial_position_m"].AsVector3();
+    X_WO0.linear() = math::RotationFromRpy(
+        o.Has("initial_rpy_rad") ? o["initial_rpy_rad"].AsVector3() : Eigen::Vector3d::Zero());
+    grasp_O = me["grasp_point_m"].AsVector3();
+    const double heading = me.Has("heading_rad") ? me["heading_rad"].AsDouble()
+                                                 : math::DefaultGraspHeading(X_WO0, grasp_O);
+    const auto place = math::PlaceOnGrasp(cfg->arm.kinematics, cfg->nominal_joints, X_WO0, grasp_O, heading);
+    cfg->X_EO = place.X_WE.inverse() * X_WO0;
+    cfg->X_WO0 = X_WO0;
+  }
+  if (!cfg->has_object) {
+    // No object: the controlled "object" is the end effector itself, starting where the
+    // vehicle starts (vehicles[i].position_m, heading_rad, the nominal joints).
+    math::Vector10d q = math::Vector10d::Zero();
+    q.head<3>() = me["position_m"].AsVector3();
+    q(5) = me.GetDouble("heading_rad", 0.0);
+    q.tail<4>() = cfg->nominal_joints;
+    cfg->X_WO0 = math::ForwardKinematics(cfg->arm.kinematics, q);
+    cfg->X_EO = Eigen::Isometry3d::Identity();
+  }
+}
+
+// The leader's mission (`m`, its vehicles[i].mission): goal, sphere world, trajectory limits;
+// cfg supplies the object, the arm and the followers' roll-pitch hold.
+LeaderMission LoadMission(const Node& m, const Node& vm, const ControllerConfig& cfg) {
+  m.CheckKeys({"goal_position_m", "goal_rpy_rad", "workspace", "obstacles", "team_radius_m",
+               "k", "k_nf", "max_speed_m_s", "max_angular_rate_rad_s", "ramp_time_s",
+               "wait_distance_m"});
+  LeaderMission mission;
+  if (m.Has("wait_distance_m")) mission.wait_distance_m = m["wait_distance_m"].AsNonNegative("[m]");
+  auto& nav = mission.navigation;
+  nav.p_W_goal = m["goal_position_m"].AsVector3();
+  mission.trajectory.rpy_goal =
+      m.Has("goal_rpy_rad") ? m["goal_rpy_rad"].AsVector3() : Eigen::Vector3d::Zero();
+  if (cfg.hold_roll_pitch && cfg.has_object) {
+    // The followers hold the object's start roll and pitch (departure 7): a goal that
+    // changes them would be fought by every follower.
+    const Eigen::Vector3d rpy0 = math::RpyFromRotation(cfg.X_WO0.linear());
+    const Eigen::Vector3d& g = mission.trajectory.rpy_goal;
+    if (std::abs(math::WrapAngle(g.x() - rpy0.x())) > 1e-3 ||
+        std::abs(math::WrapAngle(g.y() - rpy0.y())) > 1e-3) {
+      m["goal_rpy_rad"].Fail("the object's start roll and pitch (" + detail::Num(rpy0.x()) + ", " +
+                             detail::Num(rpy0.y()) + " rad), because controller.estimator.hold_roll_pitch "
+                             "is true: the followers hold them. Set it to false for a mission "
+                             "that rolls or pitches the object");
+    }
+  }
+  const Node ws = m["workspace"];
+  ws.CheckKeys({"center_m", "radius_m"});
+  nav.p_W_workspace_center = ws["center_m"].AsVector3();
+  nav.workspace_radius = ws["radius_m"].AsPositive("[m]");
+  if (m.Has("obstacles")) {
+    const Node ob = m["obstacles"];
+    if (!ob.IsSequence()) ob.Fail("a list of {center_m, radius_m}");
+    for (size_t i = 0; i < ob.size(); ++i) {
+      ob[i].CheckKeys({"center_m", "radius_m"});
+      SphereObstacle s;
+      s.p_W_center = ob[i]["center_m"].AsVector3();
+      s.radius = ob[i]["radius_m"].AsPositive("[m]");
+      nav.obstacles.push_back(s);
+    }
+  }
+  if (m.Has("team_radius_m")) {
+    nav.team_radius = m["team_radius_m"].AsPositive("[m]");
+  } else {
+    // R = r_o + r_bar (paper Sec. II.C): the object's covering ball plus a ball around the
+    // end effector that covers a UVMS in every configuration (end effector to CoG plus the
+    // hull's half diagonal, for the nominal arm pose).
+    math::Vector10d q = math::Vector10d::Zero();
+    q.tail<4>() = cfg.nominal_joints;
+    const double ee_to_cog = math::ForwardKinematics(cfg.arm.kinematics, q).translation().norm();
+    const double hull = 0.5 * vm["hull_size_m"].AsVector3().norm();
+    const double r_o = cfg.has_object ? 0.5 * cfg.object_size_m.norm() : 0.0;
+    nav.team_radius = r_o + ee_to_cog + hull;
+  }
+  if (m.Has("k")) nav.k = m["k"].AsDouble();
+  if (m.Has("k_nf")) nav.k_nf = m["k_nf"].AsPositive("[1/s]");
+  if (m.Has("max_speed_m_s")) nav.v_max = m["max_speed_m_s"].AsPositive("[m/s]");
+  mission.trajectory.ramp_time = m.Has("ramp_time_s") ? m["ramp_time_s"].AsNonNegative("[s]") : 10.0;
+  if (m.Has("max_angular_rate_rad_s")) {
+    mission.trajectory.max_angular_rate = m["max_angular_rate_rad_s"].AsPositive("[rad/s]");
+  }
+  try {
+    NavigationFunction check(nav);
+  } catch (const std::invalid_argument& e) {
+    m.Fail(std::string("a valid sphere world (") + e.what() + ")");
+  }
+  return mission;
+}
+
 }  // namespace
 
 std::vector<std::string> VehicleNames(const Node& root) {
@@ -188,60 +317,9 @@ ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehic
                                             : cfg.arm.nominal_joints_rad;
   const Node vm = root["vehicle_model"];
   cfg.thrusters = config::LoadThrusters(vm["thrusters"]);
-  {
-    const double m = vm["mass_kg"].AsPositive("[kg]");
-    const auto A = vm["added_mass"].AsDoubles(6);
-    cfg.vehicle_mass_diag = Eigen::Vector3d(m + A[0], m + A[1], m + A[2]);
-    const Eigen::Vector3d I = vm["inertia_kg_m2"].AsVector3();
-    cfg.vehicle_inertia_diag = I + Eigen::Vector3d(A[3], A[4], A[5]);
-    cfg.vehicle_mass_kg = m + (vm.Has("ballast_kg") ? vm["ballast_kg"].AsNonNegative("[kg]") : 0.0);
-    cfg.vehicle_volume_m3 = vm["volume_m3"].AsNonNegative("[m^3]");
-    cfg.vehicle_cob_m = vm["cob_m"].AsVector3();
-    cfg.vehicle_linear_damping = config::AsNonNegative6(vm["linear_damping"]);
-    cfg.vehicle_quadratic_damping = config::AsNonNegative6(vm["quadratic_damping"]);
-    cfg.water_density = root["water.density_kg_m3"].AsPositive("[kg/m^3]");
-    cfg.gravity = root["water.gravity_m_s2"].AsPositive("[m/s^2]");
-  }
+  LoadVehicleModel(root, vm, &cfg);
 
-  cfg.has_object = root.Has("object");
-  Eigen::Isometry3d X_WO0 = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d grasp_O = Eigen::Vector3d::Zero();
-  if (cfg.has_object) {
-    const Node o = root["object"];
-    ObjectNominalModel& on = cfg.object;
-    cfg.object_size_m = o["size_m"].AsVector3();
-    on.mass_kg = o["mass_kg"].AsPositive("[kg]");
-    const double volume = o["volume_m3"].AsNonNegative("[m^3]");
-    const double rho = root["water.density_kg_m3"].AsPositive("[kg/m^3]");
-    const double g = root["water.gravity_m_s2"].AsPositive("[m/s^2]");
-    on.net_weight_N = on.mass_kg * g - rho * g * volume;
-    const Eigen::Vector3d& s = cfg.object_size_m;
-    on.inertia_O_kg_m2 = on.mass_kg / 12.0 *
-                       Eigen::Vector3d(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
-                                       s.x() * s.x() + s.y() * s.y());
-    on.added_mass_O = config::AsNonNegative6(o["added_mass"]);
-    on.linear_damping_O = config::AsNonNegative6(o["linear_damping"]);
-    on.quadratic_damping_O = config::AsNonNegative6(o["quadratic_damping"]);
-    X_WO0.translation() = o["initial_position_m"].AsVector3();
-    X_WO0.linear() = math::RotationFromRpy(
-        o.Has("initial_rpy_rad") ? o["initial_rpy_rad"].AsVector3() : Eigen::Vector3d::Zero());
-    grasp_O = me["grasp_point_m"].AsVector3();
-    const double heading = me.Has("heading_rad") ? me["heading_rad"].AsDouble()
-                                                 : math::DefaultGraspHeading(X_WO0, grasp_O);
-    const auto place = math::PlaceOnGrasp(cfg.arm.kinematics, cfg.nominal_joints, X_WO0, grasp_O, heading);
-    cfg.X_EO = place.X_WE.inverse() * X_WO0;
-    cfg.X_WO0 = X_WO0;
-  }
-  if (!cfg.has_object) {
-    // No object: the controlled "object" is the end effector itself, starting where the
-    // vehicle starts (vehicles[i].position_m, heading_rad, the nominal joints).
-    math::Vector10d q = math::Vector10d::Zero();
-    q.head<3>() = me["position_m"].AsVector3();
-    q(5) = me.GetDouble("heading_rad", 0.0);
-    q.tail<4>() = cfg.nominal_joints;
-    cfg.X_WO0 = math::ForwardKinematics(cfg.arm.kinematics, q);
-    cfg.X_EO = Eigen::Isometry3d::Identity();
-  }
+  LoadObject(root, me, &cfg);
   cfg.load_share = 1.0 / cfg.team_size;  // eq. C_I
   cfg.estimator.reacquire = true;        // departure (docs/CONTROL.md)
 
@@ -273,72 +351,7 @@ ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehic
     (root.Has("controller") ? root["controller"] : root).Fail(std::string("valid gains (") + e.what() + ")");
   }
 
-  if (cfg.leader) {
-    const Node m = me["mission"];
-    m.CheckKeys({"goal_position_m", "goal_rpy_rad", "workspace", "obstacles", "team_radius_m",
-                 "k", "k_nf", "max_speed_m_s", "max_angular_rate_rad_s", "ramp_time_s",
-                 "wait_distance_m"});
-    LeaderMission mission;
-    if (m.Has("wait_distance_m")) mission.wait_distance_m = m["wait_distance_m"].AsNonNegative("[m]");
-    auto& nav = mission.navigation;
-    nav.p_W_goal = m["goal_position_m"].AsVector3();
-    mission.trajectory.rpy_goal =
-        m.Has("goal_rpy_rad") ? m["goal_rpy_rad"].AsVector3() : Eigen::Vector3d::Zero();
-    if (cfg.hold_roll_pitch && cfg.has_object) {
-      // The followers hold the object's start roll and pitch (departure 7): a goal that
-      // changes them would be fought by every follower.
-      const Eigen::Vector3d rpy0 = math::RpyFromRotation(cfg.X_WO0.linear());
-      const Eigen::Vector3d& g = mission.trajectory.rpy_goal;
-      if (std::abs(math::WrapAngle(g.x() - rpy0.x())) > 1e-3 ||
-          std::abs(math::WrapAngle(g.y() - rpy0.y())) > 1e-3) {
-        m["goal_rpy_rad"].Fail("the object's start roll and pitch (" + detail::Num(rpy0.x()) + ", " +
-                               detail::Num(rpy0.y()) + " rad), because controller.estimator.hold_roll_pitch "
-                               "is true: the followers hold them. Set it to false for a mission "
-                               "that rolls or pitches the object");
-      }
-    }
-    const Node ws = m["workspace"];
-    ws.CheckKeys({"center_m", "radius_m"});
-    nav.p_W_workspace_center = ws["center_m"].AsVector3();
-    nav.workspace_radius = ws["radius_m"].AsPositive("[m]");
-    if (m.Has("obstacles")) {
-      const Node ob = m["obstacles"];
-      if (!ob.IsSequence()) ob.Fail("a list of {center_m, radius_m}");
-      for (size_t i = 0; i < ob.size(); ++i) {
-        ob[i].CheckKeys({"center_m", "radius_m"});
-        SphereObstacle s;
-        s.p_W_center = ob[i]["center_m"].AsVector3();
-        s.radius = ob[i]["radius_m"].AsPositive("[m]");
-        nav.obstacles.push_back(s);
-      }
-    }
-    if (m.Has("team_radius_m")) {
-      nav.team_radius = m["team_radius_m"].AsPositive("[m]");
-    } else {
-      // R = r_o + r_bar (paper Sec. II.C): the object's covering ball plus a ball around the
-      // end effector that covers a UVMS in every configuration (end effector to CoG plus the
-      // hull's half diagonal, for the nominal arm pose).
-      math::Vector10d q = math::Vector10d::Zero();
-      q.tail<4>() = cfg.nominal_joints;
-      const double ee_to_cog = math::ForwardKinematics(cfg.arm.kinematics, q).translation().norm();
-      const double hull = 0.5 * vm["hull_size_m"].AsVector3().norm();
-      const double r_o = cfg.has_object ? 0.5 * cfg.object_size_m.norm() : 0.0;
-      nav.team_radius = r_o + ee_to_cog + hull;
-    }
-    if (m.Has("k")) nav.k = m["k"].AsDouble();
-    if (m.Has("k_nf")) nav.k_nf = m["k_nf"].AsPositive("[1/s]");
-    if (m.Has("max_speed_m_s")) nav.v_max = m["max_speed_m_s"].AsPositive("[m/s]");
-    mission.trajectory.ramp_time = m.Has("ramp_time_s") ? m["ramp_time_s"].AsNonNegative("[s]") : 10.0;
-    if (m.Has("max_angular_rate_rad_s")) {
-      mission.trajectory.max_angular_rate = m["max_angular_rate_rad_s"].AsPositive("[rad/s]");
-    }
-    try {
-      NavigationFunction check(nav);
-    } catch (const std::invalid_argument& e) {
-      m.Fail(std::string("a valid sphere world (") + e.what() + ")");
-    }
-    cfg.mission = mission;
-  }
+  if (cfg.leader) cfg.mission = LoadMission(me["mission"], vm, cfg);
   return cfg;
 }
 

@@ -88,13 +88,15 @@ int CheckConfig(const std::string& path, const std::string& vehicle,
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The command line. ParseArgs returns -1 to go on, else the exit code (help, bad arguments).
+struct Args {
   std::string config_path, vehicle, url = uvms::bus::DefaultLcmUrl();
   double idle_timeout = 60.0;
   bool print_subscriptions = false, report_compute = false, check = false;
   std::string key_report;
+};
+
+int ParseArgs(int argc, char** argv, Args* args) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -104,32 +106,173 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--config") config_path = value();
-    else if (a == "--vehicle") vehicle = value();
-    else if (a == "--lcm-url") url = value();
+    if (a == "--config") args->config_path = value();
+    else if (a == "--vehicle") args->vehicle = value();
+    else if (a == "--lcm-url") args->url = value();
     else if (a == "--idle-timeout") {
       const std::string s = value();
       char* end = nullptr;
-      idle_timeout = std::strtod(s.c_str(), &end);
-      if (s.empty() || *end != '\0' || !(idle_timeout > 0)) {
+      args->idle_timeout = std::strtod(s.c_str(), &end);
+      if (s.empty() || *end != '\0' || !(args->idle_timeout > 0)) {
         std::cerr << "uvms_ctrl: error: --idle-timeout expects seconds > 0, got '" << s << "'\n";
         return 2;
       }
-    } else if (a == "--print-subscriptions") print_subscriptions = true;
-    else if (a == "--report-compute-time") report_compute = true;
-    else if (a == "--check") check = true;
-    else if (a == "--key-report") key_report = value();
+    } else if (a == "--print-subscriptions") args->print_subscriptions = true;
+    else if (a == "--report-compute-time") args->report_compute = true;
+    else if (a == "--check") args->check = true;
+    else if (a == "--key-report") args->key_report = value();
     else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
     else {
       std::cerr << "uvms_ctrl: error: unknown argument '" << a << "'\n" << kUsage;
       return 2;
     }
   }
-  if (config_path.empty() || (vehicle.empty() && !check)) {
+  if (args->config_path.empty() || (args->vehicle.empty() && !args->check)) {
     std::cerr << "uvms_ctrl: error: --config and --vehicle are required\n" << kUsage;
     return 2;
   }
-  if (check) return CheckConfig(config_path, vehicle, key_report);
+  return -1;
+}
+
+// The payloads of <V>_MODEM_RX addressed to this vehicle (broadcast or its index), not its own.
+std::vector<std::vector<uint8_t>> FramesForMe(const uvms::modem_packet_t& rx, int32_t me) {
+  std::vector<std::vector<uint8_t>> payloads;
+  size_t at = 0;
+  for (int i = 0; i < rx.num_frames; ++i) {
+    const size_t len = static_cast<size_t>(rx.frame_bytes[i]);
+    if (rx.src[i] != me && (rx.dst[i] == uvms::modem_packet_t::DST_BROADCAST || rx.dst[i] == me)) {
+      payloads.emplace_back(rx.data.begin() + static_cast<std::ptrdiff_t>(at),
+                            rx.data.begin() + static_cast<std::ptrdiff_t>(at + len));
+    }
+    at += len;
+  }
+  return payloads;
+}
+
+// The controller's inputs from the tick's sensor messages; false if the joints message does
+// not carry 4 joints. Preconditions: s.nav and s.joints present.
+bool FillInputs(const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s, uvms::ctrl::ControllerInputs* in) {
+  in->t = static_cast<double>(tick.utime) * 1e-6;
+  for (int i = 0; i < 3; ++i) {
+    in->p_WB(i) = s.nav->position[i];
+    in->rpy_WB(i) = s.nav->rpy[i];
+    in->v_WB_B(i) = s.nav->linear_velocity[i];
+    in->w_WB_B(i) = s.nav->angular_velocity[i];
+  }
+  if (s.joints->num_joints != 4) return false;
+  for (int i = 0; i < 4; ++i) {
+    in->q_m(i) = s.joints->position[i];
+    in->qdot_m(i) = s.joints->velocity[i];
+  }
+  if (s.ft) {
+    for (int i = 0; i < 3; ++i) {
+      in->force_E(i) = s.ft->force[i];
+      in->torque_E(i) = s.ft->torque[i];
+    }
+  }
+  return true;
+}
+
+// A fault of the control step: a fatal CONTROLLER_FAULT event on the bus and on stderr.
+void PublishFault(lcm::LCM* lcm, const uvms::tick_t& tick, const std::string& who, const std::string& vehicle,
+                  const std::string& what) {
+  uvms::event_t ev{};
+  ev.utime = tick.utime;
+  ev.severity = uvms::event_t::SEVERITY_FATAL;
+  ev.source = who;
+  ev.code = "CONTROLLER_FAULT";
+  ev.vehicle = vehicle;
+  ev.text = what + "; actuators zeroed";
+  lcm->publish(uvms::bus::kEventChannel, &ev);
+  std::cerr << who << ": error: " << ev.text << std::endl;
+}
+
+// The step covers the time since the last tick stepped (utime last_step_utime, -1: none):
+// tick.dt in lockstep, more in real time after a lost or skipped tick [s].
+double StepDt(const uvms::tick_t& tick, int64_t last_step_utime) {
+  const int64_t gap = last_step_utime >= 0 ? tick.utime - last_step_utime : 0;
+  return gap > std::llround(tick.dt * 1e6) ? static_cast<double>(gap) * 1e-6 : tick.dt;
+}
+
+// <V>_CMD from the step's outputs, on top of the all-off command `off`.
+uvms::actuator_cmd_t Command(const uvms::actuator_cmd_t& off, const uvms::ctrl::ControllerOutputs& last) {
+  uvms::actuator_cmd_t out = off;
+  for (int i = 0; i < 8; ++i) out.thrust[i] = last.thrust(i);
+  for (int i = 0; i < 4; ++i) out.joint_torque[i] = last.joint_torque(i);
+  if (last.joint_servo) {
+    out.num_joint_refs = 4;
+    out.joint_position.assign(last.joint_position_ref.data(), last.joint_position_ref.data() + 4);
+  }
+  return out;
+}
+
+// <V>_MODEM_TX of a tick: the frame the controller handed its modem (if any), broadcast.
+uvms::modem_packet_t ModemTx(const uvms::tick_t& tick, int64_t seq, int32_t me, const std::vector<uint8_t>& frame) {
+  uvms::modem_packet_t tx{};
+  tx.utime = tick.utime;
+  tx.seq = seq;
+  tx.tick = tick.tick;
+  if (!frame.empty()) {
+    tx.src.push_back(me);
+    tx.dst.push_back(uvms::modem_packet_t::DST_BROADCAST);
+    tx.send_utime.push_back(tick.utime);
+    tx.arrival_utime.push_back(-1);
+    tx.frame_bytes.push_back(static_cast<int32_t>(frame.size()));
+    tx.data = frame;
+  }
+  tx.num_frames = static_cast<int32_t>(tx.src.size());
+  tx.num_bytes = static_cast<int32_t>(tx.data.size());
+  return tx;
+}
+
+// <V>_CTRL of a tick from the step's outputs.
+uvms::ctrl_status_t Status(const uvms::tick_t& tick, bool leader, const uvms::ctrl::ControllerOutputs& last) {
+  uvms::ctrl_status_t st{};
+  st.utime = tick.utime;
+  st.tick = tick.tick;
+  st.role = leader ? uvms::ctrl_status_t::ROLE_LEADER : uvms::ctrl_status_t::ROLE_FOLLOWER;
+  Copy6(st.x_desired, last.x_desired);
+  Copy6(st.xdot_desired, last.xdot_desired);
+  Copy6(st.xddot_desired, last.xddot_desired);
+  Copy6(st.x_object, last.x_object);
+  Copy6(st.v_object, last.v_object);
+  Copy6(st.pose_error, last.pose_error);
+  Copy6(st.estimation_error, last.estimation_error);
+  Copy6(st.rho, last.rho);
+  Copy6(st.z, last.z);
+  st.theta_norm = last.theta_norm;
+  st.theta_d_norm = last.theta_d_norm;
+  Copy6(st.external_wrench, last.external_wrench);
+  Copy6(st.measured_wrench, last.measured_wrench);
+  Copy6(st.u, last.u);
+  Copy6(st.vehicle_disturbance, last.vehicle_disturbance);
+  st.desired_source = static_cast<int8_t>(last.desired_source);
+  st.comm_age = last.comm_age;
+  return st;
+}
+
+// The end-of-run line on stderr.
+void ReportEnd(const std::string& who, int rc, const uvms::bus::LockstepClient& client) {
+  const double cpu_s = uvms::cpu::ProcessSeconds();
+  std::cerr << who << ": " << (rc == 0 ? "end of run" : "stopped") << " after " << client.steps()
+            << " ticks, cpu " << cpu_s << " s";
+  if (client.link().config().active()) {
+    std::cerr << "; lossy bus: dropped " << client.link().dropped() << " of "
+              << client.link().received() << " datagrams received, " << client.sensor_waits()
+              << " tick(s) waited for a lost sensor message, " << client.republished_commands()
+              << " command(s) re-sent";
+  }
+  std::cerr << std::endl;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  if (const int rc = ParseArgs(argc, argv, &args); rc >= 0) return rc;
+  const std::string &config_path = args.config_path, &vehicle = args.vehicle, &url = args.url;
+  const bool print_subscriptions = args.print_subscriptions, report_compute = args.report_compute;
+  if (args.check) return CheckConfig(config_path, vehicle, args.key_report);
   const std::string who = "uvms_ctrl[" + vehicle + "]";
 
   const std::unique_ptr<uvms::ctrl::UvmsController> controller =
@@ -151,15 +294,7 @@ int main(int argc, char** argv) {
   // A fault of the control step: report it once, zero the actuators for the rest of the run.
   auto fault = [&](const uvms::tick_t& tick, const std::string& what) {
     failed = true;
-    uvms::event_t ev{};
-    ev.utime = tick.utime;
-    ev.severity = uvms::event_t::SEVERITY_FATAL;
-    ev.source = who;
-    ev.code = "CONTROLLER_FAULT";
-    ev.vehicle = vehicle;
-    ev.text = what + "; actuators zeroed";
-    lcm->publish(uvms::bus::kEventChannel, &ev);
-    std::cerr << who << ": error: " << ev.text << std::endl;
+    PublishFault(lcm.get(), tick, who, vehicle, what);
   };
   // Acoustic communication (a `comms:` section): the modem's packets. <V>_MODEM_TX goes out
   // every tick after the command (empty in lean mode); the newest is re-sent whenever a tick
@@ -175,18 +310,7 @@ int main(int argc, char** argv) {
       lcm.get(), vehicle, [&](const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s) {
         outgoing.clear();
         if (ccfg.comms && s.modem_rx && s.modem_rx->utime == tick.utime) {
-          std::vector<std::vector<uint8_t>> payloads;
-          size_t at = 0;
-          const auto& rx = *s.modem_rx;
-          for (int i = 0; i < rx.num_frames; ++i) {
-            const size_t len = static_cast<size_t>(rx.frame_bytes[i]);
-            if (rx.src[i] != ccfg.vehicle_index &&
-                (rx.dst[i] == uvms::modem_packet_t::DST_BROADCAST || rx.dst[i] == ccfg.vehicle_index)) {
-              payloads.emplace_back(rx.data.begin() + static_cast<std::ptrdiff_t>(at),
-                                    rx.data.begin() + static_cast<std::ptrdiff_t>(at + len));
-            }
-            at += len;
-          }
+          const std::vector<std::vector<uint8_t>> payloads = FramesForMe(*s.modem_rx, ccfg.vehicle_index);
           frames_received += static_cast<int32_t>(payloads.size());
           if (ccfg.explicit_comms) controller->ReceiveFrames(payloads);
         }
@@ -199,29 +323,10 @@ int main(int argc, char** argv) {
           return cmd;  // nothing to act on yet: actuators off
         }
         uvms::ctrl::ControllerInputs in;
-        in.t = static_cast<double>(tick.utime) * 1e-6;
-        for (int i = 0; i < 3; ++i) {
-          in.p_WB(i) = s.nav->position[i];
-          in.rpy_WB(i) = s.nav->rpy[i];
-          in.v_WB_B(i) = s.nav->linear_velocity[i];
-          in.w_WB_B(i) = s.nav->angular_velocity[i];
-        }
-        if (s.joints->num_joints != 4) return cmd;
-        for (int i = 0; i < 4; ++i) {
-          in.q_m(i) = s.joints->position[i];
-          in.qdot_m(i) = s.joints->velocity[i];
-        }
-        if (s.ft) {
-          for (int i = 0; i < 3; ++i) {
-            in.force_E(i) = s.ft->force[i];
-            in.torque_E(i) = s.ft->torque[i];
-          }
-        }
+        if (!FillInputs(tick, s, &in)) return cmd;
         // The step covers the time since the last one stepped: tick.dt in lockstep, more in
         // real time after a tick that was lost or skipped (docs/RELIABILITY.md).
-        const int64_t gap = last_step_utime >= 0 ? tick.utime - last_step_utime : 0;
-        const double dt = gap > std::llround(tick.dt * 1e6) ? static_cast<double>(gap) * 1e-6
-                                                              : tick.dt;
+        const double dt = StepDt(tick, last_step_utime);
         last_step_utime = tick.utime;
         const auto t0 = std::chrono::steady_clock::now();
         try {
@@ -232,14 +337,7 @@ int main(int argc, char** argv) {
           return cmd;
         }
         compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        uvms::actuator_cmd_t out = cmd;
-        for (int i = 0; i < 8; ++i) out.thrust[i] = last.thrust(i);
-        for (int i = 0; i < 4; ++i) out.joint_torque[i] = last.joint_torque(i);
-        if (last.joint_servo) {
-          out.num_joint_refs = 4;
-          out.joint_position.assign(last.joint_position_ref.data(),
-                                    last.joint_position_ref.data() + 4);
-        }
+        const uvms::actuator_cmd_t out = Command(cmd, last);
         // Never publish what the plant would reject (a NaN from the control law).
         const std::string bad = uvms::bus::CheckCommand(out, uvms::bus::CmdChannel(vehicle));
         if (!bad.empty()) {
@@ -251,48 +349,15 @@ int main(int argc, char** argv) {
       });
   client.after_command = [&](const uvms::tick_t& tick) {
     if (ccfg.comms) {
-      tx = uvms::modem_packet_t{};
-      tx.utime = tick.utime;
-      tx.seq = tx_seq++;
-      tx.tick = tick.tick;
-      if (!outgoing.empty()) {
-        tx.src.push_back(ccfg.vehicle_index);
-        tx.dst.push_back(uvms::modem_packet_t::DST_BROADCAST);
-        tx.send_utime.push_back(tick.utime);
-        tx.arrival_utime.push_back(-1);
-        tx.frame_bytes.push_back(static_cast<int32_t>(outgoing.size()));
-        tx.data = outgoing;
-        ++frames_sent;
-      }
-      tx.num_frames = static_cast<int32_t>(tx.src.size());
-      tx.num_bytes = static_cast<int32_t>(tx.data.size());
+      tx = ModemTx(tick, tx_seq++, ccfg.vehicle_index, outgoing);
+      if (!outgoing.empty()) ++frames_sent;
       has_tx = true;
       lcm->publish(tx_channel, &tx);
     }
     if (last_utime != tick.utime) return;
-    uvms::ctrl_status_t st{};
-    st.utime = tick.utime;
-    st.tick = tick.tick;
-    st.role = leader ? uvms::ctrl_status_t::ROLE_LEADER : uvms::ctrl_status_t::ROLE_FOLLOWER;
-    Copy6(st.x_desired, last.x_desired);
-    Copy6(st.xdot_desired, last.xdot_desired);
-    Copy6(st.xddot_desired, last.xddot_desired);
-    Copy6(st.x_object, last.x_object);
-    Copy6(st.v_object, last.v_object);
-    Copy6(st.pose_error, last.pose_error);
-    Copy6(st.estimation_error, last.estimation_error);
-    Copy6(st.rho, last.rho);
-    Copy6(st.z, last.z);
-    st.theta_norm = last.theta_norm;
-    st.theta_d_norm = last.theta_d_norm;
-    Copy6(st.external_wrench, last.external_wrench);
-    Copy6(st.measured_wrench, last.measured_wrench);
-    Copy6(st.u, last.u);
-    Copy6(st.vehicle_disturbance, last.vehicle_disturbance);
+    uvms::ctrl_status_t st = Status(tick, leader, last);
     st.step_compute_time = report_compute ? compute_s : 0.0;
     st.rejected_msg_count = client.rejected_messages();
-    st.desired_source = static_cast<int8_t>(last.desired_source);
-    st.comm_age = last.comm_age;
     st.frames_sent = frames_sent;
     st.frames_received = frames_received;
     lcm->publish(uvms::bus::CtrlChannel(vehicle), &st);
@@ -313,16 +378,7 @@ int main(int argc, char** argv) {
     std::cerr << who << ": note: " << why << std::endl;
   }
   std::cerr << who << ": " << (leader ? "leader" : "follower") << " ready on " << url << std::endl;
-  const int rc = client.Run(idle_timeout, controller->config().tick_timeout_s);
-  const double cpu_s = uvms::cpu::ProcessSeconds();
-  std::cerr << who << ": " << (rc == 0 ? "end of run" : "stopped") << " after " << client.steps()
-            << " ticks, cpu " << cpu_s << " s";
-  if (client.link().config().active()) {
-    std::cerr << "; lossy bus: dropped " << client.link().dropped() << " of "
-              << client.link().received() << " datagrams received, " << client.sensor_waits()
-              << " tick(s) waited for a lost sensor message, " << client.republished_commands()
-              << " command(s) re-sent";
-  }
-  std::cerr << std::endl;
+  const int rc = client.Run(args.idle_timeout, controller->config().tick_timeout_s);
+  ReportEnd(who, rc, client);
   return rc;
 }
