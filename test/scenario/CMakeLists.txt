@@ -13,3 +13,5 @@ uvms_process_test(scenario paper_4uvms_onboard_meets_the_paper_claims goal_claim
 uvms_process_test(scenario team_2uvms_onboard_meets_the_paper_claims goal_claims.sh team_2uvms_onboard)
 uvms_process_test(scenario two_lockstep_onboard_runs_give_identical_truth_and_nav determinism.sh
                   ENV UVMS_DETERMINISM_SCENARIO=team_2uvms_onboard)
+# SERIAL: in real time the figures depend on the CPU the processes get.
+uvms_process_test(scenario realtime_onboard_nav_every_tick realtime_onboard.sh SERIAL)
