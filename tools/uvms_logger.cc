@@ -9,6 +9,8 @@
 // dispatching thread (buffered stdio); it flushes every 100 ms of wall time and on exit.
 //
 // Usage: uvms_logger [--lcm-url URL] [--channel REGEX] FILE
+// The start-up self-test channels of the processes (LCM_SELF_TEST, UVMS_SELFTEST_*:
+// uvms::bus::IsSelfTestChannel) are never recorded, whatever REGEX says: they are no data.
 // Stops on SIGINT or SIGTERM and then writes what it holds. Exit codes: 0 after a stop, 2 bad
 // arguments or FILE not writable, 3 LCM could not be opened, 1 a write failed (disk full).
 #include <cerrno>
@@ -36,10 +38,15 @@ void OnSignal(int) { g_stop = 1; }
 struct Recorder {
   lcm::LogFile* log = nullptr;
   long long events = 0;
+  long long self_tests = 0;  // self-test messages seen and not recorded
   bool failed = false;
   std::chrono::steady_clock::time_point last_flush = std::chrono::steady_clock::now();
 
   void Handle(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    if (uvms::bus::IsSelfTestChannel(channel)) {
+      ++self_tests;
+      return;
+    }
     lcm::LogEvent e;
     e.eventnum = events;
     e.timestamp = rbuf->recv_utime;
@@ -64,7 +71,9 @@ void Usage(std::FILE* out) {
   std::fprintf(out,
                "usage: %s [--lcm-url URL] [--channel REGEX] FILE\n"
                "Records every message of the bus (or those whose channel matches REGEX) into the\n"
-               "LCM log FILE (lcm-logplayer plays it). Stops on SIGINT or SIGTERM.\n",
+               "LCM log FILE (lcm-logplayer plays it). Stops on SIGINT or SIGTERM.\n"
+               "Not recorded: the start-up self-test channels LCM_SELF_TEST and UVMS_SELFTEST_*\n"
+               "(every process sends one when it opens the bus; they are no data).\n",
                kProcess);
 }
 
@@ -113,6 +122,7 @@ int main(int argc, char** argv) {
   while (!rec.failed && lcm->handleTimeout(0) > 0) {
   }
   std::fflush(log.getFilePtr());
-  std::fprintf(stderr, "%s: %lld events written to %s\n", kProcess, rec.events, file.c_str());
+  std::fprintf(stderr, "%s: %lld events written to %s (%lld self-test messages not recorded)\n",
+               kProcess, rec.events, file.c_str(), rec.self_tests);
   return rec.failed ? 1 : 0;
 }

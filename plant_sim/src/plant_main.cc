@@ -48,6 +48,10 @@ constexpr const char* kUsage =
     "  --nav-source     print sensors.nav.source (plant or onboard) and exit\n"
     "  --comms          print 'acoustic' if the scenario has a comms section (uvms_acomms), else 'none'\n"
     "  --key-report F   with --check: write how the loader used each key to F (test/faults_input)\n"
+    "  --print-config   print the merged config (the file with its includes, as the loader\n"
+    "                   reads it) as JSON on stdout and exit; checks the syntax and the\n"
+    "                   includes only (--check checks the settings); numbers are numbers,\n"
+    "                   true/false booleans, other scalars strings (config.h Node::ToJson)\n"
     "exit codes: 0 done, 2 bad config or arguments, 3 LCM unusable, 4 a controller never said\n"
     "hello, 5 a controller was lost (on_lost: abort), 130/143 interrupted\n"
     "environment: UVMS_BUS_DROP, UVMS_BUS_DELAY_MS, UVMS_BUS_SEED make the bus lossy (tests;\n"
@@ -85,6 +89,7 @@ struct Options {
   bool list_vehicles = false;
   bool nav_source = false;
   bool comms = false;
+  bool print_config = false;
   std::string key_report;
 };
 
@@ -119,6 +124,7 @@ bool ParseArgs(int argc, char** argv, Options* o) {
     else if (a == "--list-vehicles") o->list_vehicles = true;
     else if (a == "--nav-source") o->nav_source = true;
     else if (a == "--comms") o->comms = true;
+    else if (a == "--print-config") o->print_config = true;
     else if (a == "--key-report") o->key_report = value("--key-report");
     else if (a == "-h" || a == "--help") { std::cout << kUsage; std::exit(0); }
     else {
@@ -178,6 +184,19 @@ int main(int argc, char** argv) {
   // 1. Config and plant: every error here ends with exit code 2, before anything starts.
   uvms::plant::PlantConfig cfg;
   std::unique_ptr<uvms::plant::Plant> plant;
+  if (opt.print_config) {
+    // The merged tree only: also for a file that is not a whole scenario (config/params/).
+    try {
+      std::cout << uvms::config::Node::LoadFile(opt.config).ToJson() << std::flush;
+    } catch (const uvms::config::ConfigError& e) {
+      std::cerr << "uvms_plant: config error: " << e.what() << std::endl;
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "uvms_plant: config error: " << opt.config << ": " << e.what() << std::endl;
+      return 2;
+    }
+    return std::cout ? 0 : 1;
+  }
   if (!opt.key_report.empty()) uvms::config::StartKeyUseLog();
   try {
     const auto root = uvms::config::Node::LoadFile(opt.config);

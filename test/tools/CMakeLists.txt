@@ -1,4 +1,5 @@
-# Tests of the tools (label `tools`). LCM ports used here: 17720-17723 (test_cmd_player.cc).
+# Tests of the tools (label `tools`). LCM ports used here: 17720-17723 (test_cmd_player.cc),
+# 17724 (test_logger.cc).
 include(GoogleTest)
 
 # uvms_cmd_script: CSV parsing, zero-order hold, errors with file:line; LCM log reading.
@@ -13,6 +14,14 @@ target_compile_definitions(test_cmd_player PRIVATE
                            UVMS_CMD_PLAYER_PATH="$<TARGET_FILE:uvms_cmd_player>")
 add_dependencies(test_cmd_player uvms_cmd_player)
 gtest_discover_tests(test_cmd_player TEST_PREFIX "tools." PROPERTIES LABELS tools TIMEOUT 60)
+
+# uvms_logger end to end: the real binary records a bus on loopback multicast, without the
+# start-up self-test channels (LCM_SELF_TEST, UVMS_SELFTEST_*).
+add_executable(test_logger test_logger.cc)
+target_link_libraries(test_logger PRIVATE uvms_bus PkgConfig::LCM GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_logger PRIVATE UVMS_LOGGER_PATH="$<TARGET_FILE:uvms_logger>")
+add_dependencies(test_logger uvms_logger)
+gtest_discover_tests(test_logger TEST_PREFIX "tools." PROPERTIES LABELS tools TIMEOUT 60)
 
 # uvms_log2csv end to end: the real binary on small logs written with lcm::LogFile (no network).
 add_executable(test_log2csv test_log2csv.cc)

@@ -116,7 +116,7 @@ std::unique_ptr<lcm::LCM> OpenLcm(const std::string& url, int self_test_timeout_
   if (udpm) {
     // Self test: a message on a private channel must come back through the kernel.
     std::random_device rd;
-    const std::string channel = "UVMS_SELFTEST_" + std::to_string(::getpid()) + "_" +
+    const std::string channel = kSelfTestChannelPrefix + std::to_string(::getpid()) + "_" +
                                 std::to_string(rd());
     SelfTestHandler handler;
     lcm::Subscription* sub = lcm->subscribe(channel, &SelfTestHandler::Handle, &handler);

@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -203,6 +204,116 @@ void EmitYaml(const Value& v, YAML::Emitter& out) {
       }
       out << YAML::EndMap;
       break;
+  }
+}
+
+// ---- JSON (Node::ToJson)
+void JsonString(const std::string& s, std::string* out) {
+  static const char* kHex = "0123456789abcdef";
+  *out += '"';
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    switch (c) {
+      case '"': *out += "\\\""; break;
+      case '\\': *out += "\\\\"; break;
+      case '\b': *out += "\\b"; break;
+      case '\f': *out += "\\f"; break;
+      case '\n': *out += "\\n"; break;
+      case '\r': *out += "\\r"; break;
+      case '\t': *out += "\\t"; break;
+      default:
+        if (c < 0x20) {
+          *out += "\\u00";
+          *out += kHex[c >> 4];
+          *out += kHex[c & 0xf];
+        } else {
+          *out += ch;  // UTF-8 passes through
+        }
+    }
+  }
+  *out += '"';
+}
+
+// An integer as JSON writes one (no sign '+', no leading zeros) that fits in int64_t.
+bool IsJsonInteger(const std::string& s) {
+  size_t i = s.size() > 1 && s[0] == '-' ? 1 : 0;
+  if (i >= s.size()) return false;
+  if (s[i] == '0' && i + 1 != s.size()) return false;
+  for (size_t k = i; k < s.size(); ++k) {
+    if (s[k] < '0' || s[k] > '9') return false;
+  }
+  errno = 0;
+  char* end = nullptr;
+  (void)std::strtoll(s.c_str(), &end, 10);
+  return errno == 0 && *end == '\0';
+}
+
+// The shortest %g text that reads back as `d`, always with a '.' or an exponent (a float).
+std::string JsonDouble(double d) {
+  char buf[40];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, d);
+    if (std::strtod(buf, nullptr) == d) break;
+  }
+  std::string t = buf;
+  if (t.find_first_of(".e") == std::string::npos) t += ".0";
+  return t;
+}
+
+void JsonScalar(const std::string& s, std::string* out) {
+  double d = 0.0;
+  if (IsJsonInteger(s)) {
+    *out += s;
+  } else if (ParseDouble(s, &d) && std::isfinite(d)) {
+    *out += JsonDouble(d);
+  } else if (s == "true" || s == "True" || s == "TRUE") {
+    *out += "true";
+  } else if (s == "false" || s == "False" || s == "FALSE") {
+    *out += "false";
+  } else {
+    JsonString(s, out);
+  }
+}
+
+void EmitJson(const Value& v, int indent, std::string* out) {
+  const std::string pad(static_cast<size_t>(indent + 2), ' ');
+  switch (v.type) {
+    case Value::Type::kScalar: JsonScalar(v.scalar, out); break;
+    case Value::Type::kNull: *out += "null"; break;
+    case Value::Type::kSequence: {
+      if (v.seq.empty()) {
+        *out += "[]";
+        break;
+      }
+      bool flat = true;
+      for (const auto& e : v.seq) flat = flat && e->type != Value::Type::kMap &&
+                                         e->type != Value::Type::kSequence;
+      *out += '[';
+      for (size_t i = 0; i < v.seq.size(); ++i) {
+        if (i > 0) *out += flat ? ", " : ",";
+        if (!flat) *out += "\n" + pad;
+        EmitJson(*v.seq[i], indent + 2, out);
+      }
+      if (!flat) *out += "\n" + std::string(static_cast<size_t>(indent), ' ');
+      *out += ']';
+      break;
+    }
+    case Value::Type::kMap: {
+      if (v.map.empty()) {
+        *out += "{}";
+        break;
+      }
+      *out += '{';
+      for (size_t i = 0; i < v.map.size(); ++i) {
+        *out += i > 0 ? ",\n" : "\n";
+        *out += pad;
+        JsonString(v.map[i].first, out);
+        *out += ": ";
+        EmitJson(*v.map[i].second, indent + 2, out);
+      }
+      *out += "\n" + std::string(static_cast<size_t>(indent), ' ') + '}';
+      break;
+    }
   }
 }
 
@@ -450,6 +561,12 @@ void Node::CheckKeys(const std::vector<std::string>& allowed) const {
                         "' is not known here; expected one of: " + list);
     }
   }
+}
+
+std::string Node::ToJson() const {
+  std::string out;
+  EmitJson(*value_, 0, &out);
+  return out + "\n";
 }
 
 std::string Node::Dump() const {

@@ -15,6 +15,16 @@ inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 /// $UVMS_LCM_URL if set, else $LCM_DEFAULT_URL if set, else kDefaultLcmUrl.
 std::string DefaultLcmUrl();
 
+/// Channels of the start-up self tests, not data: LCM's own udpm self test publishes
+/// kLcmSelfTestChannel when an instance opens, OpenLcm publishes kSelfTestChannelPrefix + PID +
+/// "_" + a random number. uvms_logger does not record them (IsSelfTestChannel).
+inline constexpr const char* kLcmSelfTestChannel = "LCM_SELF_TEST";
+inline constexpr const char* kSelfTestChannelPrefix = "UVMS_SELFTEST_";
+/// True for kLcmSelfTestChannel and every channel starting with kSelfTestChannelPrefix.
+inline bool IsSelfTestChannel(const std::string& channel) {
+  return channel == kLcmSelfTestChannel || channel.rfind(kSelfTestChannelPrefix, 0) == 0;
+}
+
 /// Thrown by OpenLcm. what() says the cause and the fix.
 class LcmOpenError : public std::runtime_error {
  public:

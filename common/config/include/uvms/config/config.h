@@ -98,8 +98,18 @@ class Node {
   const std::string& path() const { return path_; }  ///< key path, e.g. "vehicles[1].name"
   /// The value as YAML-ish text, for messages.
   std::string Describe() const;
-  /// The whole merged configuration as YAML (what a run records in its output directory).
+  /// The whole merged configuration as YAML.
   std::string Dump() const;
+  /// This value (the whole merged configuration for the root) as JSON, keys in file order,
+  /// indented by 2, lists of scalars on one line, ending in a newline. Scalars are typed the
+  /// way the loader reads them: one that AsDouble() accepts as a finite number is a JSON number
+  /// (an integer written as an integer, digit for digit, when it fits in 64 bits; else the
+  /// shortest decimal that reads back as the same double), `true`/`True`/`TRUE` and
+  /// `false`/`False`/`FALSE` are booleans, a null (`~`, `null`, nothing) is null, anything else
+  /// (also `.inf`, `.nan`, `yes`, `on`) is a string. Quoting in the YAML does not matter
+  /// (the loader ignores it too). What `uvms_plant --print-config` prints and a run directory
+  /// holds as config.json (scripts/run_scenario.sh); the Python tools read it.
+  std::string ToJson() const;
 
  private:
   Node(std::shared_ptr<const Value> v, std::string path, std::shared_ptr<const Value> root);
