@@ -16,9 +16,12 @@
 # halt (docs/PERFORMANCE.md, fourth round). `none` leaves placement to the kernel. `auto`
 # (default): `shared` in lockstep on a virtual machine (the CPU's `hypervisor` flag), else none.
 # Leaves in DIR: run.lcm, logs/*.log (the last lines of plant.log and <V>.log give CPU seconds,
-# logger.cpu_s the logger's, affinity.txt the CPU placement), config.yaml (the merged config it ran with), world.bt,
-# pids.txt (PID NAME of every process it started), and the exports csv/, plots/, video.mp4,
-# summary.json (none of them with --log-only).
+# logger.cpu_s the logger's, affinity.txt the CPU placement), scenario.yaml (a copy of CONFIG,
+# the file given, its `include:` lines unresolved), config.json (the merged config the run used:
+# CONFIG with its includes, as `uvms_plant --config CONFIG --print-config` prints it; the
+# summary and the plots read the same), lcm_url.txt, world.bt, pids.txt (PID NAME of every
+# process it started), and the exports csv/, plots/, video.mp4, summary.json (none of them with
+# --log-only). run.lcm holds no self-test channel (uvms_logger leaves them out).
 # Exit code: 0 on success, 2 bad config or arguments, otherwise the first failing process's
 # code; every process that failed or died is named on stderr with its last log lines. When it
 # returns, none of the processes it started is alive.
@@ -88,6 +91,8 @@ if [ -z "$url" ]; then
 fi
 echo "$url" > "$out/lcm_url.txt"
 cp "$config" "$out/scenario.yaml"
+"$plant" --config "$config" --print-config > "$out/config.json.tmp" &&
+  mv "$out/config.json.tmp" "$out/config.json" || exit 2
 
 pids=() names=() logs=()
 : > "$out/pids.txt"
@@ -261,7 +266,7 @@ if [ -x "$build/tools/uvms_log2csv" ]; then
     { echo "run_scenario.sh: error: uvms_log2csv failed:" >&2; tail -n 15 "$out/logs/log2csv.log" >&2; exit 1; }
 fi
 if [ -x "$root/tools/uvms_summary.py" ] && [ -d "$out/csv" ]; then
-  /usr/bin/python3 "$root/tools/uvms_summary.py" --run "$out" --config "$config" --lcm-url "$url" \
+  /usr/bin/python3 "$root/tools/uvms_summary.py" --run "$out" --config "$config" --plant "$plant" --lcm-url "$url" \
     --wall-time "$wall" > "$out/logs/summary.log" 2>&1 ||
     { echo "run_scenario.sh: error: summary failed:" >&2; tail -n 15 "$out/logs/summary.log" >&2; exit 1; }
 fi

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Plots of a run, as PNGs in DIR/plots/, from DIR/csv/*.csv (uvms_log2csv) and DIR/summary.json.
 
-  uvms_plots.py --run DIR [--config CONFIG]
+  uvms_plots.py --run DIR [--config CONFIG [--plant UVMS_PLANT]]
   uvms_plots.py --self-test
 
   trajectory_top.png    object and vehicle paths seen from above (x north, y east; NED), the
@@ -16,7 +16,9 @@
   ft.png                |F| and |tau| of every vehicle's wrist F/T sensor (<V>_FT)
 
 Obstacles, goal and team radius come from DIR/summary.json (uvms_summary.py), else from
---config (computed the same way), else the paths are drawn without them. Needs SIM_TRUTH.csv
+--config (computed the same way; merged by `uvms_plant --print-config`, the binary from --plant,
+$UVMS_PLANT or build/plant_sim/uvms_plant), else from DIR/config.json (the merged config
+run_scenario.sh writes), else the paths are drawn without them. Needs SIM_TRUTH.csv
 (exit 2 without it, or with a truncated or corrupted CSV: the message names the file); a plot
 whose CSVs are missing is skipped with a note on stderr. Uses
 Debian's python3-matplotlib (Agg backend, no display needed).
@@ -59,22 +61,29 @@ def seconds(cols):
     return cols["utime"] * 1e-6
 
 
-def scene(run_dir, config):
-    """(obstacles [{center, radius}], goal position or None, team radius [m] or None)."""
+def scene(run_dir, config, plant=None):
+    """(obstacles [{center, radius}], goal position or None, team radius [m] or None): from
+    DIR/summary.json, else from the config merged by `uvms_plant --print-config` (--config),
+    else from DIR/config.json (the merged config run_scenario.sh wrote)."""
     path = os.path.join(run_dir, "summary.json")
     if os.path.isfile(path):
         with open(path, encoding="utf-8") as f:
             s = json.load(f)
         goal = s.get("goal", {}).get("position")
         return s.get("obstacles", []), goal, s.get("team_radius_m")
+    cfg = None
     if config:
-        cfg = uvms_summary.load_config(config)
+        cfg = uvms_summary.merged_config(config, plant)
+    elif os.path.isfile(os.path.join(run_dir, "config.json")):
+        with open(os.path.join(run_dir, "config.json"), encoding="utf-8") as f:
+            cfg = json.load(f)
+    if cfg is not None:
         vs = uvms_summary.vehicles_of(cfg)
         leader = [v for v in vs if v[1] == "leader"][0][2]
         mission = leader.get("mission") or {}
         goal = mission.get("goal_position_m")
         return uvms_summary.obstacles_of(cfg), goal, uvms_summary.team_radius(cfg, leader)[0]
-    note(f"no {path} and no --config: paths drawn without obstacles, goal and team ball")
+    note(f"no {path}, no --config and no config.json: paths drawn without obstacles, goal and team ball")
     return [], None, None
 
 
@@ -352,6 +361,8 @@ def main():
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--run", help="run directory (with csv/)")
     ap.add_argument("--config", help="scenario YAML, used only when DIR/summary.json is missing")
+    ap.add_argument("--plant", help="the uvms_plant binary that merges --config (--print-config); "
+                    "default $UVMS_PLANT, else build/plant_sim/uvms_plant")
     ap.add_argument("--self-test", action="store_true", help="plot a synthetic run and exit")
     a = ap.parse_args()
     if a.self_test:
@@ -360,12 +371,12 @@ def main():
         print("uvms_plots: error: --run DIR is required (see --help)", file=sys.stderr)
         return 2
     try:
-        return run(a.run, a.config)
+        return run(a.run, a.config, a.plant)
     except uvms_summary.INPUT_PROBLEMS as e:
         return uvms_summary.report_input_problem("uvms_plots", a.run, e)
 
 
-def run(run_dir, config):
+def run(run_dir, config, plant=None):
     csv_dir = os.path.join(run_dir, "csv")
     truth = load(csv_dir, "SIM_TRUTH")
     if truth is None:
@@ -373,7 +384,7 @@ def run(run_dir, config):
               "run `uvms_log2csv RUN/run.lcm RUN/csv` first", file=sys.stderr)
         return 2
     try:
-        obstacles, goal, R = scene(run_dir, config)
+        obstacles, goal, R = scene(run_dir, config, plant)
     except uvms_summary.ConfigProblem as e:
         print(f"uvms_plots: error: {e}", file=sys.stderr)
         return 2

@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """Writes DIR/summary.json, the figures of a run a user reads first, from DIR/csv/*.csv.
 
-  uvms_summary.py --run DIR --config CONFIG --lcm-url URL --wall-time S
-  uvms_summary.py --self-test
+  uvms_summary.py --run DIR --config CONFIG [--plant UVMS_PLANT] --lcm-url URL --wall-time S
+  uvms_summary.py --self-test [--plant UVMS_PLANT]
 
 DIR/csv/ is what `uvms_log2csv DIR/run.lcm DIR/csv` wrote (one CSV per channel); CONFIG the
-scenario the run used (its `include:` files are merged as common/config does: included files
-first, in order, the including file on top, maps merged key by key, anything else replaced).
+scenario the run used, merged (its `include:` files resolved) by the loader of the processes:
+`uvms_plant --config CONFIG --print-config` (the binary: --plant, else $UVMS_PLANT, else
+build/plant_sim/uvms_plant of this repository; exit 2 with a clear message when it is missing).
 Needs SIM_TRUTH.csv and every follower's <V>_CTRL.csv; SIM_TICK.csv and SIM_EVENT.csv are used
 when present. Exit codes: 0 written, 2 bad arguments or config, or a CSV it needs missing,
 empty, truncated or corrupted (the message names the file).
@@ -39,10 +40,10 @@ import json
 import math
 import os
 import re
+import subprocess
 import sys
 
 import numpy as np
-import yaml
 
 POSITION_TOLERANCE_M = 0.05
 ORIENTATION_TOLERANCE_RAD = 0.05
@@ -58,51 +59,41 @@ class ConfigProblem(Exception):
     """A problem with the config or the arguments (exit 2)."""
 
 
-# ---- config: the same include semantics as common/config/src/config.cc ----------------------
+# ---- config: merged by the C++ loader (`uvms_plant --print-config`), not here ---------------
 
-def deep_merge(base, top):
-    """Maps merged key by key (recursively), anything else replaced by `top`."""
-    if base is None:
-        return top
-    if not isinstance(base, dict) or not isinstance(top, dict):
-        return top
-    out = dict(base)
-    for k, v in top.items():
-        out[k] = deep_merge(out[k], v) if k in out else v
-    return out
+def default_plant():
+    """The uvms_plant of the build directory next to this script's repository (build/)."""
+    repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    return os.path.join(repo, "build", "plant_sim", "uvms_plant")
 
 
-def load_config(path, _stack=None):
-    stack = set() if _stack is None else _stack
-    key = os.path.realpath(path)
-    if key in stack:
-        raise ConfigProblem(f"{path}: include cycle: this file includes itself (directly or not)")
-    if not os.path.isfile(path):
-        raise ConfigProblem(f"{path}: no such file; give the scenario YAML the run used")
+def merged_config(path, plant=None):
+    """The merged config of the scenario `path` (its includes resolved by common/config, the
+    loader every process uses): the JSON of `uvms_plant --config PATH --print-config`, numbers
+    as numbers, true/false as booleans, other scalars as strings (Node::ToJson, config.h).
+    `plant`: the uvms_plant binary (default: $UVMS_PLANT, else build/plant_sim/uvms_plant of
+    this repository)."""
+    plant = plant or os.environ.get("UVMS_PLANT") or default_plant()
+    if not (os.path.isfile(plant) and os.access(plant, os.X_OK)):
+        raise ConfigProblem(f"{plant}: no uvms_plant binary there, and the config is merged by "
+                            "it (`uvms_plant --print-config`); build it (cmake --build build "
+                            "--target uvms_plant) or give its path with --plant")
     try:
-        with open(path, encoding="utf-8") as f:
-            top = yaml.safe_load(f)
-    except yaml.YAMLError as e:
-        raise ConfigProblem(f"{path}: not valid YAML: {e}") from e
-    if not isinstance(top, dict):
-        raise ConfigProblem(f"{path}: expected a YAML map of settings at the top level")
-    merged = None
-    inc = top.pop("include", None)
-    if inc is not None:
-        items = [inc] if isinstance(inc, str) else inc
-        if not isinstance(items, list):
-            raise ConfigProblem(f"{path}: key 'include': expected a file name or a list of them")
-        stack.add(key)
-        for item in items:
-            if not isinstance(item, str):
-                raise ConfigProblem(f"{path}: key 'include': expected a file name, got {item!r}")
-            inc_path = os.path.join(os.path.dirname(path), item)
-            try:
-                merged = deep_merge(merged, load_config(inc_path, stack))
-            except ConfigProblem as e:
-                raise ConfigProblem(f"{e} (included from {path})") from e
-        stack.discard(key)
-    return deep_merge(merged, top)
+        p = subprocess.run([plant, "--config", path, "--print-config"], capture_output=True,
+                           text=True, check=False)
+    except OSError as e:
+        raise ConfigProblem(f"{plant}: cannot run it: {e}") from e
+    if p.returncode != 0:
+        why = p.stderr.strip() or f"exit code {p.returncode}"
+        raise ConfigProblem(f"{path}: {why}")
+    try:
+        cfg = json.loads(p.stdout)
+    except ValueError as e:
+        raise ConfigProblem(f"{plant} --print-config printed no valid JSON ({e}); a uvms_plant "
+                            "from an older build? rebuild it") from e
+    if not isinstance(cfg, dict):
+        raise ConfigProblem(f"{path}: expected a map of settings at the top level")
+    return cfg
 
 
 def get(cfg, dotted, default=None, required=True):
@@ -117,7 +108,7 @@ def get(cfg, dotted, default=None, required=True):
 
 
 def num(x, what):
-    """A number from YAML (PyYAML reads '1e-3' as a string: convert it the way yaml-cpp does)."""
+    """A number of the config (a float, or a string of one from a hand-written dict)."""
     try:
         return float(x)
     except (TypeError, ValueError) as e:
@@ -366,8 +357,11 @@ def internal_force_summary(csv_dir, names):
 
 # ---- summary ---------------------------------------------------------------------------------
 
-def summarize(run_dir, config_path, lcm_url, wall_time):
-    cfg = load_config(config_path)
+def summarize(run_dir, config_path, lcm_url, wall_time, plant=None, cfg=None):
+    """The figures of the run in run_dir. `cfg`: the merged config (default: merged_config of
+    config_path with `plant`)."""
+    if cfg is None:
+        cfg = merged_config(config_path, plant)
     vehicles = vehicles_of(cfg)
     leaders = [v for v in vehicles if v[1] == "leader"]
     if not leaders:
@@ -492,8 +486,10 @@ def summarize(run_dir, config_path, lcm_url, wall_time):
 
 # ---- self-test -------------------------------------------------------------------------------
 
-def self_test():
-    """Checks the merge semantics, the rotation helpers and the FK on the repository's config."""
+def self_test(plant=None):
+    """Checks the rotation helpers, the FK on the repository's arm and the figures of a tiny
+    synthetic run; with a built uvms_plant (`plant`, $UVMS_PLANT or build/) also the merged
+    config it prints (the merge itself is tested with common/config: test/config)."""
     import tempfile
     failures = []
 
@@ -502,27 +498,39 @@ def self_test():
         if not ok:
             failures.append(what)
 
-    with tempfile.TemporaryDirectory() as tmp:
-        os.makedirs(os.path.join(tmp, "p"))
-        with open(os.path.join(tmp, "p", "a.yaml"), "w") as f:
-            f.write("m: {x: 1, y: 2, sub: {k: 1}}\nlist: [1, 2, 3]\nonly_a: 1e-3\n")
-        with open(os.path.join(tmp, "p", "b.yaml"), "w") as f:
-            f.write("m: {y: 3, sub: {j: 2}}\nlist: [9]\n")
-        with open(os.path.join(tmp, "s.yaml"), "w") as f:
-            f.write("include: [p/a.yaml, p/b.yaml]\nm: {x: 5}\nanchor: &a [1, 2]\nalias: *a\n")
-        c = load_config(os.path.join(tmp, "s.yaml"))
-        check(c["m"] == {"x": 5, "y": 3, "sub": {"k": 1, "j": 2}},
-              "maps merged key by key, file on top")
-        check(c["list"] == [9], "lists replaced, later include wins")
-        check(c["alias"] == [1, 2], "YAML anchors")
-        check(num(c["only_a"], "only_a") == 1e-3, "'1e-3' read as a number")
-        with open(os.path.join(tmp, "cycle.yaml"), "w") as f:
-            f.write("include: cycle.yaml\n")
-        try:
-            load_config(os.path.join(tmp, "cycle.yaml"))
-            check(False, "include cycle refused")
-        except ConfigProblem:
-            check(True, "include cycle refused")
+    plant = plant or os.environ.get("UVMS_PLANT") or default_plant()
+    have_plant = os.path.isfile(plant) and os.access(plant, os.X_OK)
+    try:
+        merged_config("x.yaml", os.path.join("/nonexistent", "uvms_plant"))
+        check(False, "a missing uvms_plant is an error")
+    except ConfigProblem as e:
+        check("--plant" in str(e), f"a missing uvms_plant is an error: {e}")
+    if not have_plant:
+        print(f"uvms_summary self-test: skipped: the merged config (no {plant}; give --plant)")
+    else:
+        with tempfile.TemporaryDirectory() as tmp:
+            os.makedirs(os.path.join(tmp, "p"))
+            with open(os.path.join(tmp, "p", "a.yaml"), "w") as f:
+                f.write("m: {x: 1, y: 2, sub: {k: 1}}\nlist: [1, 2, 3]\nonly_a: 1e-3\n")
+            with open(os.path.join(tmp, "p", "b.yaml"), "w") as f:
+                f.write("m: {y: 3, sub: {j: 2}}\nlist: [9]\n")
+            with open(os.path.join(tmp, "s.yaml"), "w") as f:
+                f.write("include: [p/a.yaml, p/b.yaml]\nm: {x: 5}\nanchor: &a [1, 2]\n"
+                        "alias: *a\nflag: true\nname: \"x y\"\n")
+            c = merged_config(os.path.join(tmp, "s.yaml"), plant)
+            check(c == {"m": {"x": 5, "y": 3, "sub": {"k": 1, "j": 2}}, "list": [9],
+                        "only_a": 1e-3, "anchor": [1, 2], "alias": [1, 2], "flag": True,
+                        "name": "x y"},
+                  f"uvms_plant --print-config: merged, typed ({c})")
+            check(list(c) == ["m", "list", "only_a", "anchor", "alias", "flag", "name"],
+                  "key order: included files first, then the file's own keys")
+            with open(os.path.join(tmp, "cycle.yaml"), "w") as f:
+                f.write("include: cycle.yaml\n")
+            try:
+                merged_config(os.path.join(tmp, "cycle.yaml"), plant)
+                check(False, "include cycle refused")
+            except ConfigProblem as e:
+                check("include cycle" in str(e), f"include cycle refused: {e}")
 
     R = rot_rpy([0.1, -0.2, 0.3])
     check(np.allclose(R, rot_rpy([0, 0, 0.3]) @ rot_rpy([0, -0.2, 0]) @ rot_rpy([0.1, 0, 0])),
@@ -533,8 +541,17 @@ def self_test():
           "rotation angle near pi")
     repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     scenario = os.path.join(repo, "config", "scenarios", "paper_4uvms.yaml")
-    if os.path.isfile(scenario):
-        cfg = load_config(scenario)
+    # FK on the arm file alone (one file, no includes: read as YAML without the loader).
+    import yaml
+    with open(os.path.join(repo, "config", "params", "reach_alpha5.yaml"), encoding="utf-8") as f:
+        arm = yaml.safe_load(f)["arm_model"]
+    # Reference: math::ForwardKinematics (common/src/uvms_kinematics.cc) on the same arm at
+    # q = (0, 2.5, 1.5, 0), printed with %.17g by a scratch C++ program.
+    p = end_effector_in_body(arm, [0.0, 2.5, 1.5, 0.0])
+    ref = SELF_TEST_P_BE
+    check(np.allclose(p, ref, atol=1e-9), f"FK p_BE {p.tolist()} matches C++ {ref}")
+    if have_plant and os.path.isfile(scenario):
+        cfg = merged_config(scenario, plant)
         leader = [v for v in vehicles_of(cfg) if v[1] == "leader"][0][2]
         arm = cfg["arm_model"]
         # Reference: math::ForwardKinematics (common/src/uvms_kinematics.cc) on the same arm at
@@ -548,12 +565,13 @@ def self_test():
 
     # A tiny run in uvms_log2csv's format: 2 vehicles, the object moving along x past a sphere.
     with tempfile.TemporaryDirectory() as tmp:
-        with open(os.path.join(tmp, "s.yaml"), "w") as f:
-            f.write("object: {size_m: [1.0, 1.0, 0.2]}\n"
-                    "world:\n  spheres:\n    - {center_m: [1.0, 3.0, 0.0], radius_m: 0.5}\n"
-                    "vehicles:\n  - name: A\n    mission: {goal_position_m: [2.0, 0.0, 0.0], "
-                    "goal_rpy_rad: [0, 0, 0.01], team_radius_m: 1.0}\n"
-                    "  - {name: B, role: follower}\n")
+        # Merged configs as uvms_plant --print-config gives them.
+        s_cfg = {"object": {"size_m": [1.0, 1.0, 0.2]},
+                 "world": {"spheres": [{"center_m": [1.0, 3.0, 0.0], "radius_m": 0.5}]},
+                 "vehicles": [{"name": "A", "mission": {"goal_position_m": [2.0, 0.0, 0.0],
+                                                        "goal_rpy_rad": [0, 0, 0.01],
+                                                        "team_radius_m": 1.0}},
+                              {"name": "B", "role": "follower"}]}
         os.makedirs(os.path.join(tmp, "csv"))
         cols = (["utime", "object_position_0", "object_position_1", "object_position_2",
                  "object_rpy_0", "object_rpy_1", "object_rpy_2", "num_vehicles",
@@ -574,7 +592,7 @@ def self_test():
         with open(os.path.join(tmp, "csv", "SIM_EVENT.csv"), "w") as f:
             f.write('utime,severity,source,code,vehicle,text\n0,1,"p","X","","a, ""b"""\n'
                     '5,2,"p","Y","B","c"\n7,1,"p","X","","d"\n')
-        s = summarize(tmp, os.path.join(tmp, "s.yaml"), "udpm://x", 4.0)
+        s = summarize(tmp, os.path.join(tmp, "s.yaml"), "udpm://x", 4.0, cfg=s_cfg)
         check(abs(s["final_object_position_error_m"] - 0.01) < 1e-12, "final position error")
         check(abs(s["final_object_orientation_error_rad"] - 0.01) < 1e-12,
               "final orientation error")
@@ -594,13 +612,12 @@ def self_test():
               "vehicles, goal")
         json.loads(to_json(s))
         # Without an object (the config has none): the leader's end effector from A_CTRL.
-        with open(os.path.join(tmp, "s1.yaml"), "w") as f:
-            f.write("vehicles:\n  - name: A\n    mission: {goal_position_m: [1.0, 2.0, 3.0], "
-                    "team_radius_m: 1.0}\n")
+        s1_cfg = {"vehicles": [{"name": "A", "mission": {"goal_position_m": [1.0, 2.0, 3.0],
+                                                         "team_radius_m": 1.0}}]}
         with open(os.path.join(tmp, "csv", "A_CTRL.csv"), "w") as f:
             f.write("utime,role," + ",".join(f"x_object_{j}" for j in range(6)) + "\n"
                     "0,0,0,0,0,0,0,0\n100000,0,1.0,2.0,3.03,0,0,0.02\n")
-        s1 = summarize(tmp, os.path.join(tmp, "s1.yaml"), "udpm://x", 4.0)
+        s1 = summarize(tmp, os.path.join(tmp, "s1.yaml"), "udpm://x", 4.0, cfg=s1_cfg)
         check(abs(s1["final_object_position_error_m"] - 0.03) < 1e-12 and
               abs(s1["final_object_orientation_error_rad"] - 0.02) < 1e-12 and
               s1["reached_goal"] is True, "no object: the leader's end effector is the goal point")
@@ -610,7 +627,7 @@ def self_test():
         check(s["controlled"] == "object", "with an object: the object")
         os.remove(os.path.join(tmp, "csv", "B_CTRL.csv"))
         try:
-            summarize(tmp, os.path.join(tmp, "s.yaml"), "udpm://x", 4.0)
+            summarize(tmp, os.path.join(tmp, "s.yaml"), "udpm://x", 4.0, cfg=s_cfg)
             check(False, "a missing follower CTRL CSV is an error")
         except SummaryError as e:
             check("B_CTRL.csv" in str(e), f"a missing follower CTRL CSV is an error: {e}")
@@ -654,10 +671,12 @@ def main():
     ap.add_argument("--config", help="the scenario YAML the run used")
     ap.add_argument("--lcm-url", default="", help="the run's LCM URL, recorded as is")
     ap.add_argument("--wall-time", type=float, help="wall-clock duration of the run [s]")
+    ap.add_argument("--plant", help="the uvms_plant binary that merges the config "
+                    "(--print-config); default $UVMS_PLANT, else build/plant_sim/uvms_plant")
     ap.add_argument("--self-test", action="store_true", help="check this script and exit")
     a = ap.parse_args()
     if a.self_test:
-        return self_test()
+        return self_test(a.plant)
     missing = [o for o, v in (("--run", a.run), ("--config", a.config),
                               ("--wall-time", a.wall_time)) if v is None]
     if missing:
@@ -667,7 +686,7 @@ def main():
         print(f"uvms_summary: error: run directory '{a.run}' does not exist", file=sys.stderr)
         return 2
     try:
-        s = summarize(a.run, a.config, a.lcm_url, a.wall_time)
+        s = summarize(a.run, a.config, a.lcm_url, a.wall_time, plant=a.plant)
     except ConfigProblem as e:
         print(f"uvms_summary: error: {e}", file=sys.stderr)
         return 2

@@ -30,11 +30,12 @@ target_compile_definitions(test_log2csv PRIVATE UVMS_LOG2CSV_PATH="$<TARGET_FILE
 add_dependencies(test_log2csv uvms_log2csv)
 gtest_discover_tests(test_log2csv TEST_PREFIX "tools." PROPERTIES LABELS tools TIMEOUT 60)
 
-# uvms_summary.py and uvms_plots.py (Debian python3 + numpy + PyYAML + matplotlib): config
-# include semantics, rotation helpers, FK against the C++ value, the figures of a tiny
+# uvms_summary.py and uvms_plots.py (Debian python3 + numpy + PyYAML + matplotlib): the
+# merged config from uvms_plant --print-config, rotation helpers, FK against the C++ value, the figures of a tiny
 # synthetic run; the plots of a synthetic run.
 add_test(NAME tools.uvms_summary_self_test
-         COMMAND ${UVMS_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/uvms_summary.py --self-test)
+         COMMAND ${UVMS_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/uvms_summary.py --self-test
+                 --plant $<TARGET_FILE:uvms_plant>)
 add_test(NAME tools.uvms_plots_self_test
          COMMAND ${UVMS_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/uvms_plots.py --self-test)
 set_tests_properties(tools.uvms_summary_self_test tools.uvms_plots_self_test PROPERTIES
