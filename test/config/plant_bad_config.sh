@@ -41,4 +41,20 @@ if [ "$rc" -eq 2 ] && grep -qF -- "--commands-from" <<<"$err" && grep -qF -- "no
 else
   echo "FAIL commands_from_missing: exit code $rc, expected 2 naming the option and the file ($err)"; fails=$((fails+1))
 fi
+# --print-config: the merged scenario as JSON (exit 0); a bad file as the other options (exit 2).
+json=$("$plant" --config "$(variant print_config 'sim: {duration_s: 12.5}')" --print-config); rc=$?
+if [ "$rc" -eq 0 ] && /usr/bin/python3 -c 'import json, sys; c = json.loads(sys.argv[1])
+assert c["sim"]["duration_s"] == 12.5 and "include" not in c and c["vehicles"], c' "$json"; then
+  echo "ok   print_config: merged JSON"
+else
+  echo "FAIL print_config: exit code $rc or not the merged JSON: ${json:0:300}"; fails=$((fails+1))
+fi
+for f in "$tmp/does_not_exist.yaml" "$tmp/bad.yaml"; do
+  err=$("$plant" --config "$f" --print-config 2>&1 >/dev/null); rc=$?
+  if [ "$rc" -eq 2 ] && grep -qF "uvms_plant: config error: $f" <<<"$err"; then
+    echo "ok   print_config_error: $err"
+  else
+    echo "FAIL print_config_error: exit code $rc, expected 2 and the config error ($err)"; fails=$((fails+1))
+  fi
+done
 [ "$fails" -eq 0 ] && echo "all bad configs refused with exit 2" || exit 1

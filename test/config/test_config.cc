@@ -118,5 +118,42 @@ TEST(ConfigString, DefaultsSequencesAndDump) {
   EXPECT_EQ(again["a"].AsInt(), 1);
 }
 
+// ToJson (uvms_plant --print-config): numbers as the loader parses them, true/false, null,
+// strings escaped; keys in order (included files first, then the including file's own).
+TEST(ConfigString, ToJsonTypesScalarsTheWayTheLoaderReadsThem) {
+  const Node n = Node::LoadString(
+      "i: 7\nneg: -12\nf: 1e-3\nd: 2.50\nw: 3.0\nhex: 0x10\nlead: 007\nbig: 123456789012345678901\n"
+      "t: true\nT: True\nno: false\ny: yes\ninf: .inf\nnul: ~\nempty:\nq: \"1.5\"\n"
+      "s: 'a \"b\" \\ c'\nnl: \"x\\ty\\n\"\nlist: [1, two, 3.5]\nnested: [{a: 1}, [2, 3]]\n"
+      "m: {}\nl: []\n");
+  const std::string j = n.ToJson();
+  const std::string expected =
+      "{\n"
+      "  \"i\": 7,\n  \"neg\": -12,\n  \"f\": 0.001,\n  \"d\": 2.5,\n  \"w\": 3.0,\n"
+      "  \"hex\": 16.0,\n  \"lead\": 7.0,\n  \"big\": 1.2345678901234568e+20,\n"
+      "  \"t\": true,\n  \"T\": true,\n  \"no\": false,\n  \"y\": \"yes\",\n  \"inf\": \".inf\",\n"
+      "  \"nul\": null,\n  \"empty\": null,\n  \"q\": 1.5,\n"
+      "  \"s\": \"a \\\"b\\\" \\\\ c\",\n  \"nl\": \"x\\ty\\n\",\n"
+      "  \"list\": [1, \"two\", 3.5],\n"
+      "  \"nested\": [\n    {\n      \"a\": 1\n    },\n    [2, 3]\n  ],\n"
+      "  \"m\": {},\n  \"l\": []\n"
+      "}\n";
+  EXPECT_EQ(j, expected);
+  // Every number reads back as the value AsDouble() gives.
+  EXPECT_EQ(n["f"].AsDouble(), 1e-3);
+  EXPECT_EQ(Node::LoadString("x: 0.1\n").ToJson(), "{\n  \"x\": 0.1\n}\n");
+  EXPECT_EQ(Node::LoadString("x: 0.30000000000000004\n").ToJson(),
+            "{\n  \"x\": 0.30000000000000004\n}\n");
+  EXPECT_EQ(n["list"].ToJson(), "[1, \"two\", 3.5]\n");
+}
+
+TEST_F(ConfigFiles, ToJsonIsTheMergedTreeInKeyOrder) {
+  Write("params/a.yaml", "m: {x: 1, y: 2}\nonly_a: 1\n");
+  const std::string top =
+      Write("s.yaml", "include: [params/a.yaml]\nm: {y: 3, z: 4}\nown: x\nonly_a: null\n");
+  EXPECT_EQ(Node::LoadFile(top).ToJson(),
+            "{\n  \"m\": {\n    \"x\": 1,\n    \"y\": 3,\n    \"z\": 4\n  },\n  \"own\": \"x\"\n}\n");
+}
+
 }  // namespace
 }  // namespace uvms::config

@@ -20,8 +20,8 @@ fail=0
 [ "$run_rc" -eq 137 ] || { echo "FAIL: expected exit code 137 (the plant's SIGKILL)"; fail=1; }
 grep -q "uvms_plant (pid $plant) was killed by signal SIGKILL" "$run.log" ||
   { echo "FAIL: run_scenario.sh does not name the killed plant"; fail=1; }
-timeout=$(/usr/bin/python3 -c 'import sys; sys.path.insert(0, sys.argv[1]); from uvms_summary import load_config
-print(load_config(sys.argv[2])["sim"]["lockstep"]["tick_timeout_s"])' "$src/tools" "$src/config/scenarios/team_2uvms.yaml")
+timeout=$("$build/plant_sim/uvms_plant" --config "$src/config/scenarios/team_2uvms.yaml" --print-config |
+  /usr/bin/python3 -c 'import json, sys; print(json.load(sys.stdin)["sim"]["lockstep"]["tick_timeout_s"])')
 for v in UVMS0 UVMS1; do
   line=$(grep -h "uvms_ctrl\[$v\]: error: no SIM_TICK for" "$run/logs/$v.log")
   echo "$v: $line"

@@ -25,15 +25,14 @@ import sys
 import yaml
 
 src, build, tmp, scenario = sys.argv[1:5]
-sys.path.insert(0, os.path.join(src, 'tools'))
-from uvms_summary import load_config  # the same include/merge rules as the C++ loader
-
 PLANT = os.path.join(build, 'plant_sim', 'uvms_plant')
 CTRL = os.path.join(build, 'vehicle_ctrl', 'uvms_ctrl')
 os.makedirs(tmp, exist_ok=True)
-# JSON round trip: YAML aliases (`obstacles: *obstacles`) become separate copies, as in the C++
-# tree, so that a case changes one key only.
-merged = json.loads(json.dumps(load_config(os.path.join(src, 'config', 'scenarios', scenario + '.yaml'))))
+# The scenario merged by the C++ loader itself (uvms_plant --print-config): YAML aliases
+# (`obstacles: *obstacles`) are separate copies in its JSON, so that a case changes one key only.
+merged = json.loads(subprocess.run(
+    [PLANT, '--config', os.path.join(src, 'config', 'scenarios', scenario + '.yaml'),
+     '--print-config'], stdout=subprocess.PIPE, check=True, text=True).stdout)
 
 
 def run(cmd):

@@ -16,12 +16,12 @@ current: {model: constant, velocity_m_s: [0.2, 0.1, 0.0], amplitude_m_s: null, h
 YAML
 "$src/scripts/run_scenario.sh" "$tmp/cfg.yaml" --out "$tmp/run" --duration 40 --no-video --build-dir "$build" \
   > "$tmp/run.log" 2>&1 || { echo "FAIL: run failed:"; tail -n 20 "$tmp/run.log"; exit 1; }
-exec /usr/bin/python3 - "$tmp/run/csv" "$src/config/params/bluerov2_heavy.yaml" "$src/tools" <<'PY'
-import csv, math, sys, bisect
+exec /usr/bin/python3 - "$tmp/run/csv" "$tmp/run/config.json" "$src/tools" <<'PY'
+import csv, json, math, sys, bisect
 sys.path.insert(0, sys.argv[3])
-from uvms_summary import load_config, rot_rpy  # the summary's config reader and ZYX rotation
-d, veh = sys.argv[1], sys.argv[2]
-vm = load_config(veh)['vehicle_model']
+from uvms_summary import rot_rpy  # the summary's ZYX rotation
+d, merged = sys.argv[1], sys.argv[2]
+vm = json.load(open(merged))['vehicle_model']  # the run's merged config (run_scenario.sh)
 Dl = [float(x) for x in vm['linear_damping'][:3]]
 Dq = [float(x) for x in vm['quadratic_damping'][:3]]
 truth = list(csv.DictReader(open(d + '/SIM_TRUTH.csv')))
