@@ -142,6 +142,8 @@ TEST(ConfigString, ToJsonTypesScalarsTheWayTheLoaderReadsThem) {
   // Every number reads back as the value AsDouble() gives.
   EXPECT_EQ(n["f"].AsDouble(), 1e-3);
   EXPECT_EQ(Node::LoadString("x: 0.1\n").ToJson(), "{\n  \"x\": 0.1\n}\n");
+  EXPECT_EQ(Node::LoadString("x: 1500.0\n").ToJson(), "{\n  \"x\": 1500.0\n}\n");
+  EXPECT_EQ(Node::LoadString("x: 1e300\n").ToJson(), "{\n  \"x\": 1e+300\n}\n");
   EXPECT_EQ(Node::LoadString("x: 0.30000000000000004\n").ToJson(),
             "{\n  \"x\": 0.30000000000000004\n}\n");
   EXPECT_EQ(n["list"].ToJson(), "[1, \"two\", 3.5]\n");

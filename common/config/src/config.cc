@@ -248,7 +248,8 @@ bool IsJsonInteger(const std::string& s) {
   return errno == 0 && *end == '\0';
 }
 
-// The shortest %g text that reads back as `d`, always with a '.' or an exponent (a float).
+// The shortest %g text that reads back as `d` (whole numbers below 1e16 without exponent),
+// always with a '.' or an exponent (a float).
 std::string JsonDouble(double d) {
   char buf[40];
   for (int precision = 1; precision <= 17; ++precision) {
@@ -256,6 +257,12 @@ std::string JsonDouble(double d) {
     if (std::strtod(buf, nullptr) == d) break;
   }
   std::string t = buf;
+  // Whole numbers that %g wrote with an exponent (1.5e+03): as 1500.0.
+  if (t.find('e') != std::string::npos && std::fabs(d) >= 1.0 && std::fabs(d) < 1e16 &&
+      std::floor(d) == d) {
+    std::snprintf(buf, sizeof buf, "%.1f", d);
+    t = buf;
+  }
   if (t.find_first_of(".e") == std::string::npos) t += ".0";
   return t;
 }

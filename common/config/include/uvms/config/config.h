@@ -104,7 +104,7 @@ class Node {
   /// indented by 2, lists of scalars on one line, ending in a newline. Scalars are typed the
   /// way the loader reads them: one that AsDouble() accepts as a finite number is a JSON number
   /// (an integer written as an integer, digit for digit, when it fits in 64 bits; else the
-  /// shortest decimal that reads back as the same double), `true`/`True`/`TRUE` and
+  /// shortest decimal that reads back as the same double, always with a '.' or an exponent), `true`/`True`/`TRUE` and
   /// `false`/`False`/`FALSE` are booleans, a null (`~`, `null`, nothing) is null, anything else
   /// (also `.inf`, `.nan`, `yes`, `on`) is a string. Quoting in the YAML does not matter
   /// (the loader ignores it too). What `uvms_plant --print-config` prints and a run directory
