@@ -1,4 +1,5 @@
-# Tests of the tools (label `tools`). LCM ports used here: 17720-17723 (test_cmd_player.cc).
+# Tests of the tools (label `tools`). LCM ports used here: 17720-17723 (test_cmd_player.cc),
+# 17724 (test_logger.cc).
 include(GoogleTest)
 
 # uvms_cmd_script: CSV parsing, zero-order hold, errors with file:line; LCM log reading.
@@ -14,6 +15,14 @@ target_compile_definitions(test_cmd_player PRIVATE
 add_dependencies(test_cmd_player uvms_cmd_player)
 gtest_discover_tests(test_cmd_player TEST_PREFIX "tools." PROPERTIES LABELS tools TIMEOUT 60)
 
+# uvms_logger end to end: the real binary records a bus on loopback multicast, without the
+# start-up self-test channels (LCM_SELF_TEST, UVMS_SELFTEST_*).
+add_executable(test_logger test_logger.cc)
+target_link_libraries(test_logger PRIVATE uvms_bus PkgConfig::LCM GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_logger PRIVATE UVMS_LOGGER_PATH="$<TARGET_FILE:uvms_logger>")
+add_dependencies(test_logger uvms_logger)
+gtest_discover_tests(test_logger TEST_PREFIX "tools." PROPERTIES LABELS tools TIMEOUT 60)
+
 # uvms_log2csv end to end: the real binary on small logs written with lcm::LogFile (no network).
 add_executable(test_log2csv test_log2csv.cc)
 target_link_libraries(test_log2csv PRIVATE uvms_lcmtypes PkgConfig::LCM GTest::gtest GTest::gtest_main)
@@ -21,11 +30,12 @@ target_compile_definitions(test_log2csv PRIVATE UVMS_LOG2CSV_PATH="$<TARGET_FILE
 add_dependencies(test_log2csv uvms_log2csv)
 gtest_discover_tests(test_log2csv TEST_PREFIX "tools." PROPERTIES LABELS tools TIMEOUT 60)
 
-# uvms_summary.py and uvms_plots.py (Debian python3 + numpy + PyYAML + matplotlib): config
-# include semantics, rotation helpers, FK against the C++ value, the figures of a tiny
+# uvms_summary.py and uvms_plots.py (Debian python3 + numpy + PyYAML + matplotlib): the
+# merged config from uvms_plant --print-config, rotation helpers, FK against the C++ value, the figures of a tiny
 # synthetic run; the plots of a synthetic run.
 add_test(NAME tools.uvms_summary_self_test
-         COMMAND ${UVMS_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/uvms_summary.py --self-test)
+         COMMAND ${UVMS_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/uvms_summary.py --self-test
+                 --plant $<TARGET_FILE:uvms_plant>)
 add_test(NAME tools.uvms_plots_self_test
          COMMAND ${UVMS_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/uvms_plots.py --self-test)
 set_tests_properties(tools.uvms_summary_self_test tools.uvms_plots_self_test PROPERTIES
