@@ -21,15 +21,14 @@
 
 #include "uvms/acomms/channel.h"
 #include "uvms/bus/channels.h"
+#include "uvms/bus/events.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/link_faults.h"
+#include "uvms/bus/modem_messages.h"
+#include "uvms/bus/plant_messages.h"
 #include "uvms/bus/validate.h"
 #include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
-#include "uvms/event_t.hpp"
-#include "uvms/modem_geometry_t.hpp"
-#include "uvms/modem_packet_t.hpp"
-#include "uvms/tick_t.hpp"
 
 namespace {
 
@@ -138,7 +137,7 @@ class AcommsProcess {
                                  std::to_string(limit) +
                                  " s: the plant is gone or on another LCM URL; exiting with code 4";
         std::cerr << "uvms_acomms: error: " << text << std::endl;
-        PublishEvent(uvms::event_t::SEVERITY_FATAL, "PLANT_LOST", "", text);
+        PublishEvent(uvms::bus::kSeverityFatal, "PLANT_LOST", "", text);
         return 4;
       }
       if (link_.HandleTimeout(50) < 0) {
@@ -266,33 +265,23 @@ class AcommsProcess {
     }
     // 2. Every reception that ends by t_k.
     const auto deliveries = channel_.DeliverUpTo(tick.utime);
-    rx_.assign(static_cast<size_t>(n), uvms::modem_packet_t{});
-    for (int v = 0; v < n; ++v) {
-      auto& p = rx_[static_cast<size_t>(v)];
-      p.utime = tick.utime;
-      p.seq = rx_seq_;
-      p.tick = tick.tick;
+    std::vector<std::vector<uvms::bus::ModemFrame>> received(static_cast<size_t>(n));
+    for (const auto& d : deliveries) {
+      uvms::bus::ModemFrame f;
+      f.src = d.src;
+      f.dst = d.dst;
+      f.send_utime = d.send_utime;
+      f.arrival_utime = d.arrival_utime;
+      f.payload = d.payload;
+      received[static_cast<size_t>(d.receiver)].push_back(std::move(f));
+    }
+    rx_.clear();
+    for (const auto& frames : received) {
+      rx_.push_back(uvms::bus::ToModemPacket(tick.utime, rx_seq_, tick.tick, frames));
     }
     ++rx_seq_;
-    for (const auto& d : deliveries) {
-      auto& p = rx_[static_cast<size_t>(d.receiver)];
-      p.src.push_back(d.src);
-      p.dst.push_back(d.dst);
-      p.send_utime.push_back(d.send_utime);
-      p.arrival_utime.push_back(d.arrival_utime);
-      p.frame_bytes.push_back(static_cast<int32_t>(d.payload.size()));
-      p.data.insert(p.data.end(), d.payload.begin(), d.payload.end());
-    }
-    for (auto& p : rx_) {
-      p.num_frames = static_cast<int32_t>(p.src.size());
-      p.num_bytes = static_cast<int32_t>(p.data.size());
-    }
     // 3. Where the modems are now, for the frames of this tick.
-    const auto& g = geometry_.at(tick.tick);
-    prev_positions_.clear();
-    for (int v = 0; v < n; ++v) {
-      prev_positions_.emplace_back(g.position[v][0], g.position[v][1], g.position[v][2]);
-    }
+    prev_positions_ = uvms::bus::ModemPositions(geometry_.at(tick.tick));
     has_prev_positions_ = true;
     geometry_.erase(geometry_.begin(), geometry_.upper_bound(tick.tick));
     last_tick_ = tick.tick;
@@ -301,21 +290,17 @@ class AcommsProcess {
   }
 
   void Transmit(int v, const uvms::modem_packet_t& m) {
-    size_t offset = 0;
-    for (int i = 0; i < m.num_frames; ++i) {
+    for (auto& x : uvms::bus::FramesOf(m)) {
       uvms::acomms::Frame f;
       f.src = v;
-      f.dst = m.dst[i];
-      f.hand_utime = m.send_utime[i];
-      const size_t len = static_cast<size_t>(m.frame_bytes[i]);
-      f.payload.assign(m.data.begin() + static_cast<std::ptrdiff_t>(offset),
-                       m.data.begin() + static_cast<std::ptrdiff_t>(offset + len));
-      offset += len;
+      f.dst = x.dst;
+      f.hand_utime = x.send_utime;
+      f.payload = std::move(x.payload);
       const std::string why = channel_.Transmit(f, prev_positions_);
       if (!why.empty()) {
         const std::string text = cfg_.vehicles[static_cast<size_t>(v)] + ": " + why;
         std::cerr << "uvms_acomms: error: " << text << std::endl;
-        PublishEvent(uvms::event_t::SEVERITY_ERROR, "MODEM_FRAME_REFUSED",
+        PublishEvent(uvms::bus::kSeverityError, "MODEM_FRAME_REFUSED",
                      cfg_.vehicles[static_cast<size_t>(v)], text);
       }
     }
@@ -327,14 +312,8 @@ class AcommsProcess {
 
   void PublishEvent(int8_t severity, const std::string& code, const std::string& vehicle,
                     const std::string& text) {
-    uvms::event_t ev{};
-    ev.utime = rx_.empty() ? 0 : rx_[0].utime;
-    ev.severity = severity;
-    ev.source = "uvms_acomms";
-    ev.code = code;
-    ev.vehicle = vehicle;
-    ev.text = text;
-    lcm_->publish(uvms::bus::kEventChannel, &ev);
+    uvms::bus::PublishEvent(lcm_, rx_.empty() ? 0 : rx_[0].utime, severity, "uvms_acomms", code,
+                            vehicle, text);
   }
 
   lcm::LCM* lcm_;

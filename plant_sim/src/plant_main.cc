@@ -12,16 +12,17 @@
 #include <thread>
 
 #include "uvms/bus/channels.h"
+#include "uvms/bus/command_messages.h"
+#include "uvms/bus/events.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
+#include "uvms/bus/plant_messages.h"
 #include "uvms/bus/sensor_messages.h"
 #include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
 #include "uvms/plant/plant.h"
 #include "uvms/plant/raw_sensor_suite.h"
-#include "uvms/modem_geometry_t.hpp"
 #include "uvms/replay/logged_commands.h"
-#include "uvms/truth_t.hpp"
 
 namespace {
 
@@ -67,11 +68,7 @@ std::string RoundTripSummary(std::vector<double> s) {
          std::to_string(at(0.99) * 1e6) + " us, total " + std::to_string(total) + " s";
 }
 
-int64_t ToUtime(double t) { return static_cast<int64_t>(std::llround(t * 1e6)); }
-
-void Copy3(double* dst, const Eigen::Vector3d& v) {
-  for (int i = 0; i < 3; ++i) dst[i] = v(i);
-}
+using uvms::bus::ToUtime;
 
 struct Options {
   std::string config;
@@ -137,53 +134,47 @@ bool ParseArgs(int argc, char** argv, Options* o) {
   return true;
 }
 
-uvms::truth_t ToMessage(const uvms::plant::TruthSample& s, const uvms::plant::PlantConfig& cfg,
-                        int64_t tick, int rejected) {
-  uvms::truth_t m{};
-  m.utime = ToUtime(s.t);
-  m.tick = tick;
+// The plant's truth sample as the bus's plain values (uvms/bus/plant_messages.h).
+uvms::bus::TruthValues ToTruthValues(const uvms::plant::TruthSample& s) {
+  uvms::bus::TruthValues m;
+  m.t = s.t;
   m.has_object = s.has_object;
-  Copy3(m.object_position, s.p_WO);
-  Copy3(m.object_rpy, s.rpy_WO);
-  Copy3(m.object_velocity, s.v_WO_W);
-  Copy3(m.object_angular_velocity, s.w_WO_W);
-  const int n = static_cast<int>(s.p_WB.size());
-  m.num_vehicles = n;
-  m.num_joints = 4;
-  m.num_thrusters = 8;
-  for (int v = 0; v < n; ++v) {
-    m.vehicle_name.push_back(cfg.vehicles[v].name);
-    m.vehicle_position.push_back({s.p_WB[v].x(), s.p_WB[v].y(), s.p_WB[v].z()});
-    m.vehicle_rpy.push_back({s.rpy_WB[v].x(), s.rpy_WB[v].y(), s.rpy_WB[v].z()});
-    m.vehicle_velocity.push_back({s.v_WB_B[v].x(), s.v_WB_B[v].y(), s.v_WB_B[v].z()});
-    m.joint_position.push_back({s.q_m[v](0), s.q_m[v](1), s.q_m[v](2), s.q_m[v](3)});
-    m.thrust.emplace_back(s.thrust[v].data(), s.thrust[v].data() + s.thrust[v].size());
-    m.vehicle_clearance.push_back(s.vehicle_clearance[v]);
-  }
-  Copy3(m.current_velocity, s.current_W);
+  m.p_WO = s.p_WO;
+  m.rpy_WO = s.rpy_WO;
+  m.v_WO_W = s.v_WO_W;
+  m.w_WO_W = s.w_WO_W;
+  m.p_WB = s.p_WB;
+  m.rpy_WB = s.rpy_WB;
+  m.v_WB_B = s.v_WB_B;
+  m.q_m = s.q_m;
+  m.thrust = s.thrust;
+  m.vehicle_clearance = s.vehicle_clearance;
+  m.current_W = s.current_W;
   m.min_clearance = s.min_clearance;
-  m.object_clearance = s.has_object ? s.object_clearance : -1.0;
+  m.object_clearance = s.object_clearance;
   m.collision_count = s.collision_count;
   m.max_grasp_error = s.max_grasp_error;
-  m.rejected_cmd_count = rejected;
   return m;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options opt;
-  if (!ParseArgs(argc, argv, &opt)) return 2;
-
-  // 1. Config and plant: every error here ends with exit code 2, before anything starts.
+// What main works with once the scenario is loaded.
+struct Setup {
   uvms::plant::PlantConfig cfg;
   std::unique_ptr<uvms::plant::Plant> plant;
+  std::unique_ptr<uvms::replay::LoggedCommands> replay;  // --commands-from
+};
+
+// 1. Config and plant: every error here ends with exit code 2, before anything starts; the
+// query flags (--nav-source, --comms, --list-vehicles, --check) answer and end with 0.
+// Returns -1 to go on, else the exit code.
+int LoadScenario(const Options& opt, Setup* setup) {
+  auto& cfg = setup->cfg;
   if (!opt.key_report.empty()) uvms::config::StartKeyUseLog();
   try {
     const auto root = uvms::config::Node::LoadFile(opt.config);
     cfg = uvms::plant::LoadPlantConfig(root);
     if (opt.duration > 0) cfg.sim.duration_s = opt.duration;
-    plant = std::make_unique<uvms::plant::Plant>(cfg);
+    setup->plant = std::make_unique<uvms::plant::Plant>(cfg);
   } catch (const uvms::config::ConfigError& e) {
     std::cerr << "uvms_plant: config error: " << e.what() << std::endl;
     return 2;
@@ -205,38 +196,40 @@ int main(int argc, char** argv) {
   }
   if (opt.check) {
     if (!opt.key_report.empty()) uvms::config::WriteKeyUses(opt.key_report);
-    std::cout << "uvms_plant: " << opt.config << ": valid (" << cfg.vehicles.size()
-              << " vehicles, " << plant->world().OccupiedLeaves().size() << " occupied leaves)\n";
+    std::cout << "uvms_plant: " << opt.config << ": valid (" << cfg.vehicles.size() << " vehicles, "
+              << setup->plant->world().OccupiedLeaves().size() << " occupied leaves)\n";
     return 0;
   }
   if (!opt.world_out.empty()) {
     try {
-      plant->world().Save(opt.world_out);
+      setup->plant->world().Save(opt.world_out);
     } catch (const std::exception& e) {
       std::cerr << "uvms_plant: error: cannot save the world to '" << opt.world_out
                 << "': " << e.what() << std::endl;
       return 2;
     }
   }
+  return -1;
+}
 
-  std::unique_ptr<uvms::replay::LoggedCommands> replay;
-  if (!opt.commands_from.empty()) {
-    std::vector<std::string> names;
-    for (const auto& v : cfg.vehicles) names.push_back(v.name);
-    try {
-      replay = std::make_unique<uvms::replay::LoggedCommands>(uvms::replay::LoggedCommands::Load(
-          opt.commands_from, names, {"--commands-from", "the scenario's vehicles"}));
-    } catch (const std::exception& e) {
-      std::cerr << "uvms_plant: error: --commands-from: " << e.what() << std::endl;
-      return 2;
-    }
+// --commands-from: the recorded <V>_CMD of every vehicle. Returns -1 to go on, else 2.
+int LoadReplay(const Options& opt, Setup* setup) {
+  if (opt.commands_from.empty()) return -1;
+  std::vector<std::string> names;
+  for (const auto& v : setup->cfg.vehicles) names.push_back(v.name);
+  try {
+    setup->replay = std::make_unique<uvms::replay::LoggedCommands>(uvms::replay::LoggedCommands::Load(
+        opt.commands_from, names, {"--commands-from", "the scenario's vehicles"}));
+  } catch (const std::exception& e) {
+    std::cerr << "uvms_plant: error: --commands-from: " << e.what() << std::endl;
+    return 2;
   }
+  return -1;
+}
 
-  // 2. The bus.
-  auto lcm = uvms::bus::OpenLcmOrExit(opt.lcm_url, "uvms_plant");
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-
+// 2. The bus: the lockstep server's settings from the scenario and the flags.
+uvms::bus::LockstepServerConfig ServerConfig(const Options& opt, const uvms::plant::PlantConfig& cfg,
+                                             bool replay) {
   uvms::bus::LockstepServerConfig lcfg;
   for (const auto& v : cfg.vehicles) lcfg.vehicles.push_back(v.name);
   lcfg.dt = cfg.sim.control_period_s;
@@ -251,51 +244,97 @@ int main(int argc, char** argv) {
   // A replay (--commands-from) waits for nothing: its commands come from the log.
   lcfg.realtime_command_wait_s =
       replay ? 0.0 : std::min(cfg.sim.command_wait_s, 0.5 * cfg.sim.control_period_s / opt.speed);
-  LockstepServer server(lcm.get(), lcfg);
-  // The bus is read in the thread that runs the ticks, and only the commands wake the process
-  // (not its own sensor and truth datagrams, nor the controllers' status).
-  if (const std::string why = server.ReceiveInline(); !why.empty()) {
-    std::cerr << "uvms_plant: note: " << why << std::endl;
-  }
+  return lcfg;
+}
 
+// Waits for every controller's hello (not with a replay); false (exit code 4) if one is
+// missing, after ending the run on the bus.
+bool WaitForControllers(const Options& opt, const Setup& setup, LockstepServer* server) {
+  const auto& cfg = setup.cfg;
   std::cerr << "uvms_plant: " << cfg.name << ": " << cfg.vehicles.size() << " vehicle(s), "
             << (opt.realtime ? "real time" : "lockstep") << ", waiting for controllers on "
             << opt.lcm_url << std::endl;
-  const auto missing = replay ? std::vector<std::string>{} : server.WaitForHellos();
-  if (!missing.empty()) {
-    std::cerr << "uvms_plant: error: no hello from";
-    for (const auto& v : missing) std::cerr << " " << v;
-    std::cerr << " within " << cfg.sim.hello_timeout_s
-              << " s; start one uvms_ctrl per vehicle on the same --lcm-url" << std::endl;
-    server.RunTick(0, 0, true, nullptr);
-    return 4;
+  const auto missing = setup.replay ? std::vector<std::string>{} : server->WaitForHellos();
+  if (missing.empty()) return true;
+  std::cerr << "uvms_plant: error: no hello from";
+  for (const auto& v : missing) std::cerr << " " << v;
+  std::cerr << " within " << cfg.sim.hello_timeout_s
+            << " s; start one uvms_ctrl per vehicle on the same --lcm-url" << std::endl;
+  server->RunTick(0, 0, true, nullptr);
+  return false;
+}
+
+// 3. The run: the tick loop, the sensors of each tick, the commands, the physics, the summary.
+class PlantRun {
+ public:
+  PlantRun(const Options& opt, Setup* setup, lcm::LCM* lcm, LockstepServer* server)
+      : opt_(opt), cfg_(setup->cfg), plant_(*setup->plant), replay_(setup->replay.get()),
+        lcm_(lcm), server_(*server), n_(plant_.num_vehicles()), T_(cfg_.sim.control_period_s),
+        substeps_(static_cast<int>(std::llround(T_ / cfg_.sim.physics_step_s))),
+        ticks_(static_cast<int64_t>(std::llround(cfg_.sim.duration_s / T_))),
+        failsafe_(static_cast<size_t>(n_), false), onboard_(cfg_.sensors.onboard()),
+        raw_(static_cast<size_t>(n_)), ft_drift_(cfg_),
+        ft_drifts_(cfg_.sensors.ft_force_bias_walk > 0.0 || cfg_.sensors.ft_torque_bias_walk > 0.0),
+        nav_(static_cast<size_t>(n_)), ft_(static_cast<size_t>(n_)), joints_(static_cast<size_t>(n_)) {
+    for (const auto& v : cfg_.vehicles) names_.push_back(v.name);
+    PublishTruth(plant_.Truth(), 0);
+    // Onboard navigation: the raw sensor buses of every vehicle, sampled after every physics
+    // step; each tick publishes those of (t_{k-1}, t_k] (docs/ICD.md, "Onboard navigation").
+    if (onboard_) {
+      raw_suite_ = std::make_unique<uvms::plant::RawSensorSuite>(cfg_, plant_.world());
+      raw_suite_->Sample(plant_);
+    }
   }
 
-  const int n = plant->num_vehicles();
-  const double T = cfg.sim.control_period_s;
-  const int substeps = static_cast<int>(std::llround(T / cfg.sim.physics_step_s));
-  const int64_t ticks = static_cast<int64_t>(std::llround(cfg.sim.duration_s / T));
-  auto due = [&](double rate_hz, int64_t k) {
-    const int64_t every = std::max<int64_t>(1, std::llround(1.0 / (rate_hz * T)));
-    return k % every == 0;
-  };
-  int rejected = 0;
-  int replay_missing = 0;  // --commands-from: ticks without a recorded command (held)
-  std::vector<bool> failsafe(n, false);
-  auto publish_truth = [&](const uvms::plant::TruthSample& s, int64_t k) {
-    const uvms::truth_t m = ToMessage(s, cfg, k, rejected);
-    lcm->publish(uvms::bus::kTruthChannel, &m);
-  };
-  publish_truth(plant->Truth(), 0);
-
-  // Onboard navigation: the raw sensor buses of every vehicle, sampled after every physics
-  // step; each tick publishes those of (t_{k-1}, t_k] (docs/ICD.md, "Onboard navigation").
-  const bool onboard = cfg.sensors.onboard();
-  std::unique_ptr<uvms::plant::RawSensorSuite> raw_suite;
-  if (onboard) {
-    raw_suite = std::make_unique<uvms::plant::RawSensorSuite>(cfg, plant->world());
-    raw_suite->Sample(*plant);
+  // Runs the ticks and ends the run on the bus; returns the exit code (0, or 5: a controller
+  // was lost).
+  int Run() {
+    wall0_ = std::chrono::steady_clock::now();
+    int exit_code = 0;
+    for (; k_ < ticks_ && g_stop == 0; ++k_) {
+      const int64_t utime = ToUtime(plant_.time());
+      ReadSensors(k_, utime);
+      // The first publication of tick k carries the sensors due at k; a re-publication repeats
+      // the newest of every kind, so that a controller that lost one (or restarted) gets it.
+      int publications = 0;
+      auto publish_sensors = [&] { PublishSensors(publications++ > 0); };
+      Pace(k_);
+      TickResult r = server_.RunTick(k_, utime, false, publish_sensors, stamps_);
+      if (replay_) ReplayCommands(k_, utime, &r);
+      ReportRejectedCommands(utime);
+      if (r.status == TickResult::Status::kLost) {
+        std::cerr << "uvms_plant: error: controller(s) lost at tick " << k_ << ":";
+        for (const auto& v : r.missing) std::cerr << " " << v;
+        std::cerr << " (no " << "<V>_CMD for " << cfg_.sim.lost_limit_s
+                  << " s); ending the run (sim.lockstep.on_lost: abort)" << std::endl;
+        exit_code = 5;
+        break;
+      }
+      ApplyCommands(r, k_, utime);
+      StepPhysics(k_);
+    }
+    server_.RunTick(k_, ToUtime(plant_.time()), true, nullptr);
+    wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+    return exit_code;
   }
+
+  // The end-of-run line on stderr.
+  void PrintSummary() const {
+    const double wall = wall_s_;
+    std::cerr << "uvms_plant: " << (g_stop ? "interrupted" : "finished") << " at t = "
+              << plant_.time() << " s (" << k_ << " ticks) in " << wall << " s wall, real-time factor "
+              << (wall > 0 ? plant_.time() / wall : 0.0) << ", " << rejected_
+              << " command(s) rejected, " << server_.republications() << " tick re-publication(s)"
+              << ", cpu " << CpuSeconds() << " s" << RoundTripSummary(server_.round_trips_s());
+    if (replay_) std::cerr << ", " << replay_missing_ << " command(s) missing from the log (held)";
+    if (server_.link().config().active()) {
+      std::cerr << "; lossy bus: dropped " << server_.link().dropped() << " of "
+                << server_.link().received() << " datagrams received";
+    }
+    std::cerr << std::endl;
+  }
+
+ private:
   struct RawMessages {
     std::vector<uvms::imu_t> imu;
     std::vector<uvms::dvl_t> dvl;
@@ -304,209 +343,235 @@ int main(int argc, char** argv) {
     std::vector<uvms::usbl_t> usbl;
     int64_t imu_seq = 0, dvl_seq = 0, depth_seq = 0, ahrs_seq = 0, usbl_seq = 0;
   };
-  std::vector<RawMessages> raw(n);
-  uvms::plant::FtDriftSet ft_drift(cfg);
-  const bool ft_drifts = cfg.sensors.ft_force_bias_walk > 0.0 || cfg.sensors.ft_torque_bias_walk > 0.0;
 
-  // Sensor messages of tick k, built once so that a re-publication repeats them exactly.
-  std::vector<uvms::nav_t> nav(n);
-  std::vector<uvms::wrench_t> ft(n);
-  std::vector<uvms::joint_state_t> joints(n);
-  // utime of the newest of each kind published so far: tick_t.nav_utime, ... name them so
-  // that a controller that lost one waits for the re-publication (docs/RELIABILITY.md).
-  uvms::bus::SensorStamps stamps;
-  uvms::modem_geometry_t geometry{};  // acoustic communication: the modems at t_k
+  bool Due(double rate_hz, int64_t k) const {
+    const int64_t every = std::max<int64_t>(1, std::llround(1.0 / (rate_hz * T_)));
+    return k % every == 0;
+  }
 
-  const auto wall0 = std::chrono::steady_clock::now();
-  int exit_code = 0;
-  int64_t k = 0;
-  std::vector<uvms::plant::TruthSample> truth;
-  for (; k < ticks && g_stop == 0; ++k) {
-    const int64_t utime = ToUtime(plant->time());
-    const bool nd = due(cfg.sensors.nav_rate_hz, k), fd = due(cfg.sensors.ft_rate_hz, k),
-               jd = due(cfg.sensors.joints_rate_hz, k);
-    for (int v = 0; v < n; ++v) {
-      if (nd && !onboard) {
-        const auto r = plant->ReadNav(v);
-        nav[v].utime = utime;
-        Copy3(nav[v].position, r.p_WB);
-        Copy3(nav[v].rpy, r.rpy);
-        Copy3(nav[v].linear_velocity, r.v_WB_B);
-        Copy3(nav[v].angular_velocity, r.w_WB_B);
-        nav[v].altitude = r.altitude;
+  void PublishTruth(const uvms::plant::TruthSample& s, int64_t k) {
+    const auto m = uvms::bus::ToTruthMessage(ToTruthValues(s), names_, k, rejected_);
+    lcm_->publish(uvms::bus::kTruthChannel, &m);
+  }
+
+  // The sensor messages of tick k, built once so that a re-publication repeats them exactly,
+  // and the stamps that name the newest of each kind (tick_t.nav_utime, ...: a controller that
+  // lost one waits for the re-publication, docs/RELIABILITY.md).
+  void ReadSensors(int64_t k, int64_t utime) {
+    nav_due_ = Due(cfg_.sensors.nav_rate_hz, k);
+    ft_due_ = Due(cfg_.sensors.ft_rate_hz, k);
+    joints_due_ = Due(cfg_.sensors.joints_rate_hz, k);
+    for (int v = 0; v < n_; ++v) {
+      const size_t i = static_cast<size_t>(v);
+      if (nav_due_ && !onboard_) {
+        const auto r = plant_.ReadNav(v);
+        nav_[i] = uvms::bus::ToNavMessage(utime, r.p_WB, r.rpy, r.v_WB_B, r.w_WB_B, r.altitude);
       }
-      if (fd) {
-        auto r = plant->ReadFt(v);
-        if (ft_drifts) {
-          const auto [bias_force, bias_torque] = ft_drift.Step(v, k > 0 ? 1.0 / cfg.sensors.ft_rate_hz : 0.0);
+      if (ft_due_) {
+        auto r = plant_.ReadFt(v);
+        if (ft_drifts_) {
+          const auto [bias_force, bias_torque] = ft_drift_.Step(v, k > 0 ? 1.0 / cfg_.sensors.ft_rate_hz : 0.0);
           r.force_E += bias_force;
           r.torque_E += bias_torque;
         }
-        ft[v].utime = utime;
-        Copy3(ft[v].force, r.force_E);
-        Copy3(ft[v].torque, r.torque_E);
+        ft_[i] = uvms::bus::ToWrenchMessage(utime, r.force_E, r.torque_E);
       }
-      if (jd) {
-        const auto r = plant->ReadJoints(v);
-        joints[v].utime = utime;
-        joints[v].num_joints = 4;
-        joints[v].position.assign(r.q.data(), r.q.data() + 4);
-        joints[v].velocity.assign(r.qdot.data(), r.qdot.data() + 4);
-        joints[v].effort.assign(r.tau.data(), r.tau.data() + 4);
+      if (joints_due_) {
+        const auto r = plant_.ReadJoints(v);
+        joints_[i] = uvms::bus::ToJointStateMessage(utime, r.q, r.qdot, r.tau);
       }
     }
-    if (cfg.comms) {
+    if (cfg_.comms) {
       // Acoustic communication: every tick names the <V>_MODEM_RX of t_k, and the modems'
       // positions at t_k go to uvms_acomms with the sensors (again with a re-publication).
-      stamps.modem = utime;
-      geometry.utime = utime;
-      geometry.tick = k;
-      geometry.num_modems = n;
-      geometry.position.assign(static_cast<size_t>(n), std::vector<double>(3, 0.0));
-      const auto now = plant->Truth();
-      for (int v = 0; v < n; ++v) {
-        for (int i = 0; i < 3; ++i) geometry.position[v][i] = now.p_WB[v](i);
+      stamps_.modem = utime;
+      geometry_ = uvms::bus::ToModemGeometryMessage(utime, k, plant_.Truth().p_WB);
+    }
+    if (nav_due_) stamps_.nav = utime;  // onboard: uvms_nav publishes it, from the raw sensors up to t_k
+    if (ft_due_) stamps_.ft = utime;
+    if (joints_due_) stamps_.joints = utime;
+    if (onboard_) TakeRawSensors(utime);
+  }
+
+  // Onboard navigation: the raw messages of (t_{k-1}, t_k], per vehicle.
+  void TakeRawSensors(int64_t utime) {
+    auto samples = raw_suite_->Take(plant_.time());
+    for (size_t v = 0; v < raw_.size(); ++v) {
+      auto& m = raw_[v];
+      const auto& s = samples[v];
+      m.imu = {uvms::bus::ToImuMessage(s.imu, m.imu_seq++, utime)};
+      m.usbl = {uvms::bus::ToUsblMessage(s.usbl, m.usbl_seq++, utime)};
+      m.dvl.clear();
+      m.depth.clear();
+      m.ahrs.clear();
+      for (const auto& x : s.dvl) m.dvl.push_back(uvms::bus::ToDvlMessage(x, m.dvl_seq++));
+      for (const auto& x : s.depth) m.depth.push_back(uvms::bus::ToDepthMessage(x, m.depth_seq++));
+      for (const auto& x : s.ahrs) m.ahrs.push_back(uvms::bus::ToAhrsMessage(x, m.ahrs_seq++));
+    }
+    // Every vehicle samples at the same times: one stamp per kind names them all.
+    const auto& m0 = raw_[0];
+    stamps_.imu = m0.imu.back().utime;
+    stamps_.usbl = m0.usbl.back().utime;
+    if (!m0.dvl.empty()) stamps_.dvl = m0.dvl.back().utime;
+    if (!m0.depth.empty()) stamps_.depth = m0.depth.back().utime;
+    if (!m0.ahrs.empty()) stamps_.ahrs = m0.ahrs.back().utime;
+  }
+
+  // One publication of the tick's sensors; `all` (a re-publication): the newest of every kind.
+  void PublishSensors(bool all) {
+    if (cfg_.comms) lcm_->publish(uvms::bus::kModemGeometryChannel, &geometry_);
+    for (int v = 0; v < n_; ++v) {
+      const size_t i = static_cast<size_t>(v);
+      const std::string& name = cfg_.vehicles[i].name;
+      if (onboard_) {
+        // Every raw message of the tick, on a re-publication too (uvms_nav needs them all).
+        const auto& m = raw_[i];
+        for (const auto& x : m.imu) lcm_->publish(uvms::bus::ImuChannel(name), &x);
+        for (const auto& x : m.dvl) lcm_->publish(uvms::bus::DvlChannel(name), &x);
+        for (const auto& x : m.depth) lcm_->publish(uvms::bus::DepthChannel(name), &x);
+        for (const auto& x : m.ahrs) lcm_->publish(uvms::bus::AhrsChannel(name), &x);
+        for (const auto& x : m.usbl) lcm_->publish(uvms::bus::UsblChannel(name), &x);
+      } else if (nav_due_ || (all && stamps_.nav >= 0)) {
+        lcm_->publish(uvms::bus::NavChannel(name), &nav_[i]);
+      }
+      if (ft_due_ || (all && stamps_.ft >= 0)) lcm_->publish(uvms::bus::FtChannel(name), &ft_[i]);
+      if (joints_due_ || (all && stamps_.joints >= 0)) {
+        lcm_->publish(uvms::bus::JointsChannel(name), &joints_[i]);
       }
     }
-    if (nd) stamps.nav = utime;  // onboard: uvms_nav publishes it, from the raw sensors up to t_k
-    if (fd) stamps.ft = utime;
-    if (jd) stamps.joints = utime;
-    if (onboard) {
-      auto samples = raw_suite->Take(plant->time());
-      for (int v = 0; v < n; ++v) {
-        auto& m = raw[v];
-        const auto& s = samples[v];
-        m.imu = {uvms::bus::ToImuMessage(s.imu, m.imu_seq++, utime)};
-        m.usbl = {uvms::bus::ToUsblMessage(s.usbl, m.usbl_seq++, utime)};
-        m.dvl.clear();
-        m.depth.clear();
-        m.ahrs.clear();
-        for (const auto& x : s.dvl) m.dvl.push_back(uvms::bus::ToDvlMessage(x, m.dvl_seq++));
-        for (const auto& x : s.depth) m.depth.push_back(uvms::bus::ToDepthMessage(x, m.depth_seq++));
-        for (const auto& x : s.ahrs) m.ahrs.push_back(uvms::bus::ToAhrsMessage(x, m.ahrs_seq++));
-      }
-      // Every vehicle samples at the same times: one stamp per kind names them all.
-      const auto& m0 = raw[0];
-      stamps.imu = m0.imu.back().utime;
-      stamps.usbl = m0.usbl.back().utime;
-      if (!m0.dvl.empty()) stamps.dvl = m0.dvl.back().utime;
-      if (!m0.depth.empty()) stamps.depth = m0.depth.back().utime;
-      if (!m0.ahrs.empty()) stamps.ahrs = m0.ahrs.back().utime;
+  }
+
+  // Real time: tick k is due at wall time k T / speed.
+  void Pace(int64_t k) {
+    if (!opt_.realtime) return;
+    const auto target = wall0_ + std::chrono::duration<double>(k * T_ / opt_.speed);
+    const double wait =
+        std::chrono::duration<double>(target - std::chrono::steady_clock::now()).count();
+    if (wait > 0) server_.Pump(wait);
+  }
+
+  // --commands-from: the recorded command of tick k for every vehicle.
+  void ReplayCommands(int64_t k, int64_t utime, TickResult* r) {
+    for (const auto& v : cfg_.vehicles) {
+      const auto c = replay_->CommandFor(v.name, k, utime);
+      r->commands[v.name] = c.cmd;
+      replay_missing_ += c.missing ? 1 : 0;
     }
-    // The first publication of tick k carries the sensors due at k; a re-publication repeats
-    // the newest of every kind, so that a controller that lost one (or restarted) gets it.
-    int publications = 0;
-    auto publish_sensors = [&] {
-      const bool all = publications++ > 0;
-      if (cfg.comms) lcm->publish(uvms::bus::kModemGeometryChannel, &geometry);
-      for (int v = 0; v < n; ++v) {
-        const std::string& name = cfg.vehicles[v].name;
-        if (onboard) {
-          // Every raw message of the tick, on a re-publication too (uvms_nav needs them all).
-          const auto& m = raw[v];
-          for (const auto& x : m.imu) lcm->publish(uvms::bus::ImuChannel(name), &x);
-          for (const auto& x : m.dvl) lcm->publish(uvms::bus::DvlChannel(name), &x);
-          for (const auto& x : m.depth) lcm->publish(uvms::bus::DepthChannel(name), &x);
-          for (const auto& x : m.ahrs) lcm->publish(uvms::bus::AhrsChannel(name), &x);
-          for (const auto& x : m.usbl) lcm->publish(uvms::bus::UsblChannel(name), &x);
-        } else if (nd || (all && stamps.nav >= 0)) {
-          lcm->publish(uvms::bus::NavChannel(name), &nav[v]);
-        }
-        if (fd || (all && stamps.ft >= 0)) lcm->publish(uvms::bus::FtChannel(name), &ft[v]);
-        if (jd || (all && stamps.joints >= 0)) {
-          lcm->publish(uvms::bus::JointsChannel(name), &joints[v]);
-        }
-      }
-    };
-    if (opt.realtime) {
-      // Pace: tick k is due at wall time k T / speed.
-      const auto target = wall0 + std::chrono::duration<double>(k * T / opt.speed);
-      const double wait =
-          std::chrono::duration<double>(target - std::chrono::steady_clock::now()).count();
-      if (wait > 0) server.Pump(wait);
+    r->missing.clear();
+  }
+
+  void ReportRejectedCommands(int64_t utime) {
+    for (const auto& u : server_.TakeRejectedCommands()) {
+      ++rejected_;
+      server_.PublishEvent(utime, uvms::bus::kSeverityWarning, "CMD_REJECTED", u.vehicle,
+                           u.reason + "; command rejected" +
+                               (opt_.realtime ? ", the last valid one is held"
+                                              : ", waiting for a valid one for this tick"));
     }
-    TickResult r = server.RunTick(k, utime, false, publish_sensors, stamps);
-    if (replay) {
-      for (const auto& v : cfg.vehicles) {
-        const auto c = replay->CommandFor(v.name, k, utime);
-        r.commands[v.name] = c.cmd;
-        replay_missing += c.missing ? 1 : 0;
-      }
-      r.missing.clear();
-    }
-    for (const auto& u : server.TakeRejectedCommands()) {
-      ++rejected;
-      server.PublishEvent(utime, uvms::event_t::SEVERITY_WARNING, "CMD_REJECTED", u.vehicle,
-                          u.reason + "; command rejected" +
-                              (opt.realtime ? ", the last valid one is held"
-                                            : ", waiting for a valid one for this tick"));
-    }
-    if (r.status == TickResult::Status::kLost) {
-      std::cerr << "uvms_plant: error: controller(s) lost at tick " << k << ":";
-      for (const auto& v : r.missing) std::cerr << " " << v;
-      std::cerr << " (no " << "<V>_CMD for " << cfg.sim.lost_limit_s
-                << " s); ending the run (sim.lockstep.on_lost: abort)" << std::endl;
-      exit_code = 5;
-      break;
-    }
-    for (int v = 0; v < n; ++v) {
-      const std::string& name = cfg.vehicles[v].name;
+  }
+
+  // Each vehicle's command of tick k to the plant; without a fresh one, the failsafe.
+  void ApplyCommands(const TickResult& r, int64_t k, int64_t utime) {
+    for (int v = 0; v < n_; ++v) {
+      const size_t i = static_cast<size_t>(v);
+      const std::string& name = cfg_.vehicles[i].name;
       const auto it = r.commands.find(name);
       const bool stale = it == r.commands.end() ||
-                         (opt.realtime && r.command_age_s.at(name) > cfg.sim.stale_command_limit_s);
+                         (opt_.realtime && r.command_age_s.at(name) > cfg_.sim.stale_command_limit_s);
       if (stale) {
-        if (!failsafe[v] && (k > 0 || !opt.realtime)) {
-          failsafe[v] = true;
+        if (!failsafe_[i] && (k > 0 || !opt_.realtime)) {
+          failsafe_[i] = true;
           // Zero thrust; the arm's own joint loop holds the joints where they are.
-          plant->SetJointServo(v, plant->Truth().q_m[v]);
-          server.PublishEvent(utime, uvms::event_t::SEVERITY_ERROR, "FAILSAFE", name,
-                              name + ": no fresh command (" + uvms::bus::CmdChannel(name) +
-                                  "); thrusters zeroed, arm holding its joints, until a fresh "
-                                  "command arrives");
+          plant_.SetJointServo(v, plant_.Truth().q_m[i]);
+          server_.PublishEvent(utime, uvms::bus::kSeverityError, "FAILSAFE", name,
+                               name + ": no fresh command (" + uvms::bus::CmdChannel(name) +
+                                   "); thrusters zeroed, arm holding its joints, until a fresh "
+                                   "command arrives");
         }
-        plant->SetCommand(v, Eigen::VectorXd::Zero(8), Eigen::Vector4d::Zero());
+        plant_.SetCommand(v, Eigen::VectorXd::Zero(8), Eigen::Vector4d::Zero());
         continue;
       }
-      if (failsafe[v]) {
-        failsafe[v] = false;
-        server.PublishEvent(utime, uvms::event_t::SEVERITY_INFO, "FAILSAFE_CLEARED", name,
-                            name + ": fresh commands again");
+      if (failsafe_[i]) {
+        failsafe_[i] = false;
+        server_.PublishEvent(utime, uvms::bus::kSeverityInfo, "FAILSAFE_CLEARED", name,
+                             name + ": fresh commands again");
       }
-      Eigen::VectorXd thrust(8);
-      for (int i = 0; i < 8; ++i) thrust(i) = it->second.thrust[i];
-      Eigen::Vector4d tau;
-      for (int i = 0; i < 4; ++i) tau(i) = it->second.joint_torque[i];
-      plant->SetCommand(v, thrust, tau);
-      if (it->second.num_joint_refs == 4) {
-        Eigen::Vector4d q_ref;
-        for (int i = 0; i < 4; ++i) q_ref(i) = it->second.joint_position[i];
-        plant->SetJointServo(v, q_ref);
+      const uvms::bus::ActuatorCommand c = uvms::bus::FromCommandMessage(it->second);
+      plant_.SetCommand(v, c.thrust, c.joint_torque);
+      if (c.joint_servo) {
+        plant_.SetJointServo(v, c.joint_position);
       } else {
-        plant->ClearJointServo(v);
+        plant_.ClearJointServo(v);
       }
     }
-    // Step by step, so that each truth sample goes on the bus while the physics goes on: the
-    // other processes handle it then, on the other core, not in the next lockstep round trip.
-    for (int i = 0; i < substeps; ++i) {
-      truth.clear();
-      plant->Advance(1, &truth);
-      if (raw_suite) raw_suite->Sample(*plant);
-      for (const auto& s : truth) publish_truth(s, k + 1);
+  }
+
+  // Step by step, so that each truth sample goes on the bus while the physics goes on: the
+  // other processes handle it then, on the other core, not in the next lockstep round trip.
+  void StepPhysics(int64_t k) {
+    for (int i = 0; i < substeps_; ++i) {
+      truth_.clear();
+      plant_.Advance(1, &truth_);
+      if (raw_suite_) raw_suite_->Sample(plant_);
+      for (const auto& s : truth_) PublishTruth(s, k + 1);
     }
   }
-  server.RunTick(k, ToUtime(plant->time()), true, nullptr);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  std::cerr << "uvms_plant: " << (g_stop ? "interrupted" : "finished") << " at t = "
-            << plant->time() << " s (" << k << " ticks) in " << wall << " s wall, real-time factor "
-            << (wall > 0 ? plant->time() / wall : 0.0) << ", " << rejected
-            << " command(s) rejected, " << server.republications() << " tick re-publication(s)"
-            << ", cpu " << CpuSeconds() << " s" << RoundTripSummary(server.round_trips_s());
-  if (replay) std::cerr << ", " << replay_missing << " command(s) missing from the log (held)";
-  if (server.link().config().active()) {
-    std::cerr << "; lossy bus: dropped " << server.link().dropped() << " of "
-              << server.link().received() << " datagrams received";
+
+  const Options& opt_;
+  const uvms::plant::PlantConfig& cfg_;
+  uvms::plant::Plant& plant_;
+  uvms::replay::LoggedCommands* replay_;
+  lcm::LCM* lcm_;
+  LockstepServer& server_;
+  const int n_;
+  const double T_;
+  const int substeps_;
+  const int64_t ticks_;
+  std::vector<std::string> names_;
+  int rejected_ = 0;
+  int replay_missing_ = 0;  // --commands-from: ticks without a recorded command (held)
+  std::vector<bool> failsafe_;
+  const bool onboard_;
+  std::unique_ptr<uvms::plant::RawSensorSuite> raw_suite_;
+  std::vector<RawMessages> raw_;
+  uvms::plant::FtDriftSet ft_drift_;
+  const bool ft_drifts_;
+  // Sensor messages of the current tick and which kinds are due at it.
+  std::vector<uvms::nav_t> nav_;
+  std::vector<uvms::wrench_t> ft_;
+  std::vector<uvms::joint_state_t> joints_;
+  bool nav_due_ = false, ft_due_ = false, joints_due_ = false;
+  uvms::bus::SensorStamps stamps_;
+  uvms::modem_geometry_t geometry_{};  // acoustic communication: the modems at t_k
+  std::vector<uvms::plant::TruthSample> truth_;
+  std::chrono::steady_clock::time_point wall0_;
+  double wall_s_ = 0.0;
+  int64_t k_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  if (!ParseArgs(argc, argv, &opt)) return 2;
+  Setup setup;
+  if (const int rc = LoadScenario(opt, &setup); rc >= 0) return rc;
+  if (const int rc = LoadReplay(opt, &setup); rc >= 0) return rc;
+
+  auto lcm = uvms::bus::OpenLcmOrExit(opt.lcm_url, "uvms_plant");
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  LockstepServer server(lcm.get(), ServerConfig(opt, setup.cfg, setup.replay != nullptr));
+  // The bus is read in the thread that runs the ticks, and only the commands wake the process
+  // (not its own sensor and truth datagrams, nor the controllers' status).
+  if (const std::string why = server.ReceiveInline(); !why.empty()) {
+    std::cerr << "uvms_plant: note: " << why << std::endl;
   }
-  std::cerr << std::endl;
+  if (!WaitForControllers(opt, setup, &server)) return 4;
+
+  PlantRun run(opt, &setup, lcm.get(), &server);
+  const int exit_code = run.Run();
+  run.PrintSummary();
   if (g_stop != 0) return 128 + g_stop;
   return exit_code;
 }

@@ -27,3 +27,24 @@ set_tests_properties(bus.lcm_gen_accepts_every_type PROPERTIES LABELS bus)
 add_test(NAME bus.lcm_spy_finds_jar
          COMMAND ${PROJECT_SOURCE_DIR}/tools/lcm_spy.sh --check --build-dir ${PROJECT_BINARY_DIR})
 set_tests_properties(bus.lcm_spy_finds_jar PROPERTIES LABELS bus)
+
+# Only common/bus includes the generated LCM headers: no source under plant_sim/ or
+# vehicle_ctrl/ (tests excepted) does (cmake/check_generated_includes.cmake, also run at
+# configure time).
+add_test(NAME bus.mains_include_no_generated_headers
+         COMMAND ${CMAKE_COMMAND} -DUVMS_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_generated_includes.cmake)
+set_tests_properties(bus.mains_include_no_generated_headers PROPERTIES LABELS "bus;config")
+# The check must be able to fail: a tree whose plant main includes truth_t.hpp is refused,
+# naming the file and line; the same include in a test/ directory is allowed.
+set(_fixture ${CMAKE_CURRENT_BINARY_DIR}/generated_include_fixture)
+file(WRITE ${_fixture}/plant_sim/src/bad_main.cc
+     "// fixture of bus.generated_include_check_detects_violation\n#include <string>\n#include \"uvms/truth_t.hpp\"\n")
+file(WRITE ${_fixture}/vehicle_ctrl/test/allowed_test.cc "#include \"uvms/nav_t.hpp\"\n")
+file(WRITE ${_fixture}/vehicle_ctrl/src/clean.cc "#include \"uvms/bus/ctrl_messages.h\"\n")
+add_test(NAME bus.generated_include_check_detects_violation
+         COMMAND ${CMAKE_COMMAND} -DUVMS_SOURCE_DIR=${_fixture}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_generated_includes.cmake)
+set_tests_properties(bus.generated_include_check_detects_violation PROPERTIES LABELS "bus;config"
+  PASS_REGULAR_EXPRESSION "plant_sim/src/bad_main.cc:3: #include \"uvms/truth_t.hpp\""
+  FAIL_REGULAR_EXPRESSION "allowed_test|clean.cc")

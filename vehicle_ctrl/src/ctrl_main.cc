@@ -10,16 +10,17 @@
 #include <vector>
 
 #include "uvms/bus/channels.h"
+#include "uvms/bus/command_messages.h"
+#include "uvms/bus/ctrl_messages.h"
+#include "uvms/bus/events.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
+#include "uvms/bus/modem_messages.h"
 #include "uvms/bus/validate.h"
 #include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
 #include "uvms/ctrl/controller_config.h"
 #include "uvms/ctrl/uvms_controller.h"
-#include "uvms/ctrl_status_t.hpp"
-#include "uvms/event_t.hpp"
-#include "uvms/modem_packet_t.hpp"
 
 namespace {
 
@@ -41,10 +42,6 @@ constexpr const char* kUsage =
     "(the plant is gone)\n"
     "environment: UVMS_BUS_DROP, UVMS_BUS_DELAY_MS, UVMS_BUS_SEED make the bus lossy (tests;\n"
     "docs/RELIABILITY.md)\n";
-
-void Copy6(double* dst, const uvms::ctrl::Vector6& v) {
-  for (int i = 0; i < 6; ++i) dst[i] = v(i);
-}
 
 // Loads the controller of `vehicle` (of every vehicle if empty, as --check does) from the
 // scenario at `path`; on a bad config prints the error (naming the file and key) and returns
@@ -134,21 +131,6 @@ int ParseArgs(int argc, char** argv, Args* args) {
   return -1;
 }
 
-// The payloads of <V>_MODEM_RX addressed to this vehicle (broadcast or its index), not its own.
-std::vector<std::vector<uint8_t>> FramesForMe(const uvms::modem_packet_t& rx, int32_t me) {
-  std::vector<std::vector<uint8_t>> payloads;
-  size_t at = 0;
-  for (int i = 0; i < rx.num_frames; ++i) {
-    const size_t len = static_cast<size_t>(rx.frame_bytes[i]);
-    if (rx.src[i] != me && (rx.dst[i] == uvms::modem_packet_t::DST_BROADCAST || rx.dst[i] == me)) {
-      payloads.emplace_back(rx.data.begin() + static_cast<std::ptrdiff_t>(at),
-                            rx.data.begin() + static_cast<std::ptrdiff_t>(at + len));
-    }
-    at += len;
-  }
-  return payloads;
-}
-
 // The controller's inputs from the tick's sensor messages; false if the joints message does
 // not carry 4 joints. Preconditions: s.nav and s.joints present.
 bool FillInputs(const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s, uvms::ctrl::ControllerInputs* in) {
@@ -176,15 +158,10 @@ bool FillInputs(const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s, uv
 // A fault of the control step: a fatal CONTROLLER_FAULT event on the bus and on stderr.
 void PublishFault(lcm::LCM* lcm, const uvms::tick_t& tick, const std::string& who, const std::string& vehicle,
                   const std::string& what) {
-  uvms::event_t ev{};
-  ev.utime = tick.utime;
-  ev.severity = uvms::event_t::SEVERITY_FATAL;
-  ev.source = who;
-  ev.code = "CONTROLLER_FAULT";
-  ev.vehicle = vehicle;
-  ev.text = what + "; actuators zeroed";
-  lcm->publish(uvms::bus::kEventChannel, &ev);
-  std::cerr << who << ": error: " << ev.text << std::endl;
+  const std::string text = what + "; actuators zeroed";
+  uvms::bus::PublishEvent(lcm, tick.utime, uvms::bus::kSeverityFatal, who, "CONTROLLER_FAULT",
+                          vehicle, text);
+  std::cerr << who << ": error: " << text << std::endl;
 }
 
 // The step covers the time since the last tick stepped (utime last_step_utime, -1: none):
@@ -194,58 +171,36 @@ double StepDt(const uvms::tick_t& tick, int64_t last_step_utime) {
   return gap > std::llround(tick.dt * 1e6) ? static_cast<double>(gap) * 1e-6 : tick.dt;
 }
 
-// <V>_CMD from the step's outputs, on top of the all-off command `off`.
-uvms::actuator_cmd_t Command(const uvms::actuator_cmd_t& off, const uvms::ctrl::ControllerOutputs& last) {
-  uvms::actuator_cmd_t out = off;
-  for (int i = 0; i < 8; ++i) out.thrust[i] = last.thrust(i);
-  for (int i = 0; i < 4; ++i) out.joint_torque[i] = last.joint_torque(i);
-  if (last.joint_servo) {
-    out.num_joint_refs = 4;
-    out.joint_position.assign(last.joint_position_ref.data(), last.joint_position_ref.data() + 4);
-  }
-  return out;
+// <V>_CMD from the step's outputs.
+uvms::actuator_cmd_t Command(const uvms::ctrl::ControllerOutputs& last) {
+  uvms::bus::ActuatorCommand c;
+  c.thrust = last.thrust;
+  c.joint_torque = last.joint_torque;
+  c.joint_servo = last.joint_servo;
+  c.joint_position = last.joint_position_ref;
+  return uvms::bus::ToCommandMessage(c);
 }
 
-// <V>_MODEM_TX of a tick: the frame the controller handed its modem (if any), broadcast.
-uvms::modem_packet_t ModemTx(const uvms::tick_t& tick, int64_t seq, int32_t me, const std::vector<uint8_t>& frame) {
-  uvms::modem_packet_t tx{};
-  tx.utime = tick.utime;
-  tx.seq = seq;
-  tx.tick = tick.tick;
-  if (!frame.empty()) {
-    tx.src.push_back(me);
-    tx.dst.push_back(uvms::modem_packet_t::DST_BROADCAST);
-    tx.send_utime.push_back(tick.utime);
-    tx.arrival_utime.push_back(-1);
-    tx.frame_bytes.push_back(static_cast<int32_t>(frame.size()));
-    tx.data = frame;
-  }
-  tx.num_frames = static_cast<int32_t>(tx.src.size());
-  tx.num_bytes = static_cast<int32_t>(tx.data.size());
-  return tx;
-}
-
-// <V>_CTRL of a tick from the step's outputs.
-uvms::ctrl_status_t Status(const uvms::tick_t& tick, bool leader, const uvms::ctrl::ControllerOutputs& last) {
-  uvms::ctrl_status_t st{};
-  st.utime = tick.utime;
-  st.tick = tick.tick;
-  st.role = leader ? uvms::ctrl_status_t::ROLE_LEADER : uvms::ctrl_status_t::ROLE_FOLLOWER;
-  Copy6(st.x_desired, last.x_desired);
-  Copy6(st.xdot_desired, last.xdot_desired);
-  Copy6(st.xddot_desired, last.xddot_desired);
-  Copy6(st.x_object, last.x_object);
-  Copy6(st.v_object, last.v_object);
-  Copy6(st.pose_error, last.pose_error);
-  Copy6(st.estimation_error, last.estimation_error);
-  Copy6(st.rho, last.rho);
-  Copy6(st.z, last.z);
+// <V>_CTRL of a tick from the step's outputs (the counters and the compute time are filled
+// by the caller).
+uvms::bus::CtrlStatusValues StatusValues(bool leader, const uvms::ctrl::ControllerOutputs& last) {
+  uvms::bus::CtrlStatusValues st;
+  st.leader = leader;
+  st.x_desired = last.x_desired;
+  st.xdot_desired = last.xdot_desired;
+  st.xddot_desired = last.xddot_desired;
+  st.x_object = last.x_object;
+  st.v_object = last.v_object;
+  st.pose_error = last.pose_error;
+  st.estimation_error = last.estimation_error;
+  st.rho = last.rho;
+  st.z = last.z;
   st.theta_norm = last.theta_norm;
   st.theta_d_norm = last.theta_d_norm;
-  Copy6(st.external_wrench, last.external_wrench);
-  Copy6(st.measured_wrench, last.measured_wrench);
-  Copy6(st.u, last.u);
-  Copy6(st.vehicle_disturbance, last.vehicle_disturbance);
+  st.external_wrench = last.external_wrench;
+  st.measured_wrench = last.measured_wrench;
+  st.u = last.u;
+  st.vehicle_disturbance = last.vehicle_disturbance;
   st.desired_source = static_cast<int8_t>(last.desired_source);
   st.comm_age = last.comm_age;
   return st;
@@ -310,15 +265,12 @@ int main(int argc, char** argv) {
       lcm.get(), vehicle, [&](const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s) {
         outgoing.clear();
         if (ccfg.comms && s.modem_rx && s.modem_rx->utime == tick.utime) {
-          const std::vector<std::vector<uint8_t>> payloads = FramesForMe(*s.modem_rx, ccfg.vehicle_index);
+          const std::vector<std::vector<uint8_t>> payloads =
+              uvms::bus::PayloadsFor(*s.modem_rx, ccfg.vehicle_index);
           frames_received += static_cast<int32_t>(payloads.size());
           if (ccfg.explicit_comms) controller->ReceiveFrames(payloads);
         }
-        uvms::actuator_cmd_t cmd{};
-        cmd.num_thrusters = 8;
-        cmd.thrust.assign(8, 0.0);
-        cmd.num_joints = 4;
-        cmd.joint_torque.assign(4, 0.0);
+        const uvms::actuator_cmd_t cmd = uvms::bus::OffCommand();
         if (!s.nav || !s.joints || (controller->config().has_object && !s.ft) || failed) {
           return cmd;  // nothing to act on yet: actuators off
         }
@@ -337,7 +289,7 @@ int main(int argc, char** argv) {
           return cmd;
         }
         compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const uvms::actuator_cmd_t out = Command(cmd, last);
+        const uvms::actuator_cmd_t out = Command(last);
         // Never publish what the plant would reject (a NaN from the control law).
         const std::string bad = uvms::bus::CheckCommand(out, uvms::bus::CmdChannel(vehicle));
         if (!bad.empty()) {
@@ -349,17 +301,18 @@ int main(int argc, char** argv) {
       });
   client.after_command = [&](const uvms::tick_t& tick) {
     if (ccfg.comms) {
-      tx = ModemTx(tick, tx_seq++, ccfg.vehicle_index, outgoing);
+      tx = uvms::bus::ModemTxPacket(tick.utime, tx_seq++, tick.tick, ccfg.vehicle_index, outgoing);
       if (!outgoing.empty()) ++frames_sent;
       has_tx = true;
       lcm->publish(tx_channel, &tx);
     }
     if (last_utime != tick.utime) return;
-    uvms::ctrl_status_t st = Status(tick, leader, last);
-    st.step_compute_time = report_compute ? compute_s : 0.0;
-    st.rejected_msg_count = client.rejected_messages();
-    st.frames_sent = frames_sent;
-    st.frames_received = frames_received;
+    uvms::bus::CtrlStatusValues values = StatusValues(leader, last);
+    values.step_compute_time = report_compute ? compute_s : 0.0;
+    values.rejected_msg_count = client.rejected_messages();
+    values.frames_sent = frames_sent;
+    values.frames_received = frames_received;
+    const auto st = uvms::bus::ToCtrlStatusMessage(tick.utime, tick.tick, values);
     lcm->publish(uvms::bus::CtrlChannel(vehicle), &st);
   };
   if (ccfg.comms) {

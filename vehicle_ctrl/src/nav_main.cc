@@ -14,17 +14,17 @@
 #include <vector>
 
 #include "uvms/bus/channels.h"
+#include "uvms/bus/events.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/link_faults.h"
+#include "uvms/bus/nav_messages.h"
 #include "uvms/bus/raw_sensor_sync.h"
 #include "uvms/bus/sensor_messages.h"
 #include "uvms/bus/validate.h"
 #include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
 #include "uvms/config/sensor_config.h"
-#include "uvms/event_t.hpp"
 #include "uvms/nav/nav_filter.h"
-#include "uvms/nav_status_t.hpp"
 
 namespace {
 
@@ -136,7 +136,7 @@ class NavProcess {
                                  std::to_string(limit) +
                                  " s: the plant is gone or on another LCM URL; exiting with code 4";
         std::cerr << who_ << ": error: " << text << std::endl;
-        PublishEvent(uvms::event_t::SEVERITY_FATAL, "PLANT_LOST", text);
+        PublishEvent(uvms::bus::kSeverityFatal, "PLANT_LOST", text);
         return 4;
       }
       if (link_.HandleTimeout(50) < 0) {
@@ -276,41 +276,7 @@ class NavProcess {
     }
     nav_ = uvms::bus::ToNavMessage(utime, e.p_W, e.rpy, e.v_WB_B, w_B, altitude_);
     const auto h = filter_.Health();
-    status_ = uvms::nav_status_t{};
-    status_.utime = utime;
-    const bool dvl_lost = h.dvl.t_last_accepted < 0.0 ||
-                          e.t - h.dvl.t_last_accepted > cfg_.filter.dead_reckoning_after_s;
-    status_.health = h.dead_reckoning ? (dvl_lost ? uvms::nav_status_t::HEALTH_DEGRADED
-                                                  : uvms::nav_status_t::HEALTH_DEAD_RECKONING)
-                                      : uvms::nav_status_t::HEALTH_OK;
-    const auto& P = e.covariance;
-    const Eigen::Matrix3d R_WB =
-        Eigen::Matrix3d(filter_.State().q_WB.normalized().toRotationMatrix());
-    const Eigen::Matrix3d P_th_W =
-        R_WB * P.block<3, 3>(uvms::nav::kIdxTh, uvms::nav::kIdxTh) * R_WB.transpose();
-    for (int i = 0; i < 3; ++i) {
-      status_.position_std[i] = std::sqrt(std::max(0.0, P(uvms::nav::kIdxP + i, uvms::nav::kIdxP + i)));
-      status_.velocity_std[i] = std::sqrt(std::max(0.0, P(uvms::nav::kIdxV + i, uvms::nav::kIdxV + i)));
-      status_.attitude_std[i] = std::sqrt(std::max(0.0, P_th_W(i, i)));
-      status_.accel_bias[i] = filter_.State().accel_bias_B(i);
-      status_.gyro_bias[i] = filter_.State().gyro_bias_B(i);
-    }
-    status_.num_sensors = 5;
-    const uvms::nav::SensorHealth* aiding[4] = {&h.dvl, &h.depth, &h.ahrs, &h.usbl};
-    status_.accepted = {h.imu_accepted};
-    status_.rejected = {h.imu_rejected};
-    status_.last_nis = {0.0};
-    status_.last_innovation = {{0.0, 0.0, 0.0}};
-    for (const auto* s : aiding) {
-      status_.accepted.push_back(s->accepted);
-      status_.rejected.push_back(s->rejected);
-      status_.last_nis.push_back(s->last_nis);
-      std::vector<double> innovation(3, 0.0);
-      for (int i = 0; i < std::min(3, s->last_innovation_dim); ++i) innovation[i] = s->last_innovation(i);
-      status_.last_innovation.push_back(innovation);
-    }
-    status_.time_since_usbl = h.usbl.t_last_accepted < 0.0 ? -1.0 : e.t - h.usbl.t_last_accepted;
-    status_.late_fixes = h.late_fixes_replayed;
+    status_ = uvms::bus::ToNavStatusMessage(utime, StatusValues(e, h));
     has_solution_ = true;
     ++solutions_;
     // Health changes are events for the operator and the logs.
@@ -318,7 +284,7 @@ class NavProcess {
       static const char* kNames[] = {"ok", "dead reckoning (no USBL fix accepted)",
                                      "degraded (no USBL fix and no DVL lock)", "not initialised"};
       const bool worse = status_.health > last_health_;
-      PublishEvent(worse ? uvms::event_t::SEVERITY_WARNING : uvms::event_t::SEVERITY_INFO,
+      PublishEvent(worse ? uvms::bus::kSeverityWarning : uvms::bus::kSeverityInfo,
                    worse ? "NAV_DEGRADED" : "NAV_RECOVERED",
                    vehicle_ + ": navigation " + kNames[status_.health] + " at t = " +
                        std::to_string(e.t) + " s, horizontal position std " +
@@ -327,20 +293,53 @@ class NavProcess {
     }
   }
 
+  // <V>_NAV_STATUS of the estimate `e` with the filter's health `h`.
+  uvms::bus::NavStatusValues StatusValues(const uvms::nav::NavEstimate& e,
+                                          const uvms::nav::NavHealth& h) const {
+    uvms::bus::NavStatusValues st;
+    const bool dvl_lost = h.dvl.t_last_accepted < 0.0 ||
+                          e.t - h.dvl.t_last_accepted > cfg_.filter.dead_reckoning_after_s;
+    st.health = h.dead_reckoning ? (dvl_lost ? uvms::bus::kNavHealthDegraded
+                                             : uvms::bus::kNavHealthDeadReckoning)
+                                 : uvms::bus::kNavHealthOk;
+    const auto& P = e.covariance;
+    const Eigen::Matrix3d R_WB =
+        Eigen::Matrix3d(filter_.State().q_WB.normalized().toRotationMatrix());
+    const Eigen::Matrix3d P_th_W =
+        R_WB * P.block<3, 3>(uvms::nav::kIdxTh, uvms::nav::kIdxTh) * R_WB.transpose();
+    for (int i = 0; i < 3; ++i) {
+      st.position_std(i) = std::sqrt(std::max(0.0, P(uvms::nav::kIdxP + i, uvms::nav::kIdxP + i)));
+      st.velocity_std(i) = std::sqrt(std::max(0.0, P(uvms::nav::kIdxV + i, uvms::nav::kIdxV + i)));
+      st.attitude_std(i) = std::sqrt(std::max(0.0, P_th_W(i, i)));
+      st.accel_bias(i) = filter_.State().accel_bias_B(i);
+      st.gyro_bias(i) = filter_.State().gyro_bias_B(i);
+    }
+    uvms::bus::NavSensorValues imu;
+    imu.accepted = h.imu_accepted;
+    imu.rejected = h.imu_rejected;
+    st.sensors = {imu};
+    const uvms::nav::SensorHealth* aiding[4] = {&h.dvl, &h.depth, &h.ahrs, &h.usbl};
+    for (const auto* s : aiding) {
+      uvms::bus::NavSensorValues x;
+      x.accepted = s->accepted;
+      x.rejected = s->rejected;
+      x.last_nis = s->last_nis;
+      for (int i = 0; i < std::min(3, s->last_innovation_dim); ++i) x.last_innovation(i) = s->last_innovation(i);
+      st.sensors.push_back(x);
+    }
+    st.time_since_usbl = h.usbl.t_last_accepted < 0.0 ? -1.0 : e.t - h.usbl.t_last_accepted;
+    st.late_fixes = h.late_fixes_replayed;
+    return st;
+  }
+
   void Publish() {
     lcm_->publish(nav_channel_, &nav_);
     lcm_->publish(status_channel_, &status_);
   }
 
   void PublishEvent(int8_t severity, const std::string& code, const std::string& text) {
-    uvms::event_t ev{};
-    ev.utime = has_solution_ ? nav_.utime : 0;
-    ev.severity = severity;
-    ev.source = "uvms_nav:" + vehicle_;
-    ev.code = code;
-    ev.vehicle = vehicle_;
-    ev.text = text;
-    lcm_->publish(uvms::bus::kEventChannel, &ev);
+    uvms::bus::PublishEvent(lcm_, has_solution_ ? nav_.utime : 0, severity, "uvms_nav:" + vehicle_,
+                            code, vehicle_, text);
   }
 
   lcm::LCM* lcm_;
@@ -353,7 +352,7 @@ class NavProcess {
   uvms::nav_t nav_{};
   uvms::nav_status_t status_{};
   bool has_solution_ = false;
-  int8_t last_health_ = uvms::nav_status_t::HEALTH_OK;
+  int8_t last_health_ = uvms::bus::kNavHealthOk;
   double altitude_ = -1.0;
   std::deque<Eigen::Vector3d> recent_rates_B_;  // the newest gyro samples (rate_average_samples)
   bool finished_ = false, got_tick_ = false;
