@@ -1,6 +1,6 @@
 include(GoogleTest)
 foreach(t test_lockstep test_lcm_open test_kernel_filter test_udpm_receiver
-          test_raw_sensor_messages test_raw_sensor_sync)
+          test_raw_sensor_messages test_raw_sensor_sync test_bus_messages)
   add_executable(${t} ${t}.cc)
   target_link_libraries(${t} PRIVATE uvms_bus GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${t} TEST_PREFIX "bus." PROPERTIES LABELS bus TIMEOUT 60)
