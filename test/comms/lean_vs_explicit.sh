@@ -10,7 +10,7 @@ set -u
 src="$1"; build="$2"; tmp="$3"
 SQUEEZE_RATIO=0.66
 FINAL_MARGIN_M=0.013
-TRACKING_RATIO=1.98
+TRACKING_RATIO=2.0
 rm -rf "$tmp"; mkdir -p "$tmp"
 printf 'include: [%s]\nseed: 1\n' "$src/config/scenarios/paper_4uvms.yaml" > "$tmp/lean.yaml"
 printf 'include: [%s]\nseed: 1\n' "$src/config/scenarios/paper_4uvms_explicit.yaml" > "$tmp/explicit.yaml"
