@@ -19,7 +19,18 @@ add_custom_command(
   DEPENDS ${UVMS_LCM_FILES}
   COMMENT "lcm-gen: C++ headers for package uvms"
   VERBATIM)
-add_custom_target(uvms_lcmtypes_gen DEPENDS ${hpp_files})
+# The safe pre-decode check of every type (uvms/uvms_fits.hpp: Fits<T>, used by common/bus's
+# Decode and by the tools) and the test messages (uvms/uvms_fits_samples.hpp), from the same files.
+set(fits_files ${gen_dir}/uvms/uvms_fits.hpp ${gen_dir}/uvms/uvms_fits_samples.hpp)
+add_custom_command(
+  OUTPUT ${fits_files}
+  COMMAND ${UVMS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/gen_fits.py --out-dir ${gen_dir}
+          ${UVMS_LCM_FILES}
+  DEPENDS ${UVMS_LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/gen_fits.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/lcm_parse.py
+  COMMENT "gen_fits.py: Fits<T>() for package uvms"
+  VERBATIM)
+add_custom_target(uvms_lcmtypes_gen DEPENDS ${hpp_files} ${fits_files})
 
 add_library(uvms_lcmtypes INTERFACE)
 add_dependencies(uvms_lcmtypes uvms_lcmtypes_gen)

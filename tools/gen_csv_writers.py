@@ -35,140 +35,16 @@ string is `""`).
 """
 import argparse
 import os
-import re
 import sys
+
+# The .lcm parser is shared with lcmtypes/gen_fits.py (which generates the Fits() check).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lcmtypes"))
+from lcm_parse import GenError, cpp_type, parse_files  # noqa: E402
 
 PRIMITIVES = {
     "int8_t": "Int", "int16_t": "Int", "int32_t": "Int", "int64_t": "Int", "byte": "Int",
     "boolean": "Int", "float": "Float", "double": "Double", "string": "String",
 }
-INTEGER_TYPES = {"int8_t", "int16_t", "int32_t", "int64_t", "byte"}
-
-
-WIRE_BYTES = {"int8_t": 1, "byte": 1, "boolean": 1, "int16_t": 2, "int32_t": 4, "float": 4,
-              "int64_t": 8, "double": 8}
-
-
-class GenError(Exception):
-    pass
-
-
-def emit_fits(out, s, cpp, known):
-    """Fits(): walks a message's encoding without allocating. LCM 1.3.1's generated decode
-    resizes every array to the count it reads before checking the bytes, and its size arithmetic
-    overflows past 2^28 elements: a damaged count would allocate gigabytes or read out of
-    bounds. Fits() refuses a negative count or one whose data would not fit."""
-    out.append(f"inline bool Fits(const {cpp}*, const unsigned char* p, int64_t size, int64_t* at) {{")
-    dim_names = {d for _, _, dims in s["fields"] for d in dims if isinstance(d, str)}
-    out.append("  (void)p;  // read only for counts, strings and nested structs")
-    for ftype, fname, dims in s["fields"]:
-        count = "Count({" + ", ".join(str(d) if isinstance(d, int) else f"c_{d}"
-                                      for d in dims) + "})" if dims else "1"
-        if not dims and fname in dim_names:
-            out.append(f"  int64_t c_{fname} = 0;")
-            out.append(f"  if (!ReadInt(p, size, at, {WIRE_BYTES[ftype]}, &c_{fname})) return false;")
-        elif ftype in WIRE_BYTES:
-            out.append(f"  if (!Skip(size, at, {count}, {WIRE_BYTES[ftype]})) return false;  // {fname}")
-        elif ftype == "string":
-            out.append(f"  for (int64_t i = 0, n = {count}; i < n || n < 0; ++i) {{  // {fname}")
-            out.append("    int64_t len = 0;")
-            out.append("    if (n < 0 || !ReadInt(p, size, at, 4, &len) || !Skip(size, at, len, 1)) "
-                       "return false;")
-            out.append("  }")
-        else:
-            full, sub = cpp_type(s["package"], ftype)
-            out.append(f"  for (int64_t i = 0, n = {count}; i < n || n < 0; ++i) {{  // {fname}")
-            out.append(f"    if (n < 0 || !Fits(static_cast<const {sub}*>(nullptr), p, size, at)) "
-                       "return false;")
-            out.append("  }")
-    out.append("  return true;")
-    out.append("}")
-
-
-def strip_comments(text):
-    """Removes // and /* */ comments, keeping newlines so that line numbers stay right."""
-    text = re.sub(r"/\*.*?\*/", lambda m: "\n" * m.group(0).count("\n"), text, flags=re.S)
-    return re.sub(r"//[^\n]*", "", text)
-
-
-def tokenize(text):
-    """Tokens with their line numbers."""
-    tokens = []
-    for lineno, line in enumerate(text.split("\n"), 1):
-        for tok in re.findall(r"[A-Za-z_][A-Za-z0-9_.]*|-?[0-9][0-9.eExX+-]*|\S", line):
-            tokens.append((tok, lineno))
-    return tokens
-
-
-def parse_lcm(path):
-    """Returns a list of structs: {package, name, fields: [(type, name, [dims])]}; a dim is an
-    int or the name of an earlier integer field. Constants are skipped."""
-    with open(path, encoding="utf-8") as f:
-        toks = tokenize(strip_comments(f.read()))
-    pos = 0
-    package = ""
-    structs = []
-
-    def where():
-        return f"{path}:{toks[min(pos, len(toks) - 1)][1]}" if toks else path
-
-    def expect(value):
-        nonlocal pos
-        if pos >= len(toks) or toks[pos][0] != value:
-            got = toks[pos][0] if pos < len(toks) else "end of file"
-            raise GenError(f"{where()}: expected '{value}', got '{got}'")
-        pos += 1
-
-    def take():
-        nonlocal pos
-        if pos >= len(toks):
-            raise GenError(f"{path}: unexpected end of file")
-        pos += 1
-        return toks[pos - 1][0]
-
-    while pos < len(toks):
-        tok = take()
-        if tok == "package":
-            package = take()
-            expect(";")
-        elif tok == "struct":
-            name = take()
-            expect("{")
-            fields = []
-            while pos < len(toks) and toks[pos][0] != "}":
-                if toks[pos][0] == "const":
-                    while take() != ";":
-                        pass
-                    continue
-                ftype = take()
-                fname = take()
-                dims = []
-                while toks[pos][0] == "[":
-                    take()
-                    d = take()
-                    expect("]")
-                    if re.fullmatch(r"[0-9]+", d):
-                        dims.append(int(d))
-                    else:
-                        known = {n: t for t, n, _ in fields}
-                        if known.get(d) not in INTEGER_TYPES:
-                            raise GenError(f"{where()}: array '{fname}' has dimension '{d}', "
-                                           "which is not an earlier integer field of "
-                                           f"{name}")
-                        dims.append(d)
-                expect(";")
-                fields.append((ftype, fname, dims))
-            expect("}")
-            structs.append({"package": package, "name": name, "fields": fields, "file": path})
-        else:
-            raise GenError(f"{where()}: unexpected '{tok}' (expected 'package' or 'struct')")
-    return structs
-
-
-def cpp_type(package, lcm_type):
-    """C++ class of a struct type: `other_t` (same package) or `pkg.other_t`."""
-    full = lcm_type if "." in lcm_type else (f"{package}.{lcm_type}" if package else lcm_type)
-    return full, "::".join(full.split("."))
 
 
 def compute_layouts(known):
@@ -307,11 +183,11 @@ PREAMBLE = r"""// GENERATED by tools/gen_csv_writers.py from the .lcm files; do 
 #include <cstdint>
 #include <cstdio>
 #include <exception>
-#include <initializer_list>
 #include <string>
 #include <vector>
 
 @INCLUDES@
+#include "uvms/uvms_fits.hpp"
 
 namespace uvms::csv {
 
@@ -376,38 +252,12 @@ inline void Widen(int64_t size, int64_t* slot) {
   if (size > *slot) *slot = size;
 }
 
-// Fits(): a message's encoding walked without allocating (generated per type below).
-// Big-endian signed integer of `bytes` bytes at *at, advancing it; false past the end.
-inline bool ReadInt(const unsigned char* p, int64_t size, int64_t* at, int bytes, int64_t* v) {
-  if (*at + bytes > size) return false;
-  uint64_t u = 0;
-  for (int i = 0; i < bytes; ++i) u = (u << 8) | p[*at + i];
-  const int shift = 64 - 8 * bytes;
-  *v = static_cast<int64_t>(u << shift) >> shift;  // sign-extend
-  *at += bytes;
-  return true;
-}
-// Skips n elements of `bytes` bytes; false if n < 0 or they are not there.
-inline bool Skip(int64_t size, int64_t* at, int64_t n, int bytes) {
-  if (n < 0 || n > size || *at + n * bytes > size) return false;
-  *at += n * bytes;
-  return true;
-}
-// The product of array dimensions, -1 if one is negative or the product exceeds 2^40.
-inline int64_t Count(std::initializer_list<int64_t> dims) {
-  int64_t n = 1;
-  for (const int64_t d : dims) {
-    if (d < 0 || d > (int64_t{1} << 40) || (d > 0 && n > (int64_t{1} << 40) / d)) return -1;
-    n *= d;
-  }
-  return n;
-}
-
 // Decodes `size` bytes of event data; false if they do not decode: the counts they declare do
-// not fit (Fits()), or LCM's decoder refuses them (or throws from std::vector::resize).
+// not fit (uvms::fits::Fits<T>, generated by lcmtypes/gen_fits.py), or LCM's decoder refuses
+// them (or throws from std::vector::resize).
 template <typename T>
-bool DecodeFitted(const void* data, int size, T* m, bool fits) {
-  if (!fits) return false;
+bool Decode(const void* data, int size, T* m) {
+  if (!uvms::fits::Fits<T>(data, size)) return false;
   try {
     return m->decode(data, 0, size) >= 0;
   } catch (const std::exception&) {
@@ -442,17 +292,7 @@ struct TypeEntry {
 
 
 def generate(lcm_files):
-    structs = []
-    for p in lcm_files:
-        structs.extend(parse_lcm(p))
-    if not structs:
-        raise GenError("no struct in the given .lcm files")
-    known = {}
-    for s in structs:
-        full = f"{s['package']}.{s['name']}" if s["package"] else s["name"]
-        if full in known:
-            raise GenError(f"{s['file']}: struct {full} is also defined in {known[full]['file']}")
-        known[full] = s
+    known = parse_files(lcm_files)
     compute_layouts(known)
     includes = "\n".join(
         f"#include \"{'/'.join(full.split('.'))}.hpp\""
@@ -466,16 +306,6 @@ def generate(lcm_files):
         lines.append(f"inline void Measure(const {cpp}& m, int64_t* dims);")
         lines.append(f"inline void Flatten(const {cpp}* m, const std::string& prefix, "
                      "const int64_t* dims, Row* row);")
-        lines.append(f"inline bool Fits(const {cpp}*, const unsigned char* p, int64_t size, "
-                     "int64_t* at);")
-    lines.append("")
-    lines.append("// Decodes a message of any generated type, Fits() first (after the fingerprint).")
-    lines.append("template <typename T>")
-    lines.append("bool Decode(const void* data, int size, T* m) {")
-    lines.append("  int64_t at = 8;")
-    lines.append("  return DecodeFitted(data, size, m, size >= 8 && Fits(static_cast<const T*>(nullptr), "
-                 "static_cast<const unsigned char*>(data), size, &at));")
-    lines.append("}")
     lines.append("")
     for full in sorted(known):
         s = known[full]
@@ -483,8 +313,6 @@ def generate(lcm_files):
         slots = ", ".join(f"[{i}] {n}" for i, n in enumerate(s["slot_names"])) or "none"
         lines.append(f"// {full} ({os.path.basename(s['file'])}); layout slots: {slots}")
         emit_measure(lines, s, full, cpp, known)
-        lines.append("")
-        emit_fits(lines, s, cpp, known)
         lines.append("")
         lines.append(f"inline void Flatten(const {cpp}* m, const std::string& prefix, "
                      "const int64_t* dims, Row* row) {")

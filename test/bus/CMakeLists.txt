@@ -1,6 +1,6 @@
 include(GoogleTest)
 foreach(t test_lockstep test_lcm_open test_kernel_filter test_udpm_receiver
-          test_raw_sensor_messages test_raw_sensor_sync)
+          test_raw_sensor_messages test_raw_sensor_sync test_fits)
   add_executable(${t} ${t}.cc)
   target_link_libraries(${t} PRIVATE uvms_bus GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${t} TEST_PREFIX "bus." PROPERTIES LABELS bus TIMEOUT 60)
@@ -27,3 +27,24 @@ set_tests_properties(bus.lcm_gen_accepts_every_type PROPERTIES LABELS bus)
 add_test(NAME bus.lcm_spy_finds_jar
          COMMAND ${PROJECT_SOURCE_DIR}/tools/lcm_spy.sh --check --build-dir ${PROJECT_BINARY_DIR})
 set_tests_properties(bus.lcm_spy_finds_jar PROPERTIES LABELS bus)
+
+# The generated Fits<T> (lcmtypes/gen_fits.py) on test-only types with nested structs and other
+# constructs the bus types do not use yet, headers generated here like lcmtypes/ does.
+set(fitsnest_dir ${CMAKE_CURRENT_BINARY_DIR}/fits_nested/include)
+set(fitsnest_lcm ${CMAKE_CURRENT_SOURCE_DIR}/fits_nested/fitsnest.lcm)
+set(fitsnest_hpp ${fitsnest_dir}/fitsnest/inner_t.hpp ${fitsnest_dir}/fitsnest/outer_t.hpp
+                 ${fitsnest_dir}/fitsnest/uvms_fits.hpp ${fitsnest_dir}/fitsnest/uvms_fits_samples.hpp)
+add_custom_command(
+  OUTPUT ${fitsnest_hpp}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${fitsnest_dir}
+  COMMAND ${LCM_GEN} --cpp --cpp-std c++11 --cpp-hpath ${fitsnest_dir} ${fitsnest_lcm}
+  COMMAND ${UVMS_PYTHON3} ${PROJECT_SOURCE_DIR}/lcmtypes/gen_fits.py --out-dir ${fitsnest_dir}
+          --package fitsnest ${fitsnest_lcm}
+  DEPENDS ${fitsnest_lcm} ${PROJECT_SOURCE_DIR}/lcmtypes/gen_fits.py
+          ${PROJECT_SOURCE_DIR}/lcmtypes/lcm_parse.py
+  COMMENT "lcm-gen + gen_fits.py: test types fitsnest"
+  VERBATIM)
+add_executable(test_fits_nested test_fits_nested.cc ${fitsnest_hpp})
+target_include_directories(test_fits_nested SYSTEM PRIVATE ${fitsnest_dir})
+target_link_libraries(test_fits_nested PRIVATE uvms_bus GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_fits_nested TEST_PREFIX "bus." PROPERTIES LABELS bus TIMEOUT 60)
