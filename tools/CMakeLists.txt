@@ -51,7 +51,8 @@ add_library(uvms_render_video STATIC render_video.cc)
 target_include_directories(uvms_render_video PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(uvms_render_video PUBLIC uvms_common opencv_core opencv_imgproc opencv_imgcodecs
                       PRIVATE PkgConfig::LIBAV)
-add_executable(uvms_render uvms_render.cc render_gl.cc ${UVMS_CSV_WRITERS_H})
+add_executable(uvms_render uvms_render.cc render_args.cc render_gl.cc render_gl_meshes.cc
+                           ${UVMS_CSV_WRITERS_H})
 target_include_directories(uvms_render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)  # Decode()
 target_link_libraries(uvms_render PRIVATE uvms_render_scene uvms_render_video uvms_replay
                       uvms_bus uvms_lcmtypes PkgConfig::OSMESA)

@@ -1,4 +1,5 @@
 #include "render_gl.h"
+#include "render_gl_meshes.h"
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
@@ -38,7 +39,6 @@ constexpr Rgb kFogColour{0.05f, 0.20f, 0.30f};       // water
 constexpr Rgb kSkyTop{0.10f, 0.36f, 0.50f};          // background, top of the picture
 constexpr Rgb kSkyBottom{0.02f, 0.08f, 0.14f};       // background, bottom
 
-constexpr double kGridRepeat_m = 5.0;  // the grid texture repeats every 5 m (major lines)
 constexpr double kOcclusionMargin_m = 0.8;  // obstacles this close to the line of sight fade
 constexpr double kNear_m = 0.1;
 constexpr double kFar_m = 400.0;
@@ -52,282 +52,6 @@ Rgb Mix(const Rgb& a, const Rgb& b, float s) {
 }
 
 void MultMatrix(const Eigen::Matrix4d& m) { glMultMatrixd(m.data()); }
-
-// Unit cube [-0.5, 0.5]^3 with outward normals; `faces` selects faces (bit f as VoxelCube).
-void EmitCubeFaces(const Eigen::Vector3f& c, float s, uint8_t faces) {
-  const float h = 0.5f * s;
-  for (int f = 0; f < 6; ++f) {
-    if (!(faces & (1u << f))) continue;
-    const int axis = f / 2;
-    const float sign = (f % 2 == 0) ? 1.0f : -1.0f;
-    const int u = (axis + 1) % 3;
-    const int v = (axis + 2) % 3;
-    Eigen::Vector3f n = Eigen::Vector3f::Zero();
-    n(axis) = sign;
-    glNormal3f(n.x(), n.y(), n.z());
-    // Counter-clockwise seen from outside.
-    const float us[4] = {-1, 1, 1, -1};
-    const float vs[4] = {-1, -1, 1, 1};
-    for (int k = 0; k < 4; ++k) {
-      const int kk = sign > 0 ? k : 3 - k;
-      Eigen::Vector3f p = c;
-      p(axis) += sign * h;
-      p(u) += us[kk] * h;
-      p(v) += vs[kk] * h;
-      glVertex3f(p.x(), p.y(), p.z());
-    }
-  }
-}
-
-void CompileUnitCube() {
-  glBegin(GL_QUADS);
-  EmitCubeFaces(Eigen::Vector3f::Zero(), 1.0f, 0x3f);
-  glEnd();
-}
-
-void CompileUnitCubeEdges() {
-  glBegin(GL_LINES);
-  for (int a = 0; a < 3; ++a) {
-    const int u = (a + 1) % 3, v = (a + 2) % 3;
-    for (int i = 0; i < 4; ++i) {
-      Eigen::Vector3f p = Eigen::Vector3f::Zero();
-      p(u) = (i & 1) ? 0.5f : -0.5f;
-      p(v) = (i & 2) ? 0.5f : -0.5f;
-      p(a) = -0.5f;
-      glVertex3f(p.x(), p.y(), p.z());
-      p(a) = 0.5f;
-      glVertex3f(p.x(), p.y(), p.z());
-    }
-  }
-  glEnd();
-}
-
-// Unit sphere (radius 1) by latitude bands.
-void CompileUnitSphere(int slices, int stacks) {
-  for (int i = 0; i < stacks; ++i) {
-    const double t0 = kPi * i / stacks, t1 = kPi * (i + 1) / stacks;
-    glBegin(GL_QUAD_STRIP);
-    for (int j = 0; j <= slices; ++j) {
-      const double p = 2.0 * kPi * j / slices;
-      for (const double t : {t0, t1}) {
-        const double x = std::sin(t) * std::cos(p), y = std::sin(t) * std::sin(p), z = std::cos(t);
-        glNormal3d(x, y, z);
-        glVertex3d(x, y, z);
-      }
-    }
-    glEnd();
-  }
-}
-
-// Unit cylinder: radius 1 about +z, from z = 0 to z = 1, with caps.
-void CompileUnitCylinder(int slices) {
-  glBegin(GL_QUAD_STRIP);
-  for (int j = 0; j <= slices; ++j) {
-    const double p = 2.0 * kPi * j / slices;
-    glNormal3d(std::cos(p), std::sin(p), 0.0);
-    glVertex3d(std::cos(p), std::sin(p), 1.0);
-    glVertex3d(std::cos(p), std::sin(p), 0.0);
-  }
-  glEnd();
-  for (const double z : {0.0, 1.0}) {
-    glBegin(GL_TRIANGLE_FAN);
-    glNormal3d(0, 0, z > 0.5 ? 1.0 : -1.0);
-    glVertex3d(0, 0, z);
-    for (int j = 0; j <= slices; ++j) {
-      const double p = 2.0 * kPi * (z > 0.5 ? j : slices - j) / slices;
-      glVertex3d(std::cos(p), std::sin(p), z);
-    }
-    glEnd();
-  }
-}
-
-// Unit cone: base radius 1 at z = 0, apex at z = 1.
-void CompileUnitCone(int slices) {
-  const double k = 1.0 / std::sqrt(2.0);
-  glBegin(GL_TRIANGLES);
-  for (int j = 0; j < slices; ++j) {
-    const double p0 = 2.0 * kPi * j / slices, p1 = 2.0 * kPi * (j + 1) / slices;
-    const double pm = 0.5 * (p0 + p1);
-    glNormal3d(k * std::cos(pm), k * std::sin(pm), k);
-    glVertex3d(0, 0, 1);
-    glNormal3d(k * std::cos(p0), k * std::sin(p0), k);
-    glVertex3d(std::cos(p0), std::sin(p0), 0);
-    glNormal3d(k * std::cos(p1), k * std::sin(p1), k);
-    glVertex3d(std::cos(p1), std::sin(p1), 0);
-  }
-  glEnd();
-  glBegin(GL_TRIANGLE_FAN);
-  glNormal3d(0, 0, -1);
-  glVertex3d(0, 0, 0);
-  for (int j = slices; j >= 0; --j) {
-    const double p = 2.0 * kPi * j / slices;
-    glVertex3d(std::cos(p), std::sin(p), 0);
-  }
-  glEnd();
-}
-
-// The grid texture: one repeat is kGridRepeat_m square, with a minor line every metre and a
-// major line on its border. RGB modulates the lit seabed colour; alpha is the line coverage for
-// the blended reference grid. Trilinear mipmapping (anisotropic filtering would look sharper
-// at grazing angles, but costs llvmpipe about twice the frame time).
-GLuint MakeGridTexture() {
-  constexpr int kPxPerM = 64;
-  constexpr int kSize = static_cast<int>(kGridRepeat_m) * kPxPerM;
-  std::vector<unsigned char> texels(static_cast<size_t>(kSize) * kSize * 4);
-  auto on_line = [](int i, int width, int period) {
-    const int r = i % period;
-    return r < width / 2 || r >= period - width / 2;
-  };
-  for (int v = 0; v < kSize; ++v) {
-    for (int u = 0; u < kSize; ++u) {
-      const bool major = on_line(u, 4, kSize) || on_line(v, 4, kSize);
-      const bool minor = on_line(u, 2, kPxPerM) || on_line(v, 2, kPxPerM);
-      unsigned char* t = &texels[(static_cast<size_t>(v) * kSize + u) * 4];
-      const unsigned char grey = major ? 255 : (minor ? 130 : 210);
-      t[0] = t[1] = t[2] = grey;
-      t[3] = major ? 190 : (minor ? 110 : 0);
-    }
-  }
-  GLuint tex = 0;
-  glGenTextures(1, &tex);
-  glBindTexture(GL_TEXTURE_2D, tex);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kSize, kSize, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-               texels.data());
-  glGenerateMipmap(GL_TEXTURE_2D);
-  glBindTexture(GL_TEXTURE_2D, 0);
-  return tex;
-}
-
-// The grid as a fragment shader (fixed-function vertex stage: lighting, fog coordinate and
-// texture coordinate as for the texture): the same pattern as MakeGridTexture, but computed,
-// box-filtered over the pixel's footprint (the integral of the line pattern over the footprint,
-// so that far lines fade into their mean as the mipmap would). llvmpipe samples a trilinear
-// texture several times slower than it evaluates these few lines: with 4x MSAA the textured
-// seabed cost ~55 ms of CPU per 720p frame, the shader ~10 (docs/PERFORMANCE.md, Rendering).
-constexpr const char* kGridFragmentShader = R"(#version 120
-// Fraction of [a - w/2, a + w/2] covered by lines of half-width h centred on multiples of p.
-float Lines(float a, float w, float p, float h) {
-  float s0 = (a - 0.5 * w) / p + 0.5, s1 = (a + 0.5 * w) / p + 0.5;
-  float hw = h / p;
-  float f0 = floor(s0) * 2.0 * hw + clamp(fract(s0) - 0.5 + hw, 0.0, 2.0 * hw);
-  float f1 = floor(s1) * 2.0 * hw + clamp(fract(s1) - 0.5 + hw, 0.0, 2.0 * hw);
-  return clamp((f1 - f0) * p / max(w, 1e-5), 0.0, 1.0);
-}
-void main() {
-  vec2 x = gl_TexCoord[0].xy * 5.0;  // [m]: the texture coordinate is one per 5 m repeat
-  vec2 w = fwidth(x);
-  float minor = 1.0 - (1.0 - Lines(x.x, w.x, 1.0, 1.0 / 64.0)) * (1.0 - Lines(x.y, w.y, 1.0, 1.0 / 64.0));
-  float major = 1.0 - (1.0 - Lines(x.x, w.x, 5.0, 1.0 / 32.0)) * (1.0 - Lines(x.y, w.y, 5.0, 1.0 / 32.0));
-  float grey = mix(mix(210.0, 130.0, minor), 255.0, major) / 255.0;
-  float alpha = mix(110.0 * minor, 190.0, major) / 255.0;
-  vec4 c = vec4(gl_Color.rgb * grey, gl_Color.a * alpha);
-  float fog = clamp((gl_Fog.end - gl_FogFragCoord) * gl_Fog.scale, 0.0, 1.0);
-  gl_FragColor = vec4(mix(gl_Fog.color.rgb, c.rgb, fog), c.a);
-}
-)";
-
-// Compiles and links kGridFragmentShader; 0 (draw the texture instead) if the driver refuses.
-GLuint MakeGridProgram() {
-  const GLuint shader = glCreateShader(GL_FRAGMENT_SHADER);
-  glShaderSource(shader, 1, &kGridFragmentShader, nullptr);
-  glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    glDeleteShader(shader);
-    return 0;
-  }
-  const GLuint program = glCreateProgram();
-  glAttachShader(program, shader);
-  glLinkProgram(program);
-  glDeleteShader(shader);  // freed with the program
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    glDeleteProgram(program);
-    return 0;
-  }
-  return program;
-}
-
-// Unit disc in the z = 0 plane, facing -z (up), darker in the middle: a shadow (drawn blended).
-void CompileUnitDisc(int slices) {
-  glBegin(GL_TRIANGLE_FAN);
-  glColor4f(0.0f, 0.0f, 0.0f, 0.45f);
-  glVertex3d(0, 0, 0);
-  glColor4f(0.0f, 0.0f, 0.0f, 0.0f);
-  for (int j = slices; j >= 0; --j) {  // counter-clockwise seen from -z
-    const double p = 2.0 * kPi * j / slices;
-    glVertex3d(std::cos(p), std::sin(p), 0);
-  }
-  glEnd();
-}
-
-// A frame whose z axis runs from a to b, scaled by (r, r, |b - a|).
-Eigen::Matrix4d SegmentFrame(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
-  Eigen::Vector3d z = b - a;
-  const double len = z.norm();
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  if (len < 1e-9) {
-    m.block<3, 3>(0, 0) *= 0.0;
-    m.block<3, 1>(0, 3) = a;
-    return m;
-  }
-  z /= len;
-  const Eigen::Vector3d helper =
-      std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d x = z.cross(helper).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  m.block<3, 1>(0, 0) = r * x;
-  m.block<3, 1>(0, 1) = r * y;
-  m.block<3, 1>(0, 2) = len * z;
-  m.block<3, 1>(0, 3) = a;
-  return m;
-}
-
-Eigen::Matrix4d PoseScaled(const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
-                           const Eigen::Vector3d& scale) {
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m.block<3, 3>(0, 0) = R * scale.asDiagonal();
-  m.block<3, 1>(0, 3) = p;
-  return m;
-}
-
-Eigen::Matrix4d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
-                       const Eigen::Vector3d& up) {
-  Eigen::Vector3d f = target - eye;
-  if (f.norm() < 1e-9) f = Eigen::Vector3d::UnitX();
-  f.normalize();
-  Eigen::Vector3d s = f.cross(up);
-  if (s.norm() < 1e-9) {  // up parallel to the view: pick another up
-    s = f.cross(std::abs(f.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY());
-  }
-  s.normalize();
-  const Eigen::Vector3d u = s.cross(f);
-  Eigen::Matrix4d v = Eigen::Matrix4d::Identity();
-  v.block<1, 3>(0, 0) = s.transpose();
-  v.block<1, 3>(1, 0) = u.transpose();
-  v.block<1, 3>(2, 0) = -f.transpose();
-  v(0, 3) = -s.dot(eye);
-  v(1, 3) = -u.dot(eye);
-  v(2, 3) = f.dot(eye);
-  return v;
-}
-
-Eigen::Matrix4d Perspective(double fov_y_deg, double aspect, double near_m, double far_m) {
-  const double f = 1.0 / std::tan(0.5 * fov_y_deg * kPi / 180.0);
-  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
-  p(0, 0) = f / aspect;
-  p(1, 1) = f;
-  p(2, 2) = (far_m + near_m) / (near_m - far_m);
-  p(2, 3) = 2.0 * far_m * near_m / (near_m - far_m);
-  p(3, 2) = -1.0;
-  return p;
-}
-
 }  // namespace
 
 struct SceneRenderer::Impl {
@@ -359,6 +83,13 @@ struct SceneRenderer::Impl {
   void DrawSphere(const Eigen::Vector3d& c, double r, bool coarse) const;
   void DrawArrow(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double r) const;
   void DrawVehicle(const VehicleSample& v, const Rgb& colour) const;
+  // The steps of SceneRenderer::Draw, in its order.
+  void SetUpCamera(const CameraPose& camera);
+  void DrawShadows(const TruthSample& s) const;
+  void DrawObjectAndTrail(const TruthSample& s, const std::vector<Eigen::Vector3d>& trail_W) const;
+  void DrawVehiclesAndCurrent(const TruthSample& s) const;
+  void DrawGoal() const;
+  void ResolveMultisampling() const;
 };
 
 void SceneRenderer::Impl::SetUpMultisampling(int requested) {
@@ -730,20 +461,15 @@ SceneRenderer::~SceneRenderer() {
   }
 }
 
-void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d>& trail_W,
-                         const CameraPose& camera) {
-  Impl& m = *impl_;
-  if (m.fbo != 0) glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
-  glClearColor(kFogColour.r, kFogColour.g, kFogColour.b, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
-  const double aspect = static_cast<double>(m.width) / static_cast<double>(m.height);
-  m.proj = Perspective(camera.fov_y_deg, aspect, kNear_m, kFar_m);
-  m.view = LookAt(camera.eye_W, camera.target_W, camera.up_W);
+// Projection and view of the camera, the fog for its distance, the lights.
+void SceneRenderer::Impl::SetUpCamera(const CameraPose& camera) {
+  const double aspect = static_cast<double>(width) / static_cast<double>(height);
+  proj = Perspective(camera.fov_y_deg, aspect, kNear_m, kFar_m);
+  view = LookAt(camera.eye_W, camera.target_W, camera.up_W);
   glMatrixMode(GL_PROJECTION);
-  glLoadMatrixd(m.proj.data());
+  glLoadMatrixd(proj.data());
   glMatrixMode(GL_MODELVIEW);
-  glLoadMatrixd(m.view.data());
+  glLoadMatrixd(view.data());
   // Water: fog that leaves the subject clear and fades what lies far beyond it.
   const double dist = (camera.target_W - camera.eye_W).norm();
   glFogf(GL_FOG_START, static_cast<GLfloat>(0.5 * dist));
@@ -753,41 +479,38 @@ void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d
   const GLfloat fill_dir[] = {0.5f, 0.6f, -0.2f, 0.0f};
   glLightfv(GL_LIGHT0, GL_POSITION, key_dir);
   glLightfv(GL_LIGHT1, GL_POSITION, fill_dir);
+}
 
-  if (m.list_grid != 0) {
-    if (m.grid_program != 0) glUseProgram(m.grid_program);
-    glCallList(m.list_grid);
-    if (m.grid_program != 0) glUseProgram(0);
-  }
-  glCallList(m.list_world);
-  m.DrawObstacles(camera, false);
-
+void SceneRenderer::Impl::DrawShadows(const TruthSample& s) const {
   // Shadows below the object and the vehicles, and a plumb line from the object.
-  if (m.grid.enabled) {
+  if (grid.enabled) {
     glDisable(GL_LIGHTING);
     glEnable(GL_BLEND);
     glDepthMask(GL_FALSE);
     if (s.has_object) {
-      m.DrawShadow(s.p_WO, 0.6 * std::max(m.scene.object_size_m.x(), m.scene.object_size_m.y()));
+      DrawShadow(s.p_WO, 0.6 * std::max(scene.object_size_m.x(), scene.object_size_m.y()));
     }
     for (const VehicleSample& v : s.vehicles) {
-      m.DrawShadow(v.p_WB, 0.6 * std::max(m.scene.hull_size_m.x(), m.scene.hull_size_m.y()));
+      DrawShadow(v.p_WB, 0.6 * std::max(scene.hull_size_m.x(), scene.hull_size_m.y()));
     }
-    if (s.has_object && s.p_WO.allFinite() && s.p_WO.z() < m.grid.depth_m) {
+    if (s.has_object && s.p_WO.allFinite() && s.p_WO.z() < grid.depth_m) {
       glColor4f(0.85f, 0.95f, 1.0f, 0.35f);
       glBegin(GL_LINES);
       glVertex3d(s.p_WO.x(), s.p_WO.y(), s.p_WO.z());
-      glVertex3d(s.p_WO.x(), s.p_WO.y(), m.grid.depth_m - 0.03);
+      glVertex3d(s.p_WO.x(), s.p_WO.y(), grid.depth_m - 0.03);
       glEnd();
     }
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
     glEnable(GL_LIGHTING);
   }
+}
 
+void SceneRenderer::Impl::DrawObjectAndTrail(const TruthSample& s,
+                                             const std::vector<Eigen::Vector3d>& trail_W) const {
   // Object and its trail.
   if (s.has_object && s.p_WO.allFinite() && s.rpy_WO.allFinite()) {
-    m.DrawBox(s.p_WO, math::RotationFromRpy(s.rpy_WO), m.scene.object_size_m, kObjectColour,
+    DrawBox(s.p_WO, math::RotationFromRpy(s.rpy_WO), scene.object_size_m, kObjectColour,
               true);
   }
   glDisable(GL_LIGHTING);
@@ -800,11 +523,14 @@ void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d
     glLineWidth(1.0f);
   }
   glEnable(GL_LIGHTING);
+}
 
+// Vehicles, then the water current.
+void SceneRenderer::Impl::DrawVehiclesAndCurrent(const TruthSample& s) const {
   // Vehicles.
-  const size_t leader = LeaderIndex(s, m.scene.leader_name);
+  const size_t leader = LeaderIndex(s, scene.leader_name);
   for (size_t i = 0; i < s.vehicles.size(); ++i) {
-    m.DrawVehicle(s.vehicles[i], i == leader ? kLeaderColour : kFollowerColour);
+    DrawVehicle(s.vehicles[i], i == leader ? kLeaderColour : kFollowerColour);
   }
 
   // Water current: an arrow above the object (or above the team without an object).
@@ -813,43 +539,71 @@ void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d
   if (anchor.allFinite() && s.v_current_W.allFinite() && s.v_current_W.norm() > 1e-3) {
     const Eigen::Vector3d from = anchor - kCurrentArrowAbove_m * Eigen::Vector3d::UnitZ();
     Colour(kCurrentColour);
-    m.DrawArrow(from, from + kCurrentArrowScale_s * s.v_current_W, 0.035);
+    DrawArrow(from, from + kCurrentArrowScale_s * s.v_current_W, 0.035);
   }
+}
 
-  // The background where nothing opaque was drawn (last, so that covered pixels cost nothing).
-  m.DrawBackground();
-
-  // Translucent last: obstacles in the line of sight, then the goal (a wireframe box and a
-  // translucent fill).
-  m.DrawObstacles(camera, true);
-  if (m.scene.goal_position_W) {
-    const Eigen::Matrix3d R = math::RotationFromRpy(m.scene.goal_rpy);
+// The goal: a wireframe box and a translucent fill.
+void SceneRenderer::Impl::DrawGoal() const {
+  if (scene.goal_position_W) {
+    const Eigen::Matrix3d R = math::RotationFromRpy(scene.goal_rpy);
     glPushMatrix();
-    MultMatrix(PoseScaled(*m.scene.goal_position_W, R, m.scene.object_size_m));
+    MultMatrix(PoseScaled(*scene.goal_position_W, R, scene.object_size_m));
     glDisable(GL_LIGHTING);
     glLineWidth(2.0f);
     Colour(kGoalColour);
-    glCallList(m.list_cube_edges);
+    glCallList(list_cube_edges);
     glLineWidth(1.0f);
     glEnable(GL_BLEND);
     glDepthMask(GL_FALSE);
     glDisable(GL_CULL_FACE);
     Colour(kGoalColour, 0.22f);
-    glCallList(m.list_cube);
+    glCallList(list_cube);
     glEnable(GL_CULL_FACE);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
     glEnable(GL_LIGHTING);
     glPopMatrix();
   }
+}
 
-  if (m.fbo != 0) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo);
+// The multisampled FBO resolved into the OSMesa buffer.
+void SceneRenderer::Impl::ResolveMultisampling() const {
+  if (fbo != 0) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    glBlitFramebuffer(0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT,
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT,
                       GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
+}
+
+void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d>& trail_W,
+                         const CameraPose& camera) {
+  Impl& m = *impl_;
+  if (m.fbo != 0) glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
+  glClearColor(kFogColour.r, kFogColour.g, kFogColour.b, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  m.SetUpCamera(camera);
+
+  if (m.list_grid != 0) {
+    if (m.grid_program != 0) glUseProgram(m.grid_program);
+    glCallList(m.list_grid);
+    if (m.grid_program != 0) glUseProgram(0);
+  }
+  glCallList(m.list_world);
+  m.DrawObstacles(camera, false);
+  m.DrawShadows(s);
+  m.DrawObjectAndTrail(s, trail_W);
+  m.DrawVehiclesAndCurrent(s);
+
+  // The background where nothing opaque was drawn (last, so that covered pixels cost nothing).
+  m.DrawBackground();
+
+  // Translucent last: obstacles in the line of sight, then the goal.
+  m.DrawObstacles(camera, true);
+  m.DrawGoal();
+  m.ResolveMultisampling();
   glFinish();
 }
 
