@@ -45,51 +45,63 @@ void Write(const fs::path& path, const std::vector<uint8_t>& bytes) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::cerr << "usage: uvms_fuzz_seeds SOURCE_DIR OUT_DIR\n";
-    return 2;
-  }
-  const fs::path src = argv[1], out = argv[2];
-  fs::create_directories(out / "config");
-  fs::create_directories(out / "messages");
-  for (const auto& e : fs::directory_iterator(src / "config" / "scenarios")) {
-    if (e.path().extension() != ".yaml") continue;
-    std::ofstream(out / "config" / e.path().filename())
-        << uvms::config::Node::LoadFile(e.path()).Dump();
-  }
+// The seed messages of the controllers' channels and the command.
+struct ControlMessages {
   uvms::nav_t nav{};
+  uvms::wrench_t ft{};
+  uvms::joint_state_t joints{};
+  uvms::tick_t tick{};
+  uvms::actuator_cmd_t cmd{}, servo{};
+};
+
+ControlMessages MakeControlMessages() {
+  ControlMessages c;
+  auto& nav = c.nav;
+  auto& ft = c.ft;
+  auto& joints = c.joints;
+  auto& tick = c.tick;
+  auto& cmd = c.cmd;
   nav.utime = 100000;
   nav.position[0] = 1.0;
   nav.position[2] = 10.0;
   nav.rpy[2] = 0.5;
   nav.altitude = 9.5;
-  uvms::wrench_t ft{};
   ft.utime = 100000;
   ft.force[2] = -12.0;
-  uvms::joint_state_t joints{};
   joints.utime = 100000;
   joints.num_joints = 4;
   joints.position = {0.0, 2.5, 1.5, 0.0};
   joints.velocity = {0.0, 0.0, 0.0, 0.0};
   joints.effort = {0.1, 0.2, 0.3, 0.4};
-  uvms::tick_t tick{};
   tick.utime = 100000;
   tick.tick = 1;
   tick.dt = 0.1;
   tick.lockstep = true;
-  uvms::actuator_cmd_t cmd{};
   cmd.utime = 100000;
   cmd.tick = 1;
   cmd.num_thrusters = 8;
   cmd.thrust.assign(8, 1.5);
   cmd.num_joints = 4;
   cmd.joint_torque.assign(4, 0.1);
-  uvms::actuator_cmd_t servo = cmd;
-  servo.num_joint_refs = 4;
-  servo.joint_position = {0.0, 2.5, 1.5, 0.0};
+  c.servo = cmd;
+  c.servo.num_joint_refs = 4;
+  c.servo.joint_position = {0.0, 2.5, 1.5, 0.0};
 
-  // Raw sensor messages of ticks 0 and 1 (dt 0.1 s) and the tick naming them.
+  return c;
+}
+
+// The seed messages of the raw sensor buses: ticks 0, 1 and 2 (dt 0.1 s) and a status.
+struct RawMessages {
+  uvms::imu_t imu0, imu1, imu2;
+  uvms::dvl_t dvl{};
+  uvms::depth_t depth{};
+  uvms::ahrs_t ahrs{};
+  uvms::usbl_t usbl0{}, usbl1{}, usbl2{};
+  uvms::nav_status_t status{};
+};
+
+RawMessages MakeRawMessages() {
+  RawMessages r;
   auto imu = [](int64_t seq) {
     uvms::imu_t m{};
     m.seq = seq;
@@ -101,12 +113,15 @@ int main(int argc, char** argv) {
     m.angular_rate = {{0.0, 0.0, 0.01}, {0.0, 0.001, 0.01}};
     return m;
   };
-  uvms::imu_t imu0 = imu(0), imu1 = imu(1), imu2 = imu(2);
+  r.imu0 = imu(0);
+  r.imu1 = imu(1);
+  r.imu2 = imu(2);
+  auto& imu0 = r.imu0;
   imu0.num_samples = 1;  // the first packet: only the sample at t = 0
   imu0.sample_utime = {0};
   imu0.specific_force.resize(1);
   imu0.angular_rate.resize(1);
-  uvms::dvl_t dvl{};
+  auto& dvl = r.dvl;
   dvl.utime = 100000;
   dvl.seq = 0;
   dvl.velocity_valid = true;
@@ -116,15 +131,15 @@ int main(int argc, char** argv) {
   dvl.beam_range = {4.9, 5.0, -1.0, 4.8};
   dvl.beam_velocity = {0.2, -0.2, 0.0, 0.21};
   dvl.beam_valid = {true, true, false, true};
-  uvms::depth_t depth{};
+  auto& depth = r.depth;
   depth.utime = 100000;
   depth.valid = true;
   depth.depth = 10.02;
-  uvms::ahrs_t ahrs{};
+  auto& ahrs = r.ahrs;
   ahrs.utime = 100000;
   ahrs.valid = true;
   ahrs.rpy[2] = 0.5;
-  uvms::usbl_t usbl0{};  // the first packet: the initial fix at t = 0
+  auto& usbl0 = r.usbl0;  // the first packet: the initial fix at t = 0
   usbl0.utime = 0;
   usbl0.num_fixes = 1;
   usbl0.fix_utime = {0};
@@ -133,10 +148,11 @@ int main(int argc, char** argv) {
   usbl0.position = {{1.0, 0.0, 10.0}};
   usbl0.slant_range = {10.05};
   usbl0.sigma = {0.1};
-  uvms::usbl_t usbl1{};  // an empty packet
+  auto& usbl1 = r.usbl1;  // an empty packet
   usbl1.utime = 100000;
   usbl1.seq = 1;
-  uvms::usbl_t usbl2 = usbl0;  // two fixes, the second one flagged bad
+  r.usbl2 = usbl0;  // two fixes, the second one flagged bad
+  auto& usbl2 = r.usbl2;
   usbl2.utime = 200000;
   usbl2.seq = 2;
   usbl2.num_fixes = 2;
@@ -146,7 +162,7 @@ int main(int argc, char** argv) {
   usbl2.position = {{1.02, 0.0, 10.0}, {1.5, 0.3, 9.0}};
   usbl2.slant_range = {10.06, 9.2};
   usbl2.sigma = {0.1, 0.1};
-  uvms::nav_status_t status{};
+  auto& status = r.status;
   status.utime = 100000;
   status.health = uvms::nav_status_t::HEALTH_OK;
   status.num_sensors = 5;
@@ -155,16 +171,44 @@ int main(int argc, char** argv) {
   status.last_nis = {0.0, 1.2, 0.3, 0.8, 2.1};
   status.last_innovation.assign(5, std::vector<double>(3, 0.01));
   status.time_since_usbl = 0.1;
-  auto raw_tick = [&](int64_t k, bool lockstep) {
-    uvms::tick_t t = tick;
-    t.utime = k * 100000;
-    t.tick = k;
-    t.lockstep = lockstep;
-    t.nav_utime = t.ft_utime = t.joints_utime = -1;
-    t.imu_utime = t.usbl_utime = k * 100000;
-    t.dvl_utime = t.depth_utime = t.ahrs_utime = k >= 1 ? 100000 : -1;
-    return t;
-  };
+  return r;
+}
+
+// A tick naming the raw messages of tick k.
+uvms::tick_t RawTick(const uvms::tick_t& tick, int64_t k, bool lockstep) {
+  uvms::tick_t t = tick;
+  t.utime = k * 100000;
+  t.tick = k;
+  t.lockstep = lockstep;
+  t.nav_utime = t.ft_utime = t.joints_utime = -1;
+  t.imu_utime = t.usbl_utime = k * 100000;
+  t.dvl_utime = t.depth_utime = t.ahrs_utime = k >= 1 ? 100000 : -1;
+  return t;
+}
+
+// Every shipped scenario, merged, as a seed of the config fuzzer.
+void WriteConfigSeeds(const fs::path& src, const fs::path& out) {
+  fs::create_directories(out / "config");
+  fs::create_directories(out / "messages");
+  for (const auto& e : fs::directory_iterator(src / "config" / "scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    std::ofstream(out / "config" / e.path().filename())
+        << uvms::config::Node::LoadFile(e.path()).Dump();
+  }
+}
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::cerr << "usage: uvms_fuzz_seeds SOURCE_DIR OUT_DIR\n";
+    return 2;
+  }
+  const fs::path src = argv[1], out = argv[2];
+  WriteConfigSeeds(src, out);
+  const ControlMessages c = MakeControlMessages();
+  const auto& [nav, ft, joints, tick, cmd, servo] = c;
+  const RawMessages r = MakeRawMessages();
+  const auto& [imu0, imu1, imu2, dvl, depth, ahrs, usbl0, usbl1, usbl2, status] = r;
+  auto raw_tick = [&c](int64_t k, bool lockstep) { return RawTick(c.tick, k, lockstep); };
 
   auto records = [](auto... add) {  // each `add` appends one record
     std::vector<uint8_t> b;
