@@ -22,6 +22,7 @@ add_library(uvms_bus STATIC
   src/lockstep_server.cc
   src/lockstep_client.cc
   src/udpm_receiver.cc
+  src/process_args.cc
   src/sensor_messages.cc
   src/validate.cc)
 target_include_directories(uvms_bus PUBLIC include)

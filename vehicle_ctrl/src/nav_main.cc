@@ -16,6 +16,7 @@
 #include "uvms/bus/channels.h"
 #include "uvms/bus/events.h"
 #include "uvms/bus/lcm_open.h"
+#include "uvms/bus/process_args.h"
 #include "uvms/bus/link_faults.h"
 #include "uvms/bus/nav_messages.h"
 #include "uvms/bus/raw_sensor_sync.h"
@@ -23,6 +24,7 @@
 #include "uvms/bus/validate.h"
 #include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
+#include "uvms/config/load_reporting.h"
 #include "uvms/config/sensor_config.h"
 #include "uvms/nav/nav_filter.h"
 
@@ -365,38 +367,16 @@ class NavProcess {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string config_path, vehicle, url = uvms::bus::DefaultLcmUrl(), key_report;
-  double idle_timeout = 60.0;
-  bool check = false, print_subscriptions = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "uvms_nav: error: " << a << " needs a value\n" << kUsage;
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--config") config_path = value();
-    else if (a == "--vehicle") vehicle = value();
-    else if (a == "--lcm-url") url = value();
-    else if (a == "--key-report") key_report = value();
-    else if (a == "--idle-timeout") {
-      const std::string s = value();
-      char* end = nullptr;
-      idle_timeout = std::strtod(s.c_str(), &end);
-      if (s.empty() || *end != '\0' || !(idle_timeout > 0)) {
-        std::cerr << "uvms_nav: error: --idle-timeout expects seconds > 0, got '" << s << "'\n";
-        return 2;
-      }
-    } else if (a == "--check") check = true;
-    else if (a == "--print-subscriptions") print_subscriptions = true;
-    else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
-    else {
-      std::cerr << "uvms_nav: error: unknown argument '" << a << "'\n" << kUsage;
-      return 2;
-    }
+  uvms::bus::ClientArgs args;
+  if (const int rc = uvms::bus::ParseClientArgs(argc, argv, "uvms_nav", kUsage, true, &args);
+      rc >= 0) {
+    return rc;
   }
+  const std::string& config_path = args.config;
+  const std::string& vehicle = args.vehicle;
+  const std::string& url = args.lcm_url;
+  const bool check = args.check, print_subscriptions = args.print_subscriptions;
+  const double idle_timeout = args.idle_timeout_s;
   if (config_path.empty() || (vehicle.empty() && !check)) {
     std::cerr << "uvms_nav: error: --config and --vehicle are required\n" << kUsage;
     return 2;
@@ -407,18 +387,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string who = "uvms_nav[" + (vehicle.empty() ? std::string("*") : vehicle) + "]";
-  NavProcessConfig cfg;
-  if (!key_report.empty()) uvms::config::StartKeyUseLog();
-  try {
-    cfg = LoadNavProcessConfig(uvms::config::Node::LoadFile(config_path));
-    if (!key_report.empty()) uvms::config::WriteKeyUses(key_report);
-  } catch (const uvms::config::ConfigError& e) {
-    std::cerr << who << ": config error: " << e.what() << std::endl;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << who << ": config error: " << config_path << ": " << e.what() << std::endl;
-    return 2;
-  }
+  const auto loaded = uvms::config::LoadReporting<NavProcessConfig>(
+      who, config_path, args.key_report, LoadNavProcessConfig);
+  if (!loaded) return 2;
+  const NavProcessConfig& cfg = *loaded;
   if (check) {
     std::cout << "uvms_nav: " << config_path << ": valid navigation config\n";
     return 0;
