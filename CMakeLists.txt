@@ -74,12 +74,12 @@ endforeach()
 # (cmake/check_layering.cmake; the configuration fails naming the link path otherwise).
 include(check_layering)
 uvms_check_layering(PRODUCT_DIRS plant_sim vehicle_ctrl FORBIDDEN_DIRS tools)
-# Only common/bus includes the generated LCM headers (uvms/*_t.hpp): nothing under plant_sim/
-# or vehicle_ctrl/ outside test/ does (cmake/check_generated_includes.cmake; the configuration
-# fails naming the file and line; tools/ and common/replay decode logs and may). The ctest
+# Only common/bus includes the generated LCM headers (uvms/*_t.hpp): nothing under plant_sim/,
+# vehicle_ctrl/, tools/, bench/ or the rest of common/ outside test/ does
+# (cmake/check_generated_includes.cmake; the configuration fails naming the file and line). The ctest
 # bus.mains_include_no_generated_headers repeats the scan without a reconfiguration.
 include(check_generated_includes)
-uvms_check_generated_includes(DIRS plant_sim vehicle_ctrl)
+uvms_check_generated_includes(DIRS ${UVMS_GENERATED_INCLUDE_CHECK_DIRS})
 add_subdirectory(test)
 # Benchmarks (not tests): build/bench/uvms_bench_plant, see docs/PERFORMANCE.md.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)

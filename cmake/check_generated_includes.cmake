@@ -1,15 +1,14 @@
 # uvms_check_generated_includes(): only the bus layer includes the generated LCM headers.
 #
 # The generated message headers (uvms/<name>_t.hpp, lcmtypes/) are included by common/bus
-# (which builds and reads every message the processes exchange), by the generated code itself,
-# and, as an exception, by tools/ and common/replay (they decode logs) and by the tests. No
-# source under plant_sim/ or vehicle_ctrl/ (outside a test/ directory) includes one: a main
-# that needs a message type gets it through a uvms/bus/*.h header. A violation names the file
-# and the line.
+# (which builds and reads every message the processes exchange), by the generated code itself
+# (in the build tree) and by the tests. No other source (plant_sim/, vehicle_ctrl/, tools/,
+# bench/, common/ outside common/bus; test/ directories excepted) includes one: code that needs
+# a message type gets it through a uvms/bus/*.h header. A violation names the file and the line.
 #
 # Two ways to run it:
 #   include(check_generated_includes)                     # at configure time (CMakeLists.txt)
-#   uvms_check_generated_includes(DIRS plant_sim vehicle_ctrl)
+#   uvms_check_generated_includes(DIRS ${UVMS_GENERATED_INCLUDE_CHECK_DIRS})
 #   cmake -DUVMS_SOURCE_DIR=<top> -P cmake/check_generated_includes.cmake   # a ctest (script)
 
 # Lists in `out` every "<file>:<line>: <include>" under `dirs` (relative to `root`).
@@ -55,8 +54,7 @@ function(_uvms_generated_include_report violations)
   endforeach()
   message(FATAL_ERROR
     "Generated LCM header included outside common/bus:${text}\n"
-    "Only common/bus (and the generated code; tools/, common/replay and tests as exceptions) "
-    "includes uvms/*_t.hpp. Build or read the message with a helper in common/bus "
+    "Only common/bus (and the generated code and the tests) includes uvms/*_t.hpp. Build or read the message with a helper in common/bus "
     "(uvms/bus/*_messages.h, events.h) and include that instead "
     "(cmake/check_generated_includes.cmake).")
 endfunction()
@@ -71,15 +69,20 @@ function(uvms_check_generated_includes)
   endif()
 endfunction()
 
+# Every source directory but common/bus (and test/, lcmtypes/, cmake/, docs/).
+set(UVMS_GENERATED_INCLUDE_CHECK_DIRS plant_sim vehicle_ctrl tools bench common/src common/include
+    common/config common/replay common/acomms)
+
 # Script mode (the ctest): cmake -DUVMS_SOURCE_DIR=... -P this file.
 if(CMAKE_SCRIPT_MODE_FILE STREQUAL CMAKE_CURRENT_LIST_FILE)
   cmake_minimum_required(VERSION 3.16)
   if(NOT UVMS_SOURCE_DIR)
     message(FATAL_ERROR "usage: cmake -DUVMS_SOURCE_DIR=<top source dir> -P ${CMAKE_CURRENT_LIST_FILE}")
   endif()
-  _uvms_generated_include_violations("${UVMS_SOURCE_DIR}" "plant_sim;vehicle_ctrl" violations)
+  _uvms_generated_include_violations("${UVMS_SOURCE_DIR}" "${UVMS_GENERATED_INCLUDE_CHECK_DIRS}"
+                                     violations)
   if(violations)
     _uvms_generated_include_report("${violations}")
   endif()
-  message(STATUS "generated LCM headers: included by common/bus only (plant_sim/, vehicle_ctrl/ clean)")
+  message(STATUS "generated LCM headers: included by common/bus only (${UVMS_GENERATED_INCLUDE_CHECK_DIRS} clean)")
 endif()

@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "uvms/actuator_cmd_t.hpp"
+#include "uvms/bus/command_messages.h"  // uvms::actuator_cmd_t
 #include "uvms/replay/logged_commands.h"
 
 namespace uvms::tools {

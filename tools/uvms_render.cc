@@ -53,7 +53,7 @@
 #include "uvms/config/config.h"
 #include "uvms/replay/log_reader.h"
 #include "uvms/tools/csv_writers.h"  // generated: Decode() with the array counts checked
-#include "uvms/truth_t.hpp"
+#include "uvms/bus/plant_messages.h"  // uvms::truth_t
 
 namespace uvms::tools {
 namespace {

@@ -6,4 +6,4 @@ add_library(uvms_replay STATIC
   src/log_reader.cc
   src/logged_commands.cc)
 target_include_directories(uvms_replay PUBLIC include)
-target_link_libraries(uvms_replay PUBLIC uvms_lcmtypes PRIVATE uvms_bus)
+target_link_libraries(uvms_replay PUBLIC uvms_lcmtypes uvms_bus)

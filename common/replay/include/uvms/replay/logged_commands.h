@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "uvms/actuator_cmd_t.hpp"
+#include "uvms/bus/command_messages.h"  // uvms::actuator_cmd_t
 
 namespace uvms::replay {
 
