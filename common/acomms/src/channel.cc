@@ -18,7 +18,6 @@ bool Overlap(int64_t a0, int64_t a1, int64_t b0, int64_t b1) { return a0 < b1 &&
 
 }  // namespace
 
-int64_t ToUtime(double seconds) { return static_cast<int64_t>(std::llround(seconds * 1e6)); }
 
 AcousticChannel::AcousticChannel(ChannelConfig config) : config_(std::move(config)) {
   const auto& m = config_.modem;

@@ -10,8 +10,6 @@ void Copy3(double* dst, const Eigen::Vector3d& v) {
 Eigen::Vector3d Vec3(const double* v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
 }  // namespace
 
-int64_t ToUtime(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e6)); }
-double FromUtime(int64_t utime) { return static_cast<double>(utime) * 1e-6; }
 
 imu_t ToImuMessage(const std::vector<sensors::ImuSample>& samples, int64_t seq,
                    int64_t utime_if_empty) {

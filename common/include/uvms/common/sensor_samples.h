@@ -14,9 +14,6 @@
 
 namespace uvms::sensors {
 
-/// Standard gravity used by the IMU model and the navigation filter [m/s^2], as the water's g.
-/// The value comes from the scenario's water config; this struct only carries it.
-
 // ---------------------------------------------------------------------------------------------
 // Samples (what a sensor outputs)
 // ---------------------------------------------------------------------------------------------

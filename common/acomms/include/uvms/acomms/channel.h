@@ -25,6 +25,7 @@
 
 #include <Eigen/Core>
 
+#include "uvms/common/utime.h"
 #include "uvms/common/random.h"
 
 namespace uvms::acomms {
@@ -137,7 +138,6 @@ class AcousticChannel {
   uint64_t order_ = 0;
 };
 
-/// Microseconds from seconds, rounded to the nearest.
-int64_t ToUtime(double seconds);
+using uvms::ToUtime;  // uvms/common/utime.h
 
 }  // namespace uvms::acomms

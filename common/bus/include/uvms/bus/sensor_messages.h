@@ -9,6 +9,7 @@
 
 #include "uvms/ahrs_t.hpp"
 #include "uvms/common/sensor_samples.h"
+#include "uvms/common/utime.h"
 #include "uvms/depth_t.hpp"
 #include "uvms/dvl_t.hpp"
 #include "uvms/imu_t.hpp"
@@ -17,9 +18,9 @@
 
 namespace uvms::bus {
 
-/// Simulation seconds to bus microseconds (rounded) and back.
-int64_t ToUtime(double t_s);
-double FromUtime(int64_t utime);
+/// Simulation seconds to bus microseconds (rounded) and back (uvms/common/utime.h).
+using uvms::FromUtime;
+using uvms::ToUtime;
 
 /// One IMU packet with `samples` (oldest first); its utime is that of the newest sample, or
 /// `utime_if_empty` when there is none.
