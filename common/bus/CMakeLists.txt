@@ -23,6 +23,7 @@ add_library(uvms_bus STATIC
   src/lockstep_client.cc
   src/udpm_receiver.cc
   src/process_args.cc
+  src/tick_watchdog.cc
   src/sensor_messages.cc
   src/validate.cc)
 target_include_directories(uvms_bus PUBLIC include)

@@ -11,7 +11,6 @@
 // re-published tick gets the same packets again; a lost <V>_MODEM_TX comes back because a
 // controller that cannot step a tick re-sends its newest one. In real time it steps each tick
 // at once with what it holds.
-#include <chrono>
 #include <cstdlib>
 #include <iostream>
 #include <map>
@@ -24,6 +23,7 @@
 #include "uvms/bus/events.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/process_args.h"
+#include "uvms/bus/tick_watchdog.h"
 #include "uvms/bus/link_faults.h"
 #include "uvms/bus/modem_messages.h"
 #include "uvms/bus/plant_messages.h"
@@ -128,26 +128,9 @@ class AcommsProcess {
   std::string ReceiveInline() { return link_.ReceiveInline(); }
 
   int Run(double first_tick_timeout_s) {
-    using Clock = std::chrono::steady_clock;
-    const auto start = Clock::now();
-    while (!finished_) {
-      const double since =
-          std::chrono::duration<double>(Clock::now() - (got_tick_ ? last_tick_wall_ : start)).count();
-      const double limit = got_tick_ ? cfg_.tick_timeout_s : first_tick_timeout_s;
-      if (since > limit) {
-        const std::string text = "no " + std::string(uvms::bus::kTickChannel) + " for " +
-                                 std::to_string(limit) +
-                                 " s: the plant is gone or on another LCM URL; exiting with code 4";
-        std::cerr << "uvms_acomms: error: " << text << std::endl;
-        PublishEvent(uvms::bus::kSeverityFatal, "PLANT_LOST", "", text);
-        return 4;
-      }
-      if (link_.HandleTimeout(50) < 0) {
-        std::cerr << "uvms_acomms: error: LCM handle failed; exiting" << std::endl;
-        return 5;
-      }
-    }
-    return 0;
+    return watchdog_.Serve(
+        link_, [this] { return finished_; }, first_tick_timeout_s, cfg_.tick_timeout_s, "uvms_acomms",
+        [this](const std::string& text) { PublishEvent(uvms::bus::kSeverityFatal, "PLANT_LOST", "", text); });
   }
 
   void PrintSummary(std::ostream& os) const {
@@ -218,8 +201,7 @@ class AcommsProcess {
         Reject(uvms::bus::CheckTick(tick, channel))) {
       return;
     }
-    got_tick_ = true;
-    last_tick_wall_ = std::chrono::steady_clock::now();
+    watchdog_.Heard();
     if (tick.end) {
       finished_ = true;
       return;
@@ -334,8 +316,8 @@ class AcommsProcess {
   int64_t last_tick_ = -1;
   int64_t steps_ = 0, waits_ = 0;
   int rejected_ = 0;
-  bool finished_ = false, got_tick_ = false;
-  std::chrono::steady_clock::time_point last_tick_wall_;
+  bool finished_ = false;
+  uvms::bus::TickWatchdog watchdog_;
 };
 
 }  // namespace

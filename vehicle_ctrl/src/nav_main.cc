@@ -5,7 +5,6 @@
 // Time comes from the messages; in lockstep it waits until it holds every raw message the
 // tick names (docs/ICD.md, "Onboard navigation"), so a lossy bus gives the same run.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <deque>
 #include <cstdlib>
@@ -21,6 +20,7 @@
 #include "uvms/bus/nav_messages.h"
 #include "uvms/bus/raw_sensor_sync.h"
 #include "uvms/bus/sensor_messages.h"
+#include "uvms/bus/tick_watchdog.h"
 #include "uvms/bus/validate.h"
 #include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
@@ -127,26 +127,9 @@ class NavProcess {
   std::string ReceiveInline() { return link_.ReceiveInline(); }
 
   int Run(double first_tick_timeout_s) {
-    using Clock = std::chrono::steady_clock;
-    const auto start = Clock::now();
-    while (!finished_) {
-      const double since =
-          std::chrono::duration<double>(Clock::now() - (got_tick_ ? last_tick_wall_ : start)).count();
-      const double limit = got_tick_ ? cfg_.tick_timeout_s : first_tick_timeout_s;
-      if (since > limit) {
-        const std::string text = "no " + std::string(uvms::bus::kTickChannel) + " for " +
-                                 std::to_string(limit) +
-                                 " s: the plant is gone or on another LCM URL; exiting with code 4";
-        std::cerr << who_ << ": error: " << text << std::endl;
-        PublishEvent(uvms::bus::kSeverityFatal, "PLANT_LOST", text);
-        return 4;
-      }
-      if (link_.HandleTimeout(50) < 0) {
-        std::cerr << who_ << ": error: LCM handle failed; exiting" << std::endl;
-        return 5;
-      }
-    }
-    return 0;
+    return watchdog_.Serve(
+        link_, [this] { return finished_; }, first_tick_timeout_s, cfg_.tick_timeout_s, who_,
+        [this](const std::string& text) { PublishEvent(uvms::bus::kSeverityFatal, "PLANT_LOST", text); });
   }
 
   void PrintSummary(std::ostream& os) const {
@@ -197,8 +180,7 @@ class NavProcess {
         Reject(uvms::bus::CheckTick(tick, channel))) {
       return;
     }
-    got_tick_ = true;
-    last_tick_wall_ = std::chrono::steady_clock::now();
+    watchdog_.Heard();
     if (tick.end) {
       finished_ = true;
       return;
@@ -357,11 +339,11 @@ class NavProcess {
   int8_t last_health_ = uvms::bus::kNavHealthOk;
   double altitude_ = -1.0;
   std::deque<Eigen::Vector3d> recent_rates_B_;  // the newest gyro samples (rate_average_samples)
-  bool finished_ = false, got_tick_ = false;
+  bool finished_ = false;
+  uvms::bus::TickWatchdog watchdog_;
   int64_t last_tick_ = -1;
   int64_t solutions_ = 0, waits_ = 0;
   int rejected_messages_ = 0;
-  std::chrono::steady_clock::time_point last_tick_wall_;
 };
 
 }  // namespace
