@@ -22,8 +22,7 @@ for grade in ${GRADES:-plant survey typical typical_adis16448 poor}; do
   [ -z "$seed" ] || printf 'seed: %s\n' "$seed" >> "$cfg"
   "$root/scripts/run_scenario.sh" "$cfg" --out "$out/$grade" --no-video > "$out/$grade.log" 2>&1 ||
     { echo "$grade: run failed (see $out/$grade.log)"; continue; }
-  sed -n '/^exec \/usr\/bin\/python3/,$p' "$root/test/scenario/goal_claims.sh" | sed '1d;$d' > "$out/claims.py"
-  /usr/bin/python3 "$out/claims.py" "$out/$grade" "$root/tools" 0 > "$out/$grade.claims" || true
+  /usr/bin/python3 "$root/tools/uvms_claims.py" "$out/$grade" > "$out/$grade.claims" || true
   /usr/bin/python3 - "$out/$grade" "$grade" "$out/$grade.claims" <<'PY'
 import json, sys, re
 s = json.load(open(sys.argv[1] + '/summary.json')); claims = open(sys.argv[3]).read()
