@@ -31,6 +31,7 @@ target_compile_features(uvms_plant_sensors PUBLIC cxx_std_17)
 # uvms_plant_sim: the Bullet plant (multibodies, grasps, sensors) and its config loader.
 add_library(uvms_plant_sim STATIC
   src/plant_config.cc
+  src/truth_perturbation.cc
   src/plant.cc
   src/plant_impl.cc
   src/plant_build.cc

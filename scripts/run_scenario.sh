@@ -19,7 +19,9 @@
 # logger.cpu_s the logger's, affinity.txt the CPU placement), scenario.yaml (a copy of CONFIG,
 # the file given, its `include:` lines unresolved), config.json (the merged config the run used:
 # CONFIG with its includes, as `uvms_plant --config CONFIG --print-config` prints it; the
-# summary and the plots read the same), lcm_url.txt, world.bt, pids.txt (PID NAME of every
+# summary and the plots read the same), truth.json (uvms_plant --print-truth: the simulated
+# dynamic parameters and faults), belief.json (uvms_plant --print-belief: all the controllers
+# and navigation processes were given), lcm_url.txt, world.bt, pids.txt (PID NAME of every
 # process it started), and the exports csv/, plots/, video.mp4, summary.json (none of them with
 # --log-only). run.lcm holds no self-test channel (uvms_logger leaves them out).
 # Exit code: 0 on success, 2 bad config or arguments, otherwise the first failing process's
@@ -93,6 +95,18 @@ echo "$url" > "$out/lcm_url.txt"
 cp "$config" "$out/scenario.yaml"
 "$plant" --config "$config" --print-config > "$out/config.json.tmp" &&
   mv "$out/config.json.tmp" "$out/config.json" || exit 2
+# Truth and belief (docs/MODEL.md): truth.json, the dynamic parameters the plant simulates (after
+# truth_perturbation) and the hardware faults; belief.json, the config every uvms_ctrl and
+# uvms_nav is given: the scenario with its nominal: sections and without the truth sections,
+# so that no controller can read the plant's truth.
+"$plant" --config "$config" --print-truth > "$out/truth.json.tmp" &&
+  mv "$out/truth.json.tmp" "$out/truth.json" || exit 2
+"$plant" --config "$config" --print-belief > "$out/belief.json.tmp" &&
+  mv "$out/belief.json.tmp" "$out/belief.json" || exit 2
+belief="$out/belief.json"
+for v in "${vehicles[@]}"; do
+  "$ctrl" --config "$belief" --vehicle "$v" --check >/dev/null || exit 2
+done
 
 pids=() names=() logs=()
 : > "$out/pids.txt"
@@ -179,7 +193,7 @@ fi
 if [ "$nav_source" = onboard ]; then
   for v in "${vehicles[@]}"; do
     mapfile -t pre < <(via "$v")
-    "${lockstep_cpu[@]}" "${pre[@]}" "$nav" --config "$config" --vehicle "$v" --lcm-url "$url" > "$out/logs/nav_$v.log" 2>&1 &
+    "${lockstep_cpu[@]}" "${pre[@]}" "$nav" --config "$belief" --vehicle "$v" --lcm-url "$url" > "$out/logs/nav_$v.log" 2>&1 &
     started $! "uvms_nav --vehicle $v" "$out/logs/nav_$v.log"
   done
   for i in "${!pids[@]}"; do
@@ -205,7 +219,7 @@ if [ "$comms" = acoustic ]; then
 fi
 for v in "${vehicles[@]}"; do
   mapfile -t pre < <(via "$v")
-  "${lockstep_cpu[@]}" "${pre[@]}" "$ctrl" --config "$config" --vehicle "$v" --lcm-url "$url" > "$out/logs/$v.log" 2>&1 &
+  "${lockstep_cpu[@]}" "${pre[@]}" "$ctrl" --config "$belief" --vehicle "$v" --lcm-url "$url" > "$out/logs/$v.log" 2>&1 &
   started $! "uvms_ctrl --vehicle $v" "$out/logs/$v.log"
 done
 t0=$(date +%s.%N)

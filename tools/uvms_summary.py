@@ -481,6 +481,32 @@ def summarize(run_dir, config_path, lcm_url, wall_time, plant=None, cfg=None):
         "leader": leaders[0][0],
         "navigation": navigation,
         "internal_force": squeeze,
+        "truth": truth_summary(run_dir),
+    }
+
+
+def truth_summary(run_dir):
+    """What the plant simulated apart from the controllers' belief (truth.json, written by
+    run_scenario.sh from `uvms_plant --print-truth`): whether truth_perturbation was given, the
+    largest relative error it applied, the hardware faults per vehicle and the degraded
+    vehicles. None for a run directory without truth.json."""
+    path = os.path.join(run_dir, "truth.json")
+    if not os.path.isfile(path):
+        return None
+    with open(path, encoding="utf-8") as f:
+        t = json.load(f)
+    bodies = list(t.get("vehicles", [])) + ([t["object"]] if t.get("object") else [])
+    worst = 0.0
+    for b in bodies:
+        for v in b.get("factors", {}).values():
+            for x in (v if isinstance(v, list) else [v]):
+                worst = max(worst, abs(float(x) - 1.0))
+    return {
+        "perturbed": bool(t.get("perturbed")),
+        "seed": t.get("seed"),
+        "max_relative_error": worst,
+        "faults": {v["name"]: v["faults"] for v in t.get("vehicles", []) if v.get("faults")},
+        "degraded_vehicles": list(t.get("degraded_vehicles", [])),
     }
 
 

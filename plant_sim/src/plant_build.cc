@@ -207,7 +207,8 @@ void Plant::Impl::AddVehicle(const PlantConfig& config, size_t vi) {
     seg.c[i] = 0.5 * seg.s[i];
   }
   Body hull;
-  hull.hydro = config.vehicle.hydro;
+  hull.hydro = config.VehicleModelOf(vi).hydro;
+  veh.hull_size_m = config.VehicleModelOf(vi).hull_size_m;
   hull.fold = FoldAddedMass(hull.hydro);
   std::array<Body, 4> links;
   for (int i = 0; i < num_links; ++i) {
@@ -224,13 +225,22 @@ void Plant::Impl::AddVehicle(const PlantConfig& config, size_t vi) {
   AddVehicleBodies(veh, config, seg, std::move(hull), std::move(links));
 
   // Thrusters and sensors.
-  veh.thrusters = std::make_unique<ThrusterBank>(config.vehicle.thrusters);
+  veh.thrusters = std::make_unique<ThrusterBank>(config.VehicleModelOf(vi).thrusters);
   veh.nav_noise = std::make_unique<Gaussian>(MixSeed(config.seed, vi, 1));
   veh.ft_noise = std::make_unique<Gaussian>(MixSeed(config.seed, vi, 2));
   veh.joint_noise = std::make_unique<Gaussian>(MixSeed(config.seed, vi, 3));
   Gaussian bias(MixSeed(config.seed, vi, 4));
   veh.ft_bias_force = bias.Vec(config.sensors.ft_force_bias_std_n);
   veh.ft_bias_torque = bias.Vec(config.sensors.ft_torque_bias_std_nm);
+  // Faults of the truth (truth_perturbation.faults): a biased F/T sensor, joint friction.
+  veh.joint_coulomb_nm = Eigen::VectorXd::Zero(num_links);
+  for (const HardwareFault& f : spec.faults) {
+    if (f.kind == "ft_bias") {
+      veh.ft_bias_force += f.ft_bias.head<3>();
+      veh.ft_bias_torque += f.ft_bias.tail<3>();
+    }
+    if (f.kind == "joint_friction" && f.index < num_links) veh.joint_coulomb_nm(f.index) += f.value;
+  }
 
   if (num_links == 4) veh.dyn = std::make_unique<ArmDynamics>();
 
@@ -284,7 +294,7 @@ void Plant::Impl::AddVehicleMultibody(Vehicle& veh, const PlantConfig& config,
 void Plant::Impl::AddVehicleColliders(Vehicle& veh, const PlantConfig& config,
                                       const ArmSegments& seg) {
   btMultiBody* mb = veh.mb.get();
-  auto hull_shape = std::make_unique<btBoxShape>(ToBtVec(0.5 * config.vehicle.hull_size_m));
+  auto hull_shape = std::make_unique<btBoxShape>(ToBtVec(0.5 * veh.hull_size_m));
   auto hull_col = std::make_unique<btMultiBodyLinkCollider>(mb, -1);
   hull_col->setCollisionShape(hull_shape.get());
   mb->setBaseCollider(hull_col.get());
@@ -328,7 +338,7 @@ void Plant::Impl::AddVehicleBodies(Vehicle& veh, const PlantConfig& config, cons
   btMultiBody* mb = veh.mb.get();
   hull.mb = mb;
   hull.link = -1;
-  hull.cover = CoverBox(config.vehicle.hull_size_m);
+  hull.cover = CoverBox(veh.hull_size_m);
   veh.bodies.push_back(static_cast<int>(bodies.size()));
   bodies.push_back(hull);
   for (int i = 0; i < veh.num_links; ++i) {
@@ -346,9 +356,11 @@ void Plant::Impl::AddVehicleBodies(Vehicle& veh, const PlantConfig& config, cons
 // Leaves each arm's ArmDynamics at the start pose.
 void Plant::Impl::CheckJointDampers(const PlantConfig& config) {
   const ArmModel& arm = config.arm;
-  for (const auto& veh : vehicles) {
+  for (auto& veh : vehicles) {
     if (!veh.dyn) continue;
     veh.dyn->Update(*veh.mb);
+    veh.joint_inverse_inertia0.resize(veh.num_links);
+    for (int i = 0; i < veh.num_links; ++i) veh.joint_inverse_inertia0(i) = veh.dyn->JointInverseInertia(i);
     for (int i = 0; i < 4; ++i) {
       const double c = arm.joint_damping_nm_s(i) + arm.servo_damping_nms_rad(i);
       const double hgc = h * veh.dyn->JointInverseInertia(i) * c;

@@ -5,6 +5,7 @@
 
 #include "uvms/common/rotation.h"
 #include "uvms/config/sensor_config.h"
+#include "uvms/plant/truth_perturbation.h"
 
 namespace uvms::plant {
 namespace {
@@ -254,15 +255,18 @@ VehicleSpec LoadVehicleSpec(const Node& v, size_t i, const Node& root, const Pla
     spec.heading_rad = v.Has("heading_rad") ? v["heading_rad"].AsDouble()
                                             : std::nan("");  // default: face the centre
     v.CheckKeys({"name", "role", "grasp_point_m", "heading_rad", "joints_rad",
-                 "mission", "controller"});
+                 "mission", "controller", "vehicle_model", "nominal"});
   } else {
     spec.position_W = v["position_m"].AsVector3();
     spec.heading_rad = v.GetDouble("heading_rad", 0.0);
     if (v.Has("velocity_m_s")) spec.velocity_B = v["velocity_m_s"].AsVector3();
     if (v.Has("angular_velocity_rad_s")) spec.angular_velocity_B = v["angular_velocity_rad_s"].AsVector3();
     v.CheckKeys({"name", "role", "position_m", "heading_rad", "joints_rad", "velocity_m_s",
-                 "angular_velocity_rad_s", "mission", "controller"});
+                 "angular_velocity_rad_s", "mission", "controller", "vehicle_model", "nominal"});
   }
+  // The vehicle's own truth model (a mixed team), else the scenario's vehicle_model. Its
+  // `nominal` (what its controller believes) is not the plant's to read.
+  if (v.Has("vehicle_model")) spec.model = LoadVehicleModel(v["vehicle_model"], c.water);
   return spec;
 }
 
@@ -394,8 +398,10 @@ VehicleModel LoadVehicleModel(const Node& n, const HydroEnvironment& /*water*/) 
 PlantConfig LoadPlantConfig(const Node& root) {
   // Every top-level key of a scenario (after its includes are merged): a misspelt section
   // would otherwise be ignored silently and the run would use the defaults.
+  // `nominal` is the controllers' belief (config::WithNominalDefaults): never read here.
   root.CheckKeys({"name", "seed", "sim", "water", "current", "world", "vehicle_model", "arm_model",
-                  "object", "vehicles", "sensors", "controller", "comms"});
+                  "object", "vehicles", "sensors", "controller", "comms", "nominal",
+                  "truth_perturbation"});
   PlantConfig c;
   // Acoustic communication (docs/COMMS.md): the channel itself is uvms_acomms's; the plant only
   // needs to know that there is one (tick_t.modem_utime, SIM_MODEM_GEOMETRY).
@@ -418,6 +424,7 @@ PlantConfig LoadPlantConfig(const Node& root) {
 
   if (root.Has("object")) LoadObjectSection(root["object"], &c.object);
   LoadVehiclesSection(root["vehicles"], root, &c);
+  if (root.Has("truth_perturbation")) ApplyTruthPerturbation(root["truth_perturbation"], &c);
   const double sound_speed = SoundSpeed(root["water"]);
   c.sensors.raw.usbl.sound_speed_m_s = sound_speed;
   if (root.Has("sensors")) {

@@ -88,6 +88,11 @@ struct Plant::Impl {
     Eigen::Vector3d ft_bias_force = Eigen::Vector3d::Zero();
     Eigen::Vector3d ft_bias_torque = Eigen::Vector3d::Zero();
     std::unique_ptr<Gaussian> nav_noise, ft_noise, joint_noise;
+    Eigen::Vector3d hull_size_m = Eigen::Vector3d::Zero();  // the vehicle's own model's
+    // Unmodelled Coulomb friction of each joint (truth_perturbation.faults) [N m] and the
+    // effective inverse inertia of the joint at the start, (M^-1)_jj [1/(kg m^2)].
+    Eigen::VectorXd joint_coulomb_nm;
+    Eigen::VectorXd joint_inverse_inertia0;
     std::vector<int> bodies;  // indices into Impl::bodies: hull, link 0..num_links-1
     Eigen::Matrix<double, 10, 1> q0;
     std::unique_ptr<ArmDynamics> dyn;  // vehicles with an arm: M at the start of the step

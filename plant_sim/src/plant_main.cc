@@ -20,8 +20,10 @@
 #include "uvms/bus/sensor_messages.h"
 #include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
+#include "uvms/config/models.h"
 #include "uvms/plant/plant.h"
 #include "uvms/plant/raw_sensor_suite.h"
+#include "uvms/plant/truth_perturbation.h"
 #include "uvms/replay/logged_commands.h"
 
 namespace {
@@ -53,6 +55,13 @@ constexpr const char* kUsage =
     "                   reads it) as JSON on stdout and exit; checks the syntax and the\n"
     "                   includes only (--check checks the settings); numbers are numbers,\n"
     "                   true/false booleans, other scalars strings (config.h Node::ToJson)\n"
+    "  --print-truth    print the truth the plant simulates (each vehicle's and the object's\n"
+    "                   dynamic parameters after truth_perturbation, the factors applied, the\n"
+    "                   faults, degraded_vehicles) as JSON and exit (a run's truth.json)\n"
+    "  --print-belief   print what the controllers and navigation processes may read: the\n"
+    "                   merged config with its nominal: sections, without the truth sections\n"
+    "                   (config/models.h BeliefOnly), as JSON, and exit (a run's belief.json,\n"
+    "                   the config run_scenario.sh gives every uvms_ctrl and uvms_nav)\n"
     "exit codes: 0 done, 2 bad config or arguments, 3 LCM unusable, 4 a controller never said\n"
     "hello, 5 a controller was lost (on_lost: abort), 130/143 interrupted\n"
     "environment: UVMS_BUS_DROP, UVMS_BUS_DELAY_MS, UVMS_BUS_SEED make the bus lossy (tests;\n"
@@ -87,6 +96,8 @@ struct Options {
   bool nav_source = false;
   bool comms = false;
   bool print_config = false;
+  bool print_truth = false;
+  bool print_belief = false;
   std::string key_report;
 };
 
@@ -122,6 +133,8 @@ bool ParseArgs(int argc, char** argv, Options* o) {
     else if (a == "--nav-source") o->nav_source = true;
     else if (a == "--comms") o->comms = true;
     else if (a == "--print-config") o->print_config = true;
+    else if (a == "--print-truth") o->print_truth = true;
+    else if (a == "--print-belief") o->print_belief = true;
     else if (a == "--key-report") o->key_report = value("--key-report");
     else if (a == "-h" || a == "--help") { std::cout << kUsage; std::exit(0); }
     else {
@@ -176,10 +189,22 @@ struct Setup {
 // Returns -1 to go on, else the exit code.
 int LoadScenario(const Options& opt, Setup* setup) {
   auto& cfg = setup->cfg;
+  if (opt.print_belief) {
+    try {
+      std::cout << uvms::config::BeliefOnly(uvms::config::Node::LoadFile(opt.config)).ToJson() << std::flush;
+    } catch (const std::exception& e) {
+      std::cerr << "uvms_plant: config error: " << e.what() << std::endl;
+      return 2;
+    }
+    return std::cout ? 0 : 1;
+  }
   if (opt.print_config) {
     // The merged tree only: also for a file that is not a whole scenario (config/params/).
     try {
-      std::cout << uvms::config::Node::LoadFile(opt.config).ToJson() << std::flush;
+      // With the belief sections defaulted (config::WithNominalDefaults): config.json records
+      // what the controllers believe as well as the truth the plant reads.
+      std::cout << uvms::config::WithNominalDefaults(uvms::config::Node::LoadFile(opt.config)).ToJson()
+                << std::flush;
     } catch (const uvms::config::ConfigError& e) {
       std::cerr << "uvms_plant: config error: " << e.what() << std::endl;
       return 2;
@@ -193,6 +218,10 @@ int LoadScenario(const Options& opt, Setup* setup) {
   try {
     const auto root = uvms::config::Node::LoadFile(opt.config);
     cfg = uvms::plant::LoadPlantConfig(root);
+    if (opt.print_truth) {  // the config alone (the world need not be built)
+      std::cout << uvms::plant::TruthJson(cfg) << std::flush;
+      return std::cout ? 0 : 1;
+    }
     if (opt.duration > 0) cfg.sim.duration_s = opt.duration;
     setup->plant = std::make_unique<uvms::plant::Plant>(cfg);
   } catch (const uvms::config::ConfigError& e) {
@@ -274,6 +303,18 @@ bool WaitForControllers(const Options& opt, const Setup& setup, LockstepServer* 
   std::cerr << "uvms_plant: " << cfg.name << ": " << cfg.vehicles.size() << " vehicle(s), "
             << (opt.realtime ? "real time" : "lockstep") << ", waiting for controllers on "
             << opt.lcm_url << std::endl;
+  if (cfg.truth_perturbed) {
+    std::cerr << "uvms_plant: the truth is perturbed (truth_perturbation, seed " << cfg.truth_seed
+              << "; the controllers do not know it: truth.json of the run)" << std::endl;
+    for (const auto& v : cfg.vehicles) {
+      for (const auto& f : v.faults) {
+        std::cerr << "uvms_plant: fault of " << v.name << ": " << f.kind;
+        if (f.index >= 0) std::cerr << " " << f.index;
+        if (f.kind != "ft_bias") std::cerr << " = " << f.value;
+        std::cerr << std::endl;
+      }
+    }
+  }
   const auto missing = setup.replay ? std::vector<std::string>{} : server->WaitForHellos();
   if (missing.empty()) return true;
   std::cerr << "uvms_plant: error: no hello from";

@@ -151,6 +151,16 @@ double Plant::Impl::JointTorque(Vehicle& veh, int i) {
     drive = std::clamp(drive, -arm.joint_torque_limit_nm(i), arm.joint_torque_limit_nm(i));
   }
   double tau = drive - arm.joint_damping_nm_s(i) * qd;
+  // Unmodelled Coulomb friction (truth_perturbation.faults): at most f against the motion; a
+  // joint that this torque can stop within the step sticks. The stopping torque is implicit for
+  // this joint alone, taken with twice its start inverse inertia (so it never reverses the
+  // motion: at most half the velocity is removed by the estimate's error).
+  if (veh.joint_coulomb_nm.size() > i && veh.joint_coulomb_nm(i) > 0.0 &&
+      veh.joint_inverse_inertia0.size() > i) {
+    const double f = veh.joint_coulomb_nm(i);
+    const double stop = -qd / (h * 2.0 * veh.joint_inverse_inertia0(i)) - tau;
+    tau += std::clamp(stop, -f, f);
+  }
   // End stops: spring-damper beyond the limit (kEndStopStiffness, kEndStopDamping; the
   // damping only while moving further in).
   const double below = arm.joint_lower_rad(i) - q, above = q - arm.joint_upper_rad(i);

@@ -112,7 +112,7 @@ void ThrusterBank::Step(const Eigen::VectorXd& setpoints_N, double dt_s) {
   }
   for (int i = 0; i < size(); ++i) {
     const ThrusterConfig& c = configs_[static_cast<std::size_t>(i)];
-    const double u = std::clamp(setpoints_N[i], -c.max_reverse_N, c.max_forward_N);  // Saturate
+    const double u = c.efficiency * std::clamp(setpoints_N[i], -c.max_reverse_N, c.max_forward_N);
     thrust_N_[i] += gain_[i] * (u - thrust_N_[i]);
   }
 }

@@ -26,3 +26,10 @@ foreach(case ok bad)
 endforeach()
 set_tests_properties(config.layering_check_bad PROPERTIES
   PASS_REGULAR_EXPRESSION "Layering: target 'fx_plant_lib'")
+
+# Truth and belief apart: no controller or navigation process reads a key the plant reads for
+# its truth (outside geometry and mission), and a controller given only the belief runs.
+add_test(NAME config.truth_belief_apart
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/truth_belief.py ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/truth_belief)
+set_tests_properties(config.truth_belief_apart PROPERTIES LABELS config TIMEOUT 300)

@@ -52,6 +52,51 @@ TEST_F(ConfigFiles, IncludesMergeDeeplyAndTheIncludingFileWins) {
   EXPECT_EQ(n["vehicle.volume_m3"].line(), 3);
 }
 
+TEST_F(ConfigFiles, NestedIncludesMergeUnderTheirMapAndTheMapsOwnKeysWin) {
+  Write("params/heavy.yaml", "vehicle_model:\n  mass_kg: 13.5\n  volume_m3: 0.0134\n");
+  Write("params/light.yaml", "vehicle_model:\n  mass_kg: 11.5\n");
+  const std::string top = Write(
+      "scenario.yaml",
+      "include: [params/heavy.yaml]\n"
+      "nominal:\n  include: params/heavy.yaml\n  vehicle_model: {volume_m3: 0.02}\n"
+      "vehicles:\n  - {name: A}\n  - {name: B, include: [params/light.yaml]}\n");
+  const Node n = Node::LoadFile(top);
+  EXPECT_EQ(n["nominal.vehicle_model.mass_kg"].AsDouble(), 13.5);
+  EXPECT_EQ(n["nominal.vehicle_model.volume_m3"].AsDouble(), 0.02);   // the map's own key wins
+  EXPECT_FALSE(n.Has("nominal.include"));
+  EXPECT_FALSE(n["vehicles"][0].Has("vehicle_model"));
+  EXPECT_EQ(n["vehicles"][1]["vehicle_model.mass_kg"].AsDouble(), 11.5);
+  EXPECT_EQ(n["vehicles"][1]["name"].AsString(), "B");
+  EXPECT_NE(n["vehicles"][1]["vehicle_model.mass_kg"].file().find("light.yaml"), std::string::npos);
+  // A nested include of a missing file is named with the including line.
+  const std::string bad = Write("bad.yaml", "nominal:\n  include: params/none.yaml\n");
+  const std::string err = ErrorOf([&] { Node::LoadFile(bad); });
+  EXPECT_NE(err.find("none.yaml: no such file"), std::string::npos) << err;
+  EXPECT_NE(err.find("bad.yaml:2"), std::string::npos) << err;
+}
+
+TEST(ConfigString, WithDefaultFillsOnlyWhatIsAbsentAndWithoutRemoves) {
+  const Node n = Node::LoadString(
+      "vehicle_model: {mass_kg: 13.5}\nnominal: {object: {mass_kg: 1}}\n"
+      "vehicles:\n  - {name: A}\n  - {name: B, vehicle_model: {mass_kg: 11.5}}\n");
+  Node d = n.WithDefault("nominal.vehicle_model", "vehicle_model");
+  d = d.WithDefault("nominal.object", "vehicle_model");           // present: unchanged
+  d = d.WithDefault("vehicles[1].nominal.vehicle_model", "vehicles[1].vehicle_model");
+  d = d.WithDefault("vehicles[0].nominal.vehicle_model", "vehicles[0].vehicle_model");  // no source
+  d = d.WithDefault("vehicles[5].nominal.vehicle_model", "vehicle_model");  // no such vehicle
+  EXPECT_EQ(d["nominal.vehicle_model.mass_kg"].AsDouble(), 13.5);
+  EXPECT_EQ(d["nominal.object.mass_kg"].AsDouble(), 1.0);
+  EXPECT_EQ(d["vehicles"][1]["nominal.vehicle_model.mass_kg"].AsDouble(), 11.5);
+  EXPECT_FALSE(d["vehicles"][0].Has("nominal"));
+  EXPECT_EQ(d["vehicles"].size(), 2u);
+  EXPECT_FALSE(n.Has("nominal.vehicle_model"));                   // the original is untouched
+  const Node w = d.Without("vehicle_model").Without("vehicles[1].vehicle_model").Without("nope");
+  EXPECT_FALSE(w.Has("vehicle_model"));
+  EXPECT_FALSE(w["vehicles"][1].Has("vehicle_model"));
+  EXPECT_EQ(w["vehicles"][1]["nominal.vehicle_model.mass_kg"].AsDouble(), 11.5);
+  EXPECT_TRUE(d.Has("vehicle_model"));
+}
+
 TEST_F(ConfigFiles, NullInTheIncludingFileRemovesAnIncludedKey) {
   Write("params/current.yaml",
         "current:\n  model: sinusoidal\n  amplitude_m_s: [0.3, 0.3, 0]\n  half_period_s: [15, 15, 15]\n");

@@ -140,6 +140,37 @@ TEST(ControllerConfigTest, LoadShareDefaultsToOneOverTeamSize) {
   EXPECT_DOUBLE_EQ(LoadControllerConfig(three, "UVMS0").load_share, 1.0 / 3.0);
 }
 
+TEST(ControllerConfigTest, LoadShareFollowsPayloadCapability) {
+  // eq. C_I "according to their specific payload capabilities": c_i = C_i / sum C_j, C the
+  // upward thrust (4 verticals at max_reverse_n for the Heavy) plus the net buoyancy, from
+  // each vehicle's NOMINAL model. UVMS1 believes its thrusters give half the reverse thrust.
+  const std::string heavy = kSource + "/config/params/bluerov2_heavy.yaml";
+  const std::string path = WriteScenario(
+      "load_share_capability",
+      std::string("vehicles:\n"
+                  "  - name: UVMS0\n"
+                  "    role: leader\n"
+                  "    grasp_point_m: [0.6, 0.6, 0.0]\n") +
+          kLeaderMission +
+          "  - {name: UVMS1, role: follower, grasp_point_m: [0.6, -0.6, 0.0],\n"
+          "     nominal: {include: " + heavy + ", vehicle_model: {thrusters: {max_reverse_n: 20.0}}}}\n"
+          "  - {name: UVMS2, role: follower, grasp_point_m: [-0.6, -0.6, 0.0]}\n");
+  const auto root = config::Node::LoadFile(path);
+  const double g = root["water.gravity_m_s2"].AsDouble(), rho = root["water.density_kg_m3"].AsDouble();
+  const double buoyancy = (rho * root["vehicle_model.volume_m3"].AsDouble() -
+                           root["vehicle_model.mass_kg"].AsDouble()) * g;
+  const double strong = 4 * 40.0 + buoyancy, weak = 4 * 20.0 + buoyancy;
+  const double c0 = LoadControllerConfig(root, "UVMS0").load_share;
+  const double c1 = LoadControllerConfig(root, "UVMS1").load_share;
+  const double c2 = LoadControllerConfig(root, "UVMS2").load_share;
+  EXPECT_NEAR(c0, strong / (2 * strong + weak), 1e-12);
+  EXPECT_NEAR(c1, weak / (2 * strong + weak), 1e-12);
+  EXPECT_NEAR(c2, c0, 1e-15);
+  EXPECT_NEAR(c0 + c1 + c2, 1.0, 1e-12);
+  // The plant's truth of UVMS1 is untouched: its nominal section is not the plant's to read.
+  EXPECT_FALSE(root.Has("vehicles") && root["vehicles"][1].Has("vehicle_model"));
+}
+
 TEST(ControllerConfigTest, FRootChoosesTheRootPerAxisAndRefusesOtherWords) {
   const std::string ok = WriteScenario(
       "f_root_ok", "controller:\n  F_root: [larger, larger, larger, smaller, smaller, smaller]\n");

@@ -1,11 +1,12 @@
 #!/usr/bin/python3
 """Every key of a shipped scenario missing, of the wrong type and out of range, through the real
-loaders: `uvms_plant --check` and `uvms_ctrl --check` (every vehicle's controller config).
+loaders: `uvms_plant --check`, `uvms_ctrl --check` (every vehicle's controller config) and
+`uvms_nav --check` (the navigation filter's config, from the belief sections nominal.*).
 
 The cases are generated, not listed: the scenario is merged with its includes (the summary's
 own loader), every key of the merged tree is visited, and each case writes one mutated copy.
 Which keys are optional and which range a number must keep comes from the loaders themselves:
-both binaries are first run on the valid scenario with `--key-report`, which records, per key,
+the binaries are first run on the valid scenario with `--key-report`, which records, per key,
 whether a loader probed it with Has() (it handles the key's absence), whether it read it, and
 the strictest check it applied (positive, nonnegative, range lo..hi, number, integer, ...).
 
@@ -27,6 +28,7 @@ import yaml
 src, build, tmp, scenario = sys.argv[1:5]
 PLANT = os.path.join(build, 'plant_sim', 'uvms_plant')
 CTRL = os.path.join(build, 'vehicle_ctrl', 'uvms_ctrl')
+NAV = os.path.join(build, 'vehicle_ctrl', 'uvms_nav')
 os.makedirs(tmp, exist_ok=True)
 # The scenario merged by the C++ loader itself (uvms_plant --print-config): YAML aliases
 # (`obstacles: *obstacles`) are separate copies in its JSON, so that a case changes one key only.
@@ -51,7 +53,8 @@ def write(tree, name):
 uses = {}
 valid = write(merged, 'valid')
 for tool, cmd in (('plant', [PLANT, '--config', valid, '--check']),
-                  ('ctrl', [CTRL, '--config', valid, '--check'])):
+                  ('ctrl', [CTRL, '--config', valid, '--check']),
+                  ('nav', [NAV, '--config', valid, '--check'])):
     report = os.path.join(tmp, tool + '_keys.tsv')
     rc, err = run(cmd + ['--key-report', report])
     if rc != 0:
@@ -155,7 +158,7 @@ def names_key(err, path, file):
 
 
 def run_case(i):
-    """Writes case i and runs both loaders on it: (file, [(exit code, stderr)] plant and ctrl)."""
+    """Writes case i and runs the loaders on it: (file, [(exit code, stderr)] plant, ctrl, nav)."""
     what, path, key, bad, _ = cases[i]
     tree = copy.deepcopy(merged)
     is_element = what == 'out_of_range' and isinstance(bad, list)
@@ -165,7 +168,8 @@ def run_case(i):
     else:
         parent[k] = bad
     f = write(tree, f'case_{i:04d}')
-    return f, [run([PLANT, '--config', f, '--check']), run([CTRL, '--config', f, '--check'])]
+    return f, [run([PLANT, '--config', f, '--check']), run([CTRL, '--config', f, '--check']),
+               run([NAV, '--config', f, '--check'])]
 
 
 stats = collections.Counter()

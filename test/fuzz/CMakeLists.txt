@@ -4,6 +4,7 @@
 # config loader (plant_config.cc with the world's and the current's validation, without Bullet).
 add_library(uvms_fuzz_plant_config STATIC
   ${PROJECT_SOURCE_DIR}/plant_sim/src/plant_config.cc
+  ${PROJECT_SOURCE_DIR}/plant_sim/src/truth_perturbation.cc
   ${PROJECT_SOURCE_DIR}/plant_sim/src/world.cc
   ${PROJECT_SOURCE_DIR}/plant_sim/src/current_model.cc)
 target_include_directories(uvms_fuzz_plant_config PUBLIC ${PROJECT_SOURCE_DIR}/plant_sim/include)

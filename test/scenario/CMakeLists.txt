@@ -15,3 +15,9 @@ uvms_process_test(scenario two_lockstep_onboard_runs_give_identical_truth_and_na
                   ENV UVMS_DETERMINISM_SCENARIO=team_2uvms_onboard)
 # SERIAL: in real time the figures depend on the CPU the processes get.
 uvms_process_test(scenario realtime_onboard_nav_every_tick realtime_onboard.sh SERIAL)
+# Truth and belief apart (docs/MODEL.md): the paper's claims on a truth 30% off in every mass,
+# added mass and damping parameter of the vehicles and the object; a dead thruster on a follower.
+uvms_process_test(scenario paper_4uvms_perturbed_truth_meets_the_paper_claims truth_claims.sh
+                  paper_4uvms_perturbed 0.3)
+uvms_process_test(scenario paper_4uvms_dead_thruster_finishes_and_names_the_vehicle dead_thruster.sh
+                  paper_4uvms_dead_thruster UVMS2 4)

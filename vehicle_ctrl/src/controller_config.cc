@@ -152,8 +152,46 @@ void LoadVehicleModel(const Node& root, const Node& vm, ControllerConfig* cfg) {
   cfg->vehicle_cob_m = vm["cob_m"].AsVector3();
   cfg->vehicle_linear_damping = config::AsNonNegative6(vm["linear_damping"]);
   cfg->vehicle_quadratic_damping = config::AsNonNegative6(vm["quadratic_damping"]);
-  cfg->water_density = root["water.density_kg_m3"].AsPositive("[kg/m^3]");
-  cfg->gravity = root["water.gravity_m_s2"].AsPositive("[m/s^2]");
+  cfg->water_density = root["nominal.water.density_kg_m3"].AsPositive("[kg/m^3]");
+  cfg->gravity = root["nominal.water.gravity_m_s2"].AsPositive("[m/s^2]");
+}
+
+// A vehicle's payload capability [N] (the default load-share rule, docs/CONTROL.md): the
+// net weight in water it can hold up, from its nominal model - the upward force of its
+// thrusters (each thruster's vertical component at its limit in the upward sense; body z is
+// down) plus its own net buoyancy.
+double PayloadCapability(const Node& root, const Node& vm) {
+  double up = 0.0;
+  for (const auto& t : config::LoadThrusters(vm["thrusters"])) {
+    const double dz = t.direction_B.z();
+    up += dz > 0.0 ? dz * t.max_reverse_N : -dz * t.max_forward_N;
+  }
+  const double mass = vm["mass_kg"].AsPositive("[kg]") +
+                      (vm.Has("ballast_kg") ? vm["ballast_kg"].AsNonNegative("[kg]") : 0.0);
+  const double g = root["nominal.water.gravity_m_s2"].AsPositive("[m/s^2]");
+  const double rho = root["nominal.water.density_kg_m3"].AsPositive("[kg/m^3]");
+  return up + (rho * vm["volume_m3"].AsNonNegative("[m^3]") - mass) * g;
+}
+
+// c_i by the payload capabilities of the team's nominal models: C_i / sum_j C_j (exactly
+// 1/(N+1) when every vehicle has the same capability).
+double DefaultLoadShare(const Node& root, size_t index, size_t team_size) {
+  std::vector<double> cap(team_size);
+  for (size_t j = 0; j < team_size; ++j) {
+    const Node vm = config::NominalVehicleModel(root, j);
+    cap[j] = PayloadCapability(root, vm);
+    if (!(cap[j] > 0.0)) {
+      vm.Fail("a vehicle that can hold up some weight (its thrusters' upward force plus its "
+              "net buoyancy is " + detail::Num(cap[j]) + " N); give controller.load_share");
+    }
+  }
+  bool equal = true;
+  double sum = 0.0;
+  for (double c : cap) {
+    equal = equal && c == cap[0];
+    sum += c;
+  }
+  return equal ? 1.0 / static_cast<double>(team_size) : cap[index] / sum;
 }
 
 // The object (or, without one, the end effector as the controlled "object"): its nominal
@@ -163,21 +201,24 @@ void LoadObject(const Node& root, const Node& me, ControllerConfig* cfg) {
   Eigen::Isometry3d X_WO0 = Eigen::Isometry3d::Identity();
   Eigen::Vector3d grasp_O = Eigen::Vector3d::Zero();
   if (cfg->has_object) {
+    // The belief (nominal.object): size and dynamic parameters; the scenario's geometry
+    // (object: its start pose): where the team finds it.
     const Node o = root["object"];
+    const Node no = root["nominal.object"];
     ObjectNominalModel& on = cfg->object;
-    cfg->object_size_m = o["size_m"].AsVector3();
-    on.mass_kg = o["mass_kg"].AsPositive("[kg]");
-    const double volume = o["volume_m3"].AsNonNegative("[m^3]");
-    const double rho = root["water.density_kg_m3"].AsPositive("[kg/m^3]");
-    const double g = root["water.gravity_m_s2"].AsPositive("[m/s^2]");
+    cfg->object_size_m = no["size_m"].AsVector3();
+    on.mass_kg = no["mass_kg"].AsPositive("[kg]");
+    const double volume = no["volume_m3"].AsNonNegative("[m^3]");
+    const double rho = root["nominal.water.density_kg_m3"].AsPositive("[kg/m^3]");
+    const double g = root["nominal.water.gravity_m_s2"].AsPositive("[m/s^2]");
     on.net_weight_N = on.mass_kg * g - rho * g * volume;
     const Eigen::Vector3d& s = cfg->object_size_m;
     on.inertia_O_kg_m2 = on.mass_kg / 12.0 *
                        Eigen::Vector3d(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
                                        s.x() * s.x() + s.y() * s.y());
-    on.added_mass_O = config::AsNonNegative6(o["added_mass"]);
-    on.linear_damping_O = config::AsNonNegative6(o["linear_damping"]);
-    on.quadratic_damping_O = config::AsNonNegative6(o["quadratic_damping"]);
+    on.added_mass_O = config::AsNonNegative6(no["added_mass"]);
+    on.linear_damping_O = config::AsNonNegative6(no["linear_damping"]);
+    on.quadratic_damping_O = config::AsNonNegative6(no["quadratic_damping"]);
     X_WO0.translation() = o["initial_position_m"].AsVector3();
     X_WO0.linear() = math::RotationFromRpy(
         o.Has("initial_rpy_rad") ? o["initial_rpy_rad"].AsVector3() : Eigen::Vector3d::Zero());
@@ -280,7 +321,10 @@ std::vector<std::string> VehicleNames(const Node& root) {
   return names;
 }
 
-ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehicle) {
+ControllerConfig LoadControllerConfig(const Node& scenario, const std::string& vehicle) {
+  // Truth and belief: from here on only the belief sections (nominal.*) and the scenario's
+  // geometry and mission are read (config::WithNominalDefaults; test/config truth_belief).
+  const Node root = config::WithNominalDefaults(scenario);
   ControllerConfig cfg;
   cfg.source_file = root.file();
   cfg.vehicle = vehicle;
@@ -312,15 +356,16 @@ ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehic
     me.Fail("a 'mission' with the goal and the obstacles for the leader");
   }
 
-  cfg.arm = config::LoadArmModel(root["arm_model"]);
+  cfg.arm = config::LoadArmModel(root["nominal.arm_model"]);
   cfg.nominal_joints = me.Has("joints_rad") ? config::AsVector4(me["joints_rad"])
                                             : cfg.arm.nominal_joints_rad;
-  const Node vm = root["vehicle_model"];
+  const Node vm = config::NominalVehicleModel(root, static_cast<size_t>(index));
   cfg.thrusters = config::LoadThrusters(vm["thrusters"]);
   LoadVehicleModel(root, vm, &cfg);
 
   LoadObject(root, me, &cfg);
-  cfg.load_share = 1.0 / cfg.team_size;  // eq. C_I
+  // eq. C_I: by payload capability (equal shares for a team of one model)
+  cfg.load_share = DefaultLoadShare(root, static_cast<size_t>(index), vs.size());
   cfg.estimator.reacquire = true;        // departure (docs/CONTROL.md)
 
   if (root.Has("controller")) LoadGains(root["controller"], &cfg);

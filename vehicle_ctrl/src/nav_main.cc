@@ -25,6 +25,7 @@
 #include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
 #include "uvms/config/load_reporting.h"
+#include "uvms/config/models.h"
 #include "uvms/config/sensor_config.h"
 #include "uvms/nav/nav_filter.h"
 
@@ -55,17 +56,20 @@ struct NavProcessConfig {
 
 // The filter's config: the sensors' datasheet figures (sensors.*) and the filter's own keys
 // (sensors.nav.filter). @throws config::ConfigError naming the file and key.
-NavProcessConfig LoadNavProcessConfig(const uvms::config::Node& root) {
+NavProcessConfig LoadNavProcessConfig(const uvms::config::Node& scenario) {
+  // Truth and belief: the filter's sensor figures are the belief (nominal.sensors,
+  // nominal.water; by default the same files as the plant's truth; docs/MODEL.md).
+  const uvms::config::Node root = uvms::config::WithNominalDefaults(scenario);
   NavProcessConfig c;
-  const double g = root["water.gravity_m_s2"].AsPositive("[m/s^2]");
-  const double c_sound = root.Has("water.sound_speed_m_s")
-                             ? root["water.sound_speed_m_s"].AsPositive("[m/s]")
+  const double g = root["nominal.water.gravity_m_s2"].AsPositive("[m/s^2]");
+  const double c_sound = root.Has("nominal.water.sound_speed_m_s")
+                             ? root["nominal.water.sound_speed_m_s"].AsPositive("[m/s]")
                              : 1500.0;
   uvms::sensors::SensorSuiteSpec spec;
-  if (root.Has("sensors")) spec = uvms::config::LoadSensorSuite(root["sensors"], c_sound);
+  if (root.Has("nominal.sensors")) spec = uvms::config::LoadSensorSuite(root["nominal.sensors"], c_sound);
   c.filter = uvms::nav::MakeNavFilterConfig(spec, g);
-  if (root.Has("sensors.nav.filter")) {
-    const uvms::config::Node f = root["sensors.nav.filter"];
+  if (root.Has("nominal.sensors.nav.filter")) {
+    const uvms::config::Node f = root["nominal.sensors.nav.filter"];
     f.CheckKeys({"history_s", "dead_reckoning_after_s", "usbl_sigma_floor_m", "gate_dvl",
                  "gate_depth", "gate_ahrs", "gate_usbl", "late_fixes", "rate_average_samples"});
     auto& o = c.filter;

@@ -113,6 +113,63 @@ std::shared_ptr<Value> ParseText(const std::string& text, const std::string& ori
   return Convert(doc, origin);
 }
 
+std::shared_ptr<Value> LoadWithIncludes(const std::string& path, std::set<std::string>& stack);
+
+// The files an `include:` value names, merged in order (paths relative to `path`).
+std::shared_ptr<Value> LoadIncluded(const Value& inc, const std::string& path,
+                                    std::set<std::string>& stack) {
+  std::vector<std::shared_ptr<Value>> items;
+  if (inc.type == Value::Type::kScalar) {
+    items.push_back(std::make_shared<Value>(inc));
+  } else if (inc.type == Value::Type::kSequence) {
+    items = inc.seq;
+  } else {
+    throw ConfigError(Where(path, inc.line) +
+                      ": key 'include': expected a file name or a list of file names");
+  }
+  std::shared_ptr<Value> merged;
+  for (const auto& item : items) {
+    if (item->type != Value::Type::kScalar) {
+      throw ConfigError(Where(path, item->line) + ": key 'include': expected a file name");
+    }
+    const fs::path inc_path = fs::path(path).parent_path() / item->scalar;
+    try {
+      merged = Merge(merged, LoadWithIncludes(inc_path.string(), stack));
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string(e.what()) + " (included from " + Where(path, item->line) + ")");
+    }
+  }
+  return merged;
+}
+
+// `include:` inside a nested map (e.g. `nominal: {include: [...]}` or one entry of
+// `vehicles:`): the files are merged under that map, the map's own keys on top.
+std::shared_ptr<Value> ResolveNestedIncludes(const std::shared_ptr<Value>& v, const std::string& path,
+                                             std::set<std::string>& stack, bool top_level) {
+  if (v->type == Value::Type::kSequence) {
+    for (auto& e : v->seq) e = ResolveNestedIncludes(e, path, stack, false);
+    return v;
+  }
+  if (v->type != Value::Type::kMap) return v;
+  std::shared_ptr<Value> inc;
+  for (auto it = v->map.begin(); it != v->map.end(); ++it) {
+    if (it->first == "include" && !top_level) {
+      inc = it->second;
+      v->map.erase(it);
+      break;
+    }
+  }
+  for (auto& [k, child] : v->map) {
+    if (!(top_level && k == "include")) child = ResolveNestedIncludes(child, path, stack, false);
+  }
+  if (!inc) return v;
+  auto merged = LoadIncluded(*inc, path, stack);
+  auto out = Merge(merged, v);
+  out->file = v->file;
+  out->line = v->line;
+  return out;
+}
+
 std::shared_ptr<Value> LoadWithIncludes(const std::string& path, std::set<std::string>& stack) {
   std::error_code ec;
   const fs::path canonical = fs::weakly_canonical(path, ec);
@@ -132,32 +189,12 @@ std::shared_ptr<Value> LoadWithIncludes(const std::string& path, std::set<std::s
   std::stringstream ss;
   ss << in.rdbuf();
   auto top = ParseText(ss.str(), path);
+  stack.insert(key);
+  top = ResolveNestedIncludes(top, path, stack, true);
 
   std::shared_ptr<Value> merged;
   if (auto inc = top->Find("include")) {
-    stack.insert(key);
-    std::vector<std::shared_ptr<Value>> items;
-    if (inc->type == Value::Type::kScalar) {
-      items.push_back(inc);
-    } else if (inc->type == Value::Type::kSequence) {
-      items = inc->seq;
-    } else {
-      throw ConfigError(Where(path, inc->line) +
-                        ": key 'include': expected a file name or a list of file names");
-    }
-    for (const auto& item : items) {
-      if (item->type != Value::Type::kScalar) {
-        throw ConfigError(Where(path, item->line) + ": key 'include': expected a file name");
-      }
-      const fs::path inc_path = fs::path(path).parent_path() / item->scalar;
-      try {
-        merged = Merge(merged, LoadWithIncludes(inc_path.string(), stack));
-      } catch (const ConfigError& e) {
-        throw ConfigError(std::string(e.what()) + " (included from " + Where(path, item->line) +
-                          ")");
-      }
-    }
-    stack.erase(key);
+    merged = LoadIncluded(*inc, path, stack);
     auto& m = top->map;
     for (auto it = m.begin(); it != m.end(); ++it) {
       if (it->first == "include") {
@@ -166,6 +203,7 @@ std::shared_ptr<Value> LoadWithIncludes(const std::string& path, std::set<std::s
       }
     }
   }
+  stack.erase(key);
   return Merge(merged, top);
 }
 
@@ -391,6 +429,126 @@ Node Node::LoadFile(const std::string& path) {
   std::set<std::string> stack;
   auto root = LoadWithIncludes(path, stack);
   return Node(root, "", root);
+}
+
+namespace {
+// `v` with `value` at the path `segs` (from `i` on), copying the maps and lists on the way;
+// nullptr when a list index on the way does not exist.
+std::shared_ptr<const Value> SetAt(const std::shared_ptr<const Value>& v,
+                                   const std::vector<std::string>& segs, size_t i,
+                                   const std::shared_ptr<const Value>& value) {
+  if (i == segs.size()) return value;
+  const std::string& seg = segs[i];
+  auto out = std::make_shared<Value>(v ? *v : Value{});
+  if (!seg.empty() && seg.front() == '[') {
+    const size_t k = std::stoul(seg.substr(1, seg.size() - 2));
+    if (!v || v->type != Value::Type::kSequence || k >= v->seq.size()) return nullptr;
+    auto child = SetAt(v->seq[k], segs, i + 1, value);
+    if (!child) return nullptr;
+    out->seq[k] = std::const_pointer_cast<Value>(child);
+    return out;
+  }
+  if (!v || v->type != Value::Type::kMap) {
+    out->type = Value::Type::kMap;
+    out->map.clear();
+    out->seq.clear();
+    out->scalar.clear();
+  }
+  for (auto& [k, child] : out->map) {
+    if (k == seg) {
+      auto c = SetAt(child, segs, i + 1, value);
+      if (!c) return nullptr;
+      child = std::const_pointer_cast<Value>(c);
+      return out;
+    }
+  }
+  auto c = SetAt(nullptr, segs, i + 1, value);
+  if (!c) return nullptr;
+  out->map.emplace_back(seg, std::const_pointer_cast<Value>(c));
+  return out;
+}
+
+std::vector<std::string> SplitPath(const std::string& path) {
+  std::vector<std::string> segs;
+  std::string cur;
+  for (char ch : path) {
+    if (ch == '.' || ch == '[') {
+      if (!cur.empty()) segs.push_back(cur);
+      cur = ch == '[' ? "[" : "";
+    } else if (ch == ']') {
+      segs.push_back(cur + "]");
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  if (!cur.empty()) segs.push_back(cur);
+  return segs;
+}
+
+bool HasFullPath(const std::shared_ptr<const Value>& v, const std::vector<std::string>& segs, size_t i) {
+  if (!v) return false;
+  if (i == segs.size()) return true;
+  const std::string& seg = segs[i];
+  if (seg.front() == '[') {
+    const size_t k = std::stoul(seg.substr(1, seg.size() - 2));
+    return v->type == Value::Type::kSequence && k < v->seq.size() && HasFullPath(v->seq[k], segs, i + 1);
+  }
+  return v->type == Value::Type::kMap && HasFullPath(v->Find(seg), segs, i + 1);
+}
+}  // namespace
+
+Node Node::WithDefault(const std::string& dst, const std::string& src) const {
+  // dst and the maps above it may be absent: their absence is handled (a probe, in the log).
+  for (size_t cut = 0; (cut = dst.find_first_of(".[", cut + 1)) != std::string::npos;) {
+    if (KeyUse* u = LogEntry(ChildPath(path_, dst.substr(0, cut)))) u->probed = true;
+  }
+  if (KeyUse* u = LogEntry(ChildPath(path_, dst))) u->probed = true;
+  const auto segs = SplitPath(dst);
+  if (segs.empty() || HasFullPath(value_, segs, 0)) return *this;
+  std::shared_ptr<const Value> from = value_;
+  for (const auto& seg : SplitPath(src)) {
+    if (!from) break;
+    if (seg.front() == '[') {
+      const size_t k = std::stoul(seg.substr(1, seg.size() - 2));
+      from = from->type == Value::Type::kSequence && k < from->seq.size() ? from->seq[k] : nullptr;
+    } else {
+      from = from->type == Value::Type::kMap ? from->Find(seg) : nullptr;
+    }
+  }
+  if (!from) return *this;
+  auto v = SetAt(value_, segs, 0, from);
+  if (!v) return *this;
+  return Node(v, path_, v);
+}
+
+namespace {
+// `v` without the entry at `segs` (from `i` on), copying the containers on the way.
+std::shared_ptr<const Value> RemoveAt(const std::shared_ptr<const Value>& v,
+                                      const std::vector<std::string>& segs, size_t i) {
+  auto out = std::make_shared<Value>(*v);
+  const std::string& seg = segs[i];
+  if (seg.front() == '[') {
+    const size_t k = std::stoul(seg.substr(1, seg.size() - 2));
+    if (i + 1 < segs.size()) out->seq[k] = std::const_pointer_cast<Value>(RemoveAt(v->seq[k], segs, i + 1));
+    else out->seq.erase(out->seq.begin() + static_cast<std::ptrdiff_t>(k));
+    return out;
+  }
+  for (auto it = out->map.begin(); it != out->map.end(); ++it) {
+    if (it->first != seg) continue;
+    if (i + 1 < segs.size()) it->second = std::const_pointer_cast<Value>(RemoveAt(it->second, segs, i + 1));
+    else out->map.erase(it);
+    break;
+  }
+  return out;
+}
+}  // namespace
+
+Node Node::Without(const std::string& path) const {
+  const auto segs = SplitPath(path);
+  if (segs.empty() || !HasFullPath(value_, segs, 0)) return *this;
+  auto v = RemoveAt(value_, segs, 0);
+  return Node(v, path_, v);
 }
 
 Node Node::LoadString(const std::string& yaml, const std::string& origin) {

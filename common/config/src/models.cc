@@ -138,4 +138,43 @@ std::vector<ThrusterSpec> LoadThrusters(const Node& t) {
   return out;
 }
 
+Node WithNominalDefaults(const Node& root) {
+  Node out = root;
+  for (const char* section : {"vehicle_model", "arm_model", "object", "water", "sensors"}) {
+    out = out.WithDefault(std::string("nominal.") + section, section);
+  }
+  if (out.Has("vehicles") && out["vehicles"].IsSequence()) {
+    const size_t n = out["vehicles"].size();
+    for (size_t i = 0; i < n; ++i) {
+      const std::string v = "vehicles[" + std::to_string(i) + "]";
+      out = out.WithDefault(v + ".nominal.vehicle_model", v + ".vehicle_model");
+    }
+  }
+  return out;
+}
+
+Node BeliefOnly(const Node& root) {
+  Node out = WithNominalDefaults(root);
+  for (const char* section : {"vehicle_model", "arm_model", "water", "sensors", "current", "world",
+                              "truth_perturbation"}) {
+    out = out.Without(section);
+  }
+  if (out.Has("object") && out["object"].IsMap()) {
+    for (const std::string& k : out["object"].Keys()) {
+      if (k != "initial_position_m" && k != "initial_rpy_rad") out = out.Without("object." + k);
+    }
+  }
+  if (out.Has("vehicles") && out["vehicles"].IsSequence()) {
+    for (size_t i = 0; i < out["vehicles"].size(); ++i) {
+      out = out.Without("vehicles[" + std::to_string(i) + "].vehicle_model");
+    }
+  }
+  return out;
+}
+
+Node NominalVehicleModel(const Node& root, size_t i) {
+  const Node v = root["vehicles"][i];
+  return v.Has("nominal.vehicle_model") ? v["nominal.vehicle_model"] : root["nominal.vehicle_model"];
+}
+
 }  // namespace uvms::config

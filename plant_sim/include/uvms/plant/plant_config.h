@@ -63,7 +63,28 @@ struct ObjectModel {
   Eigen::Isometry3d X_WO0 = Eigen::Isometry3d::Identity();  ///< initial pose
 };
 
+/// One fault of a vehicle's hardware (truth_perturbation.faults; truth_perturbation.h).
+struct HardwareFault {
+  std::string kind;         ///< "thruster", "joint_friction" or "ft_bias"
+  int index = -1;           ///< thruster or joint index (from 0); -1 for ft_bias
+  double value = 0.0;       ///< thrust_scale [-] or coulomb_friction_nm [N m]
+  Vector6 ft_bias = Vector6::Zero();  ///< ft_bias: [force N; torque N m] added in E
+};
+
+/// The factors truth_perturbation applied to one body (1 = unperturbed).
+struct TruthFactors {
+  double mass = 1.0, volume = 1.0;
+  Eigen::Vector3d inertia = Eigen::Vector3d::Ones();
+  Vector6 added_mass = Vector6::Ones(), linear_damping = Vector6::Ones(),
+          quadratic_damping = Vector6::Ones();
+};
+
 struct VehicleSpec {
+  /// The vehicle's own truth model (vehicles[i].vehicle_model, else the scenario's
+  /// vehicle_model, perturbed); empty: PlantConfig::vehicle (configs built in code).
+  std::optional<VehicleModel> model;
+  TruthFactors truth_factors;
+  std::vector<HardwareFault> faults;
   std::string name;
   std::string role;                         ///< "leader" or "follower" (the plant ignores it)
   Eigen::Vector3d grasp_point_O = Eigen::Vector3d::Zero();  ///< l_i in the object frame [m]
@@ -124,6 +145,16 @@ struct PlantConfig {
   /// A `comms:` section (comms.enabled, default true): uvms_acomms runs the acoustic channel; the
   /// plant names <V>_MODEM_RX in every tick and publishes SIM_MODEM_GEOMETRY.
   bool comms = false;
+  /// truth_perturbation was given (its factors in VehicleSpec::truth_factors and
+  /// object_truth_factors; its seed and draw rule below).
+  bool truth_perturbed = false;
+  uint64_t truth_seed = 0;
+  std::string truth_draw = "sign";
+  TruthFactors object_truth_factors;
+  /// The model of vehicle i as simulated (its own, else `vehicle`).
+  const VehicleModel& VehicleModelOf(size_t i) const {
+    return vehicles[i].model ? *vehicles[i].model : vehicle;
+  }
 };
 
 /// Parses and validates the plant's part of a scenario.

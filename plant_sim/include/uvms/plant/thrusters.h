@@ -27,6 +27,9 @@ struct ThrusterConfig {
   /// Time constant tau of the first-order lag from the saturated setpoint to the thrust [s],
   /// >= 0 (0 = no lag). Not on the datasheet: an assumed spin-up time of an ESC/propeller.
   double time_constant_s = 0.05;
+  /// Fraction of the (saturated) setpoint the thruster delivers, in [0, 1]: 1 healthy, 0 dead
+  /// (a fault of the truth, truth_perturbation.faults; the controllers do not know it).
+  double efficiency = 1.0;
 };
 
 /// The thrusters of one vehicle, with their lagged thrust as explicit state.

@@ -111,6 +111,17 @@ class Node {
   /// holds as config.json (scripts/run_scenario.sh); the Python tools read it.
   std::string ToJson() const;
 
+  /// A copy of this configuration (call it on the root) in which the key path `dst` (dots and
+  /// list indices, e.g. "vehicles[1].nominal.vehicle_model") holds the value at the key path
+  /// `src` when `dst` is absent and `src` present; unchanged otherwise. The value keeps its
+  /// file and line (messages name where it was written). Neither path counts as used in the
+  /// key-use log. Used to default a belief section (`nominal:`) to the files the truth was
+  /// read from.
+  Node WithDefault(const std::string& dst, const std::string& src) const;
+  /// A copy of this configuration (call it on the root) without the key at `path` (same path
+  /// syntax as WithDefault); unchanged when it is absent.
+  Node Without(const std::string& path) const;
+
  private:
   Node(std::shared_ptr<const Value> v, std::string path, std::shared_ptr<const Value> root);
   std::shared_ptr<const Value> value_;

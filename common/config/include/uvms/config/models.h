@@ -42,6 +42,26 @@ ArmModel LoadArmModel(const Node& arm);
 /// Parses `vehicle_model.thrusters` (8 thrusters, rank-6 allocation). @throws ConfigError.
 std::vector<ThrusterSpec> LoadThrusters(const Node& thrusters);
 
+/// Truth and belief (docs/MODEL.md, "Truth and belief"). The plant simulates the truth
+/// sections `vehicle_model` (or a vehicle's own `vehicles[i].vehicle_model`), `arm_model`,
+/// `object`, `water` and `sensors`, perturbed by `truth_perturbation`; the controllers and the
+/// navigation processes read only the belief sections `nominal.vehicle_model`
+/// (`vehicles[i].nominal.vehicle_model`), `nominal.arm_model`, `nominal.object`,
+/// `nominal.water` and `nominal.sensors`, besides the scenario's geometry and mission. This
+/// returns `root` with every belief section that the scenario does not give defaulted to the
+/// truth section of the same name (the same files, before any perturbation), so that a
+/// scenario without `nominal:` runs on a controller model equal to the unperturbed truth.
+Node WithNominalDefaults(const Node& root);
+/// What a controller or a navigation process may read: WithNominalDefaults(root) without the
+/// truth sections (vehicle_model, arm_model, water, sensors, current, world,
+/// truth_perturbation, every vehicles[i].vehicle_model, and of `object` everything but its
+/// start pose). scripts/run_scenario.sh hands this (uvms_plant --print-belief) to every
+/// uvms_ctrl and uvms_nav, so that none of them can read the truth.
+Node BeliefOnly(const Node& root);
+/// The nominal vehicle model of vehicles[i] (root from WithNominalDefaults):
+/// vehicles[i].nominal.vehicle_model, else nominal.vehicle_model. @throws ConfigError.
+Node NominalVehicleModel(const Node& root, size_t i);
+
 /// Helpers shared by the loaders.
 Eigen::Vector4d AsVector4(const Node& n);
 Eigen::Matrix<double, 6, 1> AsNonNegative6(const Node& n);
