@@ -11,13 +11,15 @@ set(UVMS_PHYSICS_PLANT_TESTS
   plant_energy_test
   plant_step_convergence_test
   plant_determinism_test
+  plant_faults_test
 )
 foreach(name ${UVMS_PHYSICS_PLANT_TESTS})
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE uvms_plant_sim GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     UVMS_PHYSICS_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    UVMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    UVMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    UVMS_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   gtest_discover_tests(${name}
     TEST_PREFIX "physics."
     PROPERTIES LABELS physics TIMEOUT 300)
