@@ -14,19 +14,28 @@ namespace math {
 namespace {
 
 
-// Names of the entries of q and zeta, for error messages.
-constexpr const char* kConfigNames[kUvmsDofs] = {
-    "p_WB.x", "p_WB.y", "p_WB.z", "roll", "pitch", "yaw", "q_m[0]", "q_m[1]", "q_m[2]", "q_m[3]"};
-constexpr const char* kVelocityNames[kUvmsDofs] = {
-    "v_WB_B.x", "v_WB_B.y", "v_WB_B.z", "w_WB_B.x", "w_WB_B.y", "w_WB_B.z",
-    "qdot_m[0]", "qdot_m[1]", "qdot_m[2]", "qdot_m[3]"};
+// Name of entry i of q (or of zeta), for error messages.
+std::string EntryName(int i, bool velocity) {
+  static const char* const kConfig[6] = {"p_WB.x", "p_WB.y", "p_WB.z", "roll", "pitch", "yaw"};
+  static const char* const kVelocity[6] = {"v_WB_B.x", "v_WB_B.y", "v_WB_B.z",
+                                           "w_WB_B.x", "w_WB_B.y", "w_WB_B.z"};
+  if (i < 6) return velocity ? kVelocity[i] : kConfig[i];
+  return std::string(velocity ? "qdot_m[" : "q_m[") + std::to_string(i - 6) + "]";
+}
 
-void ThrowIfNotFinite(const Vector10d& x, const char* const (&names)[kUvmsDofs],
-                      const char* what, const char* caller) {
-  for (int i = 0; i < kUvmsDofs; ++i) {
+void ThrowIfBad(const ArmParams& params, const UvmsVector& x, bool velocity, const char* caller) {
+  const char* what = velocity ? "zeta" : "q";
+  if (x.size() != params.dofs() || params.num_joints() < 1 ||
+      params.num_joints() > kMaxArmJoints) {
+    throw std::invalid_argument(std::string(caller) + ": " + what + " has " +
+                                std::to_string(x.size()) + " entries, expected 6 + " +
+                                std::to_string(params.num_joints()) +
+                                " (the arm's DH rows, 1.." + std::to_string(kMaxArmJoints) + ")");
+  }
+  for (int i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x(i))) {
       throw std::invalid_argument(std::string(caller) + ": " + what + " entry " +
-                                  std::to_string(i) + " (" + names[i] + ") is " +
+                                  std::to_string(i) + " (" + EntryName(i, velocity) + ") is " +
                                   std::to_string(x(i)) +
                                   "; the state fed to the kinematics must be finite (check "
                                   "the navigation/joint data or the integrator upstream).");
@@ -49,6 +58,7 @@ void CheckRotation(const Eigen::Matrix3d& R, const char* field) {
 
 ArmParams ReachAlpha5Default() {
   ArmParams p;
+  p.dh.resize(4);
   // Reach Alpha 5 DH table (Reach Robotics, product manual, kinematics section).
   p.dh[0] = DhRow{0.020, kPi / 2.0, 0.0462, 0.0};
   p.dh[1] = DhRow{0.15071, kPi, 0.0, -1.3004};
@@ -68,13 +78,18 @@ ArmParams ReachAlpha5Default() {
 }
 
 void ValidateArmParams(const ArmParams& params) {
+  if (params.num_joints() < 1 || params.num_joints() > kMaxArmJoints) {
+    throw std::invalid_argument("ArmParams.dh: " + std::to_string(params.num_joints()) +
+                                " rows, expected 1.." + std::to_string(kMaxArmJoints) +
+                                " (one per revolute joint)");
+  }
   CheckRotation(params.X_BM.linear(), "X_BM");
   CheckRotation(params.X_4E.linear(), "X_4E");
   if (!params.X_BM.translation().allFinite() || !params.X_4E.translation().allFinite()) {
     throw std::invalid_argument(
         "ArmParams.X_BM/X_4E: translation is not finite; give finite offsets in m.");
   }
-  for (int k = 0; k < kNumArmJoints; ++k) {
+  for (int k = 0; k < params.num_joints(); ++k) {
     const DhRow& r = params.dh[static_cast<std::size_t>(k)];
     if (!std::isfinite(r.a) || !std::isfinite(r.alpha) || !std::isfinite(r.d) ||
         !std::isfinite(r.theta_offset)) {
@@ -98,42 +113,45 @@ Eigen::Isometry3d DhTransform(const DhRow& row, double q) {
   return A;
 }
 
-Eigen::Isometry3d VehiclePose(const Vector10d& q) {
+Eigen::Isometry3d VehiclePose(const UvmsVector& q) {
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.linear() = RotationFromRpy(q.segment<3>(3));
   X_WB.translation() = q.head<3>();
   return X_WB;
 }
 
-UvmsFrames ForwardKinematicsAllFrames(const ArmParams& params, const Vector10d& q) {
-  ThrowIfNotFinite(q, kConfigNames, "q", "ForwardKinematicsAllFrames");
+UvmsFrames ForwardKinematicsAllFrames(const ArmParams& params, const UvmsVector& q) {
+  ThrowIfBad(params, q, false, "ForwardKinematicsAllFrames");
+  const int m = params.num_joints();
   UvmsFrames f;
+  f.num_joints = m;
   f.X_WB = VehiclePose(q);
   f.X_Wk[0] = f.X_WB * params.X_BM;
-  for (int k = 1; k <= kNumArmJoints; ++k) {
+  for (int k = 1; k <= m; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     f.X_Wk[ku] = f.X_Wk[ku - 1] * DhTransform(params.dh[ku - 1], q(5 + k));
   }
-  f.X_WE = f.X_Wk[kNumArmJoints] * params.X_4E;
+  f.X_WE = f.X_Wk[static_cast<std::size_t>(m)] * params.X_4E;
   return f;
 }
 
-Eigen::Isometry3d ForwardKinematics(const ArmParams& params, const Vector10d& q) {
+Eigen::Isometry3d ForwardKinematics(const ArmParams& params, const UvmsVector& q) {
   return ForwardKinematicsAllFrames(params, q).X_WE;
 }
 
-Matrix6x10d GeometricJacobian(const ArmParams& params, const Vector10d& q) {
+UvmsJacobian GeometricJacobian(const ArmParams& params, const UvmsVector& q) {
   const UvmsFrames f = ForwardKinematicsAllFrames(params, q);
+  const int m = params.num_joints();
   const Eigen::Matrix3d R_WB = f.X_WB.linear();
   const Eigen::Vector3d p_WE = f.X_WE.translation();
   const Eigen::Vector3d p_BE_W = p_WE - f.X_WB.translation();
-  Matrix6x10d J = Matrix6x10d::Zero();
+  UvmsJacobian J = UvmsJacobian::Zero(6, 6 + m);
   // Vehicle: pdot_E = R v_B + (R w_B) x p_BE_W; w_E = R w_B (+ joints).
   J.block<3, 3>(0, 0) = R_WB;
   J.block<3, 3>(0, 3) = -Skew(p_BE_W) * R_WB;
   J.block<3, 3>(3, 3) = R_WB;
   // Joint k turns about z_{k-1} through p_{k-1}.
-  for (int k = 1; k <= kNumArmJoints; ++k) {
+  for (int k = 1; k <= m; ++k) {
     const Eigen::Isometry3d& X = f.X_Wk[static_cast<std::size_t>(k - 1)];
     const Eigen::Vector3d z = X.linear().col(2);
     J.block<3, 1>(0, 5 + k) = z.cross(p_WE - X.translation());
@@ -142,10 +160,12 @@ Matrix6x10d GeometricJacobian(const ArmParams& params, const Vector10d& q) {
   return J;
 }
 
-Matrix6x10d GeometricJacobianDot(const ArmParams& params, const Vector10d& q,
-                                 const Vector10d& zeta) {
-  ThrowIfNotFinite(zeta, kVelocityNames, "zeta", "GeometricJacobianDot");
+UvmsJacobian GeometricJacobianDot(const ArmParams& params, const UvmsVector& q,
+                                  const UvmsVector& zeta) {
+  ThrowIfBad(params, zeta, true, "GeometricJacobianDot");
   const UvmsFrames f = ForwardKinematicsAllFrames(params, q);
+  const int m = params.num_joints();
+  const auto mu = static_cast<std::size_t>(m);
   const Eigen::Matrix3d R_WB = f.X_WB.linear();
   const Eigen::Vector3d p_WB = f.X_WB.translation();
   const Eigen::Vector3d v_WB_W = R_WB * zeta.head<3>();
@@ -154,11 +174,11 @@ Matrix6x10d GeometricJacobianDot(const ArmParams& params, const Vector10d& q,
   // Velocity recursion over the frames, all in W. Frame 0 is fixed on the vehicle; the
   // origin p_{k-1} lies on joint k's axis, so it moves with link k-1 and with link k:
   //   w_k = w_{k-1} + z_{k-1} qdot_k,   pdot_k = pdot_{k-1} + w_k x (p_k - p_{k-1}).
-  std::array<Eigen::Vector3d, kNumArmJoints + 1> w_Wk;
-  std::array<Eigen::Vector3d, kNumArmJoints + 1> pdot_Wk;
+  std::array<Eigen::Vector3d, kMaxArmJoints + 1> w_Wk;
+  std::array<Eigen::Vector3d, kMaxArmJoints + 1> pdot_Wk;
   w_Wk[0] = w_WB_W;
   pdot_Wk[0] = v_WB_W + w_WB_W.cross(f.X_Wk[0].translation() - p_WB);
-  for (int k = 1; k <= kNumArmJoints; ++k) {
+  for (int k = 1; k <= m; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     const Eigen::Vector3d z_prev = f.X_Wk[ku - 1].linear().col(2);
     w_Wk[ku] = w_Wk[ku - 1] + z_prev * zeta(5 + k);
@@ -166,19 +186,18 @@ Matrix6x10d GeometricJacobianDot(const ArmParams& params, const Vector10d& q,
                   w_Wk[ku].cross(f.X_Wk[ku].translation() - f.X_Wk[ku - 1].translation());
   }
   const Eigen::Vector3d p_WE = f.X_WE.translation();
-  const Eigen::Vector3d& w_last = w_Wk[kNumArmJoints];
-  const Eigen::Vector3d pdot_WE =
-      pdot_Wk[kNumArmJoints] + w_last.cross(p_WE - f.X_Wk[kNumArmJoints].translation());
+  const Eigen::Vector3d& w_last = w_Wk[mu];
+  const Eigen::Vector3d pdot_WE = pdot_Wk[mu] + w_last.cross(p_WE - f.X_Wk[mu].translation());
 
   // Vehicle columns: d/dt R = S(w) R; d/dt (-S(p_BE_W) R) = -S(pdot_E - pdot_B) R - S(p_BE_W) S(w) R.
   const Eigen::Matrix3d Rdot = Skew(w_WB_W) * R_WB;
   const Eigen::Vector3d p_BE_W = p_WE - p_WB;
-  Matrix6x10d Jd = Matrix6x10d::Zero();
+  UvmsJacobian Jd = UvmsJacobian::Zero(6, 6 + m);
   Jd.block<3, 3>(0, 0) = Rdot;
   Jd.block<3, 3>(0, 3) = -Skew(pdot_WE - v_WB_W) * R_WB - Skew(p_BE_W) * Rdot;
   Jd.block<3, 3>(3, 3) = Rdot;
   // Joint columns: z_{k-1} rotates with frame k-1, zdot = w_{k-1} x z_{k-1}.
-  for (int k = 1; k <= kNumArmJoints; ++k) {
+  for (int k = 1; k <= m; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     const Eigen::Vector3d z = f.X_Wk[ku - 1].linear().col(2);
     const Eigen::Vector3d zdot = w_Wk[ku - 1].cross(z);

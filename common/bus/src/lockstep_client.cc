@@ -8,9 +8,14 @@
 
 namespace uvms::bus {
 
-LockstepClient::LockstepClient(lcm::LCM* lcm, std::string vehicle, StepFunction step)
+LockstepClient::LockstepClient(lcm::LCM* lcm, std::string vehicle, int num_joints,
+                               StepFunction step)
     : lcm_(lcm), link_(lcm, LinkFaultConfigFromEnv(), vehicle), vehicle_(std::move(vehicle)),
-      step_(std::move(step)) {
+      num_joints_(num_joints), step_(std::move(step)) {
+  if (num_joints_ < 1) {
+    throw std::invalid_argument("LockstepClient: num_joints must be >= 1 (the arm's joints), got " +
+                                std::to_string(num_joints_));
+  }
   if (!IsValidVehicleName(vehicle_)) {
     throw std::invalid_argument("LockstepClient: vehicle name '" + vehicle_ +
                                 "' is not a valid channel prefix ([A-Za-z][A-Za-z0-9_]*)");
@@ -49,9 +54,6 @@ namespace {
 std::string Check(const tick_t& m, const std::string& channel) { return CheckTick(m, channel); }
 std::string Check(const nav_t& m, const std::string& channel) { return CheckNav(m, channel); }
 std::string Check(const wrench_t& m, const std::string& channel) { return CheckWrench(m, channel); }
-std::string Check(const joint_state_t& m, const std::string& channel) {
-  return CheckJoints(m, channel);
-}
 std::string Check(const modem_packet_t& m, const std::string& channel) {
   return CheckModemPacket(m, channel, true, 0);
 }
@@ -92,7 +94,8 @@ void LockstepClient::OnFt(const lcm::ReceiveBuffer* rbuf, const std::string& cha
 }
 void LockstepClient::OnJoints(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   joint_state_t m;
-  if (Accept(rbuf, channel, &m)) {
+  if (!Reject(Decode(rbuf->data, static_cast<int>(rbuf->data_size), channel, &m)) &&
+      !Reject(CheckJoints(m, channel, num_joints_))) {
     KeepNewest(&sensors_.joints, m);
     StepWaitingTick();
   }

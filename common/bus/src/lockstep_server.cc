@@ -39,6 +39,12 @@ LockstepServer::LockstepServer(lcm::LCM* lcm, LockstepServerConfig config)
     if (hello_.count(v) != 0) {
       throw std::invalid_argument("LockstepServer: vehicle name '" + v + "' appears twice");
     }
+    const auto c = config_.counts.find(v);
+    if (c == config_.counts.end() || c->second.thrusters < 1 || c->second.joints < 1) {
+      throw std::invalid_argument("LockstepServer: vehicle '" + v +
+                                  "' has no thruster and joint counts (>= 1 each) to check its "
+                                  "commands against");
+    }
     hello_[v] = false;
     const std::string channel = CmdChannel(v);
     vehicle_of_channel_[channel] = v;
@@ -75,7 +81,7 @@ void LockstepServer::OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string
   // A bad command is reported whatever its tick and is not an answer: in lockstep the tick
   // waits for a valid one (re-published after retransmit_timeout_s, the sender lost after
   // lost_limit_s); in real time the newest valid command stays in force.
-  problem = CheckCommand(*msg, channel);
+  problem = CheckCommand(*msg, channel, config_.counts.at(v));
   if (!problem.empty()) {
     rejected_.push_back({v, msg->tick, std::move(problem)});
     return;

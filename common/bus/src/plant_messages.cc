@@ -2,6 +2,9 @@
 
 #include "uvms/bus/sensor_messages.h"
 
+#include <algorithm>
+#include <utility>
+
 namespace uvms::bus {
 namespace {
 
@@ -23,15 +26,25 @@ truth_t ToTruthMessage(const TruthValues& s, const std::vector<std::string>& nam
   Copy3(m.object_angular_velocity, s.w_WO_W);
   const int n = static_cast<int>(s.p_WB.size());
   m.num_vehicles = n;
-  m.num_joints = 4;
-  m.num_thrusters = 8;
+  // Rectangular arrays: the largest count of any vehicle, shorter rows padded with zeros.
+  int num_joints = 0, num_thrusters = 0;
+  for (int v = 0; v < n; ++v) {
+    num_joints = std::max(num_joints, static_cast<int>(s.q_m[v].size()));
+    num_thrusters = std::max(num_thrusters, static_cast<int>(s.thrust[v].size()));
+  }
+  m.num_joints = num_joints;
+  m.num_thrusters = num_thrusters;
   for (int v = 0; v < n; ++v) {
     m.vehicle_name.push_back(names[static_cast<size_t>(v)]);
     m.vehicle_position.push_back({s.p_WB[v].x(), s.p_WB[v].y(), s.p_WB[v].z()});
     m.vehicle_rpy.push_back({s.rpy_WB[v].x(), s.rpy_WB[v].y(), s.rpy_WB[v].z()});
     m.vehicle_velocity.push_back({s.v_WB_B[v].x(), s.v_WB_B[v].y(), s.v_WB_B[v].z()});
-    m.joint_position.push_back({s.q_m[v](0), s.q_m[v](1), s.q_m[v](2), s.q_m[v](3)});
-    m.thrust.emplace_back(s.thrust[v].data(), s.thrust[v].data() + s.thrust[v].size());
+    std::vector<double> q(static_cast<size_t>(num_joints), 0.0);
+    for (Eigen::Index j = 0; j < s.q_m[v].size(); ++j) q[static_cast<size_t>(j)] = s.q_m[v](j);
+    m.joint_position.push_back(std::move(q));
+    std::vector<double> f(static_cast<size_t>(num_thrusters), 0.0);
+    for (Eigen::Index j = 0; j < s.thrust[v].size(); ++j) f[static_cast<size_t>(j)] = s.thrust[v](j);
+    m.thrust.push_back(std::move(f));
     m.vehicle_clearance.push_back(s.vehicle_clearance[v]);
   }
   Copy3(m.current_velocity, s.current_W);
@@ -52,14 +65,14 @@ wrench_t ToWrenchMessage(int64_t utime, const Eigen::Vector3d& force_E,
   return m;
 }
 
-joint_state_t ToJointStateMessage(int64_t utime, const Eigen::Vector4d& q,
-                                  const Eigen::Vector4d& qdot, const Eigen::Vector4d& tau) {
+joint_state_t ToJointStateMessage(int64_t utime, const Eigen::VectorXd& q,
+                                  const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau) {
   joint_state_t m{};
   m.utime = utime;
-  m.num_joints = 4;
-  m.position.assign(q.data(), q.data() + 4);
-  m.velocity.assign(qdot.data(), qdot.data() + 4);
-  m.effort.assign(tau.data(), tau.data() + 4);
+  m.num_joints = static_cast<int32_t>(q.size());
+  m.position.assign(q.data(), q.data() + q.size());
+  m.velocity.assign(qdot.data(), qdot.data() + qdot.size());
+  m.effort.assign(tau.data(), tau.data() + tau.size());
   return m;
 }
 

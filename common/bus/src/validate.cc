@@ -101,17 +101,25 @@ std::string Decode(const void* data, int size, const std::string& channel, modem
   return DecodeAs(data, size, channel, out);
 }
 
-std::string CheckCommand(const actuator_cmd_t& c, const std::string& channel) {
-  if (c.num_thrusters != kNumThrusters || static_cast<int>(c.thrust.size()) != c.num_thrusters) {
-    return Count(channel, "num_thrusters", c.num_thrusters, "8 thruster setpoints");
+std::string CheckCommand(const actuator_cmd_t& c, const std::string& channel,
+                         const ActuatorCounts& expected) {
+  const std::string nt = std::to_string(expected.thrusters);
+  const std::string nj = std::to_string(expected.joints);
+  if (c.num_thrusters != expected.thrusters ||
+      static_cast<int>(c.thrust.size()) != c.num_thrusters) {
+    return Count(channel, "num_thrusters", c.num_thrusters,
+                 nt + " thruster setpoints (the vehicle's vehicle_model.thrusters.layout) and "
+                      "a thrust array of that length");
   }
-  if (c.num_joints != kNumJoints || static_cast<int>(c.joint_torque.size()) != c.num_joints) {
-    return Count(channel, "num_joints", c.num_joints, "4 joint torques");
+  if (c.num_joints != expected.joints || static_cast<int>(c.joint_torque.size()) != c.num_joints) {
+    return Count(channel, "num_joints", c.num_joints,
+                 nj + " joint torques (the vehicle's arm_model.dh rows) and a joint_torque "
+                      "array of that length");
   }
-  if (!(c.num_joint_refs == 0 || c.num_joint_refs == kNumJoints) ||
+  if (!(c.num_joint_refs == 0 || c.num_joint_refs == expected.joints) ||
       static_cast<int>(c.joint_position.size()) != c.num_joint_refs) {
     return Count(channel, "num_joint_refs", c.num_joint_refs,
-                 "0 (torque mode) or 4 (joint-servo mode)");
+                 "0 (torque mode) or " + nj + " (joint-servo mode)");
   }
   return First({Utime(c.utime, channel), Finite(c.thrust, channel, "thrust"),
                 Finite(c.joint_torque, channel, "joint_torque"),
@@ -141,11 +149,12 @@ std::string CheckWrench(const wrench_t& w, const std::string& channel) {
                 Finite(w.torque, 3, channel, "torque")});
 }
 
-std::string CheckJoints(const joint_state_t& j, const std::string& channel) {
-  if (j.num_joints != kNumJoints || static_cast<int>(j.position.size()) != j.num_joints ||
+std::string CheckJoints(const joint_state_t& j, const std::string& channel, int expected_joints) {
+  if (j.num_joints != expected_joints || static_cast<int>(j.position.size()) != j.num_joints ||
       static_cast<int>(j.velocity.size()) != j.num_joints ||
       static_cast<int>(j.effort.size()) != j.num_joints) {
-    return Count(channel, "num_joints", j.num_joints, "4 joints (position, velocity, effort)");
+    return Count(channel, "num_joints", j.num_joints, std::to_string(expected_joints) +
+                     " joints (the vehicle's arm_model.dh rows; position, velocity, effort)");
   }
   return First({Utime(j.utime, channel), Finite(j.position, channel, "position"),
                 Finite(j.velocity, channel, "velocity"), Finite(j.effort, channel, "effort")});

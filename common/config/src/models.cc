@@ -2,15 +2,27 @@
 
 #include <cmath>
 
-#include <Eigen/SVD>
+#include <string>
 
 namespace uvms::config {
 namespace {
 
-std::array<double, 4> AsPositive4(const Node& n, const std::string& unit) {
-  if (!n.IsSequence() || n.size() != 4) n.Fail("a list of 4 numbers > 0 " + unit);
-  std::array<double, 4> out{};
-  for (size_t i = 0; i < 4; ++i) out[i] = n[i].AsPositive(unit);
+std::string PerJoint(int m) {
+  return "a list of " + std::to_string(m) + " numbers, one per arm joint (arm_model.dh has " +
+         std::to_string(m) + " rows)";
+}
+
+void RequireJoints(const Node& n, int m, const std::string& what) {
+  if (!n.IsSequence() || static_cast<int>(n.size()) != m) {
+    n.Fail("a list of " + std::to_string(m) + " " + what + ", one per arm joint (arm_model.dh has " +
+           std::to_string(m) + " rows)");
+  }
+}
+
+std::vector<double> AsPositiveList(const Node& n, int m, const std::string& unit) {
+  RequireJoints(n, m, "numbers > 0 " + unit);
+  std::vector<double> out(static_cast<size_t>(m));
+  for (size_t i = 0; i < out.size(); ++i) out[i] = n[i].AsPositive(unit);
   return out;
 }
 
@@ -29,9 +41,12 @@ Eigen::Matrix3d AsRotation(const Node& n) {
 
 }  // namespace
 
-Eigen::Vector4d AsVector4(const Node& n) {
-  const auto v = n.AsDoubles(4);
-  return Eigen::Vector4d(v[0], v[1], v[2], v[3]);
+math::ArmVector AsJointVector(const Node& n, int m) {
+  if (!n.IsSequence() || static_cast<int>(n.size()) != m) n.Fail(PerJoint(m));
+  const auto v = n.AsDoubles(m);
+  math::ArmVector out(m);
+  for (int i = 0; i < m; ++i) out(i) = v[static_cast<size_t>(i)];
+  return out;
 }
 
 Eigen::Matrix<double, 6, 1> AsNonNegative6(const Node& n) {
@@ -58,8 +73,13 @@ ArmModel LoadArmModel(const Node& n) {
   a.kinematics.X_BM.translation() = n["mount_position_m"].AsVector3();
   a.kinematics.X_BM.linear() = AsRotation(n["mount_rotation"]);
   const Node dh = n["dh"];
-  if (!dh.IsSequence() || dh.size() != 4) dh.Fail("a list of 4 DH rows {a, alpha, d, theta_offset}");
-  for (size_t i = 0; i < 4; ++i) {
+  if (!dh.IsSequence() || dh.size() < 1 || dh.size() > static_cast<size_t>(math::kMaxArmJoints)) {
+    dh.Fail("a list of 1.." + std::to_string(math::kMaxArmJoints) +
+            " DH rows {a, alpha, d, theta_offset}, one per revolute joint");
+  }
+  const int m = static_cast<int>(dh.size());
+  a.kinematics.dh.resize(dh.size());
+  for (size_t i = 0; i < dh.size(); ++i) {
     dh[i].CheckKeys({"a", "alpha", "d", "theta_offset"});
     a.kinematics.dh[i].a = dh[i]["a"].AsDouble();
     a.kinematics.dh[i].alpha = dh[i]["alpha"].AsDouble();
@@ -68,29 +88,36 @@ ArmModel LoadArmModel(const Node& n) {
   }
   a.kinematics.X_4E = Eigen::Isometry3d::Identity();
   if (n.Has("tool_offset_m")) a.kinematics.X_4E.translation() = n["tool_offset_m"].AsVector3();
-  a.link_mass_kg = AsPositive4(n["link_mass_kg"], "[kg]");
+  a.link_mass_kg = AsPositiveList(n["link_mass_kg"], m, "[kg]");
   const Node vol = n["link_volume_m3"];
-  if (!vol.IsSequence() || vol.size() != 4) vol.Fail("a list of 4 numbers >= 0 [m^3]");
-  for (size_t i = 0; i < 4; ++i) a.link_volume_m3[i] = vol[i].AsNonNegative("[m^3]");
-  a.link_radius_m = AsPositive4(n["link_radius_m"], "[m]");
+  RequireJoints(vol, m, "numbers >= 0 [m^3]");
+  a.link_volume_m3.resize(static_cast<size_t>(m));
+  for (size_t i = 0; i < vol.size(); ++i) a.link_volume_m3[i] = vol[i].AsNonNegative("[m^3]");
+  a.link_radius_m = AsPositiveList(n["link_radius_m"], m, "[m]");
   a.link_drag_coefficient =
       n.Has("link_drag_coefficient") ? n["link_drag_coefficient"].AsNonNegative() : 1.0;
-  a.joint_lower_rad = AsVector4(n["joint_lower_rad"]);
-  a.joint_upper_rad = AsVector4(n["joint_upper_rad"]);
-  for (int i = 0; i < 4; ++i) {
+  a.joint_lower_rad = AsJointVector(n["joint_lower_rad"], m);
+  a.joint_upper_rad = AsJointVector(n["joint_upper_rad"], m);
+  for (int i = 0; i < m; ++i) {
     if (!(a.joint_lower_rad(i) < a.joint_upper_rad(i))) {
       n["joint_upper_rad"][i].Fail("a number above joint_lower_rad[" + std::to_string(i) + "]");
     }
   }
-  const auto tl = AsPositive4(n["joint_torque_limit_nm"], "[N m]");
-  a.joint_torque_limit_nm = Eigen::Vector4d(tl[0], tl[1], tl[2], tl[3]);
+  const auto tl = AsPositiveList(n["joint_torque_limit_nm"], m, "[N m]");
+  a.joint_torque_limit_nm = math::ArmVector(m);
+  for (int i = 0; i < m; ++i) a.joint_torque_limit_nm(i) = tl[static_cast<size_t>(i)];
   const Node jd = n["joint_damping_nm_s"];
-  if (!jd.IsSequence() || jd.size() != 4) jd.Fail("a list of 4 numbers >= 0 [N m s/rad]");
-  for (int i = 0; i < 4; ++i) a.joint_damping_nm_s(i) = jd[i].AsNonNegative("[N m s/rad]");
-  a.nominal_joints_rad = AsVector4(n["nominal_joints_rad"]);
-  if (n.Has("servo_stiffness_nm_rad")) a.servo_stiffness_nm_rad = AsVector4(n["servo_stiffness_nm_rad"]);
-  if (n.Has("servo_damping_nms_rad")) a.servo_damping_nms_rad = AsVector4(n["servo_damping_nms_rad"]);
-  for (int i = 0; i < 4; ++i) {
+  RequireJoints(jd, m, "numbers >= 0 [N m s/rad]");
+  a.joint_damping_nm_s = math::ArmVector(m);
+  for (int i = 0; i < m; ++i) a.joint_damping_nm_s(i) = jd[i].AsNonNegative("[N m s/rad]");
+  a.nominal_joints_rad = AsJointVector(n["nominal_joints_rad"], m);
+  a.servo_stiffness_nm_rad = n.Has("servo_stiffness_nm_rad")
+                                 ? AsJointVector(n["servo_stiffness_nm_rad"], m)
+                                 : math::ArmVector(math::ArmVector::Constant(m, 40.0));
+  a.servo_damping_nms_rad = n.Has("servo_damping_nms_rad")
+                                ? AsJointVector(n["servo_damping_nms_rad"], m)
+                                : math::ArmVector(math::ArmVector::Constant(m, 2.0));
+  for (int i = 0; i < m; ++i) {
     if (a.nominal_joints_rad(i) < a.joint_lower_rad(i) || a.nominal_joints_rad(i) > a.joint_upper_rad(i)) {
       n["nominal_joints_rad"][i].Fail("an angle within the joint limits");
     }
@@ -109,8 +136,9 @@ std::vector<ThrusterSpec> LoadThrusters(const Node& t) {
   const double rev = t["max_reverse_n"].AsPositive("[N]");
   const double tau = t["time_constant_s"].AsNonNegative("[s]");
   const Node layout = t["layout"];
-  if (!layout.IsSequence() || layout.size() != 8) {
-    layout.Fail("a list of 8 thrusters (BlueROV2 Heavy: 4 horizontal, 4 vertical)");
+  if (!layout.IsSequence() || layout.size() < 1) {
+    layout.Fail("a list of 1 or more thrusters {position_m, direction} (e.g. BlueROV2 Heavy: "
+                "4 horizontal, 4 vertical; BlueROV2 standard: 4 horizontal, 2 vertical)");
   }
   std::vector<ThrusterSpec> out;
   for (size_t i = 0; i < layout.size(); ++i) {
@@ -125,15 +153,6 @@ std::vector<ThrusterSpec> LoadThrusters(const Node& t) {
     c.max_reverse_N = rev;
     c.time_constant_s = tau;
     out.push_back(c);
-  }
-  Eigen::Matrix<double, 6, 8> B;
-  for (int i = 0; i < 8; ++i) {
-    B.col(i).head<3>() = out[i].direction_B;
-    B.col(i).tail<3>() = out[i].position_B.cross(out[i].direction_B);
-  }
-  Eigen::JacobiSVD<Eigen::Matrix<double, 6, 8>> svd(B);
-  if (svd.singularValues()(5) < 1e-3) {
-    layout.Fail("a thruster layout whose allocation matrix has rank 6 (fully actuated)");
   }
   return out;
 }

@@ -1,23 +1,27 @@
 #pragma once
 
 /// @file
-/// Kinematics of one UVMS: a floating-base vehicle B plus a 4-revolute-joint arm (Reach
-/// Alpha 5 class) described by classic (standard) Denavit-Hartenberg parameters.
+/// Kinematics of one UVMS: a floating-base vehicle B plus an m-revolute-joint arm
+/// (m = 1..kMaxArmJoints, one per DH row; the shipped one is a 4-joint Reach Alpha 5 class arm)
+/// described by classic (standard) Denavit-Hartenberg parameters.
 ///
 /// Frames: W world (NED); B vehicle body (x forward, y starboard, z down, origin at the CoG);
-/// 0 = M the arm base (mount) frame, fixed in B by X_BM; k = 1..4 the DH link frames, with
+/// 0 = M the arm base (mount) frame, fixed in B by X_BM; k = 1..m the DH link frames, with
 ///   X_{k-1,k} = A_k(q_k) = Rz(theta_k) * Tz(d_k) * Tx(a_k) * Rx(alpha_k),
 ///   theta_k = q_k + theta_offset_k,
 /// so joint k turns about z_{k-1} through the origin of frame k-1; E the end-effector
-/// (grasp/tool) frame, fixed in frame 4 by X_4E. X_WE = X_WB * X_BM * A_1 A_2 A_3 A_4 * X_4E.
+/// (grasp/tool) frame, fixed in the last frame m by X_4E (the name is the 4-joint arm's; it is
+/// X_mE). X_WE = X_WB * X_BM * A_1 ... A_m * X_4E.
 ///
-/// Generalized coordinates (10): q = [p_WB (3, NED, m); rpy_WB (3, rad, ZYX as in
-/// rotation.h); q_m (4, rad)]. Generalized velocity (10), the paper's zeta_i:
+/// Generalized coordinates (6 + m): q = [p_WB (3, NED, m); rpy_WB (3, rad, ZYX as in
+/// rotation.h); q_m (m, rad)]. Generalized velocity (6 + m), the paper's zeta_i:
 /// zeta = [v_WB_B (3, m/s, body linear velocity expressed in B); w_WB_B (3, rad/s, body
-/// angular velocity expressed in B); qdot_m (4, rad/s)]. Note qdot != zeta for the vehicle
+/// angular velocity expressed in B); qdot_m (m, rad/s)]. Every function takes m from
+/// ArmParams::dh and requires q (and zeta) of size 6 + m. Note qdot != zeta for the vehicle
 /// part: [pdot_WB; rpy_dot] = VehicleKinematicsJacobian(rpy) * [v_WB_B; w_WB_B].
 
 #include <array>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -27,10 +31,6 @@
 namespace uvms {
 namespace math {
 
-/// Number of arm joints.
-inline constexpr int kNumArmJoints = 4;
-/// Size of q and of zeta (6 vehicle + kNumArmJoints).
-inline constexpr int kUvmsDofs = 6 + kNumArmJoints;
 
 /// One row of a classic DH table.
 struct DhRow {
@@ -44,10 +44,15 @@ struct DhRow {
 struct ArmParams {
   /// Arm base (DH frame 0) pose in the vehicle body frame B (m, rotation).
   Eigen::Isometry3d X_BM = Eigen::Isometry3d::Identity();
-  /// DH rows of joints 1..4 (index 0 = joint 1).
-  std::array<DhRow, kNumArmJoints> dh{};
-  /// End-effector (grasp/tool) frame in the last DH frame 4.
+  /// DH rows of joints 1..m (index 0 = joint 1), 1 <= m <= kMaxArmJoints.
+  std::vector<DhRow> dh;
+  /// End-effector (grasp/tool) frame in the last DH frame m.
   Eigen::Isometry3d X_4E = Eigen::Isometry3d::Identity();
+
+  /// m, the number of joints.
+  int num_joints() const { return static_cast<int>(dh.size()); }
+  /// 6 + m, the size of q and zeta.
+  int dofs() const { return 6 + num_joints(); }
 };
 
 /// Default arm: Reach Alpha 5 (Reach Robotics), DH table from the Reach Alpha 5 product
@@ -64,8 +69,8 @@ struct ArmParams {
 /// These are defaults; the plant and controllers read the values from config.
 ArmParams ReachAlpha5Default();
 
-/// Checks that X_BM and X_4E have orthonormal, right-handed rotations (to 1e-9) and that all
-/// numbers are finite. @throws std::invalid_argument naming the offending field.
+/// Checks that there are 1..kMaxArmJoints DH rows, that X_BM and X_4E have orthonormal,
+/// right-handed rotations (to 1e-9) and that all numbers are finite. @throws std::invalid_argument naming the offending field.
 void ValidateArmParams(const ArmParams& params);
 
 /// The DH link transform A_k(q) = Rz(q + theta_offset) Tz(d) Tx(a) Rx(alpha). Never throws.
@@ -74,31 +79,34 @@ Eigen::Isometry3d DhTransform(const DhRow& row, double q);
 /// All frames of a UVMS at one configuration, in W.
 struct UvmsFrames {
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  ///< vehicle body
-  /// X_Wk[0] = X_W0 = X_WM (arm mount / DH base); X_Wk[k] = pose of DH frame k, k = 1..4.
-  std::array<Eigen::Isometry3d, kNumArmJoints + 1> X_Wk{};
+  /// X_Wk[0] = X_W0 = X_WM (arm mount / DH base); X_Wk[k] = pose of DH frame k, k = 1..m
+  /// (entries beyond m unused; fixed capacity, no allocation).
+  std::array<Eigen::Isometry3d, kMaxArmJoints + 1> X_Wk{};
+  int num_joints = 0;  ///< m
   Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();  ///< end effector
 };
 
 /// Pose of the vehicle body, X_WB, from q (uses p_WB and rpy_WB only). Never throws.
-Eigen::Isometry3d VehiclePose(const Vector10d& q);
+Eigen::Isometry3d VehiclePose(const UvmsVector& q);
 
-/// Pose X_WE of the end effector. @throws std::invalid_argument if q is not finite.
-Eigen::Isometry3d ForwardKinematics(const ArmParams& params, const Vector10d& q);
+/// Pose X_WE of the end effector. @throws std::invalid_argument if q is not finite or its
+/// size is not 6 + m.
+Eigen::Isometry3d ForwardKinematics(const ArmParams& params, const UvmsVector& q);
 
-/// Every frame (body, mount, links 1..4, end effector) at q.
-/// @throws std::invalid_argument if q is not finite.
-UvmsFrames ForwardKinematicsAllFrames(const ArmParams& params, const Vector10d& q);
+/// Every frame (body, mount, links 1..m, end effector) at q.
+/// @throws std::invalid_argument if q is not finite or its size is not 6 + m.
+UvmsFrames ForwardKinematicsAllFrames(const ArmParams& params, const UvmsVector& q);
 
-/// Geometric Jacobian J (6x10): [pdot_WE_W (m/s); w_WE_W (rad/s)] = J(q) * zeta, both in W
+/// Geometric Jacobian J (6 x (6+m)): [pdot_WE_W (m/s); w_WE_W (rad/s)] = J(q) * zeta, both in W
 /// (paper eq. eq222). No Euler rates are involved; defined at every attitude.
 /// @throws std::invalid_argument if q is not finite.
-Matrix6x10d GeometricJacobian(const ArmParams& params, const Vector10d& q);
+UvmsJacobian GeometricJacobian(const ArmParams& params, const UvmsVector& q);
 
-/// dJ/dt (6x10) along the motion with generalized velocity zeta, analytic (the paper's
+/// dJ/dt (6 x (6+m)) along the motion with generalized velocity zeta, analytic (the paper's
 /// J^d_i(zeta, q), eq. der_upsilon): [pdot; w]_dot = J zetadot + GeometricJacobianDot * zeta.
 /// @throws std::invalid_argument if q or zeta is not finite.
-Matrix6x10d GeometricJacobianDot(const ArmParams& params, const Vector10d& q,
-                                 const Vector10d& zeta);
+UvmsJacobian GeometricJacobianDot(const ArmParams& params, const UvmsVector& q,
+                                  const UvmsVector& zeta);
 
 /// Fossen's J(eta) (6x6) = diag(R_WB(rpy), T(rpy)): [pdot_WB (m/s); rpy_dot (rad/s)] from
 /// [v_WB_B; w_WB_B]. @throws std::domain_error near gimbal lock (rotation.h).

@@ -39,6 +39,7 @@
 #include "uvms/actuator_cmd_t.hpp"
 #include "uvms/bus/link_faults.h"
 #include "uvms/bus/lockstep_defaults.h"
+#include "uvms/bus/validate.h"
 #include "uvms/event_t.hpp"
 #include "uvms/joint_state_t.hpp"
 #include "uvms/modem_packet_t.hpp"
@@ -56,6 +57,9 @@ enum class LostPolicy {
 
 struct LockstepServerConfig {
   std::vector<std::string> vehicles;   ///< vehicle names; channels <V>_CMD are listened to
+  /// Each vehicle's actuator counts (its own thruster layout and arm): its <V>_CMD must carry
+  /// exactly these (CheckCommand). Every vehicle needs an entry.
+  std::map<std::string, ActuatorCounts> counts;
   double dt = 0.1;                     ///< control period [s]
   bool lockstep = true;                ///< false: real-time mode (no waiting)
   /// wall time before a tick is re-published [s]
@@ -95,7 +99,8 @@ struct TickResult {
 class LockstepServer {
  public:
   /// `lcm` must outlive the server. Subscribes to <V>_CMD of every configured vehicle.
-  /// @throws std::invalid_argument if a vehicle name is not a valid channel prefix or repeats.
+  /// @throws std::invalid_argument if a vehicle name is not a valid channel prefix or repeats,
+  /// or a vehicle has no (or a non-positive) entry in `counts`.
   LockstepServer(lcm::LCM* lcm, LockstepServerConfig config);
   ~LockstepServer();
   LockstepServer(const LockstepServer&) = delete;
@@ -195,8 +200,10 @@ using StepFunction = std::function<actuator_cmd_t(const tick_t& tick, const Sens
 class LockstepClient {
  public:
   /// Subscribes to SIM_TICK and the vehicle's own sensor channels; `lcm` must outlive it.
-  /// @throws std::invalid_argument if `vehicle` is not a valid channel prefix.
-  LockstepClient(lcm::LCM* lcm, std::string vehicle, StepFunction step);
+  /// `num_joints` is the vehicle's arm joint count (its arm_model.dh rows): a <V>_JOINTS with
+  /// another count is refused (CheckJoints).
+  /// @throws std::invalid_argument if `vehicle` is not a valid channel prefix or num_joints < 1.
+  LockstepClient(lcm::LCM* lcm, std::string vehicle, int num_joints, StepFunction step);
   ~LockstepClient();
   LockstepClient(const LockstepClient&) = delete;
   LockstepClient& operator=(const LockstepClient&) = delete;
@@ -266,6 +273,7 @@ class LockstepClient {
   lcm::LCM* lcm_;
   FaultyLink link_;
   std::string vehicle_;
+  int num_joints_ = 0;
   std::string cmd_channel_;
   StepFunction step_;
   SensorSnapshot sensors_;

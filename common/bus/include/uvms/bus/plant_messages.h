@@ -23,8 +23,8 @@ struct TruthValues {
   Eigen::Vector3d p_WO = Eigen::Vector3d::Zero(), rpy_WO = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_WO_W = Eigen::Vector3d::Zero(), w_WO_W = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> p_WB, rpy_WB, v_WB_B;
-  std::vector<Eigen::Vector4d> q_m;
-  std::vector<Eigen::VectorXd> thrust;  ///< 8 per vehicle [N]
+  std::vector<Eigen::VectorXd> q_m;     ///< the vehicle's m joints [rad]
+  std::vector<Eigen::VectorXd> thrust;  ///< the vehicle's n thrusters [N]
   std::vector<double> vehicle_clearance;
   Eigen::Vector3d current_W = Eigen::Vector3d::Zero();
   double min_clearance = 1e9;
@@ -34,7 +34,9 @@ struct TruthValues {
 };
 
 /// SIM_TRUTH: `names` the vehicles (as many as s.p_WB), `tick` the tick number, `rejected`
-/// the actuator commands rejected so far.
+/// the actuator commands rejected so far. truth_t's arrays are rectangular: num_thrusters and
+/// num_joints are the largest count of any vehicle, and a vehicle with fewer has its row
+/// padded with zeros (docs/ICD.md).
 truth_t ToTruthMessage(const TruthValues& s, const std::vector<std::string>& names,
                        int64_t tick, int rejected);
 
@@ -42,9 +44,10 @@ truth_t ToTruthMessage(const TruthValues& s, const std::vector<std::string>& nam
 wrench_t ToWrenchMessage(int64_t utime, const Eigen::Vector3d& force_E,
                          const Eigen::Vector3d& torque_E);
 
-/// <V>_JOINTS of the 4 arm joints: angles [rad], rates [rad/s], drive torques [N m].
-joint_state_t ToJointStateMessage(int64_t utime, const Eigen::Vector4d& q,
-                                  const Eigen::Vector4d& qdot, const Eigen::Vector4d& tau);
+/// <V>_JOINTS of the vehicle's m arm joints (the vectors' common size): angles [rad], rates
+/// [rad/s], drive torques [N m].
+joint_state_t ToJointStateMessage(int64_t utime, const Eigen::VectorXd& q,
+                                  const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau);
 
 /// SIM_MODEM_GEOMETRY of tick `tick` at t_k: every vehicle's modem (hull) position p_WB [m].
 modem_geometry_t ToModemGeometryMessage(int64_t utime, int64_t tick,

@@ -24,9 +24,14 @@
 
 namespace uvms::bus {
 
-/// The sizes of the stack's vehicles (BlueROV2 Heavy, Alpha 5 class arm).
-inline constexpr int kNumThrusters = 8;
-inline constexpr int kNumJoints = 4;
+/// What one vehicle's actuators are: its thruster count (its `vehicle_model.thrusters.layout`)
+/// and its arm joint count (its `arm_model.dh` rows). Its <V>_CMD must carry exactly these, its
+/// <V>_JOINTS `joints`. There is no stack-wide count: the plant gives the lockstep server each
+/// vehicle's, the controller its own.
+struct ActuatorCounts {
+  int thrusters = 0;
+  int joints = 0;
+};
 
 /// Decoding of a received datagram: "" and `*out` filled, or why not ("CHANNEL: N bytes do not
 /// decode as uvms.T ..."). Before LCM's generated decode runs, the array counts the datagram
@@ -47,17 +52,22 @@ std::string Decode(const void* data, int size, const std::string& channel, nav_s
 std::string Decode(const void* data, int size, const std::string& channel, modem_packet_t* out);
 std::string Decode(const void* data, int size, const std::string& channel, modem_geometry_t* out);
 
-/// A command answering a tick (tick >= 0): 8 thrust setpoints, 4 joint torques, 0 or 4 joint
-/// references, every number finite. (A hello, tick -1, carries nothing and is not checked.)
-std::string CheckCommand(const actuator_cmd_t& c, const std::string& channel);
+/// A command answering a tick (tick >= 0) of a vehicle with `expected` actuators:
+/// expected.thrusters thrust setpoints, expected.joints joint torques, 0 or expected.joints
+/// joint references, every number finite. A wrong count is named with what was expected, e.g.
+/// "UVMS1_CMD: field 'num_thrusters' is 8, expected 6 thruster setpoints (the vehicle's
+/// thrusters.layout)". (A hello, tick -1, carries nothing and is not checked.)
+std::string CheckCommand(const actuator_cmd_t& c, const std::string& channel,
+                         const ActuatorCounts& expected);
 /// SIM_TICK: tick >= 0, utime >= 0, dt finite and > 0, attempt >= 0.
 std::string CheckTick(const tick_t& t, const std::string& channel);
 /// <V>_NAV: utime >= 0, every field finite (altitude: finite, -1 when out of range).
 std::string CheckNav(const nav_t& n, const std::string& channel);
 /// <V>_FT: utime >= 0, force and torque finite.
 std::string CheckWrench(const wrench_t& w, const std::string& channel);
-/// <V>_JOINTS: utime >= 0, num_joints 4 with arrays of that length, every number finite.
-std::string CheckJoints(const joint_state_t& j, const std::string& channel);
+/// <V>_JOINTS: utime >= 0, num_joints = expected_joints (the vehicle's arm_model.dh rows) with
+/// arrays of that length, every number finite.
+std::string CheckJoints(const joint_state_t& j, const std::string& channel, int expected_joints);
 
 
 /// Most samples an IMU packet may carry (one control period at 1 kHz, with margin) and most

@@ -12,20 +12,25 @@
 namespace uvms::config {
 
 /// arm_model: geometry (DH, mount, tool), link masses/volumes/radii, joint limits and drives.
+/// m = kinematics.num_joints() (the rows of `dh`, 1..math::kMaxArmJoints); every per-joint
+/// list below has m entries (the loader refuses any other length). A default-constructed model
+/// has no joints; LoadArmModel fills it.
 struct ArmModel {
   math::ArmParams kinematics;
-  std::array<double, 4> link_mass_kg{};
-  std::array<double, 4> link_volume_m3{};
-  std::array<double, 4> link_radius_m{};
+  std::vector<double> link_mass_kg;
+  std::vector<double> link_volume_m3;
+  std::vector<double> link_radius_m;
   double link_drag_coefficient = 1.0;
-  Eigen::Vector4d joint_lower_rad = Eigen::Vector4d::Constant(-3.1);
-  Eigen::Vector4d joint_upper_rad = Eigen::Vector4d::Constant(3.1);
-  Eigen::Vector4d joint_torque_limit_nm = Eigen::Vector4d::Constant(10.0);
-  Eigen::Vector4d joint_damping_nm_s = Eigen::Vector4d::Constant(0.5);
-  Eigen::Vector4d nominal_joints_rad = Eigen::Vector4d(0.0, 2.5, 1.5, 0.0);
+  math::ArmVector joint_lower_rad;
+  math::ArmVector joint_upper_rad;
+  math::ArmVector joint_torque_limit_nm;
+  math::ArmVector joint_damping_nm_s;
+  math::ArmVector nominal_joints_rad;
   /// Joint-servo mode gains of the arm's own joint loop [N m/rad], [N m s/rad].
-  Eigen::Vector4d servo_stiffness_nm_rad = Eigen::Vector4d::Constant(40.0);
-  Eigen::Vector4d servo_damping_nms_rad = Eigen::Vector4d::Constant(2.0);
+  math::ArmVector servo_stiffness_nm_rad;
+  math::ArmVector servo_damping_nms_rad;
+
+  int num_joints() const { return kinematics.num_joints(); }
 };
 
 /// One thruster of vehicle_model.thrusters.
@@ -39,11 +44,16 @@ struct ThrusterSpec {
 
 /// Parses `arm_model`. @throws ConfigError naming the key.
 ArmModel LoadArmModel(const Node& arm);
-/// Parses `vehicle_model.thrusters` (8 thrusters, rank-6 allocation). @throws ConfigError.
+/// Parses `vehicle_model.thrusters`: n >= 1 thrusters in `layout`, each with a unit
+/// direction. The layout's allocation matrix may have any rank (a rank < 6 layout leaves some
+/// DOF unactuated: the controller's allocation projects onto what it can produce, docs/MODEL.md).
+/// @throws ConfigError naming the key.
 std::vector<ThrusterSpec> LoadThrusters(const Node& thrusters);
 
 /// Helpers shared by the loaders.
-Eigen::Vector4d AsVector4(const Node& n);
+/// A list of exactly `m` numbers, one per arm joint (`m` = the arm model's DH rows); fails
+/// naming the key and the expected count.
+math::ArmVector AsJointVector(const Node& n, int m);
 Eigen::Matrix<double, 6, 1> AsNonNegative6(const Node& n);
 Eigen::Matrix<double, 6, 1> AsPositive6(const Node& n, const std::string& unit);
 
