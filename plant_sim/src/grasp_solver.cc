@@ -32,8 +32,9 @@ void GraspSolver::Solve(double h) {
   for (int g = 0; g < n; ++g) {
     GraspRow& gr = grasps_[g];
     btMultiBody* mb = gr.mb;
-    if (6 + mb->getNumDofs() != kDof || gr.link != 3) {
-      throw std::logic_error("GraspSolver: a grasping vehicle needs 4 arm joints, grasping with the last");
+    const int dof = 6 + mb->getNumDofs();
+    if (gr.link != mb->getNumLinks() - 1 || gr.dyn->dof != dof) {
+      throw std::logic_error("GraspSolver: a grasping vehicle grasps with its arm's last link");
     }
     const btTransform& T = mb->getLink(gr.link).m_cachedWorldTransform;
     const Eigen::Matrix3d R_WL = ToEigen(T.getBasis());
@@ -47,13 +48,13 @@ void GraspSolver::Solve(double h) {
     err.head<3>() = p_A - p_B;
     err.tail<3>() = 0.5 * Eigen::Vector3d(dR(2, 1) - dR(1, 2), dR(0, 2) - dR(2, 0), dR(1, 0) - dR(0, 1));
     // Body A: rows 0-2 linear along the W axes at p_A, rows 3-5 angular, over Bullet's
-    // generalized velocities [w_0; v_0; qdot_0..3] (joint j turns about a_j through o_j).
+    // generalized velocities [w_0; v_0; qdot_0..m-1] (joint j turns about a_j through o_j).
     const ArmDynamics& d = *gr.dyn;  // M and the joint axes at the start of the step
     const Eigen::Vector3d& p_0 = d.p_0;
     const auto& a = d.axis_W;
     const auto& o = d.pivot_W;
     JacobianA& J = jac_[g];
-    J.setZero();
+    J.setZero(6, dof);
     J.block<3, 3>(0, 0) = -Skew(p_A - p_0);
     J.block<3, 3>(0, 3).setIdentity();
     J.block<3, 3>(3, 0).setIdentity();
@@ -73,7 +74,7 @@ void GraspSolver::Solve(double h) {
     jb_[g] = JB;
     const Matrix6d K = Xt.lazyProduct(Xt.transpose());
     kinv_[g] = SmallCholesky<6>(K).Inverse();
-    const Eigen::Map<const Eigen::Matrix<double, kDof, 1>> u_A(mb->getVelocityVector());
+    const Eigen::Map<const Eigen::VectorXd> u_A(mb->getVelocityVector(), dof);
     const Vector6d b = -(kGraspErp / h) * err - (J.lazyProduct(u_A) - JB.lazyProduct(u_B));
     y_[g] = kinv_[g].lazyProduct(b);
     S.noalias() += JB.transpose().lazyProduct(kinv_[g].lazyProduct(JB));
@@ -86,7 +87,7 @@ void GraspSolver::Solve(double h) {
     GraspRow& gr = grasps_[g];
     const Vector6d lambda = y_[g] - kinv_[g].lazyProduct(jb_[g].lazyProduct(z));
     gr.impulse_W = lambda;
-    const Eigen::Matrix<double, kDof, 1> du_A =
+    const ArmDynamics::VectorM du_A =
         grasps_[g].dyn->M_chol.BackSolve(l_jt_[g].transpose().lazyProduct(lambda));
     gr.mb->applyDeltaVeeMultiDof(du_A.data(), 1.0);
     jt_lambda_B.noalias() += jb_[g].transpose().lazyProduct(lambda);

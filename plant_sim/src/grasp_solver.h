@@ -55,8 +55,7 @@ class GraspSolver {
   std::vector<GraspRow> grasps_;
   // Fixed-size storage (no heap traffic per step): a grasping vehicle has 6 base and 4 joint
   // velocities.
-  static constexpr int kDof = 10;
-  using JacobianA = Eigen::Matrix<double, 6, kDof>;
+  using JacobianA = BoundedCholesky<ArmDynamics::kMaxDof>::Rows<6>;  // 6 x (6 + m)
   std::vector<JacobianA> jac_;
   std::vector<JacobianA> l_jt_;  // (L^-1 J^T)^T, M = L L^T
   std::vector<Matrix6d> kinv_;  // K_g^-1

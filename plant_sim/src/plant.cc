@@ -10,6 +10,7 @@
 //   cover_spheres.h / .cc    spheres covering a body, for clearance queries
 //   bullet_conversions.h     Eigen <-> Bullet
 // This file: the small accessors and commands.
+#include <string>
 #include "uvms/plant/plant.h"
 
 #include <stdexcept>
@@ -22,7 +23,9 @@ Plant::~Plant() = default;
 
 int Plant::num_vehicles() const { return static_cast<int>(impl_->vehicles.size()); }
 const World& Plant::world() const { return *impl_->world; }
-Eigen::Matrix<double, 10, 1> Plant::StartConfiguration(int v) const { return impl_->vehicles.at(v).q0; }
+Eigen::VectorXd Plant::StartConfiguration(int v) const { return impl_->vehicles.at(v).q0; }
+int Plant::num_thrusters(int v) const { return impl_->vehicles.at(v).thrusters->size(); }
+int Plant::num_joints(int v) const { return impl_->vehicles.at(v).joint_count; }
 void Plant::SetHydroSwitches(const HydroSwitches& s) { impl_->switches = s; }
 double Plant::HullSimulatedMass() const { return impl_->bodies[impl_->vehicles[0].bodies[0]].fold.mass_sim; }
 
@@ -50,14 +53,26 @@ Plant::StepProfile Plant::Profile() const {
   return p;
 }
 
-void Plant::SetCommand(int v, const Eigen::VectorXd& thrust_N, const Eigen::Vector4d& tau_Nm) {
+void Plant::SetCommand(int v, const Eigen::VectorXd& thrust_N, const Eigen::VectorXd& tau_Nm) {
   auto& veh = impl_->vehicles.at(v);
+  if (thrust_N.size() != veh.thrusters->size() || tau_Nm.size() != veh.joint_count) {
+    throw std::invalid_argument("Plant::SetCommand: vehicle " + veh.name + " has " +
+                                std::to_string(veh.thrusters->size()) + " thrusters and " +
+                                std::to_string(veh.joint_count) + " joints, got " +
+                                std::to_string(thrust_N.size()) + " thrust and " +
+                                std::to_string(tau_Nm.size()) + " torque values");
+  }
   veh.thrust_cmd = thrust_N;
   veh.tau_cmd = tau_Nm.cwiseMax(-config_.arm.joint_torque_limit_nm).cwiseMin(config_.arm.joint_torque_limit_nm);
 }
 
-void Plant::SetJointServo(int v, const Eigen::Vector4d& q_ref) {
+void Plant::SetJointServo(int v, const Eigen::VectorXd& q_ref) {
   auto& veh = impl_->vehicles.at(v);
+  if (q_ref.size() != veh.joint_count) {
+    throw std::invalid_argument("Plant::SetJointServo: vehicle " + veh.name + " has " +
+                                std::to_string(veh.joint_count) + " joints, got " +
+                                std::to_string(q_ref.size()) + " references");
+  }
   veh.servo = true;
   veh.q_ref = q_ref.cwiseMax(config_.arm.joint_lower_rad).cwiseMin(config_.arm.joint_upper_rad);
 }

@@ -69,8 +69,9 @@ void CheckPlantConfig(const PlantConfig& config) {
 
 // Start configuration q = [position; rpy; joints] of a vehicle: on its grasp point when there
 // is an object (common/src/placement.cc), else as given.
-Eigen::Matrix<double, 10, 1> StartPose(const PlantConfig& config, const VehicleSpec& spec) {
-  Eigen::Matrix<double, 10, 1> q;
+math::UvmsVector StartPose(const PlantConfig& config, const VehicleSpec& spec) {
+  const int m = config.arm.num_joints();
+  math::UvmsVector q(6 + m);
   if (config.object.present) {
     const double heading = std::isnan(spec.heading_rad)
                                ? math::DefaultGraspHeading(config.object.X_WO0, spec.grasp_point_O)
@@ -80,7 +81,7 @@ Eigen::Matrix<double, 10, 1> StartPose(const PlantConfig& config, const VehicleS
   } else {
     q << spec.position_W, 0.0, 0.0, spec.heading_rad, spec.joints_rad;
   }
-  if (config.hull_only) q.tail<4>().setZero();
+  if (config.hull_only) q.tail(m).setZero();
   return q;
 }
 
@@ -192,24 +193,31 @@ void Plant::Impl::AddObject(const PlantConfig& config, bool direct_grasps) {
 void Plant::Impl::AddVehicle(const PlantConfig& config, size_t vi) {
   const VehicleSpec& spec = config.vehicles[vi];
   const ArmModel& arm = config.arm;
-  const int num_links = config.hull_only ? 0 : 4;
+  const int m = arm.num_joints();
+  const int num_links = config.hull_only ? 0 : m;
   vehicles.emplace_back();  // owned by Impl before anything reaches Bullet's world
   Vehicle& veh = vehicles.back();
   veh.name = spec.name;
   veh.num_links = num_links;
+  veh.joint_count = m;
+  veh.tau_cmd = math::ArmVector::Zero(m);
+  veh.tau_applied = math::ArmVector::Zero(m);
+  veh.q_ref = math::ArmVector::Zero(m);
   veh.q0 = StartPose(config, spec);
 
   // Links: L_i = F_{i-1} Rz(q_i + offset_i), origin at the joint; COM at s_i / 2 where
   // s_i = (a_i, 0, d_i) is the next frame's origin in L_i.
   ArmSegments seg;
-  for (int i = 0; i < 4; ++i) {
+  seg.s.resize(static_cast<size_t>(m));
+  seg.c.resize(static_cast<size_t>(m));
+  for (int i = 0; i < m; ++i) {
     seg.s[i] = Eigen::Vector3d(arm.kinematics.dh[i].a, 0.0, arm.kinematics.dh[i].d);
     seg.c[i] = 0.5 * seg.s[i];
   }
   Body hull;
   hull.hydro = config.vehicle.hydro;
   hull.fold = FoldAddedMass(hull.hydro);
-  std::array<Body, 4> links;
+  std::vector<Body> links(static_cast<size_t>(num_links));
   for (int i = 0; i < num_links; ++i) {
     links[i].hydro = LinkHydro(arm.link_mass_kg[i], arm.link_volume_m3[i], arm.link_radius_m[i],
                                seg.s[i].norm(), arm.link_drag_coefficient, config.water.rho_water);
@@ -220,11 +228,12 @@ void Plant::Impl::AddVehicle(const PlantConfig& config, size_t vi) {
   AddVehicleColliders(veh, config, seg);
   // Joint limits are end stops applied as stiff spring-dampers in StepPhysics (a Bullet
   // btMultiBodyJointLimitConstraint adds two solver rows per joint on every step, limit
-  // reached or not: 32 rows for 4 UVMSs, more than the grasps).
+  // reached or not: 32 rows for 4 UVMSs with 4-joint arms, more than the grasps).
   AddVehicleBodies(veh, config, seg, std::move(hull), std::move(links));
 
   // Thrusters and sensors.
   veh.thrusters = std::make_unique<ThrusterBank>(config.vehicle.thrusters);
+  veh.thrust_cmd = Eigen::VectorXd::Zero(veh.thrusters->size());
   veh.nav_noise = std::make_unique<Gaussian>(MixSeed(config.seed, vi, 1));
   veh.ft_noise = std::make_unique<Gaussian>(MixSeed(config.seed, vi, 2));
   veh.joint_noise = std::make_unique<Gaussian>(MixSeed(config.seed, vi, 3));
@@ -232,21 +241,23 @@ void Plant::Impl::AddVehicle(const PlantConfig& config, size_t vi) {
   veh.ft_bias_force = bias.Vec(config.sensors.ft_force_bias_std_n);
   veh.ft_bias_torque = bias.Vec(config.sensors.ft_torque_bias_std_nm);
 
-  if (num_links == 4) veh.dyn = std::make_unique<ArmDynamics>();
+  if (num_links > 0) veh.dyn = std::make_unique<ArmDynamics>();
 
-  // End effector in the last link's COM frame.
-  const auto& dh3 = arm.kinematics.dh[3];
-  veh.pivot_L3 = seg.s[3] - seg.c[3] + Rx(dh3.alpha) * arm.kinematics.X_4E.translation();
-  veh.R_L3E = Rx(dh3.alpha) * arm.kinematics.X_4E.linear();
+  // End effector in the last link's COM frame (none without an arm model).
+  if (m > 0) {
+    const auto& dh3 = arm.kinematics.dh[static_cast<size_t>(m - 1)];
+    veh.pivot_L3 = seg.s[m - 1] - seg.c[m - 1] + Rx(dh3.alpha) * arm.kinematics.X_4E.translation();
+    veh.R_L3E = Rx(dh3.alpha) * arm.kinematics.X_4E.linear();
+  }
 }
 
 // The vehicle's multibody (hull as the base, the arm's revolute links) at its start pose and
 // velocity, added to Bullet's world.
 void Plant::Impl::AddVehicleMultibody(Vehicle& veh, const PlantConfig& config,
                                       const VehicleSpec& spec, const Body& hull,
-                                      const std::array<Body, 4>& links, const ArmSegments& seg) {
+                                      const std::vector<Body>& links, const ArmSegments& seg) {
   const ArmModel& arm = config.arm;
-  const Eigen::Matrix<double, 10, 1>& q = veh.q0;
+  const math::UvmsVector& q = veh.q0;
   veh.mb = std::make_unique<btMultiBody>(veh.num_links, hull.fold.mass_sim,
                                          ToBtVec(hull.fold.inertia_sim_G), false, false);
   btMultiBody* mb = veh.mb.get();
@@ -322,9 +333,9 @@ void Plant::Impl::AddVehicleColliders(Vehicle& veh, const PlantConfig& config,
   }
 }
 
-// The vehicle's hydrodynamic bodies (hull, then links 0..3) with their cover spheres.
+// The vehicle's hydrodynamic bodies (hull, then links 0..m-1) with their cover spheres.
 void Plant::Impl::AddVehicleBodies(Vehicle& veh, const PlantConfig& config, const ArmSegments& seg,
-                                   Body hull, std::array<Body, 4> links) {
+                                   Body hull, std::vector<Body> links) {
   btMultiBody* mb = veh.mb.get();
   hull.mb = mb;
   hull.link = -1;
@@ -349,7 +360,7 @@ void Plant::Impl::CheckJointDampers(const PlantConfig& config) {
   for (const auto& veh : vehicles) {
     if (!veh.dyn) continue;
     veh.dyn->Update(*veh.mb);
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < veh.num_links; ++i) {
       const double c = arm.joint_damping_nm_s(i) + arm.servo_damping_nms_rad(i);
       const double hgc = h * veh.dyn->JointInverseInertia(i) * c;
       if (hgc >= 2.0) {
@@ -378,7 +389,7 @@ void Plant::Impl::AddGrasps(const PlantConfig& config, bool direct_grasps) {
       GraspRow g;
       g.mb = veh.mb.get();
       g.dyn = veh.dyn.get();
-      g.link = 3;
+      g.link = veh.num_links - 1;
       g.pivot_L = veh.pivot_L3;
       g.R_LE = veh.R_L3E;
       g.pivot_O = veh.pivot_O;
@@ -387,7 +398,7 @@ void Plant::Impl::AddGrasps(const PlantConfig& config, bool direct_grasps) {
       grasp_solver->grasps().push_back(g);
     } else {
       veh.bullet_grasp = std::make_unique<btMultiBodyFixedConstraint>(
-          veh.mb.get(), 3, object.get(), -1, ToBtVec(veh.pivot_L3), ToBtVec(veh.pivot_O),
+          veh.mb.get(), veh.num_links - 1, object.get(), -1, ToBtVec(veh.pivot_L3), ToBtVec(veh.pivot_O),
           btMatrix3x3(ToBtQuat(veh.R_L3E)), btMatrix3x3(ToBtQuat(R_OE)));
       veh.bullet_grasp->setMaxAppliedImpulse(1e6);
       dyn->addMultiBodyConstraint(veh.bullet_grasp.get());

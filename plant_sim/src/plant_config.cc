@@ -226,8 +226,9 @@ VehicleSpec LoadVehicleSpec(const Node& v, size_t i, const Node& root, const Pla
   if (!names->insert(spec.name).second) v["name"].Fail("a name used by no other vehicle");
   spec.role = v.GetString("role", i == 0 ? "leader" : "follower");
   if (spec.role != "leader" && spec.role != "follower") v["role"].Fail("'leader' or 'follower'");
-  spec.joints_rad = v.Has("joints_rad") ? config::AsVector4(v["joints_rad"]) : c.arm.nominal_joints_rad;
-  for (int j = 0; j < 4; ++j) {
+  spec.joints_rad = v.Has("joints_rad") ? config::AsJointVector(v["joints_rad"], c.arm.num_joints())
+                                        : c.arm.nominal_joints_rad;
+  for (int j = 0; j < c.arm.num_joints(); ++j) {
     if (spec.joints_rad(j) < c.arm.joint_lower_rad(j) ||
         spec.joints_rad(j) > c.arm.joint_upper_rad(j)) {
       (v.Has("joints_rad") ? v["joints_rad"][j] : root["arm_model.nominal_joints_rad"][j])

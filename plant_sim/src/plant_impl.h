@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 
 #include "arm_dynamics.h"
+#include "uvms/common/eigen_types.h"
 #include "bullet_conversions.h"
 #include "cover_spheres.h"
 #include "grasp_solver.h"
@@ -66,18 +67,22 @@ struct Plant::Impl {
 
   struct Vehicle {
     std::string name;
-    int num_links = 4;
+    int num_links = 0;  // the arm's joints (arm_model.dh rows), 0 for hull_only
     std::unique_ptr<btMultiBody> mb;
     std::vector<std::unique_ptr<btCollisionShape>> shapes;
     std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
     std::unique_ptr<btMultiBodyFixedConstraint> bullet_grasp;  // sim.grasp_solver: bullet
     int grasp = -1;  // index into GraspSolver::grasps() (direct solver)
+    // The vehicle's own thrusters (its vehicle model's layout): thrust_cmd has
+    // thrusters->size() entries.
     std::unique_ptr<ThrusterBank> thrusters;
-    Eigen::VectorXd thrust_cmd = Eigen::VectorXd::Zero(8);
-    Eigen::Vector4d tau_cmd = Eigen::Vector4d::Zero();
-    Eigen::Vector4d tau_applied = Eigen::Vector4d::Zero();
+    Eigen::VectorXd thrust_cmd;
+    // Joint drives: m = the arm model's DH rows entries (joint_count), also for hull_only.
+    int joint_count = 0;
+    math::ArmVector tau_cmd;
+    math::ArmVector tau_applied;
     bool servo = false;                            // joint-servo mode (SetJointServo)
-    Eigen::Vector4d q_ref = Eigen::Vector4d::Zero();
+    math::ArmVector q_ref;
     Eigen::Vector3d pivot_L3 = Eigen::Vector3d::Zero();  // E in the last link's COM frame
     Eigen::Matrix3d R_L3E = Eigen::Matrix3d::Identity();
     Eigen::Vector3d pivot_O = Eigen::Vector3d::Zero();   // E in the object frame
@@ -89,7 +94,7 @@ struct Plant::Impl {
     Eigen::Vector3d ft_bias_torque = Eigen::Vector3d::Zero();
     std::unique_ptr<Gaussian> nav_noise, ft_noise, joint_noise;
     std::vector<int> bodies;  // indices into Impl::bodies: hull, link 0..num_links-1
-    Eigen::Matrix<double, 10, 1> q0;
+    math::UvmsVector q0;  // 6 + m
     std::unique_ptr<ArmDynamics> dyn;  // vehicles with an arm: M at the start of the step
     bool has_grasp() const { return grasp >= 0 || bullet_grasp != nullptr; }
   };
@@ -177,14 +182,14 @@ struct Plant::Impl {
   // The arm's DH segments in each link frame: s_i = (a_i, 0, d_i), the next frame's origin in
   // L_i, and the link's COM c_i = s_i / 2.
   struct ArmSegments {
-    std::array<Eigen::Vector3d, 4> s, c;
+    std::vector<Eigen::Vector3d> s, c;  // one per DH row
   };
   void AddVehicleMultibody(Vehicle& veh, const PlantConfig& config, const VehicleSpec& spec,
-                           const Body& hull, const std::array<Body, 4>& links,
+                           const Body& hull, const std::vector<Body>& links,
                            const ArmSegments& seg);
   void AddVehicleColliders(Vehicle& veh, const PlantConfig& config, const ArmSegments& seg);
   void AddVehicleBodies(Vehicle& veh, const PlantConfig& config, const ArmSegments& seg, Body hull,
-                        std::array<Body, 4> links);
+                        std::vector<Body> links);
   void CheckJointDampers(const PlantConfig& config);
   void AddGrasps(const PlantConfig& config, bool direct_grasps);
   void CheckStartClearance(const PlantConfig& config) const;

@@ -248,10 +248,17 @@ int LoadReplay(const Options& opt, Setup* setup) {
 }
 
 // 2. The bus: the lockstep server's settings from the scenario and the flags.
+// Each vehicle's commands are checked against its own thrusters and joints, as the plant built
+// them (its ThrusterBank, its arm), never a stack-wide count.
 uvms::bus::LockstepServerConfig ServerConfig(const Options& opt, const uvms::plant::PlantConfig& cfg,
-                                             bool replay) {
+                                             const uvms::plant::Plant& plant, bool replay) {
   uvms::bus::LockstepServerConfig lcfg;
-  for (const auto& v : cfg.vehicles) lcfg.vehicles.push_back(v.name);
+  for (size_t i = 0; i < cfg.vehicles.size(); ++i) {
+    const std::string& name = cfg.vehicles[i].name;
+    lcfg.vehicles.push_back(name);
+    const int v = static_cast<int>(i);
+    lcfg.counts[name] = uvms::bus::ActuatorCounts{plant.num_thrusters(v), plant.num_joints(v)};
+  }
   lcfg.dt = cfg.sim.control_period_s;
   lcfg.lockstep = !opt.realtime && !replay;  // a replay awaits nothing
   lcfg.retransmit_timeout_s = cfg.sim.retransmit_timeout_s;
@@ -508,7 +515,8 @@ class PlantRun {
                                    "); thrusters zeroed, arm holding its joints, until a fresh "
                                    "command arrives");
         }
-        plant_.SetCommand(v, Eigen::VectorXd::Zero(8), Eigen::Vector4d::Zero());
+        plant_.SetCommand(v, Eigen::VectorXd::Zero(plant_.num_thrusters(v)),
+                          Eigen::VectorXd::Zero(plant_.num_joints(v)));
         continue;
       }
       if (failsafe_[i]) {
@@ -581,7 +589,7 @@ int main(int argc, char** argv) {
   auto lcm = uvms::bus::OpenLcmOrExit(opt.lcm_url, "uvms_plant");
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  LockstepServer server(lcm.get(), ServerConfig(opt, setup.cfg, setup.replay != nullptr));
+  LockstepServer server(lcm.get(), ServerConfig(opt, setup.cfg, *setup.plant, setup.replay != nullptr));
   // The bus is read in the thread that runs the ticks, and only the commands wake the process
   // (not its own sensor and truth datagrams, nor the controllers' status).
   if (const std::string why = server.ReceiveInline(); !why.empty()) {

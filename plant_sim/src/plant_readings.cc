@@ -57,7 +57,11 @@ JointReading Plant::ReadJoints(int v) {
   auto& veh = m.vehicles.at(v);
   const auto& s = m.cfg.sensors;
   JointReading r;
-  for (int i = 0; i < 4; ++i) {
+  const int nj = veh.joint_count;
+  r.q.resize(nj);
+  r.qdot.resize(nj);
+  r.tau.resize(nj);
+  for (int i = 0; i < nj; ++i) {
     const double q = i < veh.num_links ? veh.mb->getJointPos(i) : 0.0;
     const double qd = i < veh.num_links ? veh.mb->getJointVel(i) : 0.0;
     r.q(i) = q + (*veh.joint_noise)(s.joints_position_noise_rad);
@@ -86,7 +90,7 @@ TruthSample Plant::Truth() const {
     t.p_WB.push_back(hull.p);
     t.rpy_WB.push_back(SafeRpy(hull.R));
     t.v_WB_B.push_back(hull.R.transpose() * hull.v);
-    Eigen::Vector4d q = Eigen::Vector4d::Zero();
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(veh.joint_count);
     for (int i = 0; i < veh.num_links; ++i) q(i) = veh.mb->getJointPos(i);
     t.q_m.push_back(q);
     t.thrust.push_back(veh.thrusters->Thrust());

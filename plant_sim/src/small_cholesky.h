@@ -1,6 +1,6 @@
 #pragma once
-// A small dense Cholesky solver for the grasp solve and the UVMS mass matrix (fixed sizes 6
-// and 10). Internal to the plant (plant_sim/src).
+// Small dense Cholesky solvers for the grasp solve (fixed size 6) and the UVMS mass matrix
+// (run-time size 6 + m, m the arm's joints, at most MaxN: BoundedCholesky). Internal to the plant (plant_sim/src).
 #include <cmath>
 #include <stdexcept>
 
@@ -92,6 +92,77 @@ class SmallCholesky {
  private:
   Matrix L_ = Matrix::Zero();
   Vector inv_diag_ = Vector::Zero();
+};
+
+// The same factorisation and substitutions for a run-time size n <= MaxN (the UVMS mass matrix,
+// 6 + m for an m-joint arm), in inline storage (no allocation). Same loops, same order of
+// operations as SmallCholesky.
+template <int MaxN>
+class BoundedCholesky {
+ public:
+  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxN, MaxN>;
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxN, 1>;
+  template <int C>
+  using Rows = Eigen::Matrix<double, C, Eigen::Dynamic, 0, C, MaxN>;
+
+  BoundedCholesky() = default;
+  explicit BoundedCholesky(const Matrix& A) : n_(static_cast<int>(A.rows())) {
+    const int N = n_;
+    L_ = Matrix::Zero(N, N);
+    inv_diag_ = Vector::Zero(N);
+    for (int j = 0; j < N; ++j) {
+      Vector col = A.col(j);
+      for (int k = 0; k < j; ++k) {
+        const double ljk = L_(j, k);
+        for (int i = j; i < N; ++i) col(i) -= L_(i, k) * ljk;
+      }
+      const double d = col(j);
+      if (!(d > 0.0)) {
+        throw std::runtime_error("plant: a mass or constraint matrix is not positive definite (a "
+                                 "degenerate body or grasp; check the masses and inertias in the config)");
+      }
+      L_(j, j) = std::sqrt(d);
+      const double inv = 1.0 / L_(j, j);
+      inv_diag_(j) = inv;
+      for (int i = j + 1; i < N; ++i) L_(i, j) = col(i) * inv;
+    }
+  }
+  int size() const { return n_; }
+  Vector ForwardSolve(const Vector& b) const {
+    Vector y(n_);
+    for (int i = 0; i < n_; ++i) {
+      double v = b(i);
+      for (int k = 0; k < i; ++k) v -= L_(i, k) * y(k);
+      y(i) = v * inv_diag_(i);
+    }
+    return y;
+  }
+  Vector BackSolve(const Vector& y) const {
+    Vector x(n_);
+    for (int i = n_ - 1; i >= 0; --i) {
+      double v = y(i);
+      for (int k = i + 1; k < n_; ++k) v -= L_(k, i) * x(k);
+      x(i) = v * inv_diag_(i);
+    }
+    return x;
+  }
+  Vector Solve(const Vector& b) const { return BackSolve(ForwardSolve(b)); }
+  /// (L^-1 B)^T from B^T (C x n).
+  template <int C>
+  Rows<C> ForwardSolveT(const Rows<C>& Bt) const {
+    Rows<C> Yt(C, n_);
+    for (int i = 0; i < n_; ++i) {
+      Eigen::Matrix<double, C, 1> v = Bt.col(i);
+      for (int k = 0; k < i; ++k) v -= L_(i, k) * Yt.col(k);
+      Yt.col(i) = v * inv_diag_(i);
+    }
+    return Yt;
+  }
+
+ private:
+  int n_ = 0;
+  Matrix L_;
+  Vector inv_diag_;
 };
 
 }  // namespace uvms::plant::internal

@@ -40,9 +40,9 @@ LockstepServer::LockstepServer(lcm::LCM* lcm, LockstepServerConfig config)
       throw std::invalid_argument("LockstepServer: vehicle name '" + v + "' appears twice");
     }
     const auto c = config_.counts.find(v);
-    if (c == config_.counts.end() || c->second.thrusters < 1 || c->second.joints < 1) {
+    if (c == config_.counts.end() || c->second.thrusters < 1 || c->second.joints < 0) {
       throw std::invalid_argument("LockstepServer: vehicle '" + v +
-                                  "' has no thruster and joint counts (>= 1 each) to check its "
+                                  "' has no thruster (>= 1) and joint (>= 0) counts to check its "
                                   "commands against");
     }
     hello_[v] = false;

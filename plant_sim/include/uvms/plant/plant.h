@@ -33,10 +33,9 @@ struct FtReading {
   Eigen::Vector3d torque_E = Eigen::Vector3d::Zero();
 };
 
+/// The vehicle's m arm joints (its arm model's DH rows; zeros for hull_only).
 struct JointReading {
-  Eigen::Vector4d q = Eigen::Vector4d::Zero();
-  Eigen::Vector4d qdot = Eigen::Vector4d::Zero();
-  Eigen::Vector4d tau = Eigen::Vector4d::Zero();
+  Eigen::VectorXd q, qdot, tau;
 };
 
 /// Ground truth of one instant.
@@ -48,8 +47,8 @@ struct TruthSample {
   Eigen::Vector3d v_WO_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_WO_W = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> p_WB, rpy_WB, v_WB_B;
-  std::vector<Eigen::Vector4d> q_m;
-  std::vector<Eigen::VectorXd> thrust;
+  std::vector<Eigen::VectorXd> q_m;     ///< each vehicle's m joints
+  std::vector<Eigen::VectorXd> thrust;  ///< each vehicle's own thrusters
   Eigen::Vector3d current_W = Eigen::Vector3d::Zero();
   std::vector<double> vehicle_clearance;
   double object_clearance = 1e9;
@@ -84,13 +83,18 @@ class Plant {
 
   /// Sets the actuator setpoints of vehicle `v`, held until the next call. Thrust values are
   /// saturated and lagged by the thruster model, joint torques clamped to their limits.
-  /// Preconditions (checked by the front end): sizes 8 and 4, finite.
-  void SetCommand(int v, const Eigen::VectorXd& thrust_N, const Eigen::Vector4d& tau_Nm);
+  /// Preconditions (checked by the front end): sizes num_thrusters(v) and num_joints(v),
+  /// finite. @throws std::invalid_argument on other sizes.
+  void SetCommand(int v, const Eigen::VectorXd& thrust_N, const Eigen::VectorXd& tau_Nm);
+  /// Vehicle v's thruster count (its own vehicle model's layout, its ThrusterBank) and arm
+  /// joint count (the arm model's DH rows): what its <V>_CMD must carry.
+  int num_thrusters(int v) const;
+  int num_joints(int v) const;
 
   /// Joint-servo mode for vehicle v (as real arms have): from now on the arm's own loop at the
   /// physics rate adds servo_stiffness (q_ref - q) - servo_damping qdot to the commanded joint
   /// torque (then feed-forward), within the torque limits. q_ref is clamped to the joint limits.
-  void SetJointServo(int v, const Eigen::Vector4d& q_ref);
+  void SetJointServo(int v, const Eigen::VectorXd& q_ref);
   /// Back to torque mode.
   void ClearJointServo(int v);
 
@@ -125,7 +129,7 @@ class Plant {
   const World& world() const;
 
   /// Start configuration of vehicle v: [p_WB; rpy; q_m].
-  Eigen::Matrix<double, 10, 1> StartConfiguration(int v) const;
+  Eigen::VectorXd StartConfiguration(int v) const;  ///< q0, 6 + m entries
 
   /// Pose X_WE of vehicle v's end effector now, as Bullet's multibody carries it (for
   /// validation against the DH kinematics of common/).

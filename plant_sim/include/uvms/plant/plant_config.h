@@ -68,7 +68,7 @@ struct VehicleSpec {
   std::string role;                         ///< "leader" or "follower" (the plant ignores it)
   Eigen::Vector3d grasp_point_O = Eigen::Vector3d::Zero();  ///< l_i in the object frame [m]
   double heading_rad = 0.0;                 ///< initial yaw of the vehicle [rad]
-  Eigen::Vector4d joints_rad = Eigen::Vector4d::Zero();     ///< initial arm joints [rad]
+  math::ArmVector joints_rad;  ///< initial arm joints [rad], the arm model's m
   Eigen::Vector3d position_W = Eigen::Vector3d::Zero();     ///< no object: initial position [m]
   Eigen::Vector3d velocity_B = Eigen::Vector3d::Zero();     ///< initial body velocity [m/s]
   Eigen::Vector3d angular_velocity_B = Eigen::Vector3d::Zero();  ///< initial [rad/s]

@@ -100,7 +100,7 @@ class LockstepServer {
  public:
   /// `lcm` must outlive the server. Subscribes to <V>_CMD of every configured vehicle.
   /// @throws std::invalid_argument if a vehicle name is not a valid channel prefix or repeats,
-  /// or a vehicle has no (or a non-positive) entry in `counts`.
+  /// or a vehicle has no entry in `counts` (thrusters >= 1, joints >= 0).
   LockstepServer(lcm::LCM* lcm, LockstepServerConfig config);
   ~LockstepServer();
   LockstepServer(const LockstepServer&) = delete;
