@@ -191,10 +191,11 @@ void LoadObject(const Node& root, const Node& me, ControllerConfig* cfg) {
   if (!cfg->has_object) {
     // No object: the controlled "object" is the end effector itself, starting where the
     // vehicle starts (vehicles[i].position_m, heading_rad, the nominal joints).
-    math::Vector10d q = math::Vector10d::Zero();
+    const int m = cfg->arm.num_joints();
+    math::UvmsVector q = math::UvmsVector::Zero(6 + m);
     q.head<3>() = me["position_m"].AsVector3();
     q(5) = me.GetDouble("heading_rad", 0.0);
-    q.tail<4>() = cfg->nominal_joints;
+    q.tail(m) = cfg->nominal_joints;
     cfg->X_WO0 = math::ForwardKinematics(cfg->arm.kinematics, q);
     cfg->X_EO = Eigen::Isometry3d::Identity();
   }
@@ -246,8 +247,9 @@ LeaderMission LoadMission(const Node& m, const Node& vm, const ControllerConfig&
     // R = r_o + r_bar (paper Sec. II.C): the object's covering ball plus a ball around the
     // end effector that covers a UVMS in every configuration (end effector to CoG plus the
     // hull's half diagonal, for the nominal arm pose).
-    math::Vector10d q = math::Vector10d::Zero();
-    q.tail<4>() = cfg.nominal_joints;
+    const int nj = cfg.arm.num_joints();
+    math::UvmsVector q = math::UvmsVector::Zero(6 + nj);
+    q.tail(nj) = cfg.nominal_joints;
     const double ee_to_cog = math::ForwardKinematics(cfg.arm.kinematics, q).translation().norm();
     const double hull = 0.5 * vm["hull_size_m"].AsVector3().norm();
     const double r_o = cfg.has_object ? 0.5 * cfg.object_size_m.norm() : 0.0;
@@ -313,8 +315,9 @@ ControllerConfig LoadControllerConfig(const Node& root, const std::string& vehic
   }
 
   cfg.arm = config::LoadArmModel(root["arm_model"]);
-  cfg.nominal_joints = me.Has("joints_rad") ? config::AsVector4(me["joints_rad"])
-                                            : cfg.arm.nominal_joints_rad;
+  cfg.nominal_joints = me.Has("joints_rad")
+                           ? config::AsJointVector(me["joints_rad"], cfg.arm.num_joints())
+                           : cfg.arm.nominal_joints_rad;
   const Node vm = root["vehicle_model"];
   cfg.thrusters = config::LoadThrusters(vm["thrusters"]);
   LoadVehicleModel(root, vm, &cfg);

@@ -132,8 +132,9 @@ int ParseArgs(int argc, char** argv, Args* args) {
 }
 
 // The controller's inputs from the tick's sensor messages; false if the joints message does
-// not carry 4 joints. Preconditions: s.nav and s.joints present.
-bool FillInputs(const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s, uvms::ctrl::ControllerInputs* in) {
+// not carry the arm's m joints. Preconditions: s.nav and s.joints present.
+bool FillInputs(const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s, int m,
+                uvms::ctrl::ControllerInputs* in) {
   in->t = static_cast<double>(tick.utime) * 1e-6;
   for (int i = 0; i < 3; ++i) {
     in->p_WB(i) = s.nav->position[i];
@@ -141,8 +142,13 @@ bool FillInputs(const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s, uv
     in->v_WB_B(i) = s.nav->linear_velocity[i];
     in->w_WB_B(i) = s.nav->angular_velocity[i];
   }
-  if (s.joints->num_joints != 4) return false;
-  for (int i = 0; i < 4; ++i) {
+  if (s.joints->num_joints != m || static_cast<int>(s.joints->position.size()) != m ||
+      static_cast<int>(s.joints->velocity.size()) != m) {
+    return false;
+  }
+  in->q_m.resize(m);
+  in->qdot_m.resize(m);
+  for (int i = 0; i < m; ++i) {
     in->q_m(i) = s.joints->position[i];
     in->qdot_m(i) = s.joints->velocity[i];
   }
@@ -261,8 +267,10 @@ int main(int argc, char** argv) {
   int32_t frames_sent = 0, frames_received = 0;
   std::vector<uint8_t> outgoing;  // the frame the controller handed its modem at this tick
   const std::string tx_channel = uvms::bus::ModemTxChannel(vehicle);
+  // This vehicle's own counts: its thruster layout and its arm (the plant checks them too).
+  const uvms::bus::ActuatorCounts counts{controller->num_thrusters(), controller->num_joints()};
   uvms::bus::LockstepClient client(
-      lcm.get(), vehicle, [&](const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s) {
+      lcm.get(), vehicle, counts.joints, [&](const uvms::tick_t& tick, const uvms::bus::SensorSnapshot& s) {
         outgoing.clear();
         if (ccfg.comms && s.modem_rx && s.modem_rx->utime == tick.utime) {
           const std::vector<std::vector<uint8_t>> payloads =
@@ -270,12 +278,12 @@ int main(int argc, char** argv) {
           frames_received += static_cast<int32_t>(payloads.size());
           if (ccfg.explicit_comms) controller->ReceiveFrames(payloads);
         }
-        const uvms::actuator_cmd_t cmd = uvms::bus::OffCommand();
+        const uvms::actuator_cmd_t cmd = uvms::bus::OffCommand(counts);
         if (!s.nav || !s.joints || (controller->config().has_object && !s.ft) || failed) {
           return cmd;  // nothing to act on yet: actuators off
         }
         uvms::ctrl::ControllerInputs in;
-        if (!FillInputs(tick, s, &in)) return cmd;
+        if (!FillInputs(tick, s, counts.joints, &in)) return cmd;
         // The step covers the time since the last one stepped: tick.dt in lockstep, more in
         // real time after a tick that was lost or skipped (docs/RELIABILITY.md).
         const double dt = StepDt(tick, last_step_utime);
@@ -291,7 +299,7 @@ int main(int argc, char** argv) {
         compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const uvms::actuator_cmd_t out = Command(last);
         // Never publish what the plant would reject (a NaN from the control law).
-        const std::string bad = uvms::bus::CheckCommand(out, uvms::bus::CmdChannel(vehicle));
+        const std::string bad = uvms::bus::CheckCommand(out, uvms::bus::CmdChannel(vehicle), counts);
         if (!bad.empty()) {
           fault(tick, "the control step produced an invalid command (" + bad + ")");
           return cmd;

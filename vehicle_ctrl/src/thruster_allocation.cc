@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -33,15 +32,6 @@ constexpr double kScaleTie = 1e-12;
 constexpr double kScaleSnap = 1e-9;
 // A heuristic re-solve "reproduces" w if |B t - w| <= kExactTolerance * (1 + |w|).
 constexpr double kExactTolerance = 1e-9;
-
-std::string VecStr(const Eigen::VectorXd& v) {
-  std::ostringstream os;
-  os.precision(4);
-  os << "(";
-  for (Eigen::Index i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v(i);
-  os << ")";
-  return os.str();
-}
 
 [[noreturn]] void ThrowThruster(int i, const std::string& field, const std::string& what) {
   throw std::invalid_argument("ThrusterAllocation: thruster " + std::to_string(i) + " " +
@@ -82,11 +72,9 @@ ThrusterAllocation::ThrusterAllocation(std::vector<ThrusterGeometry> thrusters,
                                        ThrusterAllocationMethod method)
     : thrusters_(std::move(thrusters)), method_(method) {
   const int n = size();
-  if (n < 6) {
+  if (n < 1) {
     throw std::invalid_argument(
-        "ThrusterAllocation: " + std::to_string(n) +
-        " thrusters given; at least 6 are needed to produce an arbitrary body wrench (6 DOF). "
-        "Check thrusters.layout in the vehicle config.");
+        "ThrusterAllocation: no thrusters given; check thrusters.layout in the vehicle config.");
   }
   B_.resize(6, n);
   lower_.resize(n);
@@ -115,31 +103,31 @@ ThrusterAllocation::ThrusterAllocation(std::vector<ThrusterGeometry> thrusters,
 
   const Eigen::MatrixXd B = B_;
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::VectorXd sigma = svd.singularValues();  // 6, descending
-  int rank = 0;
-  for (int j = 0; j < 6; ++j) {
-    if (sigma(j) > kRankTolerance * sigma(0)) ++rank;
+  const Eigen::VectorXd sigma = svd.singularValues();  // min(6, n), descending
+  rank_ = 0;
+  for (Eigen::Index j = 0; j < sigma.size(); ++j) {
+    if (sigma(j) > kRankTolerance * sigma(0)) ++rank_;
   }
-  if (rank < 6) {
-    throw std::invalid_argument(
-        "ThrusterAllocation: the thruster layout (" + std::to_string(n) +
-        " thrusters) has allocation-matrix rank " + std::to_string(rank) +
-        " < 6 (singular values " + VecStr(sigma) +
-        "): no combination of thrusters produces the body wrench direction [F_B; M_B] = " +
-        VecStr(svd.matrixU().col(5)) +
-        ". Check thrusters.layout (positions and directions) in the vehicle config.");
-  }
-  const int m = n - 6;
+  const int r = rank_;
+  const int m = n - r;  // dim null(B)
   if (method_ == ThrusterAllocationMethod::kExact && m > kMaxExactRedundancy) {
     throw std::invalid_argument(
-        "ThrusterAllocation: method kExact enumerates vertices combinatorially in n - 6 and "
-        "accepts at most " +
+        "ThrusterAllocation: method kExact enumerates vertices combinatorially in n - rank(B) "
+        "and accepts at most " +
         std::to_string(kMaxExactRedundancy) + " redundant thrusters; this layout has n = " +
-        std::to_string(n) + ". Use ThrusterAllocationMethod::kRedistribution.");
+        std::to_string(n) + ", rank " + std::to_string(r) +
+        ". Use ThrusterAllocationMethod::kRedistribution.");
   }
   const Eigen::MatrixXd V = svd.matrixV();
-  B_pinv_ = V.leftCols(6) * sigma.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
+  const Eigen::MatrixXd U_r = svd.matrixU().leftCols(r);
+  // B^+ = V_r Sigma_r^-1 U_r^T (the Moore-Penrose pseudo-inverse for any rank); P = U_r U_r^T
+  // the orthogonal projector onto range(B).
+  B_pinv_ = V.leftCols(r) * sigma.head(r).cwiseInverse().asDiagonal() * U_r.transpose();
+  range_projector_ = U_r * U_r.transpose();
   null_ = V.rightCols(m);
+  // The wrench directions no thruster combination produces: an orthonormal basis of range(B)'s
+  // complement (6 - r columns).
+  unreachable_ = svd.matrixU().rightCols(6 - r);
 }
 
 bool ThrusterAllocation::WithinLimits(const Eigen::VectorXd& t) const {
@@ -166,7 +154,7 @@ double ThrusterAllocation::MaxScale(const Eigen::VectorXd& t0, Eigen::VectorXd* 
   // containing (0, 0) strictly inside the thrust box; the maximum is attained at a vertex,
   // where m + 1 linearly independent constraints are active. Enumerate them all.
   const int n = size();
-  const int m = n - 6;
+  const int m = n - rank_;
   const int d = m + 1;
   const int rows = 2 * n + 2;
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, d);
@@ -226,7 +214,7 @@ bool ThrusterAllocation::MinNormNullCoordinates(const Eigen::VectorXd& t0, doubl
   // of the active rows). Every feasible candidate z_S = Az_S^T (Az_S Az_S^T)^-1 c_S over all
   // independent subsets S of size <= m is a feasible point, so the one of least norm is z*.
   const int n = size();
-  const int m = n - 6;
+  const int m = n - rank_;
   const int rows = 2 * n;
   Eigen::MatrixXd Az(rows, m);
   Az.topRows(n) = null_;
@@ -282,6 +270,7 @@ bool ThrusterAllocation::MinNormNullCoordinates(const Eigen::VectorXd& t0, doubl
 ThrusterAllocationResult ThrusterAllocation::MakeResult(const Eigen::VectorXd& t, bool saturated,
                                                         double scale) const {
   ThrusterAllocationResult result;
+  result.rank = rank_;
   result.thrust_N = ClampToLimits(t);
   result.achieved_wrench_B = B_ * result.thrust_N;
   result.saturated = saturated;
@@ -357,10 +346,24 @@ ThrusterAllocationResult ThrusterAllocation::Allocate(const Vector6d& wrench_B) 
           "control law that produced it).");
     }
   }
+  // Only the part of the request in range(B) can be produced: its orthogonal projection
+  // w_r = P w (P = U_r U_r^T). B^+ w = B^+ w_r (B^+ vanishes on range(B)'s complement), so t0
+  // is the minimum-norm thrust for w_r, and everything below works on w_r. The rest,
+  // w - w_r, is reported as unachievable. For a rank-6 layout P = I and w_r = w.
+  const Vector6d w_r = rank_ == 6 ? wrench_B : Vector6d(range_projector_ * wrench_B);
+  const Vector6d unachievable = wrench_B - w_r;
   const Eigen::VectorXd t0 = B_pinv_ * wrench_B;
-  if (WithinLimits(t0)) return MakeResult(t0, false, 1.0);
-  if (method_ == ThrusterAllocationMethod::kExact) return AllocateExact(t0);
-  return AllocateRedistribution(wrench_B, t0);
+  ThrusterAllocationResult result;
+  if (WithinLimits(t0)) {
+    result = MakeResult(t0, false, 1.0);
+  } else if (method_ == ThrusterAllocationMethod::kExact) {
+    result = AllocateExact(t0);
+  } else {
+    result = AllocateRedistribution(w_r, t0);
+  }
+  result.requested_wrench_B = w_r;
+  result.unachievable_wrench_B = unachievable;
+  return result;
 }
 
 }  // namespace ctrl

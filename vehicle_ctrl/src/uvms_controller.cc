@@ -131,7 +131,7 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
 
   // ---- task space to actuators: tau = J^T u + N tau_0 (eq. UVMS_task_space)
   const Vector6 u_cmd = FeasibleWrench(s, io.u, static_load, &out);
-  math::Vector10d tau = s.J.transpose() * u_cmd;
+  math::UvmsVector tau = s.J.transpose() * u_cmd;
   const Vector6 d_hat = VehicleDisturbance(in, s);
   out.vehicle_disturbance = d_hat;
   ArmAndNullSpace(in, s, &tau, &out);
@@ -144,7 +144,13 @@ ControllerOutputs UvmsController::Step(const ControllerInputs& in, double dt) {
 UvmsController::OwnState UvmsController::OwnKinematics(const ControllerInputs& in, ControllerOutputs* out) const {
   const auto& arm = config_.arm.kinematics;
   OwnState s;
-  math::Vector10d q, zeta;
+  const int m = config_.arm.num_joints();
+  if (in.q_m.size() != m || in.qdot_m.size() != m) {
+    throw std::invalid_argument("UvmsController::Step: " + std::to_string(in.q_m.size()) +
+                                " joint angles and " + std::to_string(in.qdot_m.size()) +
+                                " rates, expected the arm's " + std::to_string(m));
+  }
+  math::UvmsVector q(6 + m), zeta(6 + m);
   q << in.p_WB, in.rpy_WB, in.q_m;
   zeta << in.v_WB_B, in.w_WB_B, in.qdot_m;
   s.X_WE = math::ForwardKinematics(arm, q);
@@ -379,9 +385,10 @@ Vector6 UvmsController::FeasibleWrench(const OwnState& s, const Vector6& u, cons
     // u_rest / (1 - g), so (1 - g) of the share goes into u for the push to be the share.
     u_cmd += (1.0 - config_.impedance.force_cancellation_gain) * out->object_load_feedforward;
   }
-  const Eigen::Vector4d tq = s.J.rightCols<4>().transpose() * u_cmd;
+  const int m = config_.arm.num_joints();
+  const math::ArmVector tq = s.J.rightCols(m).transpose() * u_cmd;
   double scale = 1.0;
-  for (int j = 0; j < 4; ++j) {
+  for (int j = 0; j < m; ++j) {
     const double cap = 0.8 * config_.arm.joint_torque_limit_nm(j);
     if (std::abs(tq(j)) > cap) scale = std::min(scale, cap / std::abs(tq(j)));
   }
@@ -406,7 +413,7 @@ Vector6 UvmsController::VehicleDisturbance(const ControllerInputs& in, const Own
   return disturbance_.Step(vin, dt_prev_).d_B;
 }
 
-void UvmsController::ArmAndNullSpace(const ControllerInputs& in, const OwnState& s, math::Vector10d* tau,
+void UvmsController::ArmAndNullSpace(const ControllerInputs& in, const OwnState& s, math::UvmsVector* tau,
                                      ControllerOutputs* out) const {
   if (config_.arm_servo) {
     // Joint-servo mode: the arm holds its nominal joints (its own loop), so the end-effector
@@ -419,30 +426,37 @@ void UvmsController::ArmAndNullSpace(const ControllerInputs& in, const OwnState&
   // Null space: keep the vehicle level and the arm near its nominal pose, without disturbing
   // the end-effector wrench: N = I - J^T (J^+)^T, J^+ = W^-1 J^T (J W^-1 J^T)^-1, W a
   // diagonal inertia-like weight.
-  const math::Matrix6x10d& J = s.J;
-  math::Vector10d w_diag;
-  w_diag << config_.vehicle_mass_diag, config_.vehicle_inertia_diag, Eigen::Vector4d::Constant(0.05);
-  const math::Vector10d Winv = w_diag.cwiseInverse();
+  const math::UvmsJacobian& J = s.J;
+  const int m = config_.arm.num_joints();
+  const int dofs = 6 + m;
+  math::UvmsVector w_diag(dofs);
+  w_diag << config_.vehicle_mass_diag, config_.vehicle_inertia_diag, math::ArmVector::Constant(m, 0.05);
+  const math::UvmsVector Winv = w_diag.cwiseInverse();
   const Matrix6 JWJ = J * Winv.asDiagonal() * J.transpose();
-  const Eigen::Matrix<double, 10, 6> Jpinv = Winv.asDiagonal() * J.transpose() * JWJ.inverse();
-  const Eigen::Matrix<double, 10, 10> N =
-      Eigen::Matrix<double, 10, 10>::Identity() - J.transpose() * Jpinv.transpose();
-  math::Vector10d tau0 = math::Vector10d::Zero();
+  const math::UvmsJacobianT Jpinv = Winv.asDiagonal() * J.transpose() * JWJ.inverse();
+  const math::UvmsMatrix N =
+      math::UvmsMatrix::Identity(dofs, dofs) - J.transpose() * Jpinv.transpose();
+  math::UvmsVector tau0 = math::UvmsVector::Zero(dofs);
   const auto& ns = config_.null_space;
   tau0(3) = -ns.level_stiffness_nm * math::WrapAngle(in.rpy_WB.x()) - ns.level_damping_nms * in.w_WB_B.x();
   tau0(4) = -ns.level_stiffness_nm * math::WrapAngle(in.rpy_WB.y()) - ns.level_damping_nms * in.w_WB_B.y();
-  tau0.tail<4>() = -ns.joint_stiffness_nm * (in.q_m - config_.nominal_joints) - ns.joint_damping_nms * in.qdot_m;
+  tau0.tail(m) = -ns.joint_stiffness_nm * (in.q_m - config_.nominal_joints) - ns.joint_damping_nms * in.qdot_m;
   *tau += N * tau0;
 }
 
-void UvmsController::Actuate(const math::Vector10d& tau, const Vector6& d_hat, ControllerOutputs* out) {
-  // Body wrench (minus the estimated disturbance) -> 8 thrusters; joint torques within limits.
+void UvmsController::Actuate(const math::UvmsVector& tau, const Vector6& d_hat, ControllerOutputs* out) {
+  // Body wrench (minus the estimated disturbance) -> the vehicle's thrusters; joint torques
+  // within limits. A rank < 6 layout produces only the request's projection onto range(B)
+  // (thruster_allocation.h); the rest is dropped and reported (docs/CONTROL.md, "Thruster
+  // allocation"). The disturbance observer is fed the achieved wrench, so the dropped part
+  // does not accumulate in d_hat.
   const ThrusterAllocationResult a = allocation_.Allocate(tau.head<6>() - d_hat);
   tau_thr_prev_ = a.achieved_wrench_B;
   out->thrust = a.thrust_N;
+  out->unachievable_wrench_B = a.unachievable_wrench_B;
   out->thrust_saturated = a.saturated;
   if (a.saturated) actuators_free_ = false;  // anti-windup: the thrusters could not deliver either
-  out->joint_torque = tau.tail<4>()
+  out->joint_torque = tau.tail(config_.arm.num_joints())
                           .cwiseMax(-config_.arm.joint_torque_limit_nm)
                           .cwiseMin(config_.arm.joint_torque_limit_nm);
 }

@@ -63,7 +63,7 @@ struct ControllerConfig {
   Eigen::Vector3d object_size_m = Eigen::Vector3d::Ones();
   Eigen::Isometry3d X_EO = Eigen::Isometry3d::Identity();  ///< object frame seen from E
   Eigen::Isometry3d X_WO0 = Eigen::Isometry3d::Identity(); ///< the object's start pose (config)
-  Eigen::Vector4d nominal_joints = Eigen::Vector4d::Zero();
+  math::ArmVector nominal_joints;  ///< the arm's m joints (arm_model.dh rows) [rad]
   ImpedanceGains impedance;
   PrescribedPerformanceConfig estimator;
   /// Follower: time constant of the first-order filter on the estimated desired velocity

@@ -10,8 +10,17 @@
 /// uvms::plant::ThrusterBank::AllocationMatrix(), so that the plant's wrench is B * thrust.
 /// The controller reads the same geometry from the vehicle config (thrusters.layout).
 ///
-/// Rule (ThrusterAllocationMethod::kExact, the default). Let t0 = B^+ w (minimum-norm
-/// solution, B^+ precomputed) and let N be an orthonormal basis of null(B) (n x (n - 6)).
+/// Rank. B may have any rank r = rank(B) <= min(6, n) (n >= 1 thrusters; e.g. r = 5 for the
+/// BlueROV2 standard frame, whose two vertical thrusters abeam the CoG give heave and roll but
+/// no pitch). With the SVD B = U Sigma V^T and U_r, V_r its first r columns, B^+ =
+/// V_r Sigma_r^-1 U_r^T. Only the part of a request in range(B) can be produced: Allocate
+/// works on its ORTHOGONAL projection w_r = P w, P = U_r U_r^T (the achievable wrench closest
+/// to w in the Euclidean norm of [N; N m]), and reports the rest, w - w_r (orthogonal to
+/// range(B)), as ThrusterAllocationResult::unachievable_wrench_B. Everything below holds for
+/// w_r in place of w; for r = 6, P = I. null(B) has dimension n - r.
+///
+/// Rule (ThrusterAllocationMethod::kExact, the default). Let t0 = B^+ w = B^+ w_r (minimum-norm
+/// solution, B^+ precomputed) and let N be an orthonormal basis of null(B) (n x (n - r)).
 ///  1. If t0 is within the limits, return it: it is the minimum-norm exact allocation.
 ///  2. Otherwise find the largest s* in (0, 1] such that s* w is achievable within the limits
 ///     by ANY thrust vector (a linear program in (s, z), t = s t0 + N z; solved exactly by
@@ -22,9 +31,9 @@
 ///     symmetric-limit capacity that needs the forward/reverse asymmetry); with s* < 1 the
 ///     achieved wrench is s* w: the DIRECTION is always preserved exactly, the magnitude is
 ///     the largest possible. Direction is never traded for magnitude.
-/// Both enumerations are combinatorial in the redundancy n - 6: for the BlueROV2 Heavy's 8
-/// thrusters, 816 3x3 vertex solves + 137 active sets, about 0.35 ms per request (-O3), and
-/// only when t0 saturates. kExact is refused for n - 6 > kMaxExactRedundancy. Because s* is
+/// Both enumerations are combinatorial in the redundancy n - r: for the BlueROV2 Heavy's 8
+/// thrusters (r = 6), 816 3x3 vertex solves + 137 active sets, about 0.35 ms per request (-O3),
+/// and only when t0 saturates. kExact is refused for n - r > kMaxExactRedundancy. Because s* is
 /// the exact LP optimum, the achieved |wrench| never decreases when the limits grow.
 ///
 /// ThrusterAllocationMethod::kRedistribution is the classic heuristic (kept for comparison and
@@ -73,9 +82,17 @@ struct ThrusterAllocationResult {
   /// True iff the minimum-norm solution B^+ w violated a limit (so the limits shaped the
   /// result; with scale == 1 the wrench is still reproduced exactly).
   bool saturated{false};
-  /// achieved = scale * request for kExact (and for kRedistribution when its re-solve failed),
-  /// scale in (0, 1]; 1 when the request is reproduced exactly.
+  /// achieved = scale * requested_wrench_B for kExact (and for kRedistribution when its
+  /// re-solve failed), scale in (0, 1]; 1 when the projected request is reproduced exactly.
   double scale{1.0};
+  /// P w: the request's orthogonal projection onto range(B), what the allocation works on
+  /// (= the request for a rank-6 layout).
+  Vector6d requested_wrench_B{Vector6d::Zero()};
+  /// w - P w: the part of the request no thrust vector can produce (orthogonal to range(B);
+  /// zero for a rank-6 layout). Dropped, not traded against the rest.
+  Vector6d unachievable_wrench_B{Vector6d::Zero()};
+  /// rank(B), the number of independent body-wrench directions the thrusters produce.
+  int rank{6};
 };
 
 /// Maps a requested body wrench to thrust setpoints (see the file comment for the rule).
@@ -91,12 +108,10 @@ class ThrusterAllocation {
 
   /// Builds B, its pseudo-inverse B^+ and an orthonormal null-space basis (one SVD).
   /// @param thrusters geometry in index order (the order of the setpoint vector).
-  /// @throws std::invalid_argument naming the thruster index and field if fewer than 6
-  ///   thrusters are given, a position or direction is not finite, |direction_B| differs from 1
-  ///   by more than kUnitTolerance, or a limit is not finite and > 0; naming the layout problem
-  ///   (rank, smallest singular value and the body wrench direction no thruster combination
-  ///   can produce) if B does not have full row rank 6; if method is kExact and
-  ///   n - 6 > kMaxExactRedundancy.
+  /// @throws std::invalid_argument naming the thruster index and field if no thruster is
+  ///   given, a position or direction is not finite, |direction_B| differs from 1 by more than
+  ///   kUnitTolerance, or a limit is not finite and > 0; if method is kExact and
+  ///   n - rank(B) > kMaxExactRedundancy. A rank < 6 layout is accepted (see Rank above).
   explicit ThrusterAllocation(std::vector<ThrusterGeometry> thrusters,
                               ThrusterAllocationMethod method = ThrusterAllocationMethod::kExact);
 
@@ -111,8 +126,14 @@ class ThrusterAllocation {
   const Eigen::Matrix<double, 6, Eigen::Dynamic>& allocation_matrix() const { return B_; }
   /// B^+ = B^T (B B^T)^-1 (n x 6).
   const Eigen::Matrix<double, Eigen::Dynamic, 6>& pseudo_inverse() const { return B_pinv_; }
-  /// Orthonormal basis of null(B) (n x (n - 6)).
+  /// Orthonormal basis of null(B) (n x (n - rank)).
   const Eigen::MatrixXd& null_space() const { return null_; }
+  /// rank(B) (singular values above kRankTolerance * sigma_max).
+  int rank() const { return rank_; }
+  /// P = U_r U_r^T, the orthogonal projector onto range(B) (6 x 6; I for rank 6).
+  const Eigen::Matrix<double, 6, 6>& range_projector() const { return range_projector_; }
+  /// Orthonormal basis of the wrench directions no thrust produces (6 x (6 - rank)).
+  const Eigen::MatrixXd& unreachable_directions() const { return unreachable_; }
   /// Lower limits -max_reverse_N and upper limits max_forward_N [N] (n each).
   const Eigen::VectorXd& lower_limits() const { return lower_; }
   const Eigen::VectorXd& upper_limits() const { return upper_; }
@@ -137,6 +158,9 @@ class ThrusterAllocation {
   Eigen::Matrix<double, 6, Eigen::Dynamic> B_;
   Eigen::Matrix<double, Eigen::Dynamic, 6> B_pinv_;
   Eigen::MatrixXd null_;
+  int rank_ = 0;
+  Eigen::Matrix<double, 6, 6> range_projector_ = Eigen::Matrix<double, 6, 6>::Identity();
+  Eigen::MatrixXd unreachable_;
   Eigen::VectorXd lower_;
   Eigen::VectorXd upper_;
 };

@@ -32,17 +32,20 @@ struct ControllerInputs {
   Eigen::Vector3d rpy_WB = Eigen::Vector3d::Zero();       ///< nav attitude [rad]
   Eigen::Vector3d v_WB_B = Eigen::Vector3d::Zero();       ///< nav body velocity [m/s]
   Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();       ///< nav body rate [rad/s]
-  Eigen::Vector4d q_m = Eigen::Vector4d::Zero();          ///< joints [rad]
-  Eigen::Vector4d qdot_m = Eigen::Vector4d::Zero();       ///< joint rates [rad/s]
+  math::ArmVector q_m;     ///< joints [rad], the arm's m (arm_model.dh rows)
+  math::ArmVector qdot_m;  ///< joint rates [rad/s], m
   Eigen::Vector3d force_E = Eigen::Vector3d::Zero();      ///< F/T force (object on E), in E [N]
   Eigen::Vector3d torque_E = Eigen::Vector3d::Zero();     ///< F/T torque about E, in E [N m]
 };
 
 struct ControllerOutputs {
-  Eigen::Matrix<double, 8, 1> thrust = Eigen::Matrix<double, 8, 1>::Zero();  ///< [N]
-  Eigen::Vector4d joint_torque = Eigen::Vector4d::Zero();                     ///< [N m]
-  bool joint_servo = false;                                                   ///< servo mode
-  Eigen::Vector4d joint_position_ref = Eigen::Vector4d::Zero();               ///< [rad]
+  Eigen::VectorXd thrust;           ///< [N], one per thruster of the vehicle's layout
+  math::ArmVector joint_torque;     ///< [N m], m
+  bool joint_servo = false;         ///< servo mode
+  math::ArmVector joint_position_ref;  ///< [rad], m (servo mode)
+  /// The part of the body wrench request (minus d_hat) the thrusters cannot produce at all (a
+  /// rank < 6 layout: its component outside range(B)), dropped by the allocation [N, N m].
+  Vector6 unachievable_wrench_B = Vector6::Zero();
   // Status (<V>_CTRL).
   Vector6 x_desired = Vector6::Zero(), xdot_desired = Vector6::Zero(), xddot_desired = Vector6::Zero();
   Vector6 x_object = Vector6::Zero(), v_object = Vector6::Zero();
@@ -66,7 +69,12 @@ struct ControllerOutputs {
 class UvmsController {
  public:
   /// @throws std::invalid_argument on inconsistent gains (the loader checks them first).
+  /// Sizes come from the config: m = config.arm.num_joints() joints (q, zeta of 6 + m, J of
+  /// 6 x (6 + m), fixed-capacity storage), n = config.thrusters.size() thrusters.
   explicit UvmsController(ControllerConfig config);
+
+  int num_joints() const { return config_.arm.num_joints(); }
+  int num_thrusters() const { return allocation_.size(); }
   ~UvmsController();
 
   /// One control step at inputs.t; dt is the time to the next step [s] (the tick period).
@@ -86,7 +94,7 @@ class UvmsController {
  private:
   // What the vehicle knows of itself and of the object at this tick (the first step of Step).
   struct OwnState {
-    math::Matrix6x10d J;          // geometric Jacobian (eq222)
+    math::UvmsJacobian J;         // geometric Jacobian (eq222), 6 x (6 + m)
     Eigen::Isometry3d X_WE;       // end effector pose
     Eigen::Matrix3d R_WO;         // object attitude through the rigid grasp
     Eigen::Vector3d p_O;          // object position (W) [m]
@@ -130,10 +138,10 @@ class UvmsController {
   // The vehicle disturbance observer's sample of this tick; returns d_hat (B).
   Vector6 VehicleDisturbance(const ControllerInputs& in, const OwnState& s);
   // Arm mode: the servo references, or the null-space term added to *tau.
-  void ArmAndNullSpace(const ControllerInputs& in, const OwnState& s, math::Vector10d* tau,
+  void ArmAndNullSpace(const ControllerInputs& in, const OwnState& s, math::UvmsVector* tau,
                        ControllerOutputs* out) const;
   // Body wrench minus d_hat to the thrusters; joint torques within their limits.
-  void Actuate(const math::Vector10d& tau, const Vector6& d_hat, ControllerOutputs* out);
+  void Actuate(const math::UvmsVector& tau, const Vector6& d_hat, ControllerOutputs* out);
   // The force of the estimated current's acceleration on the object (Froude-Krylov + added
   // mass, (rho V + M_A) a_c), in W [N].
   Vector6 ObjectCurrentInertialW(const Eigen::Matrix3d& R_WO) const;
