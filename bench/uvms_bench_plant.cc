@@ -118,9 +118,12 @@ Result RunScene(const PlantConfig& cfg, const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   Plant plant(cfg);
   r.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  Eigen::VectorXd thrust(8);
-  thrust << 2.0, 2.0, -2.0, -2.0, 1.0, 1.0, 1.0, 1.0;
-  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, thrust, Eigen::Vector4d::Zero());
+  // A steady command: the first four (horizontal) thrusters 2, 2, -2, -2 N, the rest 1 N.
+  for (int v = 0; v < plant.num_vehicles(); ++v) {
+    Eigen::VectorXd thrust = Eigen::VectorXd::Ones(plant.num_thrusters(v));
+    for (int i = 0; i < 4 && i < thrust.size(); ++i) thrust(i) = i < 2 ? 2.0 : -2.0;
+    plant.SetCommand(v, thrust, Eigen::VectorXd::Zero(plant.num_joints(v)));
+  }
   plant.Advance(o.warmup, nullptr);
   std::vector<double> blocks, cpu_blocks;
   plant.EnableProfiling(true);

@@ -15,17 +15,26 @@ using replay::CheckVehicleList;
 
 namespace {
 
-constexpr int kColumns = 2 + kScriptThrusters + kScriptJoints;
 // Byte-order mark that some spreadsheets put at the start of a UTF-8 CSV.
 constexpr const char* kUtf8Bom = "\xEF\xBB\xBF";
 // Largest t accepted [s]: keeps t * 1e6 well inside int64 (about 31 years of simulation).
 constexpr double kMaxTime_s = 1e9;
 
-std::vector<std::string> ColumnNames() {
+std::vector<std::string> ColumnNames(const bus::ActuatorCounts& counts) {
   std::vector<std::string> names = {"t", "vehicle"};
-  for (int j = 0; j < kScriptThrusters; ++j) names.push_back("thrust_" + std::to_string(j));
-  for (int j = 0; j < kScriptJoints; ++j) names.push_back("tau_" + std::to_string(j));
+  for (int j = 0; j < counts.thrusters; ++j) names.push_back("thrust_" + std::to_string(j));
+  for (int j = 0; j < counts.joints; ++j) names.push_back("tau_" + std::to_string(j));
   return names;
+}
+
+// The counts a header declares: its thrust_* and tau_* columns (their names checked after).
+bus::ActuatorCounts HeaderCounts(const std::vector<std::string>& fields) {
+  bus::ActuatorCounts c;
+  for (const auto& f : fields) {
+    if (f.rfind("thrust_", 0) == 0) ++c.thrusters;
+    if (f.rfind("tau_", 0) == 0) ++c.joints;
+  }
+  return c;
 }
 
 std::string Join(const std::vector<std::string>& items, const char* sep) {
@@ -64,7 +73,14 @@ std::string ErrnoText() { return std::error_code(errno, std::generic_category())
 
 }  // namespace
 
-std::string CsvHeader() { return Join(ColumnNames(), ","); }
+std::string CsvHeader(const bus::ActuatorCounts& counts) {
+  return Join(ColumnNames(counts), ",");
+}
+
+bus::ActuatorCounts CsvCommandScript::counts(const std::string& vehicle) const {
+  rows(vehicle);  // throws for an unknown vehicle
+  return counts_;
+}
 
 // ---- CSV ----------------------------------------------------------------------------------
 
@@ -82,8 +98,11 @@ CsvCommandScript CsvCommandScript::Load(const std::string& path,
 CsvCommandScript CsvCommandScript::Parse(std::istream& in, const std::string& source_name,
                                          const std::vector<std::string>& vehicles) {
   CheckVehicleList(vehicles, "CsvCommandScript");
-  const std::vector<std::string> names = ColumnNames();
-  const std::string expected_header = "expected the header " + CsvHeader();
+  std::vector<std::string> names;
+  const std::string expected_header =
+      "expected the header t,vehicle,thrust_0,...,thrust_<n-1>,tau_0,...,tau_<m-1> (n >= 1 "
+      "thrusters and m >= 1 joints, the vehicles' own; e.g. " +
+      CsvHeader(bus::ActuatorCounts{8, 4}) + ")";
   CsvCommandScript script;
   script.vehicles_ = vehicles;
   for (const auto& v : vehicles) script.rows_[v];
@@ -103,6 +122,13 @@ CsvCommandScript CsvCommandScript::Parse(std::istream& in, const std::string& so
     const std::vector<std::string> fields = SplitFields(trimmed);
 
     if (!have_header) {
+      script.counts_ = HeaderCounts(fields);
+      if (script.counts_.thrusters < 1 || script.counts_.joints < 1) {
+        fail(line_no, "the header has " + std::to_string(script.counts_.thrusters) +
+                          " thrust_* and " + std::to_string(script.counts_.joints) +
+                          " tau_* columns; " + expected_header);
+      }
+      names = ColumnNames(script.counts_);
       if (fields.size() != names.size()) {
         fail(line_no, "the header has " + std::to_string(fields.size()) + " columns; " +
                           expected_header + " (" + std::to_string(names.size()) + " columns)");
@@ -119,7 +145,7 @@ CsvCommandScript CsvCommandScript::Parse(std::istream& in, const std::string& so
 
     if (fields.size() != names.size()) {
       fail(line_no, std::to_string(fields.size()) + " fields, expected " +
-                        std::to_string(kColumns) + " (" + CsvHeader() + ")");
+                        std::to_string(names.size()) + " (" + CsvHeader(script.counts_) + ")");
     }
     double t = 0.0;
     if (!ParseNumber(fields[0], &t)) {
@@ -138,20 +164,21 @@ CsvCommandScript CsvCommandScript::Parse(std::istream& in, const std::string& so
     Row row;
     row.line = line_no;
     row.utime_us = std::llround(t * 1e6);
-    row.cmd = ZeroCommand(0, 0);
-    for (int c = 2; c < kColumns; ++c) {
+    row.cmd = ZeroCommand(0, 0, script.counts_);
+    const int nt = script.counts_.thrusters;
+    for (int c = 2; c < static_cast<int>(names.size()); ++c) {
       double value = 0.0;
       if (!ParseNumber(fields[static_cast<size_t>(c)], &value)) {
-        const bool thrust = c < 2 + kScriptThrusters;
+        const bool thrust = c < 2 + nt;
         fail(line_no, "column " + std::to_string(c + 1) + " (" + names[static_cast<size_t>(c)] +
                           "): '" + fields[static_cast<size_t>(c)] +
                           "' is not a number; expected a finite " +
                           (thrust ? "thrust setpoint in N" : "joint torque setpoint in N m"));
       }
-      if (c < 2 + kScriptThrusters) {
+      if (c < 2 + nt) {
         row.cmd.thrust[static_cast<size_t>(c - 2)] = value;
       } else {
-        row.cmd.joint_torque[static_cast<size_t>(c - 2 - kScriptThrusters)] = value;
+        row.cmd.joint_torque[static_cast<size_t>(c - 2 - nt)] = value;
       }
     }
     std::vector<Row>& rows = rows_it->second;
@@ -200,7 +227,7 @@ ScriptedCommand CsvCommandScript::CommandFor(const std::string& vehicle, int64_t
       r.begin(), r.end(), utime_us, [](int64_t t, const Row& row) { return t < row.utime_us; });
   ScriptedCommand out;
   if (after == r.begin()) {
-    out.cmd = ZeroCommand(tick, utime_us);
+    out.cmd = ZeroCommand(tick, utime_us, counts_);
     out.missing = true;
     return out;
   }

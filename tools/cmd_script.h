@@ -7,11 +7,16 @@
 /// CommandFor(vehicle, tick, utime) of one of these sources.
 ///
 /// CSV script format (also in `uvms_cmd_player --help`):
-///   - The first line that is neither blank nor a comment is the header, exactly
-///     `t,vehicle,thrust_0,thrust_1,...,thrust_7,tau_0,tau_1,tau_2,tau_3` (14 columns).
-///   - Every further line is one row with 14 fields: t = simulation time [s] (finite, >= 0),
-///     the vehicle name, 8 thruster setpoints [N], 4 joint torque setpoints [N m]. Numbers are
-///     decimal (`1`, `-2.5`, `3e-1`; no inf/nan). Spaces and tabs around a field are ignored.
+///   - The first line that is neither blank nor a comment is the header,
+///     `t,vehicle,thrust_0,...,thrust_<n-1>,tau_0,...,tau_<m-1>`: it sets the script's counts,
+///     n >= 1 thrusters and m >= 1 joints, which must be the played vehicles' own (their
+///     thrusters.layout and arm_model.dh rows; the plant refuses other counts, naming them),
+///     e.g. `t,vehicle,thrust_0,...,thrust_7,tau_0,...,tau_3` for the BlueROV2 Heavy with the
+///     4-joint arm (14 columns).
+///   - Every further line is one row with 2 + n + m fields: t = simulation time [s] (finite,
+///     >= 0), the vehicle name, n thruster setpoints [N], m joint torque setpoints [N m].
+///     Numbers are decimal (`1`, `-2.5`, `3e-1`; no inf/nan). Spaces and tabs around a field
+///     are ignored.
 ///   - Lines starting with `#` and blank lines are ignored anywhere; CRLF line ends and a
 ///     leading UTF-8 byte-order mark are fine.
 ///   - Every vehicle of the player's list needs at least one row; rows of other vehicles are
@@ -34,13 +39,8 @@
 
 namespace uvms::tools {
 
-/// Thruster setpoints per CSV row (BlueROV2 Heavy) [-].
-inline constexpr int kScriptThrusters = replay::kCommandThrusters;
-/// Joint torque setpoints per CSV row (Alpha 5 class arm) [-].
-inline constexpr int kScriptJoints = replay::kCommandJoints;
-
-/// The exact CSV header line.
-std::string CsvHeader();
+/// The CSV header line of a script for vehicles with `counts`.
+std::string CsvHeader(const bus::ActuatorCounts& counts);
 
 /// Any problem with a script or log file. what() names the file (and line, column or log
 /// event), says what is wrong and what is expected.
@@ -60,7 +60,7 @@ class CsvCommandScript final : public CommandSource {
   struct Row {
     int64_t utime_us = 0;  ///< t of the row rounded to microseconds [us]
     int line = 0;          ///< line number in the file (1-based) [-]
-    actuator_cmd_t cmd{};  ///< 8 thrusts [N], 4 joint torques [N m]; tick/utime unset
+    actuator_cmd_t cmd{};  ///< n thrusts [N], m joint torques [N m]; tick/utime unset
   };
 
   /// Reads and checks the file `path`.
@@ -77,6 +77,8 @@ class CsvCommandScript final : public CommandSource {
   ScriptedCommand CommandFor(const std::string& vehicle, int64_t tick,
                              int64_t utime_us) const override;
   const std::vector<std::string>& vehicles() const override { return vehicles_; }
+  /// The header's counts (the same for every vehicle of the script).
+  bus::ActuatorCounts counts(const std::string& vehicle) const override;
 
   /// The rows of `vehicle`, sorted by time. @throws std::out_of_range for an unknown vehicle.
   const std::vector<Row>& rows(const std::string& vehicle) const;
@@ -84,6 +86,7 @@ class CsvCommandScript final : public CommandSource {
  private:
   std::vector<std::string> vehicles_;
   std::map<std::string, std::vector<Row>> rows_;
+  bus::ActuatorCounts counts_;
 };
 
 }  // namespace uvms::tools

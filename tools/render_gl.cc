@@ -329,11 +329,13 @@ void SceneRenderer::Impl::DrawVehicle(const VehicleSample& v, const Rgb& colour)
   const double dome_r = 0.22 * scene.hull_size_m.z() + 0.02;
   DrawSphere(v.p_WB + R_WB * Eigen::Vector3d(0.5 * scene.hull_size_m.x(), 0.0, 0.0), dome_r,
              true);
-  // The arm through the DH frames: mount (frame 0), frames 1..4, end effector.
-  math::Vector10d q = math::Vector10d::Zero();
+  // The arm through the DH frames: mount (frame 0), frames 1..m, end effector (SIM_TRUTH's
+  // joint row may be longer, padded for a team with larger arms; missing entries are 0).
+  const int m = scene.arm.num_joints();
+  math::UvmsVector q = math::UvmsVector::Zero(6 + m);
   q.segment<3>(0) = v.p_WB;
   q.segment<3>(3) = v.rpy_WB;
-  q.segment<4>(6) = v.q_m;
+  for (int j = 0; j < m && j < v.q_m.size(); ++j) q(6 + j) = v.q_m(j);
   math::UvmsFrames frames;
   try {
     frames = math::ForwardKinematicsAllFrames(scene.arm, q);

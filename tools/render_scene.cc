@@ -220,7 +220,9 @@ TruthSample Interpolate(const TruthSample& a, const TruthSample& b, double t_s) 
     for (size_t i = 0; i < a.vehicles.size(); ++i) {
       out.vehicles[i].p_WB = lerp(a.vehicles[i].p_WB, b.vehicles[i].p_WB);
       out.vehicles[i].rpy_WB = InterpolateRpy(a.vehicles[i].rpy_WB, b.vehicles[i].rpy_WB, s);
-      out.vehicles[i].q_m = lerp(a.vehicles[i].q_m, b.vehicles[i].q_m);
+      if (a.vehicles[i].q_m.size() == b.vehicles[i].q_m.size()) {
+        out.vehicles[i].q_m = lerp(a.vehicles[i].q_m, b.vehicles[i].q_m);
+      }
     }
   }
   return out;

@@ -85,7 +85,7 @@ struct VehicleSample {
   std::string name;
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();    ///< hull position [m]
   Eigen::Vector3d rpy_WB = Eigen::Vector3d::Zero();  ///< hull attitude [rad]
-  Eigen::Vector4d q_m = Eigen::Vector4d::Zero();     ///< arm joint angles [rad]
+  Eigen::VectorXd q_m;  ///< arm joint angles [rad] (SIM_TRUTH's row; the arm's m are drawn)
   double clearance_m = 0.0;                          ///< distance to the nearest obstacle [m]
 };
 

@@ -59,8 +59,9 @@ void PrintHelp(std::ostream& out) {
          "  Each further line is one row of 14 fields:\n"
          "    t          simulation time [s], finite, >= 0: the row applies from t on\n"
          "    vehicle    one of --vehicles\n"
-         "    thrust_j   setpoint of thruster j [N] (8 values, plant's thruster order)\n"
-         "    tau_j      torque setpoint of arm joint j [N m] (4 values)\n"
+         "    thrust_j   setpoint of thruster j [N] (n values, the vehicle's thruster order;\n"
+         "               n = the vehicles' thrusters.layout, e.g. 8 for the BlueROV2 Heavy)\n"
+         "    tau_j      torque setpoint of arm joint j [N m] (m values, the arm's DH rows)\n"
          "  Zero-order hold: a tick at time t_k gets the last row of its vehicle with t <= t_k\n"
          "  (times compared in whole microseconds); before a vehicle's first row its command is\n"
          "  zero. Each vehicle needs at least one row; the rows of one vehicle must have strictly\n"
@@ -198,7 +199,7 @@ int DoMain(int argc, char** argv) {
   for (const auto& v : options.vehicles) {
     missing[v] = 0;
     clients.push_back(std::make_unique<bus::LockstepClient>(
-        lcm.get(), v, [&source, &missing, v](const tick_t& tick, const bus::SensorSnapshot&) {
+        lcm.get(), v, source->counts(v).joints, [&source, &missing, v](const tick_t& tick, const bus::SensorSnapshot&) {
           ScriptedCommand c = source->CommandFor(v, tick.tick, tick.utime);
           if (c.missing) ++missing[v];
           return c.cmd;

@@ -92,9 +92,8 @@ TruthSample FromMessage(const uvms::truth_t& m) {
       v.rpy_WB = Eigen::Vector3d(m.vehicle_rpy[i][0], m.vehicle_rpy[i][1], m.vehicle_rpy[i][2]);
     }
     if (i < m.joint_position.size()) {
-      for (size_t j = 0; j < 4 && j < m.joint_position[i].size(); ++j) {
-        v.q_m(static_cast<int>(j)) = m.joint_position[i][j];
-      }
+      v.q_m = Eigen::Map<const Eigen::VectorXd>(
+          m.joint_position[i].data(), static_cast<Eigen::Index>(m.joint_position[i].size()));
     }
     if (i < m.vehicle_clearance.size()) v.clearance_m = m.vehicle_clearance[i];
   }

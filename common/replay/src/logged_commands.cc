@@ -34,15 +34,17 @@ void CheckVehicleList(const std::vector<std::string>& vehicles, const char* who)
   }
 }
 
-actuator_cmd_t ZeroCommand(int64_t tick, int64_t utime_us) {
-  actuator_cmd_t cmd{};
+actuator_cmd_t ZeroCommand(int64_t tick, int64_t utime_us, const bus::ActuatorCounts& counts) {
+  actuator_cmd_t cmd = bus::OffCommand(counts);
   cmd.utime = utime_us;
   cmd.tick = tick;
-  cmd.num_thrusters = kCommandThrusters;
-  cmd.thrust.assign(kCommandThrusters, 0.0);
-  cmd.num_joints = kCommandJoints;
-  cmd.joint_torque.assign(kCommandJoints, 0.0);
   return cmd;
+}
+
+bus::ActuatorCounts LoggedCommands::counts(const std::string& vehicle) const {
+  const auto& c = commands(vehicle);
+  const actuator_cmd_t& first = c.begin()->second;
+  return bus::ActuatorCounts{first.num_thrusters, first.num_joints};
 }
 
 // ---- LCM log --------------------------------------------------------------------------------
@@ -109,7 +111,7 @@ ScriptedCommand LoggedCommands::CommandFor(const std::string& vehicle, int64_t t
   ScriptedCommand out;
   const auto after = c.upper_bound(tick);
   if (after == c.begin()) {
-    out.cmd = ZeroCommand(tick, utime_us);
+    out.cmd = ZeroCommand(tick, utime_us, counts(vehicle));
     out.missing = true;
     return out;
   }

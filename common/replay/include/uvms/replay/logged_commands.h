@@ -16,10 +16,6 @@
 
 namespace uvms::replay {
 
-/// Thruster setpoints of a command (BlueROV2 Heavy) [-].
-inline constexpr int kCommandThrusters = 8;
-/// Joint torque setpoints of a command (Alpha 5 class arm) [-].
-inline constexpr int kCommandJoints = 4;
 
 /// Any problem with a command file (log or script). what() names the file (and line, column or
 /// log event), says what is wrong and what is expected.
@@ -51,6 +47,9 @@ class CommandSource {
 
   /// The vehicles this source has commands for, in the order given at load time.
   virtual const std::vector<std::string>& vehicles() const = 0;
+  /// The thruster and joint counts of `vehicle`'s commands (what the source carries: a log's
+  /// recorded commands, a CSV script's header). @throws std::out_of_range for an unknown one.
+  virtual bus::ActuatorCounts counts(const std::string& vehicle) const = 0;
 };
 
 /// How the calling program's user gave the log and the vehicle list, for the error messages:
@@ -91,9 +90,9 @@ class LoggedCommands final : public CommandSource {
   std::map<std::string, std::map<int64_t, actuator_cmd_t>> commands_;
 };
 
-/// A zero command: kCommandThrusters thrusts and kCommandJoints joint torques, all 0, with
+/// A zero command of a vehicle with `counts`: its thrusts and joint torques all 0, with
 /// `tick` and `utime` set.
-actuator_cmd_t ZeroCommand(int64_t tick, int64_t utime_us);
+actuator_cmd_t ZeroCommand(int64_t tick, int64_t utime_us, const bus::ActuatorCounts& counts);
 
 /// Checks a vehicle list of a command source: not empty, every name a valid channel prefix,
 /// none twice. @throws std::invalid_argument naming `who` and the name.
