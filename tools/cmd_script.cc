@@ -27,14 +27,20 @@ std::vector<std::string> ColumnNames(const bus::ActuatorCounts& counts) {
   return names;
 }
 
-// The counts a header declares: its thrust_* and tau_* columns (their names checked after).
+// The counts a header declares: the columns between 'vehicle' and the first tau* column are
+// thrusts, the rest joint torques (their names are checked after).
 bus::ActuatorCounts HeaderCounts(const std::vector<std::string>& fields) {
-  bus::ActuatorCounts c;
-  for (const auto& f : fields) {
-    if (f.rfind("thrust_", 0) == 0) ++c.thrusters;
-    if (f.rfind("tau_", 0) == 0) ++c.joints;
+  size_t first_tau = fields.size();
+  for (size_t c = 2; c < fields.size(); ++c) {
+    if (fields[c].rfind("tau", 0) == 0) {
+      first_tau = c;
+      break;
+    }
   }
-  return c;
+  bus::ActuatorCounts counts;
+  counts.thrusters = fields.size() >= 2 ? static_cast<int>(first_tau) - 2 : 0;
+  counts.joints = static_cast<int>(fields.size() - first_tau);
+  return counts;
 }
 
 std::string Join(const std::vector<std::string>& items, const char* sep) {
@@ -122,11 +128,18 @@ CsvCommandScript CsvCommandScript::Parse(std::istream& in, const std::string& so
     const std::vector<std::string> fields = SplitFields(trimmed);
 
     if (!have_header) {
+      const char* const first[2] = {"t", "vehicle"};
+      for (size_t c = 0; c < 2 && c < fields.size(); ++c) {
+        if (fields[c] != first[c]) {
+          fail(line_no, "header column " + std::to_string(c + 1) + " is '" + fields[c] +
+                            "', expected '" + first[c] + "'; " + expected_header);
+        }
+      }
       script.counts_ = HeaderCounts(fields);
       if (script.counts_.thrusters < 1 || script.counts_.joints < 1) {
-        fail(line_no, "the header has " + std::to_string(script.counts_.thrusters) +
-                          " thrust_* and " + std::to_string(script.counts_.joints) +
-                          " tau_* columns; " + expected_header);
+        fail(line_no, "the header has " + std::to_string(fields.size()) + " columns (" +
+                          std::to_string(std::max(script.counts_.thrusters, 0)) + " thrust, " +
+                          std::to_string(script.counts_.joints) + " tau); " + expected_header);
       }
       names = ColumnNames(script.counts_);
       if (fields.size() != names.size()) {

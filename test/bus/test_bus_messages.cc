@@ -19,26 +19,61 @@
 namespace uvms::bus {
 namespace {
 
+constexpr ActuatorCounts kHeavy{8, 4};  // BlueROV2 Heavy, 4-joint arm
+
 TEST(BusMessages, CommandRoundTrip) {
-  const actuator_cmd_t off = OffCommand();
-  EXPECT_EQ(CheckCommand(off, "UVMS0_CMD"), "");
+  const actuator_cmd_t off = OffCommand(kHeavy);
+  EXPECT_EQ(CheckCommand(off, "UVMS0_CMD", kHeavy), "");
   EXPECT_EQ(off.num_joint_refs, 0);
-  ActuatorCommand c;
+  ActuatorCommand c = ActuatorCommand::Off(kHeavy);
   for (int i = 0; i < 8; ++i) c.thrust(i) = 0.5 * i - 1.0;
   c.joint_torque << 0.1, -0.2, 0.3, -0.4;
   const actuator_cmd_t torque_mode = ToCommandMessage(c);
-  EXPECT_EQ(CheckCommand(torque_mode, "UVMS0_CMD"), "");
+  EXPECT_EQ(CheckCommand(torque_mode, "UVMS0_CMD", kHeavy), "");
   EXPECT_EQ(torque_mode.num_joint_refs, 0);
   c.joint_servo = true;
   c.joint_position << 1.0, 2.0, 3.0, 4.0;
   const actuator_cmd_t m = ToCommandMessage(c);
-  ASSERT_EQ(CheckCommand(m, "UVMS0_CMD"), "");
+  ASSERT_EQ(CheckCommand(m, "UVMS0_CMD", kHeavy), "");
   const ActuatorCommand back = FromCommandMessage(m);
   EXPECT_EQ(back.thrust, c.thrust);
   EXPECT_EQ(back.joint_torque, c.joint_torque);
   EXPECT_TRUE(back.joint_servo);
   EXPECT_EQ(back.joint_position, c.joint_position);
   EXPECT_FALSE(FromCommandMessage(torque_mode).joint_servo);
+}
+
+// Each vehicle's command is checked against that vehicle's own counts, and a wrong count is
+// named with what was expected (channel, field, count).
+TEST(BusMessages, CommandCheckedAgainstTheVehiclesOwnCounts) {
+  const ActuatorCounts standard{6, 5};  // BlueROV2 standard frame, a 5-joint arm
+  const actuator_cmd_t six = OffCommand(standard);
+  EXPECT_EQ(six.num_thrusters, 6);
+  EXPECT_EQ(six.thrust.size(), 6u);
+  EXPECT_EQ(six.num_joints, 5);
+  EXPECT_EQ(CheckCommand(six, "UVMS1_CMD", standard), "");
+  const std::string why = CheckCommand(OffCommand(kHeavy), "UVMS1_CMD", standard);
+  EXPECT_NE(why.find("UVMS1_CMD: field 'num_thrusters' is 8, expected 6 thruster setpoints"),
+            std::string::npos)
+      << why;
+  const std::string joints = CheckCommand(OffCommand({6, 4}), "UVMS1_CMD", standard);
+  EXPECT_NE(joints.find("field 'num_joints' is 4, expected 5 joint torques"), std::string::npos)
+      << joints;
+  actuator_cmd_t servo = six;
+  servo.num_joint_refs = 4;
+  servo.joint_position.assign(4, 0.0);
+  EXPECT_NE(CheckCommand(servo, "UVMS1_CMD", standard).find("'num_joint_refs' is 4, expected 0 (torque mode) or 5"),
+            std::string::npos);
+  // A count that matches but an array that does not is refused too.
+  actuator_cmd_t short_array = six;
+  short_array.thrust.pop_back();
+  EXPECT_NE(CheckCommand(short_array, "UVMS1_CMD", standard), "");
+  // Joints: the vehicle's arm.
+  const joint_state_t j5 = ToJointStateMessage(5, Eigen::VectorXd::Zero(5), Eigen::VectorXd::Zero(5),
+                                               Eigen::VectorXd::Zero(5));
+  EXPECT_EQ(CheckJoints(j5, "UVMS1_JOINTS", 5), "");
+  EXPECT_NE(CheckJoints(j5, "UVMS1_JOINTS", 4).find("field 'num_joints' is 5, expected 4 joints"),
+            std::string::npos);
 }
 
 TEST(BusMessages, ModemPacketsRoundTrip) {
@@ -78,8 +113,9 @@ TEST(BusMessages, GeometryAndSensors) {
   const wrench_t w = ToWrenchMessage(5, {1, 2, 3}, {4, 5, 6});
   EXPECT_EQ(CheckWrench(w, "UVMS0_FT"), "");
   EXPECT_EQ(w.torque[2], 6.0);
-  const joint_state_t j = ToJointStateMessage(5, {1, 2, 3, 4}, {5, 6, 7, 8}, {9, 10, 11, 12});
-  EXPECT_EQ(CheckJoints(j, "UVMS0_JOINTS"), "");
+  const joint_state_t j = ToJointStateMessage(5, Eigen::Vector4d(1, 2, 3, 4), Eigen::Vector4d(5, 6, 7, 8),
+                                              Eigen::Vector4d(9, 10, 11, 12));
+  EXPECT_EQ(CheckJoints(j, "UVMS0_JOINTS", 4), "");
   EXPECT_EQ(j.effort, (std::vector<double>{9, 10, 11, 12}));
 }
 
@@ -89,7 +125,7 @@ TEST(BusMessages, Truth) {
   s.p_WB = {{1, 2, 3}};
   s.rpy_WB = {{0.1, 0.2, 0.3}};
   s.v_WB_B = {{0, 0, 1}};
-  s.q_m = {{1, 2, 3, 4}};
+  s.q_m = {Eigen::VectorXd(Eigen::Vector4d(1, 2, 3, 4))};
   s.thrust = {Eigen::VectorXd::Constant(8, 2.0)};
   s.vehicle_clearance = {0.7};
   s.object_clearance = 3.0;

@@ -89,6 +89,7 @@ MemqRun RunMemq(int ticks, const std::set<int64_t>& drop_ticks,
   const std::vector<std::string> vehicles = {"UVMS0", "UVMS1"};
   LockstepServerConfig cfg;
   cfg.vehicles = vehicles;
+  for (const auto& name : cfg.vehicles) cfg.counts[name] = ActuatorCounts{8, 4};
   cfg.retransmit_timeout_s = 0.02;
   cfg.lost_limit_s = 2.0;
   LockstepServer server(&lcm, cfg);
@@ -96,10 +97,10 @@ MemqRun RunMemq(int ticks, const std::set<int64_t>& drop_ticks,
     return attempt == 0 && drop_ticks.count(k) != 0;
   };
   std::vector<Recorder> rec(2);
-  LockstepClient a(&lcm, "UVMS0", [&](const tick_t& t, const SensorSnapshot& s) {
+  LockstepClient a(&lcm, "UVMS0", 4, [&](const tick_t& t, const SensorSnapshot& s) {
     return rec[0].Step(t, s);
   });
-  LockstepClient b(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+  LockstepClient b(&lcm, "UVMS1", 4, [&](const tick_t& t, const SensorSnapshot& s) {
     return rec[1].Step(t, s);
   });
   b.drop_command_filter = [&](int64_t k, int attempt) {
@@ -252,15 +253,16 @@ TEST(LockstepMemq, SilentControllerIsDeclaredLostWithinTheLimit) {
     lcm.subscribe(kEventChannel, &EventLog::Handle, &log);
     LockstepServerConfig cfg;
     cfg.vehicles = {"UVMS0", "UVMS1"};
+    for (const auto& name : cfg.vehicles) cfg.counts[name] = ActuatorCounts{8, 4};
     cfg.retransmit_timeout_s = 0.02;
     cfg.lost_limit_s = 0.3;
     cfg.lost_policy = policy;
     LockstepServer server(&lcm, cfg);
     Recorder ra, rb;
-    LockstepClient a(&lcm, "UVMS0", [&](const tick_t& t, const SensorSnapshot& s) {
+    LockstepClient a(&lcm, "UVMS0", 4, [&](const tick_t& t, const SensorSnapshot& s) {
       return ra.Step(t, s);
     });
-    LockstepClient b(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+    LockstepClient b(&lcm, "UVMS1", 4, [&](const tick_t& t, const SensorSnapshot& s) {
       return rb.Step(t, s);
     });
     b.answer_filter = [](int64_t k) { return k < 5; };  // silent from tick 5 on
@@ -317,7 +319,7 @@ TEST(LockstepMemq, SilentControllerIsDeclaredLostWithinTheLimit) {
   int64_t expected = 0;
   int violations = 0;
   int count = 0;
-  LockstepClient client(lcm.get(), vehicle, [&](const tick_t& t, const SensorSnapshot& s) {
+  LockstepClient client(lcm.get(), vehicle, 4, [&](const tick_t& t, const SensorSnapshot& s) {
     if (t.tick != expected) ++violations;
     expected = t.tick + 1;
     ++count;
@@ -358,6 +360,7 @@ void TwoProcessesWithDrops(const std::string& url, bool inline_receive) {
   auto lcm = OpenLcm(url);
   LockstepServerConfig cfg;
   cfg.vehicles = {"UVMS1"};
+  for (const auto& name : cfg.vehicles) cfg.counts[name] = ActuatorCounts{8, 4};
   cfg.retransmit_timeout_s = 0.03;
   cfg.lost_limit_s = 5.0;
   cfg.hello_timeout_s = 10.0;
@@ -408,6 +411,7 @@ TEST(LockstepUdp, SilentControllerProcessIsDeclaredLost) {
   lcm->subscribe(kEventChannel, &EventLog::Handle, &log);
   LockstepServerConfig cfg;
   cfg.vehicles = {"UVMS3"};
+  for (const auto& name : cfg.vehicles) cfg.counts[name] = ActuatorCounts{8, 4};
   cfg.retransmit_timeout_s = 0.05;
   cfg.lost_limit_s = 0.5;
   LockstepServer server(lcm.get(), cfg);
@@ -479,7 +483,7 @@ TEST(LockstepMemq, TickWaitingForItsNavIsSteppedOnceWhenTheNavArrives) {
   lcm.subscribe(CmdChannel("UVMS1"), &CmdLog::Handle, &log);
   Recorder rec;
   std::vector<double> nav_seen;  // nav x handed to each step
-  LockstepClient c(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+  LockstepClient c(&lcm, "UVMS1", 4, [&](const tick_t& t, const SensorSnapshot& s) {
     nav_seen.push_back(s.nav ? s.nav->position[0] : -1.0);
     return rec.Step(t, s);
   });
@@ -511,7 +515,7 @@ TEST(LockstepMemq, LateNavStepsTheTickOnceAndARepublishedTickGetsTheSameCommand)
   lcm.subscribe(CmdChannel("UVMS1"), &CmdLog::Handle, &log);
   Recorder rec;
   std::vector<double> nav_seen;
-  LockstepClient c(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+  LockstepClient c(&lcm, "UVMS1", 4, [&](const tick_t& t, const SensorSnapshot& s) {
     nav_seen.push_back(s.nav ? s.nav->position[0] : -1.0);
     return rec.Step(t, s);
   });
@@ -562,7 +566,7 @@ TEST(LockstepMemq, TickWaitingForTwoSensorsIsSteppedWhenTheLastArrives) {
   CmdLog log;
   lcm.subscribe(CmdChannel("UVMS1"), &CmdLog::Handle, &log);
   Recorder rec;
-  LockstepClient c(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+  LockstepClient c(&lcm, "UVMS1", 4, [&](const tick_t& t, const SensorSnapshot& s) {
     EXPECT_TRUE(s.nav && s.ft) << "stepped without both named sensors";
     return rec.Step(t, s);
   });
@@ -584,12 +588,12 @@ TEST(LockstepMemq, TickWaitingForTwoSensorsIsSteppedWhenTheLastArrives) {
 
 TEST(LockstepClientApi, SubscribesOnlyToTickAndItsOwnChannels) {
   lcm::LCM lcm("memq://");
-  LockstepClient c(&lcm, "UVMS2", [](const tick_t&, const SensorSnapshot&) {
+  LockstepClient c(&lcm, "UVMS2", 4, [](const tick_t&, const SensorSnapshot&) {
     return actuator_cmd_t{};
   });
   EXPECT_EQ(c.SubscribedChannels(),
             (std::vector<std::string>{"SIM_TICK", "UVMS2_NAV", "UVMS2_FT", "UVMS2_JOINTS"}));
-  EXPECT_THROW(LockstepClient(&lcm, "2bad", [](const tick_t&, const SensorSnapshot&) {
+  EXPECT_THROW(LockstepClient(&lcm, "2bad", 4, [](const tick_t&, const SensorSnapshot&) {
                  return actuator_cmd_t{};
                }),
                std::invalid_argument);

@@ -260,9 +260,11 @@ TEST(ThrusterAllocationTest, SixThrustersAndLayoutErrors) {
   EXPECT_TRUE(CompareMatrices(r.achieved_wrench_B, r.scale * w, 1e-9));
 
   auto layout = BlueRov2Heavy();
-  EXPECT_NE(ThrownMessage([&] { ThrusterAllocation({layout.begin(), layout.begin() + 5}); })
-                .find("at least 6"),
+  EXPECT_NE(ThrownMessage([&] { ThrusterAllocation(std::vector<ThrusterGeometry>{}); })
+                .find("no thrusters"),
             std::string::npos);
+  // Fewer than 6 thrusters are accepted (rank <= 5); the rank is reported.
+  EXPECT_EQ(ThrusterAllocation({layout.begin(), layout.begin() + 5}).rank(), 5);
   {
     auto bad = layout;
     bad[3].direction_B *= 1.1;
@@ -282,21 +284,14 @@ TEST(ThrusterAllocationTest, SixThrustersAndLayoutErrors) {
               std::string::npos);
   }
   {
-    // All eight thrusters vertical: no surge, sway or yaw.
+    // All eight thrusters vertical: heave, roll and pitch only (rank 3, null space 5 >
+    // kMaxExactRedundancy for kExact; the heuristic takes it).
     auto bad = layout;
     for (auto& g : bad) g.direction_B = Eigen::Vector3d::UnitZ();
-    const std::string msg = ThrownMessage([&] { ThrusterAllocation a(bad); });
-    EXPECT_NE(msg.find("rank 3 < 6"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("no combination of thrusters"), std::string::npos) << msg;
-  }
-  {
-    // Horizontal thrusters in the body's x-y plane (z = 0): no roll or pitch from them, and
-    // verticals moved onto the x axis: no roll at all.
-    auto bad = layout;
-    for (int i = 4; i < 8; ++i) bad[static_cast<size_t>(i)].position_B.y() = 0.0;
-    for (int i = 0; i < 4; ++i) bad[static_cast<size_t>(i)].position_B.z() = 0.0;
-    const std::string msg = ThrownMessage([&] { ThrusterAllocation a(bad); });
-    EXPECT_NE(msg.find("rank 5 < 6"), std::string::npos) << msg;
+    const ThrusterAllocation a(bad, ThrusterAllocationMethod::kRedistribution);
+    EXPECT_EQ(a.rank(), 3);
+    EXPECT_EQ(a.null_space().cols(), 5);
+    EXPECT_NE(ThrownMessage([&] { ThrusterAllocation e(bad); }).find("rank 3"), std::string::npos);
   }
   {
     auto twelve = layout;
@@ -316,6 +311,107 @@ TEST(ThrusterAllocationTest, SixThrustersAndLayoutErrors) {
   Vector6d inf_wrench = Vector6d::Zero();
   inf_wrench(0) = INFINITY;
   EXPECT_NE(ThrownMessage([&] { ok.Allocate(inf_wrench); }), "no throw");
+}
+
+
+// ---- rank-deficient layouts (docs/CONTROL.md, "Thruster allocation")
+
+// The BlueROV2 standard frame (config/params/bluerov2_standard.yaml): the Heavy's 4 vectored
+// horizontal thrusters and 2 vertical ones abeam the CoG at (0, +-0.111, 0), pushing down.
+// `horizontal_z` is the horizontals' height (0.085 m below the CoG in the shipped file).
+std::vector<ThrusterGeometry> BlueRov2Standard(double horizontal_z = 0.085) {
+  std::vector<ThrusterGeometry> out(BlueRov2Heavy().begin(), BlueRov2Heavy().begin() + 4);
+  for (auto& g : out) g.position_B.z() = horizontal_z;
+  out.push_back({{0.0, 0.111, 0.0}, {0.0, 0.0, 1.0}, 50.0, 40.0});
+  out.push_back({{0.0, -0.111, 0.0}, {0.0, 0.0, 1.0}, 50.0, 40.0});
+  return out;
+}
+
+// With the horizontals in the CoG's plane (z = 0) no thruster makes a pitch moment: columns
+// [d; r x d] have M_y = r_z d_x - r_x d_z = 0 for every one, so range(B) = {M_y = 0} exactly
+// (rank 5) and P = I - e5 e5^T. The expectations below follow from that alone.
+TEST(ThrusterAllocationRankDeficient, PurePitchIsDroppedAndReported) {
+  const ThrusterAllocation a(BlueRov2Standard(0.0));
+  EXPECT_EQ(a.rank(), 5);
+  EXPECT_EQ(a.null_space().cols(), 1);  // n - r = 6 - 5
+  Eigen::Matrix<double, 6, 6> P_expected = Eigen::Matrix<double, 6, 6>::Identity();
+  P_expected(4, 4) = 0.0;
+  EXPECT_TRUE(CompareMatrices(a.range_projector(), P_expected, 1e-12));
+  Vector6d pitch = Vector6d::Zero();
+  pitch(4) = 3.0;  // N m
+  const ThrusterAllocationResult r = a.Allocate(pitch);
+  EXPECT_EQ(r.rank, 5);
+  EXPECT_LT(r.thrust_N.cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_TRUE(CompareMatrices(r.unachievable_wrench_B, pitch, 1e-12));
+  EXPECT_TRUE(CompareMatrices(r.achieved_wrench_B, Vector6d::Zero(), 1e-12));
+  EXPECT_FALSE(r.saturated);
+}
+
+TEST(ThrusterAllocationRankDeficient, RequestInRangeIsReproducedExactly) {
+  const ThrusterAllocation a(BlueRov2Standard(0.0));
+  Vector6d w;
+  w << 20.0, -10.0, 15.0, 1.5, 0.0, -2.0;  // surge, sway, heave, roll, no pitch, yaw
+  const ThrusterAllocationResult r = a.Allocate(w);
+  EXPECT_TRUE(CompareMatrices(r.achieved_wrench_B, w, 1e-9));
+  EXPECT_TRUE(CompareMatrices(r.unachievable_wrench_B, Vector6d::Zero(), 1e-12));
+  EXPECT_DOUBLE_EQ(r.scale, 1.0);
+  EXPECT_TRUE(WithinLimits(a, r.thrust_N));
+}
+
+TEST(ThrusterAllocationRankDeficient, MixedRequestGivesExactlyItsProjection) {
+  const ThrusterAllocation a(BlueRov2Standard(0.0));
+  Vector6d w;
+  w << 20.0, -10.0, 15.0, 1.5, 4.0, -2.0;
+  Vector6d projected = w;
+  projected(4) = 0.0;
+  const ThrusterAllocationResult r = a.Allocate(w);
+  EXPECT_TRUE(CompareMatrices(r.requested_wrench_B, projected, 1e-12));
+  EXPECT_TRUE(CompareMatrices(r.achieved_wrench_B, projected, 1e-9));
+  EXPECT_NEAR(r.unachievable_wrench_B(4), 4.0, 1e-12);
+  EXPECT_NEAR((r.unachievable_wrench_B - 4.0 * Vector6d::Unit(4)).norm(), 0.0, 1e-12);
+  // The same thrust as for the projected request: the dropped part changes nothing else.
+  EXPECT_TRUE(CompareMatrices(r.thrust_N, a.Allocate(projected).thrust_N, 1e-12));
+}
+
+// A saturating request: the exact method keeps its guarantees on the projected request (the
+// direction of P w exactly, scale s* in (0, 1), limits respected, nothing gained by any
+// other thrust vector: the LP optimum).
+TEST(ThrusterAllocationRankDeficient, SaturationScalesTheProjection) {
+  const ThrusterAllocation a(BlueRov2Standard(0.0));
+  Vector6d w;
+  w << 400.0, 0.0, 30.0, 0.0, 10.0, 5.0;
+  const ThrusterAllocationResult r = a.Allocate(w);
+  Vector6d projected = w;
+  projected(4) = 0.0;
+  EXPECT_TRUE(r.saturated);
+  EXPECT_GT(r.scale, 0.0);
+  EXPECT_LT(r.scale, 1.0);
+  EXPECT_TRUE(WithinLimits(a, r.thrust_N));
+  EXPECT_TRUE(CompareMatrices(r.achieved_wrench_B, r.scale * projected, 1e-9));
+  EXPECT_NEAR(Cosine(r.achieved_wrench_B, projected), 1.0, 1e-12);
+}
+
+// The shipped layout (horizontals 0.085 m below the CoG): still rank 5, but a surge force from
+// the horizontals also pitches the vehicle (M_y = r_z F_x), so the one direction no thrust
+// makes is u = (-h, 0, 0, 0, 1, 0) / sqrt(1 + h^2), h = 0.085 m: a pitch moment the vehicle
+// cannot produce without surging. Its pure pitch request keeps the part along range(B).
+TEST(ThrusterAllocationRankDeficient, BlueRov2StandardLosesPitch) {
+  const double h = 0.085;
+  const ThrusterAllocation a(BlueRov2Standard(h));
+  EXPECT_EQ(a.rank(), 5);
+  ASSERT_EQ(a.unreachable_directions().cols(), 1);
+  Vector6d u;
+  u << -h, 0.0, 0.0, 0.0, 1.0, 0.0;
+  u.normalize();
+  const Vector6d got = a.unreachable_directions().col(0);
+  EXPECT_NEAR(std::abs(got.dot(u)), 1.0, 1e-12);
+  Vector6d pitch = Vector6d::Zero();
+  pitch(4) = 2.0;
+  const ThrusterAllocationResult r = a.Allocate(pitch);
+  EXPECT_TRUE(CompareMatrices(r.unachievable_wrench_B, u.dot(pitch) * u, 1e-12));
+  EXPECT_TRUE(CompareMatrices(r.achieved_wrench_B + r.unachievable_wrench_B, pitch, 1e-9));
+  // A BlueROV2 Heavy has no unreachable direction.
+  EXPECT_EQ(ThrusterAllocation(BlueRov2Heavy()).unreachable_directions().cols(), 0);
 }
 
 }  // namespace

@@ -33,6 +33,9 @@
 namespace {
 
 const std::string kVehicle = "UVMS1";
+// The fuzzed vehicle: a BlueROV2 Heavy (8 thrusters) with a 4-joint arm.
+constexpr uvms::bus::ActuatorCounts kCounts{8, 4};
+constexpr int kJoints = kCounts.joints;
 
 void Require(bool ok) {
   if (!ok) __builtin_trap();  // an invalid value got past validation
@@ -56,7 +59,7 @@ uvms::actuator_cmd_t Step(const uvms::tick_t& tick, const uvms::bus::SensorSnaps
     RequireFinite(s.ft->torque, 3);
   }
   if (s.joints) {
-    Require(s.joints->num_joints == uvms::bus::kNumJoints);
+    Require(s.joints->num_joints == kJoints);
     Require(s.joints->position.size() == 4 && s.joints->velocity.size() == 4 &&
             s.joints->effort.size() == 4);
     RequireFinite(s.joints->position.data(), 4);
@@ -64,10 +67,10 @@ uvms::actuator_cmd_t Step(const uvms::tick_t& tick, const uvms::bus::SensorSnaps
     RequireFinite(s.joints->effort.data(), 4);
   }
   uvms::actuator_cmd_t cmd{};
-  cmd.num_thrusters = uvms::bus::kNumThrusters;
-  cmd.thrust.assign(8, s.nav ? 0.01 * s.nav->position[0] : 0.0);
-  cmd.num_joints = uvms::bus::kNumJoints;
-  cmd.joint_torque.assign(4, 0.0);
+  cmd.num_thrusters = kCounts.thrusters;
+  cmd.thrust.assign(static_cast<size_t>(kCounts.thrusters), s.nav ? 0.01 * s.nav->position[0] : 0.0);
+  cmd.num_joints = kJoints;
+  cmd.joint_torque.assign(static_cast<size_t>(kJoints), 0.0);
   return cmd;
 }
 
@@ -215,8 +218,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static lcm::LCM lcm("memq://");  // one instance (creating it costs ~10 ms); drained below
   uvms::bus::LockstepServerConfig config;
   config.vehicles = {kVehicle};
+  config.counts[kVehicle] = kCounts;
   uvms::bus::LockstepServer server(&lcm, config);
-  uvms::bus::LockstepClient client(&lcm, kVehicle, Step);
+  uvms::bus::LockstepClient client(&lcm, kVehicle, kJoints, Step);
   RawSink raw(&lcm);
   size_t at = 0;
   while (at + 3 <= size) {

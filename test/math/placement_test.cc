@@ -19,7 +19,7 @@ TEST(PlacementTest, EndEffectorSitsOnTheGraspPointAndVehicleIsLevel) {
     X_WO.translation() = Eigen::Vector3d(10 * u(rng), 10 * u(rng), 5 + 3 * u(rng));
     X_WO.linear() = RotationFromRpy(Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), 3 * u(rng)));
     const Eigen::Vector3d p_OG_O(0.6 * u(rng), 0.6 * u(rng), 0.15 * u(rng));
-    const Eigen::Vector4d q_m(0.2 * u(rng), 2.5 + 0.3 * u(rng), 1.5 + 0.3 * u(rng), u(rng));
+    const ArmVector q_m = Eigen::Vector4d(0.2 * u(rng), 2.5 + 0.3 * u(rng), 1.5 + 0.3 * u(rng), u(rng));
     const double yaw = DefaultGraspHeading(X_WO, p_OG_O);
     const GraspPlacement p = PlaceOnGrasp(arm, q_m, X_WO, p_OG_O, yaw);
     EXPECT_LT((p.X_WE.translation() - X_WO * p_OG_O).norm(), 1e-12);
@@ -35,7 +35,7 @@ TEST(PlacementTest, EndEffectorSitsOnTheGraspPointAndVehicleIsLevel) {
 }
 
 TEST(PlacementTest, RefusesNonFiniteInput) {
-  EXPECT_THROW(PlaceOnGrasp(ReachAlpha5Default(), Eigen::Vector4d::Constant(NAN),
+  EXPECT_THROW(PlaceOnGrasp(ReachAlpha5Default(), ArmVector::Constant(4, NAN),
                             Eigen::Isometry3d::Identity(), Eigen::Vector3d::Zero(), 0.0),
                std::invalid_argument);
 }

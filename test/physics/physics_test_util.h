@@ -46,8 +46,8 @@ inline void MakeStillAndNoiseFree(PlantConfig* c) {
 }
 
 /// The start configuration the plant builds for vehicle `v` of a scenario without an object.
-inline math::Vector10d StartQ(const PlantConfig& c, int v) {
-  math::Vector10d q;
+inline math::UvmsVector StartQ(const PlantConfig& c, int v) {
+  math::UvmsVector q(6 + c.vehicles[v].joints_rad.size());
   q << c.vehicles[v].position_W, 0.0, 0.0, c.vehicles[v].heading_rad, c.vehicles[v].joints_rad;
   return q;
 }
@@ -58,18 +58,28 @@ inline math::Vector10d StartQ(const PlantConfig& c, int v) {
 struct UvmsGeometry {
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();
-  std::array<Eigen::Vector3d, 4> link_com_W;
-  std::array<Eigen::Vector3d, 4> joint_axis_W;
-  std::array<Eigen::Vector3d, 4> joint_pivot_W;
+  std::vector<Eigen::Vector3d> link_com_W;  // one per joint of the arm model
+  std::vector<Eigen::Vector3d> joint_axis_W;
+  std::vector<Eigen::Vector3d> joint_pivot_W;
   Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();
 };
 
-inline UvmsGeometry Geometry(const ArmModel& arm, const math::Vector10d& q) {
-  const math::UvmsFrames f = math::ForwardKinematicsAllFrames(arm.kinematics, q);
+inline UvmsGeometry Geometry(const ArmModel& arm, const math::UvmsVector& q) {
   UvmsGeometry g;
+  if (arm.num_joints() == 0) {  // arm_model: none
+    const Eigen::Isometry3d X_WB = math::VehiclePose(q);
+    g.p_WB = X_WB.translation();
+    g.R_WB = X_WB.linear();
+    return g;
+  }
+  const math::UvmsFrames f = math::ForwardKinematicsAllFrames(arm.kinematics, q);
   g.p_WB = f.X_WB.translation();
   g.R_WB = f.X_WB.linear();
-  for (int j = 0; j < 4; ++j) {
+  const int m = arm.num_joints();
+  g.link_com_W.resize(m);
+  g.joint_axis_W.resize(m);
+  g.joint_pivot_W.resize(m);
+  for (int j = 0; j < m; ++j) {
     g.link_com_W[j] = 0.5 * (f.X_Wk[j].translation() + f.X_Wk[j + 1].translation());
     g.joint_axis_W[j] = f.X_Wk[j].linear().col(2);
     g.joint_pivot_W[j] = f.X_Wk[j].translation();
@@ -92,7 +102,7 @@ struct Wrench {
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();
 };
 
-inline Wrench UvmsRestoringWrench(const PlantConfig& c, const math::Vector10d& q,
+inline Wrench UvmsRestoringWrench(const PlantConfig& c, const math::UvmsVector& q,
                                   const Eigen::Vector3d& about_W) {
   const UvmsGeometry g = Geometry(c.arm, q);
   const double rho = c.water.rho_water, grav = c.water.g;
@@ -104,7 +114,7 @@ inline Wrench UvmsRestoringWrench(const PlantConfig& c, const math::Vector10d& q
   w.force += f_weight + f_buoy;
   w.torque += (g.p_WB - about_W).cross(f_weight) + (p_cob - about_W).cross(f_buoy);
   if (!c.hull_only) {
-    for (int j = 0; j < 4; ++j) {
+    for (int j = 0; j < c.arm.num_joints(); ++j) {
       const Eigen::Vector3d f = LinkRestoringForceW(c, j);
       w.force += f;
       w.torque += (g.link_com_W[j] - about_W).cross(f);
@@ -120,12 +130,12 @@ inline Wrench UvmsRestoringWrench(const PlantConfig& c, const math::Vector10d& q
 /// `cob_height_m` above the CoG). The configured UVMS is 0.06 kg heavy and carries its arm's
 /// 0.32 kg (in water) at the bow, so ballast alone (>= 0 kg) cannot trim it: this is what a
 /// real vehicle's trim foam does.
-inline void Trim(PlantConfig* c, const math::Vector10d& q, double net_buoyancy_N,
+inline void Trim(PlantConfig* c, const math::UvmsVector& q, double net_buoyancy_N,
                  double cob_height_m = 0.01) {
   const double rho = c->water.rho_water, grav = c->water.g;
   double links_mass = 0.0, links_volume = 0.0;
   if (!c->hull_only) {
-    for (int j = 0; j < 4; ++j) {
+    for (int j = 0; j < c->arm.num_joints(); ++j) {
       links_mass += c->arm.link_mass_kg[j];
       links_volume += c->arm.link_volume_m3[j];
     }
@@ -137,7 +147,7 @@ inline void Trim(PlantConfig* c, const math::Vector10d& q, double net_buoyancy_N
   const UvmsGeometry g = Geometry(c->arm, q);
   Eigen::Vector3d moment_arm_W = Eigen::Vector3d::Zero();
   if (!c->hull_only) {
-    for (int j = 0; j < 4; ++j) {
+    for (int j = 0; j < c->arm.num_joints(); ++j) {
       moment_arm_W += LinkRestoringForceW(*c, j).z() * (g.link_com_W[j] - g.p_WB);
     }
   }
@@ -149,18 +159,19 @@ inline void Trim(PlantConfig* c, const math::Vector10d& q, double net_buoyancy_N
 
 /// Joint torques that hold the arm still against the net weight of its links at q [N m]:
 /// tau_j = -sum_{k >= j} a_j . ((c_k - o_j) x f_k).
-inline Eigen::Vector4d GravityCompensation(const PlantConfig& c, const math::Vector10d& q) {
+inline Eigen::VectorXd GravityCompensation(const PlantConfig& c, const math::UvmsVector& q) {
   const UvmsGeometry g = Geometry(c.arm, q);
-  Eigen::Vector4d tau = Eigen::Vector4d::Zero();
-  for (int j = 0; j < 4; ++j) {
-    for (int k = j; k < 4; ++k) {
+  const int m = c.arm.num_joints();
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(m);
+  for (int j = 0; j < m; ++j) {
+    for (int k = j; k < m; ++k) {
       tau(j) -= g.joint_axis_W[j].dot((g.link_com_W[k] - g.joint_pivot_W[j]).cross(LinkRestoringForceW(c, k)));
     }
   }
   return tau;
 }
 
-/// Thrust setpoints (8) that produce the body wrench w_B = [F_B; M_B] exactly (minimum-norm
+/// Thrust setpoints (one per thruster of the layout) that produce the body wrench w_B = [F_B; M_B] exactly (minimum-norm
 /// solution of B T = w_B for the configured layout).
 inline Eigen::VectorXd Allocate(const PlantConfig& c, const Vector6& w_B) {
   Eigen::Matrix<double, 6, Eigen::Dynamic> B(6, c.vehicle.thrusters.size());
@@ -186,8 +197,8 @@ inline double Rk4Decay(double m_eff, double lin, double quad, double force, doub
 }
 
 /// [p_WB; rpy; q_m] of vehicle v from a truth sample.
-inline math::Vector10d TruthQ(const TruthSample& s, int v) {
-  math::Vector10d q;
+inline math::UvmsVector TruthQ(const TruthSample& s, int v) {
+  math::UvmsVector q(6 + s.q_m[v].size());
   q << s.p_WB[v], s.rpy_WB[v], s.q_m[v];
   return q;
 }

@@ -21,12 +21,12 @@ namespace {
 // vehicle to a different speed) or forgets the current's rotation term.
 TEST(PlantCurrent, UvmsVelocityConvergesToTheCurrentWithin2PercentIn60s) {
   PlantConfig c = LoadTestConfig("single_uvms.yaml");
-  const math::Vector10d q0 = StartQ(c, 0);
+  const math::UvmsVector q0 = StartQ(c, 0);
   Trim(&c, q0, 0.0);
   const Eigen::Vector3d v_c(0.25, 0.15, 0.0);
   c.current.constant_v_W = v_c;
   Plant plant(c);
-  plant.SetCommand(0, Eigen::VectorXd::Zero(8), GravityCompensation(c, q0));
+  plant.SetCommand(0, Eigen::VectorXd::Zero(plant.num_thrusters(0)), GravityCompensation(c, q0));
   plant.Advance(60000, nullptr);
   const TruthSample s = plant.Truth();
   const Eigen::Vector3d v_W = math::RotationFromRpy(s.rpy_WB[0]) * s.v_WB_B[0];

@@ -74,7 +74,7 @@ TEST(PlantEnergy, TumblingHullConservesMechanicalEnergyWithin0p5PercentOver60s) 
 // stops (spring-dampers, dissipative by design) are moved out of reach.
 TEST(PlantEnergy, UvmsWithFreeArmConservesMechanicalEnergyWithin0p5PercentOver60s) {
   PlantConfig c = LoadTestConfig("single_uvms.yaml");
-  for (int j = 0; j < 4; ++j) c.arm.link_volume_m3[j] = c.arm.link_mass_kg[j] / c.water.rho_water;
+  for (int j = 0; j < c.arm.num_joints(); ++j) c.arm.link_volume_m3[j] = c.arm.link_mass_kg[j] / c.water.rho_water;
   c.arm.joint_damping_nm_s.setZero();
   c.arm.joint_lower_rad.setConstant(-1e3);
   c.arm.joint_upper_rad.setConstant(1e3);
@@ -102,7 +102,7 @@ TEST_P(GraspedTeamEnergy, ConservesMechanicalEnergyWithin0p5PercentOver60s) {
   c.arm.servo_damping_nms_rad.setZero();
   c.arm.joint_lower_rad.setConstant(-1e3);
   c.arm.joint_upper_rad.setConstant(1e3);
-  for (int j = 0; j < 4; ++j) c.arm.link_volume_m3[j] = c.arm.link_mass_kg[j] / c.water.rho_water;
+  for (int j = 0; j < c.arm.num_joints(); ++j) c.arm.link_volume_m3[j] = c.arm.link_mass_kg[j] / c.water.rho_water;
   c.object.hydro.volume = c.object.hydro.mass / c.water.rho_water;
   for (auto& t : c.vehicle.thrusters) t.time_constant_s = 0.0;  // the push ends when it ends
   {
@@ -116,9 +116,9 @@ TEST_P(GraspedTeamEnergy, ConservesMechanicalEnergyWithin0p5PercentOver60s) {
   sw.damping = false;
   sw.current = false;
   plant.SetHydroSwitches(sw);
-  std::vector<Eigen::Vector4d> q_ref;
+  std::vector<Eigen::VectorXd> q_ref;
   for (int v = 0; v < plant.num_vehicles(); ++v) {
-    q_ref.push_back(plant.StartConfiguration(v).tail<4>());
+    q_ref.push_back(plant.StartConfiguration(v).tail(plant.num_joints(v)));
     if (servo) plant.SetJointServo(v, q_ref.back());
   }
   auto energy = [&]() {
@@ -127,7 +127,7 @@ TEST_P(GraspedTeamEnergy, ConservesMechanicalEnergyWithin0p5PercentOver60s) {
     if (servo) {
       const TruthSample s = plant.Truth();
       for (int v = 0; v < plant.num_vehicles(); ++v) {
-        const Eigen::Vector4d dq = s.q_m[v] - q_ref[v];
+        const Eigen::VectorXd dq = s.q_m[v] - q_ref[v];
         spring += 0.5 * dq.dot(c.arm.servo_stiffness_nm_rad.cwiseProduct(dq));
       }
     }
@@ -135,9 +135,9 @@ TEST_P(GraspedTeamEnergy, ConservesMechanicalEnergyWithin0p5PercentOver60s) {
   };
   const auto [ke_rest, pe_rest] = energy();
   const Eigen::VectorXd thrust = Allocate(c, (Vector6() << 10.0, 0.0, 0.0, 0.0, 0.0, 1.0).finished());
-  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, thrust, Eigen::Vector4d::Zero());
+  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, thrust, Eigen::VectorXd::Zero(plant.num_joints(v)));
   plant.Advance(1000, nullptr);
-  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, Eigen::VectorXd::Zero(8), Eigen::Vector4d::Zero());
+  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, Eigen::VectorXd::Zero(plant.num_thrusters(v)), Eigen::VectorXd::Zero(plant.num_joints(v)));
   const auto [ke0, pe0] = energy();
   // The energy scale: what the push put in (kinetic, spring and restoring; at rest before it).
   const double pushed = ke0 + pe0 - ke_rest - pe_rest;

@@ -93,7 +93,7 @@ TEST_P(StepForce, InitialAccelerationIsForceOverMassPlusAddedMassWithin2Percent)
   Plant::HydroSwitches sw;
   sw.damping = false;
   plant.SetHydroSwitches(sw);
-  plant.SetCommand(0, thrust, Eigen::Vector4d::Zero());
+  plant.SetCommand(0, thrust, Eigen::VectorXd::Zero(plant.num_joints(0)));
   auto velocity = [&](Plant& p) {
     const NavReading nav = p.ReadNav(0);
     Vector6 nu;

@@ -46,7 +46,7 @@ TEST(PlantGrasp, BulletArmMatchesDhKinematicsWhileMoving) {
   Plant plant(c);
   Eigen::VectorXd thrust(8);
   thrust << 6.0, -3.0, 4.0, -6.0, 5.0, -5.0, 2.0, 3.0;
-  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, thrust * (1.0 + 0.2 * v), Eigen::Vector4d::Zero());
+  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, thrust * (1.0 + 0.2 * v), Eigen::VectorXd::Zero(plant.num_joints(v)));
   double worst_pose = 0.0, worst_grasp = 0.0;
   for (int k = 0; k < 20; ++k) {
     plant.Advance(100, nullptr);
@@ -119,7 +119,7 @@ TEST(PlantGrasp, UnknownTopLevelSectionIsRefusedNamingFileAndKey) {
 TEST(PlantGrasp, TeamDrivenIntoAnObstacleIsStoppedAndTheGraspsHold) {
   const PlantConfig c = PaperStill();
   Plant plant(c);
-  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetJointServo(v, plant.StartConfiguration(v).tail<4>());
+  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetJointServo(v, plant.StartConfiguration(v).tail(plant.num_joints(v)));
   double max_grasp = 0.0;
   for (int k = 0; k < 160; ++k) {
     const TruthSample s = plant.Truth();
@@ -127,7 +127,7 @@ TEST(PlantGrasp, TeamDrivenIntoAnObstacleIsStoppedAndTheGraspsHold) {
       const Eigen::Matrix3d R_WB = math::RotationFromRpy(s.rpy_WB[v]);
       Vector6 w = Vector6::Zero();
       w.head<3>() = R_WB.transpose() * Eigen::Vector3d(30.0, 0.0, -2.0);
-      plant.SetCommand(v, Allocate(c, w), Eigen::Vector4d::Zero());
+      plant.SetCommand(v, Allocate(c, w), Eigen::VectorXd::Zero(plant.num_joints(v)));
     }
     plant.Advance(100, nullptr);
     max_grasp = std::max(max_grasp, plant.Truth().max_grasp_error);
@@ -170,7 +170,7 @@ TEST_P(StaticLoad, FtReadingsSumToTheObjectsNetWeightAndMatchEachVehiclesBalance
   ASSERT_GT(W, 4.0);  // the paper's frame: 0.49 kg heavy in water
   {
     const auto& v0 = c.vehicles[0];
-    const math::Vector10d q0 = math::PlaceOnGrasp(c.arm.kinematics, v0.joints_rad, c.object.X_WO0, v0.grasp_point_O,
+    const math::UvmsVector q0 = math::PlaceOnGrasp(c.arm.kinematics, v0.joints_rad, c.object.X_WO0, v0.grasp_point_O,
                                                   math::DefaultGraspHeading(c.object.X_WO0, v0.grasp_point_O)).q;
     Trim(&c, q0, W / 4.0);
     c.vehicle.hydro.r_BB_B = Eigen::Vector3d(0.0, 0.0, -0.01);  // keep the arm's moment: a real torque
@@ -188,7 +188,7 @@ TEST_P(StaticLoad, FtReadingsSumToTheObjectsNetWeightAndMatchEachVehiclesBalance
   double max_speed = s.v_WO_W.norm();
   for (int v = 0; v < plant.num_vehicles(); ++v) {
     const FtReading ft = plant.ReadFt(v);
-    const math::Vector10d q = TruthQ(s, v);
+    const math::UvmsVector q = TruthQ(s, v);
     const Eigen::Isometry3d X_WE = math::ForwardKinematics(c.arm.kinematics, q);
     const Eigen::Vector3d f_W = X_WE.linear() * ft.force_E;
     const Eigen::Vector3d t_W = X_WE.linear() * ft.torque_E;
@@ -233,7 +233,7 @@ TEST(PlantGrasp, DirectAndBulletGraspSolversAgree) {
     Plant plant(c);
     const Eigen::VectorXd thrust =
         Allocate(c, (Vector6() << 8.0, 2.0, -3.0, 0.0, 0.0, 0.5).finished());
-    for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, thrust, Eigen::Vector4d::Zero());
+    for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, thrust, Eigen::VectorXd::Zero(plant.num_joints(v)));
     plant.Advance(4000, nullptr);
     for (int v = 0; v < plant.num_vehicles(); ++v) plant.ReadFt(v);
     plant.Advance(1000, nullptr);

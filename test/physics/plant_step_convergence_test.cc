@@ -21,11 +21,11 @@ std::vector<TruthSample> RunTeam(double h) {
   Plant plant(c);
   const std::array<Vector6, 2> wrench = {(Vector6() << 3.0, 1.0, -1.5, 0.0, 0.0, 0.3).finished(),
                                          (Vector6() << -2.0, 1.5, -1.0, 0.0, 0.0, -0.2).finished()};
-  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetJointServo(v, plant.StartConfiguration(v).tail<4>());
+  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetJointServo(v, plant.StartConfiguration(v).tail(plant.num_joints(v)));
   const int per_tick = static_cast<int>(std::llround(c.sim.control_period_s / h));
   std::vector<TruthSample> out;
   for (int k = 0; k < 600; ++k) {
-    for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, Allocate(c, wrench[v]), Eigen::Vector4d::Zero());
+    for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, Allocate(c, wrench[v]), Eigen::VectorXd::Zero(plant.num_joints(v)));
     plant.Advance(per_tick, nullptr);
     if ((k + 1) % 10 == 0) out.push_back(plant.Truth());
   }

@@ -17,16 +17,16 @@ namespace {
 // force from the lagged added mass or the solver) shows as motion. The bound: 1 mm in 60 s.
 TEST(PlantStillWater, NeutrallyTrimmedUvmsMovesLessThan1mmIn60s) {
   PlantConfig c = LoadTestConfig("single_uvms.yaml");
-  const math::Vector10d q0 = StartQ(c, 0);
+  const math::UvmsVector q0 = StartQ(c, 0);
   Trim(&c, q0, /*net_buoyancy_N=*/0.0);
-  const Eigen::Vector4d tau_hold = GravityCompensation(c, q0);
+  const Eigen::VectorXd tau_hold = GravityCompensation(c, q0);
   // The trim is exact: the whole UVMS's restoring wrench is zero at the start.
   const Wrench w0 = UvmsRestoringWrench(c, q0, q0.head<3>());
   ASSERT_LT(w0.force.norm(), 1e-9);
   ASSERT_LT(w0.torque.norm(), 1e-9);
 
   Plant plant(c);
-  plant.SetCommand(0, Eigen::VectorXd::Zero(8), tau_hold);
+  plant.SetCommand(0, Eigen::VectorXd::Zero(plant.num_thrusters(0)), tau_hold);
   const TruthSample s0 = plant.Truth();
   double max_move = 0.0, max_joint = 0.0, max_rot = 0.0;
   for (int k = 0; k < 60; ++k) {

@@ -146,6 +146,7 @@ std::vector<double> ExpectedTorque(double base) {
 bus::LockstepServerConfig ServerConfig(const std::vector<std::string>& vehicles) {
   bus::LockstepServerConfig cfg;
   cfg.vehicles = vehicles;
+  for (const auto& name : vehicles) cfg.counts[name] = bus::ActuatorCounts{8, 4};
   cfg.retransmit_timeout_s = 0.05;
   cfg.lost_limit_s = 5.0;
   cfg.hello_timeout_s = 10.0;

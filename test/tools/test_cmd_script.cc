@@ -21,6 +21,10 @@ namespace {
 const std::vector<std::string> kTwo = {"UVMS0", "UVMS1"};
 // How uvms_cmd_player names the log and the vehicle list in its messages.
 const LogOptionNames kPlayer = {"--log", "--vehicles"};
+// The scripts below are for BlueROV2 Heavy vehicles (8 thrusters) with 4-joint arms.
+constexpr int kScriptThrusters = 8;
+constexpr int kScriptJoints = 4;
+constexpr bus::ActuatorCounts kCounts{kScriptThrusters, kScriptJoints};
 
 std::string Header() {
   return "t,vehicle,thrust_0,thrust_1,thrust_2,thrust_3,thrust_4,thrust_5,thrust_6,thrust_7,"
@@ -140,6 +144,24 @@ TEST(CsvCommandScriptErrors, MissingFileNamesThePath) {
   }
 }
 
+// The header sets the counts: a script for 6-thruster vehicles with 5-joint arms.
+TEST(CsvCommandScript, CountsComeFromTheHeader) {
+  const bus::ActuatorCounts standard{6, 5};
+  std::string text = CsvHeader(standard) + "\n0,UVMS0,1,2,3,4,5,6,0.1,0.2,0.3,0.4,0.5\n";
+  text += "0,UVMS1,0,0,0,0,0,0,0,0,0,0,0\n";
+  const CsvCommandScript s = ParseCsv(text);
+  EXPECT_EQ(s.counts("UVMS0").thrusters, 6);
+  EXPECT_EQ(s.counts("UVMS0").joints, 5);
+  const actuator_cmd_t c = s.CommandFor("UVMS0", 3, 300000).cmd;
+  EXPECT_EQ(c.num_thrusters, 6);
+  EXPECT_EQ(c.thrust, (std::vector<double>{1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(c.num_joints, 5);
+  EXPECT_EQ(c.joint_torque[4], 0.5);
+  // A row of the heavy layout under this header is refused.
+  const std::string m = CsvError(text + Row("1", "UVMS0", 1));
+  EXPECT_NE(m.find("fields, expected 13"), std::string::npos) << m;
+}
+
 TEST(CsvCommandScriptErrors, HeaderMustBePresentAndExact) {
   EXPECT_NE(CsvError("").find("script.csv: no header line"), std::string::npos);
   EXPECT_NE(CsvError("# only a comment\n").find("no header line"), std::string::npos);
@@ -157,7 +179,7 @@ TEST(CsvCommandScriptErrors, HeaderMustBePresentAndExact) {
   const std::string short_header = CsvError("t,vehicle,thrust_0\n");
   EXPECT_NE(short_header.find("script.csv:1: the header has 3 columns"), std::string::npos)
       << short_header;
-  EXPECT_NE(short_header.find(CsvHeader()), std::string::npos) << short_header;
+  EXPECT_NE(short_header.find(CsvHeader(kCounts)), std::string::npos) << short_header;
 }
 
 TEST(CsvCommandScriptErrors, NonNumberNamesLineAndColumn) {
@@ -241,7 +263,7 @@ void WriteEvent(lcm::LogFile* log, const std::string& channel, const Msg& msg, i
 }
 
 actuator_cmd_t Cmd(int64_t tick, double base) {
-  actuator_cmd_t c = ZeroCommand(tick, tick * 100000);
+  actuator_cmd_t c = ZeroCommand(tick, tick * 100000, kCounts);
   for (int j = 0; j < kScriptThrusters; ++j) c.thrust[static_cast<size_t>(j)] = base + j;
   for (int j = 0; j < kScriptJoints; ++j) c.joint_torque[static_cast<size_t>(j)] = base + 10 + j;
   return c;

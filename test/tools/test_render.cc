@@ -249,7 +249,7 @@ TEST(RenderScene, InterpolatesPositionsAndAnglesTheShortWay) {
   EXPECT_EQ(m.utime, 1500000);
   EXPECT_NEAR((m.p_WO - Eigen::Vector3d(1, -2, 11)).norm(), 0.0, 1e-12);
   EXPECT_NEAR(std::abs(m.rpy_WO.z()), kPi, 1e-9);  // through pi, not through 0
-  EXPECT_NEAR((m.vehicles[0].q_m - Eigen::Vector4d(0.5, 1.5, 2.5, 3.5)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((m.vehicles[0].q_m - Eigen::VectorXd(Eigen::Vector4d(0.5, 1.5, 2.5, 3.5))).norm(), 0.0, 1e-12);
   EXPECT_EQ(m.collision_count, 1);  // counters from the earlier sample
   EXPECT_EQ(Interpolate(a, b, 0.0).utime, a.utime);  // clamped
   EXPECT_EQ(Interpolate(a, b, 9.0).utime, b.utime);

@@ -81,6 +81,9 @@ class LoggedCommands final : public CommandSource {
   ScriptedCommand CommandFor(const std::string& vehicle, int64_t tick,
                              int64_t utime_us) const override;
   const std::vector<std::string>& vehicles() const override { return vehicles_; }
+  /// The counts of `vehicle`'s first recorded command (a vehicle's commands all carry its
+  /// model's counts).
+  bus::ActuatorCounts counts(const std::string& vehicle) const override;
 
   /// The recorded commands of `vehicle` by tick. @throws std::out_of_range if unknown.
   const std::map<int64_t, actuator_cmd_t>& commands(const std::string& vehicle) const;
