@@ -40,6 +40,7 @@ SpinResult Spin(double feedforward, double rate, double seconds, int axis = 2, b
   ControllerInputs in;
   in.p_WB = Eigen::Vector3d(0.0, -1.0, 10.0);
   in.q_m = cfg.nominal_joints;
+  in.qdot_m = math::ArmVector::Zero(cfg.nominal_joints.size());
   in.w_WB_B = Eigen::Vector3d::Zero();
   in.w_WB_B(axis) = rate;  // about one body axis; only that Euler angle changes
   SpinResult r;
@@ -108,6 +109,7 @@ TEST(FollowerLoad, FeedsForwardItsShareOfTheObjectsNetWeightAtTheGrasp) {
   ControllerInputs in;
   in.p_WB = Eigen::Vector3d(0.0, -1.0, 10.0);
   in.q_m = cfg.nominal_joints;
+  in.qdot_m = math::ArmVector::Zero(cfg.nominal_joints.size());
   const ControllerOutputs out = ctrl.Step(in, cfg.control_period_s);
   const Eigen::Matrix3d R_WO = math::RotationFromRpy(out.x_object.tail<3>());
   // X_EO is O seen from E: E's origin from O is -t_EO in E, i.e. -R_WE t_EO in W.
@@ -139,6 +141,7 @@ ControllerOutputs HoldWithPush(const ControllerConfig& cfg, const Vector6& push_
   ControllerInputs in;
   in.p_WB = Eigen::Vector3d(0.0, -1.0, 10.0);
   in.q_m = cfg.nominal_joints;
+  in.qdot_m = math::ArmVector::Zero(cfg.nominal_joints.size());
   const double dt = cfg.control_period_s;
   ControllerOutputs out = ctrl.Step(in, dt);
   const Eigen::Matrix3d R_WO = math::RotationFromRpy(out.x_object.tail<3>());

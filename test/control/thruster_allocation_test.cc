@@ -263,8 +263,9 @@ TEST(ThrusterAllocationTest, SixThrustersAndLayoutErrors) {
   EXPECT_NE(ThrownMessage([&] { ThrusterAllocation(std::vector<ThrusterGeometry>{}); })
                 .find("no thrusters"),
             std::string::npos);
-  // Fewer than 6 thrusters are accepted (rank <= 5); the rank is reported.
-  EXPECT_EQ(ThrusterAllocation({layout.begin(), layout.begin() + 5}).rank(), 5);
+  // Fewer than 6 thrusters are accepted; the rank is reported: the 4 horizontals make
+  // F_x, F_y, M_z (their roll and pitch tied to F_y and F_x), one vertical adds one more.
+  EXPECT_EQ(ThrusterAllocation({layout.begin(), layout.begin() + 5}).rank(), 4);
   {
     auto bad = layout;
     bad[3].direction_B *= 1.1;
@@ -320,7 +321,8 @@ TEST(ThrusterAllocationTest, SixThrustersAndLayoutErrors) {
 // horizontal thrusters and 2 vertical ones abeam the CoG at (0, +-0.111, 0), pushing down.
 // `horizontal_z` is the horizontals' height (0.085 m below the CoG in the shipped file).
 std::vector<ThrusterGeometry> BlueRov2Standard(double horizontal_z = 0.085) {
-  std::vector<ThrusterGeometry> out(BlueRov2Heavy().begin(), BlueRov2Heavy().begin() + 4);
+  const std::vector<ThrusterGeometry> heavy = BlueRov2Heavy();
+  std::vector<ThrusterGeometry> out(heavy.begin(), heavy.begin() + 4);
   for (auto& g : out) g.position_B.z() = horizontal_z;
   out.push_back({{0.0, 0.111, 0.0}, {0.0, 0.0, 1.0}, 50.0, 40.0});
   out.push_back({{0.0, -0.111, 0.0}, {0.0, 0.0, 1.0}, 50.0, 40.0});
