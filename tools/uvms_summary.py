@@ -204,8 +204,9 @@ def team_radius(cfg, leader):
     if "team_radius_m" in mission:
         return num(mission["team_radius_m"], "mission.team_radius_m"), "mission"
     arm = get(cfg, "arm_model")
-    q = nums(leader["joints_rad"], 4, "joints_rad") if "joints_rad" in leader else \
-        nums(arm["nominal_joints_rad"], 4, "arm_model.nominal_joints_rad")
+    m = len(arm["dh"])  # the arm's joints: one per DH row
+    q = nums(leader["joints_rad"], m, "joints_rad") if "joints_rad" in leader else \
+        nums(arm["nominal_joints_rad"], m, "arm_model.nominal_joints_rad")
     ee_to_cog = float(np.linalg.norm(end_effector_in_body(arm, q)))
     hull = 0.5 * float(np.linalg.norm(nums(get(cfg, "vehicle_model.hull_size_m"), 3,
                                            "vehicle_model.hull_size_m")))

@@ -15,3 +15,8 @@ uvms_process_test(scenario two_lockstep_onboard_runs_give_identical_truth_and_na
                   ENV UVMS_DETERMINISM_SCENARIO=team_2uvms_onboard)
 # SERIAL: in real time the figures depend on the CPU the processes get.
 uvms_process_test(scenario realtime_onboard_nav_every_tick realtime_onboard.sh SERIAL)
+# Models other than the shipped ones (docs/MODEL.md): the 6-thruster BlueROV2 standard frame
+# (rank-5 allocation) and a 5-joint arm, each holding station in single_vehicle.yaml.
+uvms_process_test(scenario single_vehicle_heavy_reference_holds_station station_keeping.sh station_heavy)
+uvms_process_test(scenario single_vehicle_bluerov2_standard_holds_station station_keeping.sh station_standard)
+uvms_process_test(scenario single_vehicle_5_joint_arm_holds_station station_keeping.sh station_arm5)
