@@ -52,6 +52,37 @@ inline math::UvmsVector StartQ(const PlantConfig& c, int v) {
   return q;
 }
 
+/// The scenario's arm with `extra` more joints after its last (m -> m + extra, at most
+/// math::kMaxArmJoints): each a 0.08 m link along x of its DH frame, twisted by +pi/2 from the
+/// one before (so that consecutive extra joints are not parallel), 0.3 kg, 1.8e-4 m^3, radius
+/// 0.02 m, limits +-1.5 rad, 5 N m, damping 0.2 N m s/rad, servo 20 N m/rad and 0.5 N m s/rad,
+/// nominal 0. Every vehicle's start joints get a 0 for each. For the tests that the plant
+/// builds any number of joints from the DH rows.
+inline void AddArmJoints(PlantConfig* c, int extra) {
+  ArmModel& a = c->arm;
+  const int m0 = a.num_joints();
+  const int m = m0 + extra;
+  for (int k = 0; k < extra; ++k) {
+    a.kinematics.dh.push_back(math::DhRow{0.08, (k % 2 == 0) ? 0.0 : 1.5707963267948966, 0.0, 0.0});
+    a.link_mass_kg.push_back(0.3);
+    a.link_volume_m3.push_back(1.8e-4);
+    a.link_radius_m.push_back(0.02);
+  }
+  auto grow = [&](math::ArmVector* v, double value) {
+    math::ArmVector out = math::ArmVector::Constant(m, value);
+    out.head(m0) = *v;
+    *v = out;
+  };
+  grow(&a.joint_lower_rad, -1.5);
+  grow(&a.joint_upper_rad, 1.5);
+  grow(&a.joint_torque_limit_nm, 5.0);
+  grow(&a.joint_damping_nm_s, 0.2);
+  grow(&a.nominal_joints_rad, 0.0);
+  grow(&a.servo_stiffness_nm_rad, 20.0);
+  grow(&a.servo_damping_nms_rad, 0.5);
+  for (auto& v : c->vehicles) grow(&v.joints_rad, 0.0);
+}
+
 /// Geometry of one UVMS at configuration q, from common/'s DH kinematics: the arm's link
 /// centres of mass (midpoints of consecutive DH frame origins, as the plant builds its links),
 /// joint axes and pivots (joint j turns about z of DH frame j through its origin), in W.

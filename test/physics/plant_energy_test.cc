@@ -9,6 +9,7 @@
 // acceleration (it lags by one step: its power error is about h dA |a|^2), and, for a team, the
 // grasps' Baumgarte stabilisation. The printout reports each.
 #include <cstdio>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -71,9 +72,15 @@ TEST(PlantEnergy, TumblingHullConservesMechanicalEnergyWithin0p5PercentOver60s) 
 
 // The whole UVMS: the hull moving and spinning carries its free arm (zero joint torque, no
 // gearbox friction, neutral links). The spinning hull flings the free arm around; its end
-// stops (spring-dampers, dissipative by design) are moved out of reach.
-TEST(PlantEnergy, UvmsWithFreeArmConservesMechanicalEnergyWithin0p5PercentOver60s) {
+// stops (spring-dampers, dissipative by design) are moved out of reach. For the shipped 4-joint
+// arm and for 5- and 6-joint arms (AddArmJoints): the plant builds its multibody, mass matrix
+// and joint drives from however many DH rows the model has.
+class FreeArmEnergy : public ::testing::TestWithParam<int> {};
+
+TEST_P(FreeArmEnergy, UvmsWithFreeArmConservesMechanicalEnergyWithin0p5PercentOver60s) {
   PlantConfig c = LoadTestConfig("single_uvms.yaml");
+  AddArmJoints(&c, GetParam());
+  ASSERT_EQ(c.arm.num_joints(), 4 + GetParam());
   for (int j = 0; j < c.arm.num_joints(); ++j) c.arm.link_volume_m3[j] = c.arm.link_mass_kg[j] / c.water.rho_water;
   c.arm.joint_damping_nm_s.setZero();
   c.arm.joint_lower_rad.setConstant(-1e3);
@@ -81,10 +88,21 @@ TEST(PlantEnergy, UvmsWithFreeArmConservesMechanicalEnergyWithin0p5PercentOver60
   Trim(&c, StartQ(c, 0), 0.0);
   c.vehicles[0].velocity_B = Eigen::Vector3d(0.3, 0.1, -0.1);
   c.vehicles[0].angular_velocity_B = Eigen::Vector3d(0.1, 0.05, 0.3);
+  {
+    Plant plant(c);
+    EXPECT_EQ(plant.num_joints(0), 4 + GetParam());
+    EXPECT_EQ(plant.ReadJoints(0).q.size(), 4 + GetParam());
+    EXPECT_EQ(plant.StartConfiguration(0).size(), 10 + GetParam());
+  }
   const EnergyRun r = RunCoasting(c, 60.0);
-  Report("UVMS with a free arm", r);
+  Report(("UVMS with a free " + std::to_string(c.arm.num_joints()) + "-joint arm").c_str(), r);
   EXPECT_LT(r.max_drift, 0.005 * r.ke0);
 }
+
+INSTANTIATE_TEST_SUITE_P(ArmJoints, FreeArmEnergy, ::testing::Values(0, 1, 2),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return std::to_string(4 + i.param) + "_joints";
+                         });
 
 // Two UVMSs holding the object (closed chain, exact grasp solve with Baumgarte stabilisation),
 // neutral links, object and vehicles (each UVMS trimmed), no gearbox friction, pushed for 1 s

@@ -143,7 +143,7 @@ TEST(PlantGrasp, TeamDrivenIntoAnObstacleIsStoppedAndTheGraspsHold) {
 struct StaticLoadCase {
   const char* name;
   std::string grasp_solver;
-  Eigen::Vector4d joints;
+  Eigen::VectorXd joints;  // the arm's m; m > 4: AddArmJoints(m - 4) first
 };
 
 class StaticLoad : public ::testing::TestWithParam<StaticLoadCase> {};
@@ -164,6 +164,8 @@ TEST_P(StaticLoad, FtReadingsSumToTheObjectsNetWeightAndMatchEachVehiclesBalance
   const StaticLoadCase tc = GetParam();
   PlantConfig c = PaperStill();
   c.sim.grasp_solver = tc.grasp_solver;
+  AddArmJoints(&c, static_cast<int>(tc.joints.size()) - c.arm.num_joints());
+  ASSERT_EQ(c.arm.num_joints(), tc.joints.size());
   for (auto& v : c.vehicles) v.joints_rad = tc.joints;
   const HydroParams& ho = c.object.hydro;
   const double W = (ho.mass - c.water.rho_water * ho.volume) * c.water.g;
@@ -216,7 +218,13 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(StaticLoadCase{"direct", "direct", Eigen::Vector4d(0.0, 2.5, 1.5, 0.0)},
                       StaticLoadCase{"direct_rotated_arm", "direct", Eigen::Vector4d(0.6, 2.5, 1.5, 0.4)},
                       StaticLoadCase{"bullet", "bullet", Eigen::Vector4d(0.0, 2.5, 1.5, 0.0)},
-                      StaticLoadCase{"bullet_rotated_arm", "bullet", Eigen::Vector4d(0.6, 2.5, 1.5, 0.4)}),
+                      StaticLoadCase{"bullet_rotated_arm", "bullet", Eigen::Vector4d(0.6, 2.5, 1.5, 0.4)},
+                      // A 5-joint arm (a wrist pitch link after joint 4): the direct grasp solve
+                      // over the 11 generalized velocities of each UVMS, and Bullet's.
+                      StaticLoadCase{"direct_5_joints", "direct",
+                                     (Eigen::VectorXd(5) << 0.6, 2.5, 1.5, 0.4, 0.3).finished()},
+                      StaticLoadCase{"bullet_5_joints", "bullet",
+                                     (Eigen::VectorXd(5) << 0.6, 2.5, 1.5, 0.4, 0.3).finished()}),
     [](const ::testing::TestParamInfo<StaticLoadCase>& i) { return std::string(i.param.name); });
 
 // The exact grasp solve and Bullet's sequential-impulse btMultiBodyFixedConstraint solve the
