@@ -57,4 +57,32 @@ for f in "$tmp/does_not_exist.yaml" "$tmp/bad.yaml"; do
     echo "FAIL print_config_error: exit code $rc, expected 2 and the config error ($err)"; fails=$((fails+1))
   fi
 done
+# Counts come from the models: any thruster count >= 1 with unit directions, 1..7 arm joints
+# (arm_model.dh rows), every per-joint list with exactly one entry per DH row.
+dh8=""; for i in 1 2 3 4 5 6 7 8; do dh8="$dh8{a: 0.1, alpha: 0.0, d: 0.0, theta_offset: 0.0}, "; done
+expect arm_8_joints "$(variant arm_8_joints "arm_model: {dh: [${dh8%, }]}")" "key 'arm_model.dh'" "1..7 DH rows"
+expect arm_no_joints "$(variant arm_no_joints 'arm_model: {dh: []}')" "key 'arm_model.dh'" "1..7 DH rows"
+expect link_masses_short "$(variant link_masses_short 'arm_model: {link_mass_kg: [0.35, 0.45, 0.25]}')" \
+  "key 'arm_model.link_mass_kg'" "a list of 4 numbers > 0" "arm_model.dh has 4 rows"
+expect arm5_lists_of_4 "$(variant arm5_lists_of_4 'arm_model: {dh: [{a: 0.020, alpha: 1.5707963268, d: 0.0462, theta_offset: 0.0},
+  {a: 0.15071, alpha: 3.1415926536, d: 0.0, theta_offset: -1.3004}, {a: 0.020, alpha: -1.5707963268, d: 0.0, theta_offset: -0.2704},
+  {a: 0.0, alpha: 1.5707963268, d: -0.180, theta_offset: 1.5707963268}, {a: 0.08, alpha: 0.0, d: 0.0, theta_offset: 0.0}]}')" \
+  "key 'arm_model.link_mass_kg'" "a list of 5" "arm_model.dh has 5 rows"
+expect nominal_joints_short "$(variant nominal_joints_short 'arm_model: {nominal_joints_rad: [0.0, 2.5, 1.5]}')" \
+  "key 'arm_model.nominal_joints_rad'" "a list of 4 numbers"
+expect servo_gains_long "$(variant servo_gains_long 'arm_model: {servo_stiffness_nm_rad: [40, 40, 40, 20, 20]}')" \
+  "key 'arm_model.servo_stiffness_nm_rad'" "a list of 4 numbers"
+expect vehicle_joints_long "$(variant vehicle_joints_long 'vehicles:
+  - {name: UVMS0, role: leader, grasp_point_m: [-0.5, 0.0, 0.0], joints_rad: [0.0, 2.5, 1.5, 0.0, 0.0]}')" \
+  "joints_rad" "a list of 4 numbers"
+expect no_thrusters "$(variant no_thrusters 'vehicle_model: {thrusters: {layout: []}}')" \
+  "key 'vehicle_model.thrusters.layout'" "1 or more thrusters"
+expect thruster_not_unit "$(variant thruster_not_unit 'vehicle_model: {thrusters: {layout: [{position_m: [0, 0, 0], direction: [1.0, 1.0, 0.0]}]}}')" \
+  "vehicle_model.thrusters.layout[0].direction" "a unit vector"
+# A rank-5 layout (the 6-thruster BlueROV2 standard frame) and a single thruster (rank 1) are
+# valid models.
+printf 'include: [%s, %s]\n' "$good" "$src/config/params/bluerov2_standard.yaml" > "$tmp/standard.yaml"
+if "$plant" --config "$tmp/standard.yaml" --check >/dev/null 2>&1; then echo "ok   bluerov2_standard: accepted"; else echo "FAIL bluerov2_standard refused"; fails=$((fails+1)); fi
+one=$(variant one_thruster 'vehicle_model: {thrusters: {layout: [{position_m: [-0.2, 0, 0], direction: [1.0, 0.0, 0.0]}]}}')
+if "$plant" --config "$one" --check >/dev/null 2>&1; then echo "ok   one_thruster: accepted"; else echo "FAIL one thruster refused"; fails=$((fails+1)); fi
 [ "$fails" -eq 0 ] && echo "all bad configs refused with exit 2" || exit 1
