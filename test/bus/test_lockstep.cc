@@ -17,8 +17,10 @@
 #include <gtest/gtest.h>
 
 #include "uvms/bus/channels.h"
+#include "uvms/bus/command_messages.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
+#include "uvms/bus/plant_messages.h"
 
 namespace uvms::bus {
 namespace {
@@ -584,6 +586,56 @@ TEST(LockstepMemq, TickWaitingForTwoSensorsIsSteppedWhenTheLastArrives) {
   ASSERT_EQ(log.cmds.size(), 1u);
   EXPECT_EQ(log.cmds[0].tick, 0);
   EXPECT_EQ(c.sensor_waits(), 1);
+}
+
+// Each vehicle's <V>_CMD is checked against that vehicle's own counts (a team of a BlueROV2
+// Heavy with a 4-joint arm and a 6-thruster BlueROV2 standard with a 5-joint arm): a command
+// with another vehicle's counts is refused, and the reason names the channel, the field and
+// what was expected; the vehicle's own counts are taken. The client refuses a <V>_JOINTS with
+// another joint count than its arm's.
+TEST(LockstepMemq, CommandsAreCheckedAgainstEachVehiclesOwnCounts) {
+  lcm::LCM lcm("memq://");
+  const ActuatorCounts heavy{8, 4}, standard{6, 5};
+  LockstepServerConfig cfg;
+  cfg.vehicles = {"UVMS0", "UVMS1"};
+  cfg.counts = {{"UVMS0", heavy}, {"UVMS1", standard}};
+  cfg.retransmit_timeout_s = 0.02;
+  LockstepServer server(&lcm, cfg);
+  LockstepClient a(&lcm, "UVMS0", heavy.joints,
+                   [&](const tick_t&, const SensorSnapshot&) { return OffCommand(heavy); });
+  LockstepClient b(&lcm, "UVMS1", standard.joints,
+                   [&](const tick_t&, const SensorSnapshot&) { return OffCommand(standard); });
+  a.SendHello();
+  b.SendHello();
+  ASSERT_TRUE(server.WaitForHellos().empty());
+  // A command for UVMS1 with the Heavy's counts, queued before the tick.
+  actuator_cmd_t wrong = OffCommand(heavy);
+  lcm.publish("UVMS1_CMD", &wrong);
+  // A joints message of 4 joints for the 5-joint UVMS1.
+  const joint_state_t j4 = ToJointStateMessage(0, Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4),
+                                               Eigen::VectorXd::Zero(4));
+  lcm.publish("UVMS1_JOINTS", &j4);
+  const TickResult r = server.RunTick(0, 0, false, [] {});
+  ASSERT_EQ(r.status, TickResult::Status::kOk);
+  EXPECT_EQ(r.commands.at("UVMS0").num_thrusters, 8);
+  EXPECT_EQ(r.commands.at("UVMS1").num_thrusters, 6);
+  EXPECT_EQ(r.commands.at("UVMS1").num_joints, 5);
+  const auto rejected = server.TakeRejectedCommands();
+  ASSERT_EQ(rejected.size(), 1u);
+  EXPECT_EQ(rejected[0].vehicle, "UVMS1");
+  EXPECT_NE(rejected[0].reason.find("UVMS1_CMD: field 'num_thrusters' is 8, expected 6 thruster "
+                                    "setpoints (the vehicle's vehicle_model.thrusters.layout)"),
+            std::string::npos)
+      << rejected[0].reason;
+  EXPECT_EQ(b.rejected_messages(), 1);
+  EXPECT_EQ(a.rejected_messages(), 0);
+  server.RunTick(1, kDtUs, true, nullptr);
+  while (lcm.handleTimeout(0) > 0) {
+  }
+  // No count for a vehicle: the server refuses to start.
+  LockstepServerConfig none;
+  none.vehicles = {"UVMS2"};
+  EXPECT_THROW(LockstepServer(&lcm, none), std::invalid_argument);
 }
 
 TEST(LockstepClientApi, SubscribesOnlyToTickAndItsOwnChannels) {
