@@ -2,7 +2,7 @@
 include(GoogleTest)
 
 foreach(name rotation_test euler_jacobian_test grasp_test orientation_error_test
-             uvms_kinematics_test placement_test)
+             uvms_kinematics_test uvms_kinematics_alloc_test placement_test)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE uvms_common GTest::gtest_main)
   # test_utilities/eigen_compare.h
