@@ -15,7 +15,8 @@ endforeach()
 # Tests that read the scenario files (uvms_vehicle_controller: the config loader): the adaptive
 # impedance law in closed loop with the configured gains (eq32-eq38, eq10a-eq10c), and the
 # controller config loader (leader/follower, mission, c_i).
-foreach(name impedance_controller_test controller_config_test follower_rotation_test)
+foreach(name impedance_controller_test controller_config_test follower_rotation_test
+             controller_models_test)
   add_executable(${name} ${name}.cc)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(${name} PRIVATE uvms_vehicle_controller GTest::gtest GTest::gtest_main)
