@@ -18,6 +18,7 @@
 #include "uvms/bus/lockstep.h"
 #include "uvms/bus/plant_messages.h"
 #include "uvms/bus/sensor_messages.h"
+#include "uvms/bus/validate.h"
 #include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
 #include "uvms/plant/plant.h"
@@ -243,6 +244,20 @@ int LoadReplay(const Options& opt, Setup* setup) {
   } catch (const std::exception& e) {
     std::cerr << "uvms_plant: error: --commands-from: " << e.what() << std::endl;
     return 2;
+  }
+  // Every recorded command must fit its vehicle as this scenario builds it (its thrusters, its
+  // arm), as the lockstep server would check it on the bus.
+  for (size_t i = 0; i < names.size(); ++i) {
+    const int v = static_cast<int>(i);
+    const uvms::bus::ActuatorCounts counts{setup->plant->num_thrusters(v), setup->plant->num_joints(v)};
+    for (const auto& [tick, cmd] : setup->replay->commands(names[i])) {
+      const std::string bad = uvms::bus::CheckCommand(cmd, uvms::bus::CmdChannel(names[i]), counts);
+      if (!bad.empty()) {
+        std::cerr << "uvms_plant: error: --commands-from: " << opt.commands_from << ": tick " << tick
+                  << ": " << bad << std::endl;
+        return 2;
+      }
+    }
   }
   return -1;
 }
