@@ -103,7 +103,8 @@ class ThrusterAllocation {
   static constexpr double kUnitTolerance = 1e-6;
   /// B is rank-deficient if sigma_min(B) <= kRankTolerance * sigma_max(B) [-].
   static constexpr double kRankTolerance = 1e-9;
-  /// Largest n - 6 accepted by kExact (n = 10: 26334 5x5 solves per saturated request).
+  /// Largest n - rank(B) accepted by kExact (n = 10, rank 6: 26334 5x5 solves per saturated
+  /// request).
   static constexpr int kMaxExactRedundancy = 4;
 
   /// Builds B, its pseudo-inverse B^+ and an orthonormal null-space basis (one SVD).
