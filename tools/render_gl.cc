@@ -323,17 +323,20 @@ void SceneRenderer::Impl::DrawArrow(const Eigen::Vector3d& from, const Eigen::Ve
 void SceneRenderer::Impl::DrawVehicle(const VehicleSample& v, const Rgb& colour) const {
   if (!v.p_WB.allFinite() || !v.rpy_WB.allFinite() || !v.q_m.allFinite()) return;
   const Eigen::Matrix3d R_WB = math::RotationFromRpy(v.rpy_WB);
-  DrawBox(v.p_WB, R_WB, scene.hull_size_m, colour, true);
+  const Eigen::Vector3d& hull = scene.HullSize(v.name);
+  DrawBox(v.p_WB, R_WB, hull, colour, true);
   // The front: a dome at the bow, so that the heading reads at a glance.
   Colour(kDomeColour);
-  const double dome_r = 0.22 * scene.hull_size_m.z() + 0.02;
-  DrawSphere(v.p_WB + R_WB * Eigen::Vector3d(0.5 * scene.hull_size_m.x(), 0.0, 0.0), dome_r,
+  const double dome_r = 0.22 * hull.z() + 0.02;
+  DrawSphere(v.p_WB + R_WB * Eigen::Vector3d(0.5 * hull.x(), 0.0, 0.0), dome_r,
              true);
-  // The arm through the DH frames: mount (frame 0), frames 1..4, end effector.
-  math::Vector10d q = math::Vector10d::Zero();
+  // The arm through the DH frames: mount (frame 0), frames 1..m, end effector (SIM_TRUTH's
+  // joint row may be longer, padded for a team with larger arms; missing entries are 0).
+  const int m = scene.arm.num_joints();
+  math::UvmsVector q = math::UvmsVector::Zero(6 + m);
   q.segment<3>(0) = v.p_WB;
   q.segment<3>(3) = v.rpy_WB;
-  q.segment<4>(6) = v.q_m;
+  for (int j = 0; j < m && j < v.q_m.size(); ++j) q(6 + j) = v.q_m(j);
   math::UvmsFrames frames;
   try {
     frames = math::ForwardKinematicsAllFrames(scene.arm, q);
@@ -344,7 +347,7 @@ void SceneRenderer::Impl::DrawVehicle(const VehicleSample& v, const Rgb& colour)
   Colour(kArmColour);
   // A strut from the bow of the hull to the arm base (frame 0), then the links.
   const Eigen::Vector3d p_BM = scene.arm.X_BM.translation();
-  const Eigen::Vector3d half = 0.5 * scene.hull_size_m;
+  const Eigen::Vector3d half = 0.5 * hull;
   const Eigen::Vector3d p_B_strut(std::clamp(p_BM.x(), -half.x(), half.x()) - 0.03,
                                   std::clamp(p_BM.y(), -half.y(), half.y()),
                                   std::clamp(p_BM.z(), -half.z(), half.z()));
@@ -491,7 +494,7 @@ void SceneRenderer::Impl::DrawShadows(const TruthSample& s) const {
       DrawShadow(s.p_WO, 0.6 * std::max(scene.object_size_m.x(), scene.object_size_m.y()));
     }
     for (const VehicleSample& v : s.vehicles) {
-      DrawShadow(v.p_WB, 0.6 * std::max(scene.hull_size_m.x(), scene.hull_size_m.y()));
+      DrawShadow(v.p_WB, 0.6 * std::max(scene.HullSize(v.name).x(), scene.HullSize(v.name).y()));
     }
     if (s.has_object && s.p_WO.allFinite() && s.p_WO.z() < grid.depth_m) {
       glColor4f(0.85f, 0.95f, 1.0f, 0.35f);

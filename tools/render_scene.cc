@@ -100,6 +100,15 @@ SceneSpec LoadSceneSpec(const std::string& config_path) {
       if (v[i].GetString("role", "") == "leader" && !leader) leader = i;
     }
     if (!leader && v.size() > 0) leader = 0;
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].Has("vehicle_model.hull_size_m")) continue;
+      const config::Node h = v[i]["vehicle_model.hull_size_m"];
+      const Eigen::Vector3d size = h.AsVector3();
+      for (int k = 0; k < 3; ++k) {
+        if (!(size(k) > 0.0)) h[k].Fail("a number > 0 [m]");
+      }
+      s.hull_size_by_name[v[i].GetString("name", "UVMS" + std::to_string(i))] = size;
+    }
     if (leader) {
       const config::Node l = v[*leader];
       s.leader_name = l.GetString("name", "UVMS" + std::to_string(*leader));
@@ -220,7 +229,9 @@ TruthSample Interpolate(const TruthSample& a, const TruthSample& b, double t_s) 
     for (size_t i = 0; i < a.vehicles.size(); ++i) {
       out.vehicles[i].p_WB = lerp(a.vehicles[i].p_WB, b.vehicles[i].p_WB);
       out.vehicles[i].rpy_WB = InterpolateRpy(a.vehicles[i].rpy_WB, b.vehicles[i].rpy_WB, s);
-      out.vehicles[i].q_m = lerp(a.vehicles[i].q_m, b.vehicles[i].q_m);
+      if (a.vehicles[i].q_m.size() == b.vehicles[i].q_m.size()) {
+        out.vehicles[i].q_m = lerp(a.vehicles[i].q_m, b.vehicles[i].q_m);
+      }
     }
   }
   return out;

@@ -8,6 +8,7 @@
 /// ZYX roll, pitch, yaw [rad] (docs/ICD.md). On screen "up" is -z (towards the surface).
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,13 @@ struct SceneSpec {
   std::vector<BoxObstacle> boxes;               ///< world.boxes
   /// vehicle_model.hull_size_m: length (x), width (y), height (z) [m].
   Eigen::Vector3d hull_size_m = Eigen::Vector3d(0.457, 0.575, 0.254);
+  /// A vehicle's own vehicles[i].vehicle_model.hull_size_m (a mixed team), by vehicle name.
+  std::map<std::string, Eigen::Vector3d> hull_size_by_name;
+  /// The hull size of the vehicle named `name` [m].
+  const Eigen::Vector3d& HullSize(const std::string& name) const {
+    const auto it = hull_size_by_name.find(name);
+    return it == hull_size_by_name.end() ? hull_size_m : it->second;
+  }
   math::ArmParams arm = math::ReachAlpha5Default();  ///< arm_model geometry
   double arm_link_radius_m = 0.02;              ///< arm_model.link_radius_m (largest) [m]
   Eigen::Vector3d object_size_m = Eigen::Vector3d(1.2, 1.2, 0.3);  ///< object.size_m [m]
@@ -85,7 +93,7 @@ struct VehicleSample {
   std::string name;
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();    ///< hull position [m]
   Eigen::Vector3d rpy_WB = Eigen::Vector3d::Zero();  ///< hull attitude [rad]
-  Eigen::Vector4d q_m = Eigen::Vector4d::Zero();     ///< arm joint angles [rad]
+  Eigen::VectorXd q_m;  ///< arm joint angles [rad] (SIM_TRUTH's row; the arm's m are drawn)
   double clearance_m = 0.0;                          ///< distance to the nearest obstacle [m]
 };
 

@@ -54,13 +54,17 @@ void PrintHelp(std::ostream& out) {
          "  -h, --help          this text\n"
          "\n"
          "CSV script:\n"
-         "  The first line that is not blank and not a '#' comment is the header, exactly:\n"
-         "    " << CsvHeader() << "\n"
-         "  Each further line is one row of 14 fields:\n"
+         "  The first line that is not blank and not a '#' comment is the header,\n"
+         "  t,vehicle,thrust_0,...,thrust_<n-1>,tau_0,...,tau_<m-1>: n thrusters and m joints,\n"
+         "  the played vehicles' own (the plant refuses other counts), e.g. for the\n"
+         "  BlueROV2 Heavy with the 4-joint arm:\n"
+         "    " << CsvHeader(bus::ActuatorCounts{8, 4}) << "\n"
+         "  Each further line is one row of 2 + n + m fields:\n"
          "    t          simulation time [s], finite, >= 0: the row applies from t on\n"
          "    vehicle    one of --vehicles\n"
-         "    thrust_j   setpoint of thruster j [N] (8 values, plant's thruster order)\n"
-         "    tau_j      torque setpoint of arm joint j [N m] (4 values)\n"
+         "    thrust_j   setpoint of thruster j [N] (n values, the vehicle's thruster order;\n"
+         "               n = the vehicles' thrusters.layout, e.g. 8 for the BlueROV2 Heavy)\n"
+         "    tau_j      torque setpoint of arm joint j [N m] (m values, the arm's DH rows)\n"
          "  Zero-order hold: a tick at time t_k gets the last row of its vehicle with t <= t_k\n"
          "  (times compared in whole microseconds); before a vehicle's first row its command is\n"
          "  zero. Each vehicle needs at least one row; the rows of one vehicle must have strictly\n"
@@ -198,7 +202,7 @@ int DoMain(int argc, char** argv) {
   for (const auto& v : options.vehicles) {
     missing[v] = 0;
     clients.push_back(std::make_unique<bus::LockstepClient>(
-        lcm.get(), v, [&source, &missing, v](const tick_t& tick, const bus::SensorSnapshot&) {
+        lcm.get(), v, source->counts(v).joints, [&source, &missing, v](const tick_t& tick, const bus::SensorSnapshot&) {
           ScriptedCommand c = source->CommandFor(v, tick.tick, tick.utime);
           if (c.missing) ++missing[v];
           return c.cmd;

@@ -18,6 +18,7 @@
 #include "uvms/bus/lockstep.h"
 #include "uvms/bus/plant_messages.h"
 #include "uvms/bus/sensor_messages.h"
+#include "uvms/bus/validate.h"
 #include "uvms/common/cpu_time.h"
 #include "uvms/config/config.h"
 #include "uvms/config/models.h"
@@ -273,14 +274,35 @@ int LoadReplay(const Options& opt, Setup* setup) {
     std::cerr << "uvms_plant: error: --commands-from: " << e.what() << std::endl;
     return 2;
   }
+  // Every recorded command must fit its vehicle as this scenario builds it (its thrusters, its
+  // arm), as the lockstep server would check it on the bus.
+  for (size_t i = 0; i < names.size(); ++i) {
+    const int v = static_cast<int>(i);
+    const uvms::bus::ActuatorCounts counts{setup->plant->num_thrusters(v), setup->plant->num_joints(v)};
+    for (const auto& [tick, cmd] : setup->replay->commands(names[i])) {
+      const std::string bad = uvms::bus::CheckCommand(cmd, uvms::bus::CmdChannel(names[i]), counts);
+      if (!bad.empty()) {
+        std::cerr << "uvms_plant: error: --commands-from: " << opt.commands_from << ": tick " << tick
+                  << ": " << bad << std::endl;
+        return 2;
+      }
+    }
+  }
   return -1;
 }
 
 // 2. The bus: the lockstep server's settings from the scenario and the flags.
+// Each vehicle's commands are checked against its own thrusters and joints, as the plant built
+// them (its ThrusterBank, its arm), never a stack-wide count.
 uvms::bus::LockstepServerConfig ServerConfig(const Options& opt, const uvms::plant::PlantConfig& cfg,
-                                             bool replay) {
+                                             const uvms::plant::Plant& plant, bool replay) {
   uvms::bus::LockstepServerConfig lcfg;
-  for (const auto& v : cfg.vehicles) lcfg.vehicles.push_back(v.name);
+  for (size_t i = 0; i < cfg.vehicles.size(); ++i) {
+    const std::string& name = cfg.vehicles[i].name;
+    lcfg.vehicles.push_back(name);
+    const int v = static_cast<int>(i);
+    lcfg.counts[name] = uvms::bus::ActuatorCounts{plant.num_thrusters(v), plant.num_joints(v)};
+  }
   lcfg.dt = cfg.sim.control_period_s;
   lcfg.lockstep = !opt.realtime && !replay;  // a replay awaits nothing
   lcfg.retransmit_timeout_s = cfg.sim.retransmit_timeout_s;
@@ -549,7 +571,8 @@ class PlantRun {
                                    "); thrusters zeroed, arm holding its joints, until a fresh "
                                    "command arrives");
         }
-        plant_.SetCommand(v, Eigen::VectorXd::Zero(8), Eigen::Vector4d::Zero());
+        plant_.SetCommand(v, Eigen::VectorXd::Zero(plant_.num_thrusters(v)),
+                          Eigen::VectorXd::Zero(plant_.num_joints(v)));
         continue;
       }
       if (failsafe_[i]) {
@@ -622,7 +645,7 @@ int main(int argc, char** argv) {
   auto lcm = uvms::bus::OpenLcmOrExit(opt.lcm_url, "uvms_plant");
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  LockstepServer server(lcm.get(), ServerConfig(opt, setup.cfg, setup.replay != nullptr));
+  LockstepServer server(lcm.get(), ServerConfig(opt, setup.cfg, *setup.plant, setup.replay != nullptr));
   // The bus is read in the thread that runs the ticks, and only the commands wake the process
   // (not its own sensor and truth datagrams, nor the controllers' status).
   if (const std::string why = server.ReceiveInline(); !why.empty()) {

@@ -17,8 +17,10 @@
 #include <gtest/gtest.h>
 
 #include "uvms/bus/channels.h"
+#include "uvms/bus/command_messages.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
+#include "uvms/bus/plant_messages.h"
 
 namespace uvms::bus {
 namespace {
@@ -89,6 +91,7 @@ MemqRun RunMemq(int ticks, const std::set<int64_t>& drop_ticks,
   const std::vector<std::string> vehicles = {"UVMS0", "UVMS1"};
   LockstepServerConfig cfg;
   cfg.vehicles = vehicles;
+  for (const auto& name : cfg.vehicles) cfg.counts[name] = ActuatorCounts{8, 4};
   cfg.retransmit_timeout_s = 0.02;
   cfg.lost_limit_s = 2.0;
   LockstepServer server(&lcm, cfg);
@@ -96,10 +99,10 @@ MemqRun RunMemq(int ticks, const std::set<int64_t>& drop_ticks,
     return attempt == 0 && drop_ticks.count(k) != 0;
   };
   std::vector<Recorder> rec(2);
-  LockstepClient a(&lcm, "UVMS0", [&](const tick_t& t, const SensorSnapshot& s) {
+  LockstepClient a(&lcm, "UVMS0", 4, [&](const tick_t& t, const SensorSnapshot& s) {
     return rec[0].Step(t, s);
   });
-  LockstepClient b(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+  LockstepClient b(&lcm, "UVMS1", 4, [&](const tick_t& t, const SensorSnapshot& s) {
     return rec[1].Step(t, s);
   });
   b.drop_command_filter = [&](int64_t k, int attempt) {
@@ -252,15 +255,16 @@ TEST(LockstepMemq, SilentControllerIsDeclaredLostWithinTheLimit) {
     lcm.subscribe(kEventChannel, &EventLog::Handle, &log);
     LockstepServerConfig cfg;
     cfg.vehicles = {"UVMS0", "UVMS1"};
+    for (const auto& name : cfg.vehicles) cfg.counts[name] = ActuatorCounts{8, 4};
     cfg.retransmit_timeout_s = 0.02;
     cfg.lost_limit_s = 0.3;
     cfg.lost_policy = policy;
     LockstepServer server(&lcm, cfg);
     Recorder ra, rb;
-    LockstepClient a(&lcm, "UVMS0", [&](const tick_t& t, const SensorSnapshot& s) {
+    LockstepClient a(&lcm, "UVMS0", 4, [&](const tick_t& t, const SensorSnapshot& s) {
       return ra.Step(t, s);
     });
-    LockstepClient b(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+    LockstepClient b(&lcm, "UVMS1", 4, [&](const tick_t& t, const SensorSnapshot& s) {
       return rb.Step(t, s);
     });
     b.answer_filter = [](int64_t k) { return k < 5; };  // silent from tick 5 on
@@ -317,7 +321,7 @@ TEST(LockstepMemq, SilentControllerIsDeclaredLostWithinTheLimit) {
   int64_t expected = 0;
   int violations = 0;
   int count = 0;
-  LockstepClient client(lcm.get(), vehicle, [&](const tick_t& t, const SensorSnapshot& s) {
+  LockstepClient client(lcm.get(), vehicle, 4, [&](const tick_t& t, const SensorSnapshot& s) {
     if (t.tick != expected) ++violations;
     expected = t.tick + 1;
     ++count;
@@ -358,6 +362,7 @@ void TwoProcessesWithDrops(const std::string& url, bool inline_receive) {
   auto lcm = OpenLcm(url);
   LockstepServerConfig cfg;
   cfg.vehicles = {"UVMS1"};
+  for (const auto& name : cfg.vehicles) cfg.counts[name] = ActuatorCounts{8, 4};
   cfg.retransmit_timeout_s = 0.03;
   cfg.lost_limit_s = 5.0;
   cfg.hello_timeout_s = 10.0;
@@ -408,6 +413,7 @@ TEST(LockstepUdp, SilentControllerProcessIsDeclaredLost) {
   lcm->subscribe(kEventChannel, &EventLog::Handle, &log);
   LockstepServerConfig cfg;
   cfg.vehicles = {"UVMS3"};
+  for (const auto& name : cfg.vehicles) cfg.counts[name] = ActuatorCounts{8, 4};
   cfg.retransmit_timeout_s = 0.05;
   cfg.lost_limit_s = 0.5;
   LockstepServer server(lcm.get(), cfg);
@@ -479,7 +485,7 @@ TEST(LockstepMemq, TickWaitingForItsNavIsSteppedOnceWhenTheNavArrives) {
   lcm.subscribe(CmdChannel("UVMS1"), &CmdLog::Handle, &log);
   Recorder rec;
   std::vector<double> nav_seen;  // nav x handed to each step
-  LockstepClient c(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+  LockstepClient c(&lcm, "UVMS1", 4, [&](const tick_t& t, const SensorSnapshot& s) {
     nav_seen.push_back(s.nav ? s.nav->position[0] : -1.0);
     return rec.Step(t, s);
   });
@@ -511,7 +517,7 @@ TEST(LockstepMemq, LateNavStepsTheTickOnceAndARepublishedTickGetsTheSameCommand)
   lcm.subscribe(CmdChannel("UVMS1"), &CmdLog::Handle, &log);
   Recorder rec;
   std::vector<double> nav_seen;
-  LockstepClient c(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+  LockstepClient c(&lcm, "UVMS1", 4, [&](const tick_t& t, const SensorSnapshot& s) {
     nav_seen.push_back(s.nav ? s.nav->position[0] : -1.0);
     return rec.Step(t, s);
   });
@@ -562,7 +568,7 @@ TEST(LockstepMemq, TickWaitingForTwoSensorsIsSteppedWhenTheLastArrives) {
   CmdLog log;
   lcm.subscribe(CmdChannel("UVMS1"), &CmdLog::Handle, &log);
   Recorder rec;
-  LockstepClient c(&lcm, "UVMS1", [&](const tick_t& t, const SensorSnapshot& s) {
+  LockstepClient c(&lcm, "UVMS1", 4, [&](const tick_t& t, const SensorSnapshot& s) {
     EXPECT_TRUE(s.nav && s.ft) << "stepped without both named sensors";
     return rec.Step(t, s);
   });
@@ -582,14 +588,64 @@ TEST(LockstepMemq, TickWaitingForTwoSensorsIsSteppedWhenTheLastArrives) {
   EXPECT_EQ(c.sensor_waits(), 1);
 }
 
+// Each vehicle's <V>_CMD is checked against that vehicle's own counts (a team of a BlueROV2
+// Heavy with a 4-joint arm and a 6-thruster BlueROV2 standard with a 5-joint arm): a command
+// with another vehicle's counts is refused, and the reason names the channel, the field and
+// what was expected; the vehicle's own counts are taken. The client refuses a <V>_JOINTS with
+// another joint count than its arm's.
+TEST(LockstepMemq, CommandsAreCheckedAgainstEachVehiclesOwnCounts) {
+  lcm::LCM lcm("memq://");
+  const ActuatorCounts heavy{8, 4}, standard{6, 5};
+  LockstepServerConfig cfg;
+  cfg.vehicles = {"UVMS0", "UVMS1"};
+  cfg.counts = {{"UVMS0", heavy}, {"UVMS1", standard}};
+  cfg.retransmit_timeout_s = 0.02;
+  LockstepServer server(&lcm, cfg);
+  LockstepClient a(&lcm, "UVMS0", heavy.joints,
+                   [&](const tick_t&, const SensorSnapshot&) { return OffCommand(heavy); });
+  LockstepClient b(&lcm, "UVMS1", standard.joints,
+                   [&](const tick_t&, const SensorSnapshot&) { return OffCommand(standard); });
+  a.SendHello();
+  b.SendHello();
+  ASSERT_TRUE(server.WaitForHellos().empty());
+  // A command for UVMS1 with the Heavy's counts, queued before the tick.
+  actuator_cmd_t wrong = OffCommand(heavy);
+  lcm.publish("UVMS1_CMD", &wrong);
+  // A joints message of 4 joints for the 5-joint UVMS1.
+  const joint_state_t j4 = ToJointStateMessage(0, Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4),
+                                               Eigen::VectorXd::Zero(4));
+  lcm.publish("UVMS1_JOINTS", &j4);
+  const TickResult r = server.RunTick(0, 0, false, [] {});
+  ASSERT_EQ(r.status, TickResult::Status::kOk);
+  EXPECT_EQ(r.commands.at("UVMS0").num_thrusters, 8);
+  EXPECT_EQ(r.commands.at("UVMS1").num_thrusters, 6);
+  EXPECT_EQ(r.commands.at("UVMS1").num_joints, 5);
+  const auto rejected = server.TakeRejectedCommands();
+  ASSERT_EQ(rejected.size(), 1u);
+  EXPECT_EQ(rejected[0].vehicle, "UVMS1");
+  EXPECT_NE(rejected[0].reason.find("UVMS1_CMD: field 'num_thrusters' is 8, expected 6 thruster "
+                                    "setpoints (the vehicle's vehicle_model.thrusters.layout)"),
+            std::string::npos)
+      << rejected[0].reason;
+  EXPECT_EQ(b.rejected_messages(), 1);
+  EXPECT_EQ(a.rejected_messages(), 0);
+  server.RunTick(1, kDtUs, true, nullptr);
+  while (lcm.handleTimeout(0) > 0) {
+  }
+  // No count for a vehicle: the server refuses to start.
+  LockstepServerConfig none;
+  none.vehicles = {"UVMS2"};
+  EXPECT_THROW(LockstepServer(&lcm, none), std::invalid_argument);
+}
+
 TEST(LockstepClientApi, SubscribesOnlyToTickAndItsOwnChannels) {
   lcm::LCM lcm("memq://");
-  LockstepClient c(&lcm, "UVMS2", [](const tick_t&, const SensorSnapshot&) {
+  LockstepClient c(&lcm, "UVMS2", 4, [](const tick_t&, const SensorSnapshot&) {
     return actuator_cmd_t{};
   });
   EXPECT_EQ(c.SubscribedChannels(),
             (std::vector<std::string>{"SIM_TICK", "UVMS2_NAV", "UVMS2_FT", "UVMS2_JOINTS"}));
-  EXPECT_THROW(LockstepClient(&lcm, "2bad", [](const tick_t&, const SensorSnapshot&) {
+  EXPECT_THROW(LockstepClient(&lcm, "2bad", 4, [](const tick_t&, const SensorSnapshot&) {
                  return actuator_cmd_t{};
                }),
                std::invalid_argument);

@@ -9,6 +9,7 @@
 // acceleration (it lags by one step: its power error is about h dA |a|^2), and, for a team, the
 // grasps' Baumgarte stabilisation. The printout reports each.
 #include <cstdio>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -71,20 +72,37 @@ TEST(PlantEnergy, TumblingHullConservesMechanicalEnergyWithin0p5PercentOver60s) 
 
 // The whole UVMS: the hull moving and spinning carries its free arm (zero joint torque, no
 // gearbox friction, neutral links). The spinning hull flings the free arm around; its end
-// stops (spring-dampers, dissipative by design) are moved out of reach.
-TEST(PlantEnergy, UvmsWithFreeArmConservesMechanicalEnergyWithin0p5PercentOver60s) {
+// stops (spring-dampers, dissipative by design) are moved out of reach. For the shipped 4-joint
+// arm and for 5- and 6-joint arms (AddArmJoints): the plant builds its multibody, mass matrix
+// and joint drives from however many DH rows the model has.
+class FreeArmEnergy : public ::testing::TestWithParam<int> {};
+
+TEST_P(FreeArmEnergy, UvmsWithFreeArmConservesMechanicalEnergyWithin0p5PercentOver60s) {
   PlantConfig c = LoadTestConfig("single_uvms.yaml");
-  for (int j = 0; j < 4; ++j) c.arm.link_volume_m3[j] = c.arm.link_mass_kg[j] / c.water.rho_water;
+  AddArmJoints(&c, GetParam());
+  ASSERT_EQ(c.arm.num_joints(), 4 + GetParam());
+  for (int j = 0; j < c.arm.num_joints(); ++j) c.arm.link_volume_m3[j] = c.arm.link_mass_kg[j] / c.water.rho_water;
   c.arm.joint_damping_nm_s.setZero();
   c.arm.joint_lower_rad.setConstant(-1e3);
   c.arm.joint_upper_rad.setConstant(1e3);
   Trim(&c, StartQ(c, 0), 0.0);
   c.vehicles[0].velocity_B = Eigen::Vector3d(0.3, 0.1, -0.1);
   c.vehicles[0].angular_velocity_B = Eigen::Vector3d(0.1, 0.05, 0.3);
+  {
+    Plant plant(c);
+    EXPECT_EQ(plant.num_joints(0), 4 + GetParam());
+    EXPECT_EQ(plant.ReadJoints(0).q.size(), 4 + GetParam());
+    EXPECT_EQ(plant.StartConfiguration(0).size(), 10 + GetParam());
+  }
   const EnergyRun r = RunCoasting(c, 60.0);
-  Report("UVMS with a free arm", r);
+  Report(("UVMS with a free " + std::to_string(c.arm.num_joints()) + "-joint arm").c_str(), r);
   EXPECT_LT(r.max_drift, 0.005 * r.ke0);
 }
+
+INSTANTIATE_TEST_SUITE_P(ArmJoints, FreeArmEnergy, ::testing::Values(0, 1, 2),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return std::to_string(4 + i.param) + "_joints";
+                         });
 
 // Two UVMSs holding the object (closed chain, exact grasp solve with Baumgarte stabilisation),
 // neutral links, object and vehicles (each UVMS trimmed), no gearbox friction, pushed for 1 s
@@ -102,7 +120,7 @@ TEST_P(GraspedTeamEnergy, ConservesMechanicalEnergyWithin0p5PercentOver60s) {
   c.arm.servo_damping_nms_rad.setZero();
   c.arm.joint_lower_rad.setConstant(-1e3);
   c.arm.joint_upper_rad.setConstant(1e3);
-  for (int j = 0; j < 4; ++j) c.arm.link_volume_m3[j] = c.arm.link_mass_kg[j] / c.water.rho_water;
+  for (int j = 0; j < c.arm.num_joints(); ++j) c.arm.link_volume_m3[j] = c.arm.link_mass_kg[j] / c.water.rho_water;
   c.object.hydro.volume = c.object.hydro.mass / c.water.rho_water;
   for (auto& t : c.vehicle.thrusters) t.time_constant_s = 0.0;  // the push ends when it ends
   {
@@ -116,9 +134,9 @@ TEST_P(GraspedTeamEnergy, ConservesMechanicalEnergyWithin0p5PercentOver60s) {
   sw.damping = false;
   sw.current = false;
   plant.SetHydroSwitches(sw);
-  std::vector<Eigen::Vector4d> q_ref;
+  std::vector<Eigen::VectorXd> q_ref;
   for (int v = 0; v < plant.num_vehicles(); ++v) {
-    q_ref.push_back(plant.StartConfiguration(v).tail<4>());
+    q_ref.push_back(plant.StartConfiguration(v).tail(plant.num_joints(v)));
     if (servo) plant.SetJointServo(v, q_ref.back());
   }
   auto energy = [&]() {
@@ -127,7 +145,7 @@ TEST_P(GraspedTeamEnergy, ConservesMechanicalEnergyWithin0p5PercentOver60s) {
     if (servo) {
       const TruthSample s = plant.Truth();
       for (int v = 0; v < plant.num_vehicles(); ++v) {
-        const Eigen::Vector4d dq = s.q_m[v] - q_ref[v];
+        const Eigen::VectorXd dq = s.q_m[v] - q_ref[v];
         spring += 0.5 * dq.dot(c.arm.servo_stiffness_nm_rad.cwiseProduct(dq));
       }
     }
@@ -135,9 +153,9 @@ TEST_P(GraspedTeamEnergy, ConservesMechanicalEnergyWithin0p5PercentOver60s) {
   };
   const auto [ke_rest, pe_rest] = energy();
   const Eigen::VectorXd thrust = Allocate(c, (Vector6() << 10.0, 0.0, 0.0, 0.0, 0.0, 1.0).finished());
-  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, thrust, Eigen::Vector4d::Zero());
+  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, thrust, Eigen::VectorXd::Zero(plant.num_joints(v)));
   plant.Advance(1000, nullptr);
-  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, Eigen::VectorXd::Zero(8), Eigen::Vector4d::Zero());
+  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, Eigen::VectorXd::Zero(plant.num_thrusters(v)), Eigen::VectorXd::Zero(plant.num_joints(v)));
   const auto [ke0, pe0] = energy();
   // The energy scale: what the push put in (kinetic, spring and restoring; at rest before it).
   const double pushed = ke0 + pe0 - ke_rest - pe_rest;

@@ -46,7 +46,7 @@ TEST(PlantGrasp, BulletArmMatchesDhKinematicsWhileMoving) {
   Plant plant(c);
   Eigen::VectorXd thrust(8);
   thrust << 6.0, -3.0, 4.0, -6.0, 5.0, -5.0, 2.0, 3.0;
-  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, thrust * (1.0 + 0.2 * v), Eigen::Vector4d::Zero());
+  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, thrust * (1.0 + 0.2 * v), Eigen::VectorXd::Zero(plant.num_joints(v)));
   double worst_pose = 0.0, worst_grasp = 0.0;
   for (int k = 0; k < 20; ++k) {
     plant.Advance(100, nullptr);
@@ -119,7 +119,7 @@ TEST(PlantGrasp, UnknownTopLevelSectionIsRefusedNamingFileAndKey) {
 TEST(PlantGrasp, TeamDrivenIntoAnObstacleIsStoppedAndTheGraspsHold) {
   const PlantConfig c = PaperStill();
   Plant plant(c);
-  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetJointServo(v, plant.StartConfiguration(v).tail<4>());
+  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetJointServo(v, plant.StartConfiguration(v).tail(plant.num_joints(v)));
   double max_grasp = 0.0;
   for (int k = 0; k < 160; ++k) {
     const TruthSample s = plant.Truth();
@@ -127,7 +127,7 @@ TEST(PlantGrasp, TeamDrivenIntoAnObstacleIsStoppedAndTheGraspsHold) {
       const Eigen::Matrix3d R_WB = math::RotationFromRpy(s.rpy_WB[v]);
       Vector6 w = Vector6::Zero();
       w.head<3>() = R_WB.transpose() * Eigen::Vector3d(30.0, 0.0, -2.0);
-      plant.SetCommand(v, Allocate(c, w), Eigen::Vector4d::Zero());
+      plant.SetCommand(v, Allocate(c, w), Eigen::VectorXd::Zero(plant.num_joints(v)));
     }
     plant.Advance(100, nullptr);
     max_grasp = std::max(max_grasp, plant.Truth().max_grasp_error);
@@ -143,7 +143,7 @@ TEST(PlantGrasp, TeamDrivenIntoAnObstacleIsStoppedAndTheGraspsHold) {
 struct StaticLoadCase {
   const char* name;
   std::string grasp_solver;
-  Eigen::Vector4d joints;
+  Eigen::VectorXd joints;  // the arm's m; m > 4: AddArmJoints(m - 4) first
 };
 
 class StaticLoad : public ::testing::TestWithParam<StaticLoadCase> {};
@@ -164,13 +164,15 @@ TEST_P(StaticLoad, FtReadingsSumToTheObjectsNetWeightAndMatchEachVehiclesBalance
   const StaticLoadCase tc = GetParam();
   PlantConfig c = PaperStill();
   c.sim.grasp_solver = tc.grasp_solver;
+  AddArmJoints(&c, static_cast<int>(tc.joints.size()) - c.arm.num_joints());
+  ASSERT_EQ(c.arm.num_joints(), tc.joints.size());
   for (auto& v : c.vehicles) v.joints_rad = tc.joints;
   const HydroParams& ho = c.object.hydro;
   const double W = (ho.mass - c.water.rho_water * ho.volume) * c.water.g;
   ASSERT_GT(W, 4.0);  // the paper's frame: 0.49 kg heavy in water
   {
     const auto& v0 = c.vehicles[0];
-    const math::Vector10d q0 = math::PlaceOnGrasp(c.arm.kinematics, v0.joints_rad, c.object.X_WO0, v0.grasp_point_O,
+    const math::UvmsVector q0 = math::PlaceOnGrasp(c.arm.kinematics, v0.joints_rad, c.object.X_WO0, v0.grasp_point_O,
                                                   math::DefaultGraspHeading(c.object.X_WO0, v0.grasp_point_O)).q;
     Trim(&c, q0, W / 4.0);
     c.vehicle.hydro.r_BB_B = Eigen::Vector3d(0.0, 0.0, -0.01);  // keep the arm's moment: a real torque
@@ -188,7 +190,7 @@ TEST_P(StaticLoad, FtReadingsSumToTheObjectsNetWeightAndMatchEachVehiclesBalance
   double max_speed = s.v_WO_W.norm();
   for (int v = 0; v < plant.num_vehicles(); ++v) {
     const FtReading ft = plant.ReadFt(v);
-    const math::Vector10d q = TruthQ(s, v);
+    const math::UvmsVector q = TruthQ(s, v);
     const Eigen::Isometry3d X_WE = math::ForwardKinematics(c.arm.kinematics, q);
     const Eigen::Vector3d f_W = X_WE.linear() * ft.force_E;
     const Eigen::Vector3d t_W = X_WE.linear() * ft.torque_E;
@@ -216,7 +218,13 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(StaticLoadCase{"direct", "direct", Eigen::Vector4d(0.0, 2.5, 1.5, 0.0)},
                       StaticLoadCase{"direct_rotated_arm", "direct", Eigen::Vector4d(0.6, 2.5, 1.5, 0.4)},
                       StaticLoadCase{"bullet", "bullet", Eigen::Vector4d(0.0, 2.5, 1.5, 0.0)},
-                      StaticLoadCase{"bullet_rotated_arm", "bullet", Eigen::Vector4d(0.6, 2.5, 1.5, 0.4)}),
+                      StaticLoadCase{"bullet_rotated_arm", "bullet", Eigen::Vector4d(0.6, 2.5, 1.5, 0.4)},
+                      // A 5-joint arm (a wrist pitch link after joint 4): the direct grasp solve
+                      // over the 11 generalized velocities of each UVMS, and Bullet's.
+                      StaticLoadCase{"direct_5_joints", "direct",
+                                     (Eigen::VectorXd(5) << 0.6, 2.5, 1.5, 0.4, 0.3).finished()},
+                      StaticLoadCase{"bullet_5_joints", "bullet",
+                                     (Eigen::VectorXd(5) << 0.6, 2.5, 1.5, 0.4, 0.3).finished()}),
     [](const ::testing::TestParamInfo<StaticLoadCase>& i) { return std::string(i.param.name); });
 
 // The exact grasp solve and Bullet's sequential-impulse btMultiBodyFixedConstraint solve the
@@ -233,7 +241,7 @@ TEST(PlantGrasp, DirectAndBulletGraspSolversAgree) {
     Plant plant(c);
     const Eigen::VectorXd thrust =
         Allocate(c, (Vector6() << 8.0, 2.0, -3.0, 0.0, 0.0, 0.5).finished());
-    for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, thrust, Eigen::Vector4d::Zero());
+    for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetCommand(v, thrust, Eigen::VectorXd::Zero(plant.num_joints(v)));
     plant.Advance(4000, nullptr);
     for (int v = 0; v < plant.num_vehicles(); ++v) plant.ReadFt(v);
     plant.Advance(1000, nullptr);

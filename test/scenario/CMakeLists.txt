@@ -21,3 +21,8 @@ uvms_process_test(scenario paper_4uvms_perturbed_truth_meets_the_paper_claims tr
                   paper_4uvms_perturbed 0.3)
 uvms_process_test(scenario paper_4uvms_dead_thruster_finishes_and_names_the_vehicle dead_thruster.sh
                   paper_4uvms_dead_thruster UVMS2 4)
+# Models other than the shipped ones (docs/MODEL.md): the 6-thruster BlueROV2 standard frame
+# (rank-5 allocation) and a 5-joint arm, each holding station in single_vehicle.yaml.
+uvms_process_test(scenario single_vehicle_heavy_reference_holds_station station_keeping.sh station_heavy)
+uvms_process_test(scenario single_vehicle_bluerov2_standard_holds_station station_keeping.sh station_standard)
+uvms_process_test(scenario single_vehicle_5_joint_arm_holds_station station_keeping.sh station_arm5)
