@@ -26,3 +26,6 @@ uvms_process_test(scenario paper_4uvms_dead_thruster_finishes_and_names_the_vehi
 uvms_process_test(scenario single_vehicle_heavy_reference_holds_station station_keeping.sh station_heavy)
 uvms_process_test(scenario single_vehicle_bluerov2_standard_holds_station station_keeping.sh station_standard)
 uvms_process_test(scenario single_vehicle_5_joint_arm_holds_station station_keeping.sh station_arm5)
+# A mixed team (2 BlueROV2 Heavy, 2 six-thruster standard frames, load shares by payload
+# capability) on the paper's route meets the paper's claims.
+uvms_process_test(scenario paper_4uvms_mixed_team_meets_the_paper_claims mixed_claims.sh paper_4uvms_mixed)

@@ -338,7 +338,10 @@ int main(int argc, char** argv) {
   if (const std::string why = client.ReceiveInline(); !why.empty()) {
     std::cerr << who << ": note: " << why << std::endl;
   }
-  std::cerr << who << ": " << (leader ? "leader" : "follower") << " ready on " << url << std::endl;
+  std::cerr << who << ": " << (leader ? "leader" : "follower") << " ready on " << url
+            << " (load share c_i " << controller->config().load_share << ", "
+            << controller->config().thrusters.size() << " thrusters, "
+            << controller->config().arm.num_joints() << " joints)" << std::endl;
   const int rc = client.Run(args.idle_timeout, controller->config().tick_timeout_s);
   ReportEnd(who, rc, client);
   return rc;
