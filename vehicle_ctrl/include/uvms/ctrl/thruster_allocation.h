@@ -101,7 +101,7 @@ class ThrusterAllocation {
  public:
   /// Tolerance on |direction_B| = 1 [-].
   static constexpr double kUnitTolerance = 1e-6;
-  /// B is rank-deficient if sigma_min(B) <= kRankTolerance * sigma_max(B) [-].
+  /// rank(B) counts the singular values above kRankTolerance * sigma_max(B) [-].
   static constexpr double kRankTolerance = 1e-9;
   /// Largest n - rank(B) accepted by kExact (n = 10, rank 6: 26334 5x5 solves per saturated
   /// request).
