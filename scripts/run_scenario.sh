@@ -4,9 +4,10 @@
 # section one uvms_acomms (the acoustic channel; each its own process and log), then the
 # exports (CSV, plots, video, summary.json).
 #
-# Usage: scripts/run_scenario.sh CONFIG --out DIR [--realtime [--speed X]] [--no-video]
+# Usage: scripts/run_scenario.sh CONFIG --out DIR [--realtime [--speed X]] [--no-video] [--no-plots]
 #                                [--duration S] [--lcm-url URL] [--build-dir DIR] [--log-only]
 #                                [--launcher L] [--affinity shared|none|auto]
+# --no-plots: no plots/*.png (campaigns, tools/uvms_campaign: the summary is all they read).
 # --launcher L: start each process as `L ROLE PROGRAM ARGS...` (ROLE: logger, plant or the
 # vehicle name), e.g. in a network namespace of its own (scripts/run_netns.sh).
 # --affinity shared|none|auto: `shared` runs the plant and the controllers on one core (the
@@ -31,7 +32,7 @@ set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 build="$root/build"
-config="" out="" realtime=() video=1 duration=() url="" export=1 launcher="" affinity=auto
+config="" out="" realtime=() video=1 plots=1 duration=() url="" export=1 launcher="" affinity=auto
 usage() { sed -n '2,/^set /p' "$0" | grep '^#' | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -39,6 +40,7 @@ while [ $# -gt 0 ]; do
     --realtime) realtime+=(--realtime); shift ;;
     --speed) realtime+=(--speed "$2"); shift 2 ;;
     --no-video) video=0; shift ;;
+    --no-plots) plots=0; shift ;;
     --log-only) export=0; shift ;;
     --duration) duration=(--duration "$2"); shift 2 ;;
     --lcm-url) url="$2"; shift 2 ;;
@@ -284,7 +286,7 @@ if [ -x "$root/tools/uvms_summary.py" ] && [ -d "$out/csv" ]; then
     --wall-time "$wall" > "$out/logs/summary.log" 2>&1 ||
     { echo "run_scenario.sh: error: summary failed:" >&2; tail -n 15 "$out/logs/summary.log" >&2; exit 1; }
 fi
-if [ -x "$root/tools/uvms_plots.py" ] && [ -d "$out/csv" ]; then
+if [ "$plots" -eq 1 ] && [ -x "$root/tools/uvms_plots.py" ] && [ -d "$out/csv" ]; then
   /usr/bin/python3 "$root/tools/uvms_plots.py" --run "$out" > "$out/logs/plots.log" 2>&1 ||
     { echo "run_scenario.sh: error: plots failed:" >&2; tail -n 15 "$out/logs/plots.log" >&2; exit 1; }
 fi

@@ -1,5 +1,6 @@
-# Tests, by ctest label: math, bus, config, control, physics, scenario, tools, faults.
-# LCM ports: every test that uses UDP multicast has its own port (17700-17799; faults 17800-17859)
+# Tests, by ctest label: math, bus, config, control, physics, scenario, tools, faults, campaign.
+# LCM ports: every test that uses UDP multicast has its own port (17700-17799; faults 17800-17859;
+# campaign 17860-17899, one per sample)
 # so that `ctest -j` never mixes two tests on one group and port (README, "Build and test").
 
 # End-to-end tests through the real processes on loopback (labels scenario, faults).
@@ -27,7 +28,7 @@ function(uvms_process_test label name script)
 endfunction()
 
 foreach(dir math bus config control physics_unit physics_world physics nav comms scenario tools faults
-        faults_input faults_hosts)
+        faults_input faults_hosts campaign)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
