@@ -19,6 +19,9 @@ PACKAGES=(
   libopencv-dev libavformat-dev libavcodec-dev libavutil-dev libosmesa6-dev libglu1-mesa-dev python3 python3-matplotlib python3-numpy
   # scripts: multicast route, network namespaces (run_netns.sh), JSON checks
   iproute2 python3-yaml
+  # campaigns (tools/uvms_campaign): Dask distributed 2022.12 (the `dask scheduler` / `dask worker`
+  # commands), the progress bar
+  python3-dask python3-distributed python3-tqdm
   # fuzzing (scripts/run_fuzz.sh): clang 14 and its libFuzzer/ASan runtimes
   clang libclang-rt-14-dev
 )

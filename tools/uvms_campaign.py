@@ -375,8 +375,12 @@ def load_spec(spec_path, build):
                             f"{pw}: unknown key path '{k}': {e.args[0]}, and no loader of the stack "
                             f"reads it" + (f"; did you mean {', '.join(near)}?" if near else "")
                             + f". Fix the key, or give its section under overrides: (base {spec['base']})")
-                    try:  # a key the loaders read that the base leaves out: its parent must exist
-                        lookup(merged, path[:-1]) if isinstance(path[-1], str) else lookup(merged, path)
+                    # A key the loaders read that the base leaves out: the maps on its way are
+                    # created, the list elements on its way must exist.
+                    last = max((j for j, q in enumerate(path) if isinstance(q, int)), default=None)
+                    try:
+                        if last is not None:
+                            lookup(merged, path[:last + 1])
                     except KeyError as e2:
                         raise SpecError(f"{pw}: key path '{k}': {e2.args[0]}; give the section under overrides:")
                     current = None
@@ -748,7 +752,7 @@ def cmd_run(a):
         nworkers = min(a.workers or default_workers(), len(todo))
         # Threads: the work of a sample is in its processes (run_scenario.sh), not in Python.
         cluster = LocalCluster(n_workers=nworkers, threads_per_worker=1, processes=False,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+                               dashboard_address=":0", silence_logs=logging.ERROR)  # any free port
         client = Client(cluster)
         where = f"a LocalCluster of {nworkers} workers"
     print(f"uvms_campaign: running on {where}; runs in {out}/runs", flush=True)
@@ -801,7 +805,9 @@ def cmd_run(a):
                               + (f" (exit {row['exit_code']}, {row['failed_process']})" if row["status"] != "ok" else
                                  f", claims {'met' if row.get('success') else 'not met'}"), flush=True)
                 try:
-                    running = sum(len(v) for v in client.processing().values())
+                    # A worker holds more tasks than it has threads: count what its threads run.
+                    threads = client.nthreads()
+                    running = sum(min(len(v), threads.get(w, 1)) for w, v in client.processing().items())
                 except Exception:
                     running = -1
                 bar.set_postfix_str(f"running {running}, failed {counts['failed']}, lost {counts['lost']}, "

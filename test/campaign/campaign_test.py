@@ -25,6 +25,8 @@ import sys
 import time
 
 src, build, tmp, mode = sys.argv[1:5]
+import shutil
+shutil.rmtree(os.path.join(tmp, "c"), ignore_errors=True)  # each test starts clean
 extra = sys.argv[5:]
 tool = os.path.join(src, "tools", "uvms_campaign")
 small = os.path.join(src, "test", "campaign", "small.yaml")
@@ -193,17 +195,31 @@ if mode == "resume":
     first = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, env=env)
     rows_path = os.path.join(out, "rows.jsonl")
     t0 = time.monotonic()
+    def running_runs():  # runs without a row whose processes have started (pids.txt)
+        rows_now = {json.loads(l)["sample"] for l in open(rows_path)} if os.path.exists(rows_path) else set()
+        return [d for d in sorted(os.listdir(os.path.join(out, "runs"))) if int(d[1:]) not in rows_now
+                and os.path.exists(os.path.join(out, "runs", d, "pids.txt"))
+                and os.path.getsize(os.path.join(out, "runs", d, "pids.txt")) > 0] if os.path.isdir(os.path.join(out, "runs")) else []
     while time.monotonic() - t0 < 150:
-        if os.path.exists(rows_path) and sum(1 for _ in open(rows_path)) >= 2:
+        if os.path.exists(rows_path) and sum(1 for _ in open(rows_path)) >= 2 and running_runs():
             break
-        time.sleep(0.2)
+        time.sleep(0.1)
+    busy = running_runs()
     first.send_signal(signal.SIGKILL)
     first.wait()
     done = [json.loads(l)["sample"] for l in open(rows_path)]
-    print("killed after the rows of samples", done)
-    check(2 <= len(done) < 6, "killed with 2-5 of 6 rows (%d)" % len(done))
-    # Nothing of the killed campaign is left running: every run's processes were stopped.
-    time.sleep(6)
+    print("killed after the rows of samples", done, "with runs", busy, "running")
+    check(2 <= len(done) < 6 and busy, "killed with 2-5 of 6 rows (%d) and runs running (%s)" % (len(done), busy))
+    # Nothing of the killed campaign is left running: every run's processes were stopped
+    # (run_scenario.sh gets SIGTERM when the campaign dies: PR_SET_PDEATHSIG).
+    time.sleep(8)
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            with open("/proc/%s/cmdline" % pid, "rb") as f:
+                if out.encode() + b"/" in f.read() and int(pid) != os.getpid():
+                    check(False, "process %s of the killed campaign is alive" % pid)
+        except OSError:
+            pass
     alive = []
     for d in sorted(os.listdir(os.path.join(out, "runs"))):
         pf = os.path.join(out, "runs", d, "pids.txt")
