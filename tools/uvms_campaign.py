@@ -1,7 +1,7 @@
 """uvms_campaign: Monte Carlo and parameter sweeps of whole runs, on Dask distributed.
 
   uvms_campaign run SPEC.yaml --out DIR [--workers N | --scheduler tcp://HOST:8786] [--resume]
-                [--build-dir B] [--port-base P] [--no-progress]
+                [--build-dir B] [--port-base P] [--no-progress] [--dry-run]
   uvms_campaign report DIR
   uvms_campaign --self-test
 
@@ -36,6 +36,7 @@ The spec (YAML; docs/CAMPAIGNS.md):
   success: claims                       # claims (uvms_claims.py) or reach (--reach-only)
   run_options: [--affinity, none]       # extra run_scenario.sh options (default this)
   timeout_s: 3600                       # a sample's wall-time limit
+  keep: results                         # results: drop run.lcm and csv/ of a run that ended well; all
 Distributions: uniform {low, high}, loguniform {low, high}, normal {mean, std}, lognormal
 {mean, sigma}, integers {low, high} (both included), choice {values}.
 Exit codes: 0 every sample has its row (failed runs included), 1 some task was lost (status
@@ -70,7 +71,7 @@ NONDETERMINISTIC = ("wall_time_s", "worker")
 FIXED_COLUMNS = ("sample", "run", "status", "exit_code", "failed_process", "success", "claims_failed")
 STATUSES_DONE = ("ok", "failed", "timeout")  # a row with these is not run again by --resume
 SPEC_KEYS = {"name", "base", "seed", "duration_s", "samples", "overrides", "parameters", "metrics",
-             "success", "run_options", "timeout_s", "description"}
+             "success", "run_options", "timeout_s", "keep", "description"}
 PARAM_KEYS = {"key", "name", "grid", "distribution"}
 DISTRIBUTIONS = {"uniform": ("low", "high"), "loguniform": ("low", "high"),
                  "normal": ("mean", "std"), "lognormal": ("mean", "sigma"),
@@ -298,6 +299,10 @@ def load_spec(spec_path, build):
         if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0):
             raise SpecError(f"{where}: {key}: expected a number of seconds > 0, got {v!r}")
         spec[key] = v
+    spec["keep"] = raw.get("keep", "results")
+    if spec["keep"] not in ("results", "all"):
+        raise SpecError(f"{where}: keep: expected results (a finished run keeps its config, truth, summary, "
+                        f"claims and logs; run.lcm and csv/ go) or all, got {spec['keep']!r}")
     spec["success"] = raw.get("success", "claims")
     if spec["success"] not in ("claims", "reach"):
         raise SpecError(f"{where}: success: expected claims (every claim of tools/uvms_claims.py) or "
@@ -573,6 +578,15 @@ def run_sample(task):
     for m in task["metrics"]:
         row[m] = metric_value(summary, claims_text, m) if row["status"] == "ok" else None
     row.setdefault("log_tail", "")
+    if task["keep"] == "results" and row["status"] == "ok":
+        # The row is made: drop the bulk (run.lcm, csv/: ~60 MB for a paper run), keep the
+        # sample, its merged config, truth, belief, summary, claims and logs.
+        for bulk in ("run.lcm", "csv", "world.bt"):
+            target = os.path.join(rd, bulk)
+            if os.path.isdir(target):
+                shutil.rmtree(target, ignore_errors=True)
+            elif os.path.exists(target):
+                os.remove(target)
     row["wall_time_s"] = round(time.monotonic() - t0, 3)
     try:
         from distributed import get_worker
@@ -663,6 +677,24 @@ def write_table(out, spec, rows):
         return "no results.parquet: pyarrow is not importable (Debian bookworm has no python3-pyarrow)"
 
 
+def dry_run(spec, samples, build):
+    """Prints the samples and checks each one's config with `uvms_plant --check` (no run)."""
+    bad = 0
+    with tempfile.TemporaryDirectory(prefix="uvms_campaign_") as tmp:
+        for s in samples:
+            includes, overrides = sample_document(spec, s)
+            path = os.path.join(tmp, f"s{s['index']:05d}.yaml")
+            write_sample_yaml(path, spec["base"], includes, overrides, "dry run")
+            p = subprocess.run([plant_binary(build), "--config", path, "--check"], stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE, text=True)
+            vals = ", ".join(f"{k}={json.dumps(v)}" for k, v in s["values"].items())
+            print(f"sample {s['index']}: {vals}: " + ("config ok" if p.returncode == 0 else
+                  "config refused: " + p.stderr.strip().replace(path, "SAMPLE.yaml")))
+            bad += p.returncode != 0
+    print(f"uvms_campaign: {spec['name']}: {len(samples)} samples, {bad} refused by uvms_plant --check (dry run)")
+    return 0
+
+
 def default_workers():
     try:
         return max(1, len(os.sched_getaffinity(0)))
@@ -686,6 +718,8 @@ def cmd_run(a):
         raise SpecError(f"{plant_binary(build)} is not built: cmake --build {build} (or give --build-dir)")
     spec = load_spec(a.spec, build)
     samples = expand(spec)
+    if a.dry_run:
+        return dry_run(spec, samples, build)
     out = os.path.abspath(a.out)
     os.makedirs(os.path.join(out, "runs"), exist_ok=True)
     fp = fingerprint(spec)
@@ -736,7 +770,7 @@ def cmd_run(a):
                       "lcm_url": f"udpm://{MCAST_GROUP}:{sample_port(port_base, s['index'], a.port_base is not None)}?ttl=0",
                       "duration_s": spec["duration_s"], "run_options": spec["run_options"],
                       "timeout_s": spec["timeout_s"], "success": spec["success"], "metrics": spec["metrics"],
-                      "values_row": s["values"]})
+                      "values_row": s["values"], "keep": spec["keep"]})
 
     import logging
     from distributed import Client, LocalCluster, wait
@@ -887,8 +921,9 @@ def cmd_report(a):
     succ = sum(r["success"] == "1" for r in rows)
     lines = [f"# Campaign `{meta['name']}`", "",
              f"Base `{os.path.relpath(meta['base'], ROOT)}`, {meta['samples']} samples"
-             + (f", {meta['duration_s']} s each" if meta.get("duration_s") else "")
-             + f", seed {meta['seed']}; success = the paper's claims ({'--reach-only' if meta['success'] == 'reach' else 'all'}, tools/uvms_claims.py).", "",
+             + (f", {meta['duration_s']} s each" if meta.get("duration_s") else ", each its scenario's duration")
+             + (f", draws seeded {meta['seed']}" if any("distribution" in p for p in meta["parameters"]) else "")
+             + f"; success = the paper's claims ({'--reach-only' if meta['success'] == 'reach' else 'all'}, tools/uvms_claims.py).", "",
              f"- rows: {n} of {meta['samples']}; runs that ended normally: {len(ok)}; failed: "
              f"{sum(r['status'] in ('failed', 'timeout') for r in rows)}; lost tasks: {sum(r['status'] == 'error' for r in rows)}",
              f"- success: {succ} of {n} ({fmt(100.0 * succ / n if n else float('nan'), 3)} %, "
@@ -958,6 +993,9 @@ def cmd_report(a):
             med = [float(np.median([as_number(r[m]) for r in g if as_number(r[m]) is not None]))
                    if any(as_number(r[m]) is not None for r in g) else float("nan") for _, g in groups]
             ax.plot(xs, med, "-", color="0.3", lw=1)
+            ys = [as_number(r[m]) for r in rows if as_number(r[m]) is not None]
+            if ys and min(ys) > 0 and max(ys) > 100 * min(ys):  # spans decades: log scale
+                ax.set_yscale("log")
             ax.set_ylabel(m.replace("claims.", "").replace("_", " "), fontsize=7)
             ax.grid(alpha=0.3)
         if not numeric:
@@ -1086,6 +1124,7 @@ def main(argv=None):
     r.add_argument("--build-dir", help="the build (default: build/ of this repository; the same path on every worker)")
     r.add_argument("--port-base", type=int, help="sample i runs on UDP port P+i (default: from the --out path)")
     r.add_argument("--no-progress", action="store_true", help="a line per sample instead of the progress bar")
+    r.add_argument("--dry-run", action="store_true", help="print the samples, check each config, run nothing")
     p = sub.add_parser("report", help="report.md and plots of a campaign")
     p.add_argument("dir")
     a = ap.parse_args(argv)
