@@ -195,15 +195,21 @@ if mode == "resume":
     first = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, env=env)
     rows_path = os.path.join(out, "rows.jsonl")
     t0 = time.monotonic()
-    def running_runs():  # runs without a row whose processes have started (pids.txt)
-        rows_now = {json.loads(l)["sample"] for l in open(rows_path)} if os.path.exists(rows_path) else set()
-        return [d for d in sorted(os.listdir(os.path.join(out, "runs"))) if int(d[1:]) not in rows_now
-                and os.path.exists(os.path.join(out, "runs", d, "pids.txt"))
-                and os.path.getsize(os.path.join(out, "runs", d, "pids.txt")) > 0] if os.path.isdir(os.path.join(out, "runs")) else []
+    def running_runs():  # runs whose plant has started and not ended (no wall_time_s.txt yet)
+        runs = os.path.join(out, "runs")
+        busy = []
+        for d in (sorted(os.listdir(runs)) if os.path.isdir(runs) else []):
+            try:
+                started = "uvms_plant" in open(os.path.join(runs, d, "pids.txt")).read()
+            except OSError:
+                continue
+            if started and not os.path.exists(os.path.join(runs, d, "wall_time_s.txt")):
+                busy.append(d)
+        return busy
     while time.monotonic() - t0 < 150:
         if os.path.exists(rows_path) and sum(1 for _ in open(rows_path)) >= 2 and running_runs():
             break
-        time.sleep(0.1)
+        time.sleep(0.02)
     busy = running_runs()
     first.send_signal(signal.SIGKILL)
     first.wait()
@@ -213,6 +219,8 @@ if mode == "resume":
     # Nothing of the killed campaign is left running: every run's processes were stopped
     # (run_scenario.sh gets SIGTERM when the campaign dies: PR_SET_PDEATHSIG).
     time.sleep(8)
+    check(not any(os.path.exists(os.path.join(out, "runs", d, f)) for d in busy for f in ("wall_time_s.txt", "summary.json")),
+          "the runs that were running were stopped, not finished (%s)" % busy)
     for pid in filter(str.isdigit, os.listdir("/proc")):
         try:
             with open("/proc/%s/cmdline" % pid, "rb") as f:
