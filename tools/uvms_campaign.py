@@ -939,7 +939,7 @@ def cmd_report(a):
         name = p["name"]
         raw = [r[name] for r in rows]
         numeric = all(as_number(v) is not None for v in raw)
-        if "grid" in p or not numeric:
+        if "grid" in p or not numeric or len(set(raw)) <= 5 or len(rows) < 10:
             levels = sorted(set(raw), key=lambda v: (as_number(v) is None, as_number(v) or 0.0, v))
             groups = [(v, [r for r in rows if r[name] == v]) for v in levels]
         else:  # drawn: five bins of equal counts
@@ -948,7 +948,8 @@ def cmd_report(a):
             groups = []
             for lo, hi in zip(edges[:-1], edges[1:]):
                 sel = [r for r in rows if lo <= as_number(r[name]) <= hi and (hi == edges[-1] or as_number(r[name]) < hi)]
-                groups.append((f"{lo:.4g}..{hi:.4g}", sel))
+                if sel:
+                    groups.append((f"{lo:.4g}..{hi:.4g}", sel))
         lines += [f"## Against `{name}` ({', '.join(p['keys'])})", "",
                   "| " + name + " | runs | failed | success | 95% interval | " + " | ".join(f"median {m}" for m in metrics) + " |",
                   "|---" * (5 + len(metrics)) + "|"]
@@ -965,7 +966,8 @@ def cmd_report(a):
         # The plot: success rate, then each metric, against the parameter.
         fig, axes = plt.subplots(1 + len(metrics), 1, figsize=(6.4, 1.9 * (1 + len(metrics))), sharex=True)
         xpos = {v: i for i, (v, _) in enumerate(groups)}
-        xnum = numeric and "grid" in p
+        binned = numeric and not all(v in raw for v, _ in groups)
+        xnum = numeric and not binned
         def x_of(r, v):
             return as_number(r[name]) if numeric else xpos[v]
         xs = [as_number(v) if xnum else i for i, (v, _) in enumerate(groups)]
@@ -973,7 +975,7 @@ def cmd_report(a):
             xs = list(range(len(groups)))
         rate = [sum(r["success"] == "1" for r in g) / len(g) if g else float("nan") for _, g in groups]
         ci = [wilson(sum(r["success"] == "1" for r in g), len(g)) for _, g in groups]
-        if "grid" not in p and numeric:  # bins: plot at the bin's middle
+        if binned:  # bins: plot at the median of the bin
             xs = [float(np.median([as_number(r[name]) for r in g])) if g else float("nan") for _, g in groups]
         ax = axes[0]
         ax.errorbar(xs, rate, yerr=[[max(0.0, r_ - c[0]) for r_, c in zip(rate, ci)], [max(0.0, c[1] - r_) for r_, c in zip(rate, ci)]],
