@@ -138,27 +138,30 @@ void Json(std::ostringstream& o, const Eigen::VectorXd& v) {
   o << ']';
 }
 
+// "name": value pairs, comma-separated: scalars as numbers, vectors as lists.
+void JsonFields(std::ostringstream& o,
+                const std::vector<std::pair<const char*, Eigen::VectorXd>>& fields) {
+  for (size_t i = 0; i < fields.size(); ++i) {
+    o << (i ? ", " : "") << '"' << fields[i].first << "\": ";
+    if (fields[i].second.size() == 1) o << fields[i].second(0);
+    else Json(o, fields[i].second);
+  }
+}
+
+Eigen::VectorXd One(double x) { return Eigen::VectorXd::Constant(1, x); }
+
 void JsonFactors(std::ostringstream& o, const TruthFactors& f) {
-  o << "{\"mass\": " << f.mass << ", \"volume\": " << f.volume << ", \"inertia\": ";
-  Json(o, f.inertia);
-  o << ", \"added_mass\": ";
-  Json(o, f.added_mass);
-  o << ", \"linear_damping\": ";
-  Json(o, f.linear_damping);
-  o << ", \"quadratic_damping\": ";
-  Json(o, f.quadratic_damping);
+  o << '{';
+  JsonFields(o, {{"mass", One(f.mass)}, {"volume", One(f.volume)}, {"inertia", f.inertia},
+                 {"added_mass", f.added_mass}, {"linear_damping", f.linear_damping},
+                 {"quadratic_damping", f.quadratic_damping}});
   o << '}';
 }
 
 void JsonHydro(std::ostringstream& o, const HydroParams& h) {
-  o << "\"mass_kg\": " << h.mass << ", \"volume_m3\": " << h.volume << ", \"inertia_kg_m2\": ";
-  Json(o, h.inertia_diag_G);
-  o << ", \"added_mass\": ";
-  Json(o, h.added_mass_diag);
-  o << ", \"linear_damping\": ";
-  Json(o, h.linear_damping);
-  o << ", \"quadratic_damping\": ";
-  Json(o, h.quadratic_damping);
+  JsonFields(o, {{"mass_kg", One(h.mass)}, {"volume_m3", One(h.volume)},
+                 {"inertia_kg_m2", h.inertia_diag_G}, {"added_mass", h.added_mass_diag},
+                 {"linear_damping", h.linear_damping}, {"quadratic_damping", h.quadratic_damping}});
 }
 
 }  // namespace
