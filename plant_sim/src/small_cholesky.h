@@ -8,6 +8,69 @@
 
 namespace uvms::plant::internal {
 
+// The loops both solvers share, for a size n known at compile time (SmallCholesky, where the
+// compiler unrolls them) or at run time (BoundedCholesky); Mat, Vec and Rows are Eigen types
+// of that size, the storage of L, 1/L_jj and C right-hand sides stored transposed (C x n).
+namespace cholesky {
+template <class Mat, class Vec>
+void Factor(const Mat& A, int n, Mat* L, Vec* inv_diag) {
+  // Column by column; the updates of a column by the earlier ones run down contiguous memory
+  // (independent lanes) instead of one dot-product chain per entry.
+  for (int j = 0; j < n; ++j) {
+    Vec col = A.col(j);
+    for (int k = 0; k < j; ++k) {
+      const double ljk = (*L)(j, k);
+      for (int i = j; i < n; ++i) col(i) -= (*L)(i, k) * ljk;
+    }
+    const double d = col(j);
+    if (!(d > 0.0)) {
+      throw std::runtime_error("plant: a mass or constraint matrix is not positive definite (a "
+                               "degenerate body or grasp; check the masses and inertias in the config)");
+    }
+    (*L)(j, j) = std::sqrt(d);
+    const double inv = 1.0 / (*L)(j, j);
+    (*inv_diag)(j) = inv;
+    for (int i = j + 1; i < n; ++i) (*L)(i, j) = col(i) * inv;
+  }
+}
+// y = L^-1 b.
+template <class Mat, class Vec>
+void Forward(const Mat& L, const Vec& inv_diag, int n, const Vec& b, Vec* y) {
+  for (int i = 0; i < n; ++i) {
+    double v = b(i);
+    for (int k = 0; k < i; ++k) v -= L(i, k) * (*y)(k);
+    (*y)(i) = v * inv_diag(i);
+  }
+}
+// x = L^-T y.
+template <class Mat, class Vec>
+void Back(const Mat& L, const Vec& inv_diag, int n, const Vec& y, Vec* x) {
+  for (int i = n - 1; i >= 0; --i) {
+    double v = y(i);
+    for (int k = i + 1; k < n; ++k) v -= L(k, i) * (*x)(k);
+    (*x)(i) = v * inv_diag(i);
+  }
+}
+// (L^-1 B)^T from B^T, C right-hand sides at once (each step updates C independent lanes).
+template <int C, class Mat, class Vec, class Rows>
+void ForwardT(const Mat& L, const Vec& inv_diag, int n, const Rows& Bt, Rows* Yt) {
+  for (int i = 0; i < n; ++i) {
+    Eigen::Matrix<double, C, 1> v = Bt.col(i);
+    for (int k = 0; k < i; ++k) v -= L(i, k) * Yt->col(k);
+    Yt->col(i) = v * inv_diag(i);
+  }
+}
+// (L^-T Y)^T from Y^T.
+template <int C, class Mat, class Vec, class Rows>
+void BackT(const Mat& L, const Vec& inv_diag, int n, const Rows& Yt, Rows* Xt) {
+  for (int i = n - 1; i >= 0; --i) {
+    Eigen::Matrix<double, C, 1> v = Yt.col(i);
+    for (int k = i + 1; k < n; ++k) v -= L(k, i) * Xt->col(k);
+    Xt->col(i) = v * inv_diag(i);
+  }
+}
+}  // namespace cholesky
+
 // Cholesky factorisation A = L L^T of a small symmetric positive definite matrix, with plain
 // fixed-size loops that the compiler unrolls (Eigen's LLT calls out-of-line triangular solves
 // per right-hand side, which dominated the grasp solve at these sizes).
@@ -16,44 +79,17 @@ class SmallCholesky {
  public:
   using Matrix = Eigen::Matrix<double, N, N>;
   using Vector = Eigen::Matrix<double, N, 1>;
-  explicit SmallCholesky(const Matrix& A) {
-    // Column by column; the updates of a column by the earlier ones run down contiguous memory
-    // (independent lanes) instead of one dot-product chain per entry.
-    for (int j = 0; j < N; ++j) {
-      Vector col = A.col(j);
-      for (int k = 0; k < j; ++k) {
-        const double ljk = L_(j, k);
-        for (int i = j; i < N; ++i) col(i) -= L_(i, k) * ljk;
-      }
-      const double d = col(j);
-      if (!(d > 0.0)) {
-        throw std::runtime_error("plant: a mass or constraint matrix is not positive definite (a "
-                                 "degenerate body or grasp; check the masses and inertias in the config)");
-      }
-      L_(j, j) = std::sqrt(d);
-      const double inv = 1.0 / L_(j, j);
-      inv_diag_(j) = inv;
-      for (int i = j + 1; i < N; ++i) L_(i, j) = col(i) * inv;
-    }
-  }
+  explicit SmallCholesky(const Matrix& A) { cholesky::Factor(A, N, &L_, &inv_diag_); }
   /// y = L^-1 b.
   Vector ForwardSolve(const Vector& b) const {
     Vector y;
-    for (int i = 0; i < N; ++i) {
-      double v = b(i);
-      for (int k = 0; k < i; ++k) v -= L_(i, k) * y(k);
-      y(i) = v * inv_diag_(i);
-    }
+    cholesky::Forward(L_, inv_diag_, N, b, &y);
     return y;
   }
   /// x = L^-T y.
   Vector BackSolve(const Vector& y) const {
     Vector x;
-    for (int i = N - 1; i >= 0; --i) {
-      double v = y(i);
-      for (int k = i + 1; k < N; ++k) v -= L_(k, i) * x(k);
-      x(i) = v * inv_diag_(i);
-    }
+    cholesky::Back(L_, inv_diag_, N, y, &x);
     return x;
   }
   /// x = A^-1 b.
@@ -68,22 +104,14 @@ class SmallCholesky {
   template <int C>
   Rows<C> ForwardSolveT(const Rows<C>& Bt) const {
     Rows<C> Yt;
-    for (int i = 0; i < N; ++i) {
-      Eigen::Matrix<double, C, 1> v = Bt.col(i);
-      for (int k = 0; k < i; ++k) v -= L_(i, k) * Yt.col(k);
-      Yt.col(i) = v * inv_diag_(i);
-    }
+    cholesky::ForwardT<C>(L_, inv_diag_, N, Bt, &Yt);
     return Yt;
   }
   /// (L^-T Y)^T from Y^T.
   template <int C>
   Rows<C> BackSolveT(const Rows<C>& Yt) const {
     Rows<C> Xt;
-    for (int i = N - 1; i >= 0; --i) {
-      Eigen::Matrix<double, C, 1> v = Yt.col(i);
-      for (int k = i + 1; k < N; ++k) v -= L_(k, i) * Xt.col(k);
-      Xt.col(i) = v * inv_diag_(i);
-    }
+    cholesky::BackT<C>(L_, inv_diag_, N, Yt, &Xt);
     return Xt;
   }
   /// A^-1 (symmetric, so its transpose).
@@ -95,8 +123,7 @@ class SmallCholesky {
 };
 
 // The same factorisation and substitutions for a run-time size n <= MaxN (the UVMS mass matrix,
-// 6 + m for an m-joint arm), in inline storage (no allocation). Same loops, same order of
-// operations as SmallCholesky.
+// 6 + m for an m-joint arm), in inline storage (no allocation).
 template <int MaxN>
 class BoundedCholesky {
  public:
@@ -107,43 +134,19 @@ class BoundedCholesky {
 
   BoundedCholesky() = default;
   explicit BoundedCholesky(const Matrix& A) : n_(static_cast<int>(A.rows())) {
-    const int N = n_;
-    L_ = Matrix::Zero(N, N);
-    inv_diag_ = Vector::Zero(N);
-    for (int j = 0; j < N; ++j) {
-      Vector col = A.col(j);
-      for (int k = 0; k < j; ++k) {
-        const double ljk = L_(j, k);
-        for (int i = j; i < N; ++i) col(i) -= L_(i, k) * ljk;
-      }
-      const double d = col(j);
-      if (!(d > 0.0)) {
-        throw std::runtime_error("plant: a mass or constraint matrix is not positive definite (a "
-                                 "degenerate body or grasp; check the masses and inertias in the config)");
-      }
-      L_(j, j) = std::sqrt(d);
-      const double inv = 1.0 / L_(j, j);
-      inv_diag_(j) = inv;
-      for (int i = j + 1; i < N; ++i) L_(i, j) = col(i) * inv;
-    }
+    L_ = Matrix::Zero(n_, n_);
+    inv_diag_ = Vector::Zero(n_);
+    cholesky::Factor(A, n_, &L_, &inv_diag_);
   }
   int size() const { return n_; }
   Vector ForwardSolve(const Vector& b) const {
     Vector y(n_);
-    for (int i = 0; i < n_; ++i) {
-      double v = b(i);
-      for (int k = 0; k < i; ++k) v -= L_(i, k) * y(k);
-      y(i) = v * inv_diag_(i);
-    }
+    cholesky::Forward(L_, inv_diag_, n_, b, &y);
     return y;
   }
   Vector BackSolve(const Vector& y) const {
     Vector x(n_);
-    for (int i = n_ - 1; i >= 0; --i) {
-      double v = y(i);
-      for (int k = i + 1; k < n_; ++k) v -= L_(k, i) * x(k);
-      x(i) = v * inv_diag_(i);
-    }
+    cholesky::Back(L_, inv_diag_, n_, y, &x);
     return x;
   }
   Vector Solve(const Vector& b) const { return BackSolve(ForwardSolve(b)); }
@@ -151,11 +154,7 @@ class BoundedCholesky {
   template <int C>
   Rows<C> ForwardSolveT(const Rows<C>& Bt) const {
     Rows<C> Yt(C, n_);
-    for (int i = 0; i < n_; ++i) {
-      Eigen::Matrix<double, C, 1> v = Bt.col(i);
-      for (int k = 0; k < i; ++k) v -= L_(i, k) * Yt.col(k);
-      Yt.col(i) = v * inv_diag_(i);
-    }
+    cholesky::ForwardT<C>(L_, inv_diag_, n_, Bt, &Yt);
     return Yt;
   }
 
