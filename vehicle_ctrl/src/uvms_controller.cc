@@ -45,6 +45,14 @@ VehicleDisturbanceObserverConfig DisturbanceConfig(const ControllerConfig& c) {
   m.quadratic_damping = c.vehicle_quadratic_damping;
   m.water_density_kg_m3 = c.water_density;
   m.gravity_m_s2 = c.gravity;
+  // The arm's net weight in water (its nominal links) is a known force on the hull, not a
+  // current (departure 14).
+  double arm_net_kg = 0.0;
+  for (size_t k = 0; k < c.arm.link_mass_kg.size(); ++k) {
+    arm_net_kg += c.arm.link_mass_kg[k] -
+                  (k < c.arm.link_volume_m3.size() ? c.water_density * c.arm.link_volume_m3[k] : 0.0);
+  }
+  m.known_force_W = Eigen::Vector3d(0.0, 0.0, arm_net_kg * c.gravity);
   p.rate_per_s = c.disturbance_observer_rate;
   p.model = c.current_observer ? VehicleDisturbanceModel::kCurrent : VehicleDisturbanceModel::kWrench;
   return p;

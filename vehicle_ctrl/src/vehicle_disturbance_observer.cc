@@ -44,6 +44,7 @@ void Validate(const VehicleDisturbanceObserverConfig& c) {
   Require(std::isfinite(m.water_density_kg_m3) && m.water_density_kg_m3 > 0.0, "vehicle.water_density_kg_m3",
           "finite and > 0");
   Require(std::isfinite(m.gravity_m_s2) && m.gravity_m_s2 > 0.0, "vehicle.gravity_m_s2", "finite and > 0");
+  Require(m.known_force_W.allFinite(), "vehicle.known_force_W", "finite");
   Require(std::isfinite(c.rate_per_s) && c.rate_per_s >= 0.0, "rate_per_s", "finite and >= 0");
 }
 
@@ -105,7 +106,7 @@ const VehicleDisturbanceEstimate& VehicleDisturbanceObserver::Step(const Vehicle
     const Vector6d d_raw = Residual(in, nu_prev_, dt);
     const double a = 1.0 - std::exp(-config_.rate_per_s * dt);
     if (current) {
-      UpdateCurrent(in, d_raw.head<3>(), a, dt);
+      UpdateCurrent(in, d_raw.head<3>() - in.R_WB.transpose() * config_.vehicle.known_force_W, a, dt);
       d_hat.tail<3>() += a * (d_raw.tail<3>() - d_hat.tail<3>());
     } else {
       d_hat += a * (d_raw - d_hat);
@@ -116,7 +117,8 @@ const VehicleDisturbanceEstimate& VehicleDisturbanceObserver::Step(const Vehicle
     const Eigen::Vector3d Dl = config_.vehicle.linear_damping.head<3>();
     const Eigen::Vector3d Dq = config_.vehicle.quadratic_damping.head<3>();
     const Eigen::Vector3d v = in.nu_B.head<3>();
-    d_hat.head<3>() = CurrentForce(Dl, Dq, v, v - in.R_WB.transpose() * estimate_.current_W);
+    d_hat.head<3>() = CurrentForce(Dl, Dq, v, v - in.R_WB.transpose() * estimate_.current_W) +
+                      in.R_WB.transpose() * config_.vehicle.known_force_W;
   }
   nu_prev_ = in.nu_B;
   initialized_ = true;

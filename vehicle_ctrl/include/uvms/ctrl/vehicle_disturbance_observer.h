@@ -59,6 +59,12 @@ struct VehicleNominalModel {
   Eigen::Matrix<double, 6, 1> quadratic_damping = Eigen::Matrix<double, 6, 1>::Zero();
   double water_density_kg_m3 = 1027.0;  ///< rho [kg/m^3], > 0
   double gravity_m_s2 = 9.81;           ///< g [m/s^2], > 0
+  /// A known force on the hull [N] in W, beyond the hull's own model: the arm's net weight in
+  /// water (its links' mass minus displaced water, times g, along +z_W). With the `current`
+  /// model it is taken out of the force residual before the current is fitted and added back
+  /// to the estimate, so that it is compensated but not read as a vertical current (which a
+  /// follower would then carry over to the object's drag, departure 11).
+  Eigen::Vector3d known_force_W = Eigen::Vector3d::Zero();
 };
 
 /// How the observer explains the body forces (torques are always low-passed).
