@@ -27,11 +27,13 @@ FRAME = {"size": 1.2, "height": 0.3, "mass": 20.0, "volume": 0.0190,
          "quadratic_damping": [60.0, 60.0, 150.0, 10.0, 10.0, 10.0]}
 
 
-def grasp_points(n, side):
+def grasp_points(n, side, start=0.0):
+    """n points evenly spaced along the perimeter, clockwise seen from above (z down), the first
+    (the leader's) at arc length `start` from the corner (+L/2, +L/2)."""
     a = 0.5 * side
     out = []
     for i in range(n):
-        u = (0.125 if n == 1 else i / n) * 4.0 * side
+        u = ((0.125 if n == 1 else i / n) * 4.0 * side + start) % (4.0 * side)
         edge = math.floor(u / side)
         t = u - edge * side
         p = [(a, a - t), (a - t, -a), (-a, -a + t), (-a + t, a)][int(edge)]
@@ -51,6 +53,12 @@ def main():
     ap.add_argument("--physics-step", type=float, default=None)
     ap.add_argument("--name", default=None, help="scenario name (default team_<N>uvms_bench)")
     ap.add_argument("--seed", type=int, default=20240700)
+    ap.add_argument("--leader-grasp", choices=["corner", "edge"], default="corner",
+                    help="where the leader (UVMS0) grasps: the corner (+L/2, +L/2), as "
+                         "uvms_bench_plant, or the middle of the leading edge (+L/2, 0)")
+    ap.add_argument("--leader-share", type=float, default=None,
+                    help="experiments: the leader's controller.load_share, the followers "
+                         "splitting the rest equally")
     a = ap.parse_args()
     if not 1 <= a.n <= 64:
         print(f"make_team.py: error: N must be 1..64, got {a.n}", file=sys.stderr)
@@ -85,9 +93,12 @@ def main():
              "  spheres: &obstacles",
              "    - {center_m: [8.0, 5.0, 10.0], radius_m: 1.0}",
              "vehicles:"]
-    for i, (x, y) in enumerate(grasp_points(a.n, side)):
+    start = 0.5 * side if a.leader_grasp == "edge" else 0.0
+    ls = lambda i: ("" if a.leader_share is None else
+                    f"controller: {{load_share: {a.leader_share if i == 0 else (1 - a.leader_share) / (a.n - 1):.9g}}}")
+    for i, (x, y) in enumerate(grasp_points(a.n, side, start)):
         if i == 0:
-            lines += [f"  - name: UVMS0", "    role: leader", f"    grasp_point_m: [{x:g}, {y:g}, 0.0]",
+            lines += [f"  - name: UVMS0", "    role: leader", f"    grasp_point_m: [{x:g}, {y:g}, 0.0]"] + ([f"    {ls(0)}"] if ls(0) else []) + [
                       "    mission:",
                       "      goal_position_m: [10.0, 0.0, 10.0]",
                       "      goal_rpy_rad: [0.0, 0.0, 0.0]",
@@ -95,7 +106,8 @@ def main():
                       "      obstacles: *obstacles",
                       "      max_speed_m_s: 0.15"]
         else:
-            lines.append(f"  - {{name: UVMS{i}, role: follower, grasp_point_m: [{x:g}, {y:g}, 0.0]}}")
+            extra = f", {ls(i)}" if ls(i) else ""
+            lines.append(f"  - {{name: UVMS{i}, role: follower, grasp_point_m: [{x:g}, {y:g}, 0.0]{extra}}}")
     with open(a.out, "w") as f:
         f.write("\n".join(lines) + "\n")
 

@@ -32,6 +32,7 @@ controller:
   internal_wrench: [0, 0, 0, 0, 0, 0]
   object_load_feedforward: true        # followers carry c_i of the object's weight and current drag (departure 11)
   disturbance_observer_rate: 3.0      # vehicle disturbance observer [1/s] (departure 14)
+  disturbance_observer_lead: true     # its compensation at v_c + a_c / rate: leads its own lag (departure 14)
   K_mu: 3.0                            # momentum observer [1/s]: K_mu T_s = 0.3 < 2
   estimator:                           # paper Table II
     k: 1.2

@@ -36,7 +36,7 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
   c.CheckKeys({"load_share", "M_dO", "D_dO", "K_dO", "M_d", "D_d", "K_d", "F_root", "K", "Gamma", "Gamma_d",
                "theta0", "theta_min", "theta_max", "theta_d0", "theta_d_min", "theta_d_max",
                "force_cancellation_gain", "internal_wrench", "K_mu", "object_load_feedforward", "estimator", "null_space",
-               "arm_mode", "disturbance_observer_rate", "disturbance_observer_model",
+               "arm_mode", "disturbance_observer_rate", "disturbance_observer_model", "disturbance_observer_lead",
                "communication", "explicit"});
   if (c.Has("communication")) {
     const std::string m = c["communication"].AsString();
@@ -58,6 +58,7 @@ void LoadGains(const Node& c, ControllerConfig* cfg) {
     if (m != "current" && m != "wrench") c["disturbance_observer_model"].Fail("'current' or 'wrench'");
     cfg->current_observer = (m == "current");
   }
+  if (c.Has("disturbance_observer_lead")) cfg->disturbance_observer_lead = c["disturbance_observer_lead"].AsBool();
   if (c.Has("disturbance_observer_rate")) {
     cfg->disturbance_observer_rate = c["disturbance_observer_rate"].AsNonNegative("[1/s]");
   }

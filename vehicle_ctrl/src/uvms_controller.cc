@@ -55,6 +55,7 @@ VehicleDisturbanceObserverConfig DisturbanceConfig(const ControllerConfig& c) {
   m.known_force_W = Eigen::Vector3d(0.0, 0.0, arm_net_kg * c.gravity);
   p.rate_per_s = c.disturbance_observer_rate;
   p.model = c.current_observer ? VehicleDisturbanceModel::kCurrent : VehicleDisturbanceModel::kWrench;
+  p.lead = c.disturbance_observer_lead;
   return p;
 }
 

@@ -117,7 +117,9 @@ const VehicleDisturbanceEstimate& VehicleDisturbanceObserver::Step(const Vehicle
     const Eigen::Vector3d Dl = config_.vehicle.linear_damping.head<3>();
     const Eigen::Vector3d Dq = config_.vehicle.quadratic_damping.head<3>();
     const Eigen::Vector3d v = in.nu_B.head<3>();
-    d_hat.head<3>() = CurrentForce(Dl, Dq, v, v - in.R_WB.transpose() * estimate_.current_W) +
+    Eigen::Vector3d vc = estimate_.current_W;
+    if (config_.lead && config_.rate_per_s > 0.0) vc += estimate_.current_rate_W / config_.rate_per_s;
+    d_hat.head<3>() = CurrentForce(Dl, Dq, v, v - in.R_WB.transpose() * vc) +
                       in.R_WB.transpose() * config_.vehicle.known_force_W;
   }
   nu_prev_ = in.nu_B;

@@ -76,6 +76,9 @@ struct ControllerConfig {
   /// Disturbance observer: explain the body forces by a water current through the nominal drag
   /// (true) or low-pass them as a force (false). Torques are always low-passed.
   bool current_observer = true;
+  /// Departure 14: the current observer's compensation leads its first-order lag
+  /// (`disturbance_observer_lead`).
+  bool disturbance_observer_lead = false;
   double estimate_max_speed_m_s = 1.0;
   double estimate_max_rate_rad_s = 0.5;
   /// Follower: gain in [0, 1] on the estimated angular velocity (and its derivative) in the

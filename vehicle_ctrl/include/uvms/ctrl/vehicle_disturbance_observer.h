@@ -79,6 +79,11 @@ struct VehicleDisturbanceObserverConfig {
   /// then stays at zero, or at the force of a zero current in kCurrent, which is zero).
   double rate_per_s = 1.0;
   VehicleDisturbanceModel model = VehicleDisturbanceModel::kCurrent;
+  /// kCurrent only: compensate the estimate's lag. The update is first order at rate_per_s, so
+  /// a current that changes at a_c is estimated about a_c / rate_per_s behind; with `lead` the
+  /// compensation is evaluated at the current predicted over that lag, v_c + a_c / rate_per_s
+  /// (docs/CONTROL.md, departure 14). v_c itself (`current_W`) is not changed.
+  bool lead = false;
 };
 
 /// One sample of what the observer reads.
