@@ -256,6 +256,55 @@ TEST(VehicleDisturbanceObserverTest, TracksAStepInTheDisturbance) {
   EXPECT_LT(std::abs(after), 1e-6);
 }
 
+// A known force on the hull (the arm's net weight, known_force_W) is compensated in the
+// estimate but not read as a current: a vehicle with a 3.1 N weight it does not model drifts
+// down, and the current estimate stays 0 (without known_force_W it is a vertical current).
+TEST(VehicleDisturbanceObserverTest, AKnownForceIsCompensatedButNotReadAsACurrent) {
+  const Eigen::Vector3d weight(0.0, 0.0, 3.1);
+  for (bool known : {true, false}) {
+    Plant plant{RovVehicle()};
+    VehicleNominalModel m = plant.p;
+    if (known) m.known_force_W = weight;
+    VehicleDisturbanceObserver obs(Config(m, kRate, VehicleDisturbanceModel::kCurrent));
+    VehicleDisturbanceEstimate last;
+    Vector6d d = Vector6d::Zero();
+    d.head<3>() = weight;
+    Simulate(&plant, &obs, 300, Vector6d::Zero(), Vector6d::Zero(), [&](double) { return d; },
+             [&](int, double, const VehicleDisturbanceEstimate& e) { last = e; });
+    if (known) {
+      EXPECT_LT(last.current_W.norm(), 1e-6) << "current " << last.current_W.transpose();
+      EXPECT_NEAR(last.d_B(2), 3.1, 1e-6);
+    } else {
+      EXPECT_GT(last.current_W.z(), 0.02) << "the weight read as a vertical current";
+      EXPECT_NEAR(last.d_B(2), 3.1, 0.05);
+    }
+  }
+}
+
+// With `lead` the compensation is evaluated at v_c + a_c / rate: for a current that ramps at
+// a_c the first-order estimate lags by a_c / rate, and the compensation then does not (linear
+// hull: the current's force is D v_c, here along x with v_c = a_c t).
+TEST(VehicleDisturbanceObserverTest, LeadCompensatesTheLagOfARampingCurrent) {
+  constexpr double kRamp = 0.01;  // [m/s^2]
+  double err[2] = {0.0, 0.0};
+  for (int lead = 0; lead < 2; ++lead) {
+    Plant plant{LinearVehicle()};
+    VehicleDisturbanceObserverConfig c = Config(plant.p, kRate, VehicleDisturbanceModel::kCurrent);
+    c.lead = lead == 1;
+    VehicleDisturbanceObserver obs(c);
+    const double D = plant.p.linear_damping(0);
+    // The force over [t, t + T] held at its mean, D a_c (t + T/2).
+    auto d = [&](double t) { return Vector6d(D * kRamp * (t + 0.5 * kT) * Vector6d::Unit(0)); };
+    Simulate(&plant, &obs, 200, Vector6d::Zero(), Vector6d::Zero(), d,
+             [&](int k, double t, const VehicleDisturbanceEstimate& e) {
+               if (k > 100) err[lead] = std::max(err[lead], std::abs(e.d_B(0) - D * kRamp * t));
+             });
+  }
+  const double D = LinearVehicle().linear_damping(0);
+  EXPECT_NEAR(err[0], D * kRamp / kRate, 0.3 * D * kRamp / kRate) << "without lead: D a_c / rate";
+  EXPECT_LT(err[1], 0.3 * err[0]) << "with lead " << err[1] << " vs " << err[0];
+}
+
 TEST(VehicleDisturbanceObserverTest, RefusesAnInvalidConfig) {
   auto c = Config(RovVehicle(), 3.0, VehicleDisturbanceModel::kCurrent);
   c.rate_per_s = -1.0;

@@ -7,6 +7,10 @@ uvms_process_test(scenario realtime_speed1_latency_median_under_5ms realtime_lat
 uvms_process_test(scenario paper_4uvms_meets_the_paper_claims goal_claims.sh paper_4uvms)
 uvms_process_test(scenario team_2uvms_meets_the_paper_claims goal_claims.sh team_2uvms)
 uvms_process_test(scenario team_8uvms_reaches_the_goal goal_claims.sh team_8uvms --reach-only)
+# Large teams (issue 24; bench/make_team.py N ... --leader-grasp edge, 300 s): the paper's claims
+# in full. About 40 s (12) and 60 s (16) wall on a free 2-core machine.
+uvms_process_test(scenario team_12uvms_meets_the_paper_claims goal_claims.sh team_12uvms)
+uvms_process_test(scenario team_16uvms_meets_the_paper_claims goal_claims.sh team_16uvms)
 # Onboard navigation (sensors.nav.source: onboard, the "typical" grade): raw sensor buses, one
 # uvms_nav per vehicle; the claims judged in truth, widened by the leader's own navigation error.
 uvms_process_test(scenario paper_4uvms_onboard_meets_the_paper_claims goal_claims.sh paper_4uvms_onboard)
