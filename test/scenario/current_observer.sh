@@ -4,6 +4,8 @@
 # vehicle_disturbance, body x and y) must match the drag the plant applies beyond the
 # still-water drag, computed from the true body velocity and the true current (SIM_TRUTH) with
 # the vehicle's damping from the config: D(v) v - D(v_r) v_r, v_r = v - R_WB^T v_c.
+# The estimate also carries the arm's net weight in water, a known force (departure 14), whose
+# body x and y components (the vehicle tilts) are taken out before the comparison.
 # Tolerance: 15% of |d| + 1 N (the arm links' drag, ~0.5 N, is not in the vehicle model).
 # Also exercises `key: null` removing included keys. Usage: current_observer.sh SOURCE BUILD TMP
 set -u
@@ -24,6 +26,9 @@ d, merged = sys.argv[1], sys.argv[2]
 vm = json.load(open(merged))['vehicle_model']  # the run's merged config (run_scenario.sh)
 Dl = [float(x) for x in vm['linear_damping'][:3]]
 Dq = [float(x) for x in vm['quadratic_damping'][:3]]
+cfg = json.load(open(merged))
+am, water = cfg['arm_model'], cfg['water']
+w_arm = (sum(am['link_mass_kg']) - water['density_kg_m3'] * sum(am['link_volume_m3'])) * water['gravity_m_s2']
 truth = list(csv.DictReader(open(d + '/SIM_TRUTH.csv')))
 ctrl = list(csv.DictReader(open(d + '/UVMS0_CTRL.csv')))
 tt = [float(r['utime']) for r in truth]
@@ -39,7 +44,8 @@ for c in ctrl:
     vcb = [sum(Rw[k][j] * vc[k] for k in range(3)) for j in range(3)]
     vr = [v[j] - vcb[j] for j in range(3)]
     dt = [(Dl[j] + Dq[j]*abs(v[j]))*v[j] - (Dl[j] + Dq[j]*abs(vr[j]))*vr[j] for j in range(2)]
-    dh = [float(c['vehicle_disturbance_%d' % j]) for j in range(2)]
+    wb = [Rw[2][j] * w_arm for j in range(2)]  # R_WB^T (0, 0, w_arm), body x and y
+    dh = [float(c['vehicle_disturbance_%d' % j]) - wb[j] for j in range(2)]
     err = math.hypot(dh[0] - dt[0], dh[1] - dt[1]); mag = math.hypot(*dt)
     worst = max(worst, err / (0.15 * mag + 1.0)); n += 1
     last = (t / 1e6, dt, dh)

@@ -55,7 +55,10 @@ VehicleDisturbanceObserverConfig DisturbanceConfig(const ControllerConfig& c) {
   m.known_force_W = Eigen::Vector3d(0.0, 0.0, arm_net_kg * c.gravity);
   p.rate_per_s = c.disturbance_observer_rate;
   p.model = c.current_observer ? VehicleDisturbanceModel::kCurrent : VehicleDisturbanceModel::kWrench;
-  p.lead = c.disturbance_observer_lead;
+  // The lead serves the team: a follower's reference moves with the object, so whatever its
+  // thrusters leave of its own current drag lands on the leader (departure 14). A vehicle
+  // without an object does not use it (there the differentiated estimate is only noise).
+  p.lead = c.disturbance_observer_lead && c.has_object;
   return p;
 }
 

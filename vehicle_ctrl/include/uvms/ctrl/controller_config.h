@@ -77,7 +77,7 @@ struct ControllerConfig {
   /// (true) or low-pass them as a force (false). Torques are always low-passed.
   bool current_observer = true;
   /// Departure 14: the current observer's compensation leads its first-order lag
-  /// (`disturbance_observer_lead`).
+  /// (`disturbance_observer_lead`); used only with an object.
   bool disturbance_observer_lead = false;
   double estimate_max_speed_m_s = 1.0;
   double estimate_max_rate_rad_s = 0.5;
