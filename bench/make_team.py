@@ -2,15 +2,19 @@
 """Writes a scenario with a team of N UVMSs (benchmarks: cost against team size).
 
 Usage: bench/make_team.py N OUT.yaml [--duration S] [--physics-step S] [--name NAME] [--seed SEED]
+                          [--leader-grasp corner|edge] [--leader-share C]
 
 The team is the one bench/uvms_bench_plant.cc generates (MakeTeam): a square frame of side
 L = max(1.2, 0.2 N) m, the paper's frame scaled with its plan area (mass, volume, added mass,
-damping), N grasp points evenly spaced along its perimeter starting at the corner (+L/2, +L/2).
+damping), N grasp points evenly spaced along its perimeter starting at the corner (+L/2, +L/2)
+(the leader's grasp; with --leader-grasp edge at the middle of the leading edge, (+L/2, 0), which
+faces the goal: docs/CONTROL.md, "Large teams: where the leader grasps").
 World, current and mission are those of config/scenarios/team_8uvms.yaml (open water, one
 sphere off the route, goal 10 m ahead), which every team size up to 16 clears. The scenario
 includes the parameter files of config/params by their path relative to OUT.yaml's directory, so
 OUT.yaml may live anywhere (config/scenarios/team_12uvms.yaml and team_16uvms.yaml are generated
-by it: `bench/make_team.py 16 config/scenarios/team_16uvms.yaml --duration 300 --name team_16uvms`).
+by it: `bench/make_team.py 16 config/scenarios/team_16uvms.yaml --duration 300 --name team_16uvms
+--leader-grasp edge`). --leader-share (experiments) writes a controller.load_share per vehicle.
 """
 import argparse
 import math
