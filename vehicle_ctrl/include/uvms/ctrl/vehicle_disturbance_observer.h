@@ -29,9 +29,11 @@
 ///    (W) through the nominal drag. Per body axis, with v_r = v - R_WB^T v_c,
 ///      F_c(v, v_r) = D(v) v - D(v_r) v_r   (the current's force beyond the still-water drag),
 ///      s = D_lin + 2 D_quad max(|v_r|, kCurrentSlopeSpeed)   (Newton slope dF_c/dv_c),
-///      v_c <- v_c + a R_WB ((d_raw,force - F_c) / max(s, 1)),  |v_c| <= kMaxCurrentEstimate,
+///      v_c <- v_c + a R_WB ((d_raw,force - f_k - F_c) / max(s, 1)),  |v_c| <= kMaxCurrentEstimate,
 ///      a_c <- a_c + a ((v_c,k - v_c,k-1) / T - a_c),
-///    and the force estimate is F_c evaluated at the present velocity with the new v_c.
+///    with f_k = R_WB^T known_force_W (the arm's net weight); the force estimate is
+///    F_c evaluated at the present velocity with the new v_c (with `lead`, at v_c + a_c / rate),
+///    plus f_k.
 /// For a constant disturbance and a model that matches the vehicle, d_raw = d exactly and the
 /// estimate (kWrench, or kCurrent on the torques) converges as e^{-rate t}.
 ///
