@@ -29,9 +29,11 @@
 ///    (W) through the nominal drag. Per body axis, with v_r = v - R_WB^T v_c,
 ///      F_c(v, v_r) = D(v) v - D(v_r) v_r   (the current's force beyond the still-water drag),
 ///      s = D_lin + 2 D_quad max(|v_r|, kCurrentSlopeSpeed)   (Newton slope dF_c/dv_c),
-///      v_c <- v_c + a R_WB ((d_raw,force - F_c) / max(s, 1)),  |v_c| <= kMaxCurrentEstimate,
+///      v_c <- v_c + a R_WB ((d_raw,force - f_k - F_c) / max(s, 1)),  |v_c| <= kMaxCurrentEstimate,
 ///      a_c <- a_c + a ((v_c,k - v_c,k-1) / T - a_c),
-///    and the force estimate is F_c evaluated at the present velocity with the new v_c.
+///    with f_k = R_WB^T known_force_W (the arm's net weight); the force estimate is
+///    F_c evaluated at the present velocity with the new v_c (with `lead`, at v_c + a_c / rate),
+///    plus f_k.
 /// For a constant disturbance and a model that matches the vehicle, d_raw = d exactly and the
 /// estimate (kWrench, or kCurrent on the torques) converges as e^{-rate t}.
 ///
@@ -59,6 +61,12 @@ struct VehicleNominalModel {
   Eigen::Matrix<double, 6, 1> quadratic_damping = Eigen::Matrix<double, 6, 1>::Zero();
   double water_density_kg_m3 = 1027.0;  ///< rho [kg/m^3], > 0
   double gravity_m_s2 = 9.81;           ///< g [m/s^2], > 0
+  /// A known force on the hull [N] in W, beyond the hull's own model: the arm's net weight in
+  /// water (its links' mass minus displaced water, times g, along +z_W). With the `current`
+  /// model it is taken out of the force residual before the current is fitted and added back
+  /// to the estimate, so that it is compensated but not read as a vertical current (which a
+  /// follower would then carry over to the object's drag, departure 11).
+  Eigen::Vector3d known_force_W = Eigen::Vector3d::Zero();
 };
 
 /// How the observer explains the body forces (torques are always low-passed).
@@ -73,6 +81,11 @@ struct VehicleDisturbanceObserverConfig {
   /// then stays at zero, or at the force of a zero current in kCurrent, which is zero).
   double rate_per_s = 1.0;
   VehicleDisturbanceModel model = VehicleDisturbanceModel::kCurrent;
+  /// kCurrent only: compensate the estimate's lag. The update is first order at rate_per_s, so
+  /// a current that changes at a_c is estimated about a_c / rate_per_s behind; with `lead` the
+  /// compensation is evaluated at the current predicted over that lag, v_c + a_c / rate_per_s
+  /// (docs/CONTROL.md, departure 14). v_c itself (`current_W`) is not changed.
+  bool lead = false;
 };
 
 /// One sample of what the observer reads.
