@@ -190,21 +190,16 @@ struct Setup {
 // Returns -1 to go on, else the exit code.
 int LoadScenario(const Options& opt, Setup* setup) {
   auto& cfg = setup->cfg;
-  if (opt.print_belief) {
+  // The merged tree as JSON: also for a file that is not a whole scenario (config/params/).
+  // --print-config with the belief sections defaulted (config::WithNominalDefaults: config.json
+  // records what the controllers believe as well as the truth); --print-belief without the
+  // truth sections (config::BeliefOnly: what a controller is given).
+  if (opt.print_config || opt.print_belief) {
     try {
-      std::cout << uvms::config::BeliefOnly(uvms::config::Node::LoadFile(opt.config)).ToJson() << std::flush;
-    } catch (const std::exception& e) {
-      std::cerr << "uvms_plant: config error: " << e.what() << std::endl;
-      return 2;
-    }
-    return std::cout ? 0 : 1;
-  }
-  if (opt.print_config) {
-    // The merged tree only: also for a file that is not a whole scenario (config/params/).
-    try {
-      // With the belief sections defaulted (config::WithNominalDefaults): config.json records
-      // what the controllers believe as well as the truth the plant reads.
-      std::cout << uvms::config::WithNominalDefaults(uvms::config::Node::LoadFile(opt.config)).ToJson()
+      const auto root = uvms::config::Node::LoadFile(opt.config);
+      std::cout << (opt.print_belief ? uvms::config::BeliefOnly(root)
+                                     : uvms::config::WithNominalDefaults(root))
+                       .ToJson()
                 << std::flush;
     } catch (const uvms::config::ConfigError& e) {
       std::cerr << "uvms_plant: config error: " << e.what() << std::endl;

@@ -2,6 +2,7 @@
 #include "uvms/plant/truth_perturbation.h"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "uvms/common/random.h"
@@ -23,12 +24,12 @@ class GroupDraw {
 
   // Factors for `group` (absent: ones; the draws are made anyway so that adding a group to a
   // scenario never changes another group's factors).
-  Eigen::VectorXd Factors(const Node& groups, const std::string& group, int n) {
+  Eigen::VectorXd Factors(const std::optional<Node>& groups, const std::string& group, int n) {
     Eigen::VectorXd f = Eigen::VectorXd::Ones(n);
     Eigen::VectorXd u(n);
     for (int i = 0; i < n; ++i) u(i) = rng_.Uniform();
-    if (!groups.Has(group)) return f;
-    const Node g = groups[group];
+    if (!groups || !groups->Has(group)) return f;
+    const Node g = (*groups)[group];
     if (g.IsMap()) {
       g.CheckKeys({"scale"});
       const Node s = g["scale"];
@@ -55,13 +56,17 @@ class GroupDraw {
   bool uniform_;
 };
 
-TruthFactors DrawFactors(const Node* groups, uint64_t seed, uint64_t body, bool uniform,
-                         const std::vector<std::string>& allowed) {
+// The factors of one body from truth_perturbation's `section` (vehicles or object; absent:
+// all ones, drawn all the same so that the streams stay aligned).
+TruthFactors DrawFactors(const Node& tp, const std::string& section, uint64_t seed, uint64_t body,
+                         bool uniform) {
   TruthFactors f;
   GroupDraw d(seed, body, uniform);
-  const Node empty = Node::LoadString("{}");
-  const Node& g = groups ? *groups : empty;
-  if (groups) groups->CheckKeys(allowed);
+  std::optional<Node> g;
+  if (tp.Has(section)) {
+    g = tp[section];
+    g->CheckKeys({"mass", "volume", "inertia", "added_mass", "linear_damping", "quadratic_damping"});
+  }
   f.mass = d.Factors(g, "mass", 1)(0);
   f.volume = d.Factors(g, "volume", 1)(0);
   f.inertia = d.Factors(g, "inertia", 3);
@@ -177,19 +182,15 @@ void ApplyTruthPerturbation(const Node& tp, PlantConfig* c) {
     }
   }
   const bool uniform = c->truth_draw == "uniform";
-  const std::vector<std::string> groups = {"mass", "volume", "inertia", "added_mass",
-                                           "linear_damping", "quadratic_damping"};
   for (size_t i = 0; i < c->vehicles.size(); ++i) {
     VehicleSpec& v = c->vehicles[i];
     if (!v.model) v.model = c->vehicle;
-    const Node vg = tp.Has("vehicles") ? tp["vehicles"] : Node::LoadString("{}");
-    v.truth_factors = DrawFactors(tp.Has("vehicles") ? &vg : nullptr, c->truth_seed, i, uniform, groups);
+    v.truth_factors = DrawFactors(tp, "vehicles", c->truth_seed, i, uniform);
     Scale(v.truth_factors, &v.model->hydro);
   }
   if (tp.Has("object")) {
     if (!c->object.present) tp["object"].Fail("no object section (the scenario has no object)");
-    const Node og = tp["object"];
-    c->object_truth_factors = DrawFactors(&og, c->truth_seed, kObjectBody, uniform, groups);
+    c->object_truth_factors = DrawFactors(tp, "object", c->truth_seed, kObjectBody, uniform);
     Scale(c->object_truth_factors, &c->object.hydro);
   }
   if (tp.Has("faults")) {
