@@ -6,9 +6,11 @@
 ///
 /// Body frame B: x forward, y starboard, z down; wrenches [F_B (N); M_B (N m)] about the body
 /// origin Bo. The allocation matrix B (6 x n) has column i = [d_i; r_i x d_i] (d_i the unit
-/// thrust direction, r_i the thruster position, both in B), exactly the plant's
-/// uvms::plant::ThrusterBank::AllocationMatrix(), so that the plant's wrench is B * thrust.
-/// The controller reads the same geometry from the vehicle config (thrusters.layout).
+/// thrust direction, r_i the thruster position, both in B), the same construction as the
+/// plant's uvms::plant::ThrusterBank::AllocationMatrix(). The controller builds it from its
+/// NOMINAL model (nominal.vehicle_model.thrusters.layout, docs/MODEL.md "Truth and belief"):
+/// the plant's wrench is B * thrust only while the truth matches it (no weak or dead thruster
+/// of truth_perturbation.faults).
 ///
 /// Rank. B may have any rank r = rank(B) <= min(6, n) (n >= 1 thrusters; e.g. r = 5 for the
 /// BlueROV2 standard frame, whose two vertical thrusters abeam the CoG give heave and roll but
