@@ -27,6 +27,8 @@ pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
+# The authenticated bus (common/bus auth.h): HMAC-SHA256 from Nettle (nettle-dev; pkg-config).
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle>=3.4)
 find_program(LCM_GEN lcm-gen REQUIRED)
 find_package(yaml-cpp REQUIRED)
 # Bullet in double precision (Debian's bullet-float64.pc defines BT_USE_DOUBLE_PRECISION);
@@ -81,6 +83,8 @@ uvms_check_layering(PRODUCT_DIRS plant_sim vehicle_ctrl FORBIDDEN_DIRS tools)
 include(check_generated_includes)
 uvms_check_generated_includes(DIRS ${UVMS_GENERATED_INCLUDE_CHECK_DIRS})
 add_subdirectory(test)
+# cmake --install: libraries, headers, executables, bus types and the CMake package uvms_coop.
+include(uvms_install)
 # Benchmarks (not tests): build/bench/uvms_bench_plant, see docs/PERFORMANCE.md.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

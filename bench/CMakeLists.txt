@@ -5,3 +5,8 @@ add_executable(uvms_bench_plant uvms_bench_plant.cc)
 target_link_libraries(uvms_bench_plant PRIVATE uvms_plant_sim)
 target_compile_definitions(uvms_bench_plant PRIVATE
   UVMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# uvms_bench_auth: microseconds to sign and verify one message of the authenticated bus
+# (docs/SECURITY.md). Not a test: `build/bench/uvms_bench_auth [ITERATIONS]`.
+add_executable(uvms_bench_auth uvms_bench_auth.cc)
+target_link_libraries(uvms_bench_auth PRIVATE uvms_bus)

@@ -30,8 +30,11 @@ ROOT = os.path.dirname(HERE)
 PAPER = os.path.join(ROOT, "config", "scenarios", "paper_4uvms.yaml")
 
 
+PROG = os.path.splitext(os.path.basename(sys.argv[0]))[0]  # run_benchmarks or ab_bench
+
+
 def fail(msg, code=1):
-    print(f"run_benchmarks: error: {msg}", file=sys.stderr)
+    print(f"{PROG}: error: {msg}", file=sys.stderr)
     sys.exit(code)
 
 
@@ -40,8 +43,12 @@ def load1():
         return float(f.read().split()[0])
 
 
-def run(cmd, **kw):
+def run(cmd, log=None, **kw):
+    """CMD's output (stdout and stderr), also written to `log` if given; fails on a non-zero exit."""
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
+    if log:
+        with open(log, "w") as fh:
+            fh.write(r.stdout)
     if r.returncode != 0:
         fail(f"{' '.join(cmd)} exited with {r.returncode}:\n{r.stdout[-3000:]}")
     return r.stdout

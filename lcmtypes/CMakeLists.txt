@@ -57,7 +57,38 @@ if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)
     COMMENT "lcm-gen + javac: uvms_types.jar for lcm-spy"
     VERBATIM)
   add_custom_target(uvms_types_jar ALL DEPENDS ${UVMS_TYPES_JAR})
+  set(UVMS_TYPES_JAR ${UVMS_TYPES_JAR} PARENT_SCOPE)
 else()
   message(WARNING "javac, jar or /usr/share/java/lcm.jar not found: uvms_types.jar (lcm-spy) "
                   "will not be built. Run scripts/install_deps.sh.")
 endif()
+
+# Python types (package uvms, lcm-gen --python) in build/python/uvms/, with the run reader
+# tools/python/uvms_coop/ copied beside them: PYTHONPATH=build/python gives `import uvms` and
+# `import uvms_coop` (docs/PLUGIN.md). The generated code needs only the standard library;
+# reading logs and talking on the bus take LCM's Python module (.venv, scripts/install_deps.sh).
+set(UVMS_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
+set(UVMS_PYTHON_DIR ${UVMS_PYTHON_DIR} PARENT_SCOPE)
+set(py_files ${UVMS_PYTHON_DIR}/uvms/__init__.py)
+foreach(lcm_file ${UVMS_LCM_FILES})
+  get_filename_component(type_name ${lcm_file} NAME_WE)
+  list(APPEND py_files ${UVMS_PYTHON_DIR}/uvms/${type_name}.py)
+endforeach()
+add_custom_command(
+  OUTPUT ${py_files}
+  COMMAND ${CMAKE_COMMAND} -E remove_directory ${UVMS_PYTHON_DIR}/uvms
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${UVMS_PYTHON_DIR}
+  COMMAND ${LCM_GEN} --python --ppath ${UVMS_PYTHON_DIR} ${UVMS_LCM_FILES}
+  DEPENDS ${UVMS_LCM_FILES}
+  COMMENT "lcm-gen: Python types for package uvms"
+  VERBATIM)
+file(GLOB UVMS_COOP_PY CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/python/uvms_coop/*.py)
+set(coop_py_out)
+foreach(f ${UVMS_COOP_PY})
+  get_filename_component(n ${f} NAME)
+  list(APPEND coop_py_out ${UVMS_PYTHON_DIR}/uvms_coop/${n})
+  add_custom_command(OUTPUT ${UVMS_PYTHON_DIR}/uvms_coop/${n}
+    COMMAND ${CMAKE_COMMAND} -E copy ${f} ${UVMS_PYTHON_DIR}/uvms_coop/${n}
+    DEPENDS ${f} VERBATIM)
+endforeach()
+add_custom_target(uvms_python ALL DEPENDS ${py_files} ${coop_py_out})

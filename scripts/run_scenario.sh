@@ -6,7 +6,16 @@
 #
 # Usage: scripts/run_scenario.sh CONFIG --out DIR [--realtime [--speed X]] [--no-video] [--no-plots]
 #                                [--duration S] [--lcm-url URL] [--build-dir DIR] [--log-only]
-#                                [--launcher L] [--affinity shared|none|auto]
+#                                [--launcher L] [--affinity shared|none|auto] [--sched batch|normal]
+#                                [--restart-controllers N] [--on-log-error stop|continue]
+#                                [--bus-key FILE|new] [--bus-allow-sources SPEC]
+#                                [--controller V=COMMAND]...
+# --controller V=COMMAND: run COMMAND (split on blanks) as vehicle V's controller in place of
+# uvms_ctrl, with the arguments uvms_ctrl gets (--config DIR/belief.json --vehicle V --lcm-url
+# URL, and --bus-key/--bus-allow-sources on an authenticated bus); a COMMAND ending in .py runs
+# with the project's .venv/bin/python. Every controller and
+# navigation process gets build/python on PYTHONPATH (the Python bus types and uvms_coop;
+# docs/PLUGIN.md). Repeat it for several vehicles.
 # --no-plots: no plots/*.png (campaigns, tools/uvms_campaign: the summary is all they read).
 # --launcher L: start each process as `L ROLE PROGRAM ARGS...` (ROLE: logger, plant or the
 # vehicle name), e.g. in a network namespace of its own (scripts/run_netns.sh).
@@ -16,6 +25,14 @@
 # hand-overs between cores, which cost 100-600 us each on a virtual machine whose idle vCPUs
 # halt (docs/PERFORMANCE.md, fourth round). `none` leaves placement to the kernel. `auto`
 # (default): `shared` in lockstep on a virtual machine (the CPU's `hypervisor` flag), else none.
+# --sched batch|normal: `batch` (default) runs the plant, the controllers, uvms_nav and
+# uvms_acomms of a lockstep run as batch processes (tools/uvms_batch: SCHED_BATCH and a 20 ms
+# time slice, so that the datagrams of a tick do not each wake a receiver that takes the core);
+# `normal` the kernel's default policy. Real-time runs always use the default.
+# --bus-key FILE|new: the authenticated bus (docs/SECURITY.md): every process signs what it
+# publishes with the key in FILE (mode 0600) and drops what fails; `new` makes a fresh 32-byte
+# key DIR/bus.key (mode 0600) for this run. --bus-allow-sources SPEC (CH=ADDR[,ADDR][;CH=...]):
+# every process accepts a listed channel only from those addresses. Off by default.
 # Leaves in DIR: run.lcm, logs/*.log (the last lines of plant.log and <V>.log give CPU seconds,
 # logger.cpu_s the logger's, affinity.txt the CPU placement), scenario.yaml (a copy of CONFIG,
 # the file given, its `include:` lines unresolved), config.json (the merged config the run used:
@@ -25,14 +42,34 @@
 # and navigation processes were given), lcm_url.txt, world.bt, pids.txt (PID NAME of every
 # process it started), and the exports csv/, plots/, video.mp4, summary.json (none of them with
 # --log-only). run.lcm holds no self-test channel (uvms_logger leaves them out).
-# Exit code: 0 on success, 2 bad config or arguments, otherwise the first failing process's
-# code; every process that failed or died is named on stderr with its last log lines. When it
-# returns, none of the processes it started is alive.
+# --restart-controllers N: a controller (uvms_ctrl or its --controller) that dies during the
+# run is started again, at most N times per vehicle, after a back-off of 0.5 s, doubled at each
+# restart of that vehicle (0.5, 1, 2 s, ...); it needs sim.lockstep.on_lost: failsafe and rejoin: true (the plant holds the
+# vehicle in failsafe and takes the new controller back). When a controller dies once more after
+# N restarts the run is ended (exit 7). Default 0: no restart.
+# --on-log-error stop|continue: when uvms_logger cannot write run.lcm (disk full; run.lcm keeps
+# every whole event written before), `stop` (default) ends the run at once, `continue` lets it
+# go on without a log; either way the exit code is 6 and no exports are made.
+# Watching: every process it started is checked every 0.2 s and whenever one of them ends (bash's
+# wait -n); one that dies (an exit code other
+# than 0, or a signal) is named at once on stderr: "run_scenario.sh: NAME (pid P) died: exit
+# code N | killed by signal SIGX, at wall time ISO (epoch S)".
+# Exit code: 0 on success, 2 bad config or arguments, 6 run.lcm could not be written (the
+# cause is named: "disk full while recording run.lcm: ..."), 7 a controller kept dying (crash
+# loop: more deaths than --restart-controllers allows), otherwise the first failing process's
+# code (5: the plant ended the run for a lost controller, sim.lockstep.on_lost: abort, in
+# lockstep and in real time); every process that failed or died is named on stderr, at once and
+# again at the end with its last log lines. When it returns, none of the processes it started is
+# alive.
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 build="$root/build"
 config="" out="" realtime=() video=1 plots=1 duration=() url="" export=1 launcher="" affinity=auto
+sched=batch
+max_restarts=0 on_log_error=stop
+declare -A plugin=()  # vehicle name -> the COMMAND of its --controller
+bus_key="" bus_allow=""
 usage() { sed -n '2,/^set /p' "$0" | grep '^#' | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -47,6 +84,17 @@ while [ $# -gt 0 ]; do
     --build-dir) build="$2"; shift 2 ;;
     --launcher) launcher="$2"; shift 2 ;;
     --affinity) affinity="$2"; shift 2 ;;
+    --sched) sched="$2"; shift 2 ;;
+    --restart-controllers) max_restarts="$2"; shift 2 ;;
+    --on-log-error) on_log_error="$2"; shift 2 ;;
+    --controller)
+      case "$2" in
+        ?*=?*) plugin["${2%%=*}"]="${2#*=}" ;;
+        *) echo "run_scenario.sh: error: --controller expects VEHICLE=COMMAND, got '$2'" >&2; exit 2 ;;
+      esac
+      shift 2 ;;
+    --bus-key) bus_key="$2"; shift 2 ;;
+    --bus-allow-sources) bus_allow="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "run_scenario.sh: error: unknown option '$1'" >&2; usage >&2; exit 2 ;;
     *) if [ -z "$config" ]; then config="$1"; shift; else
@@ -55,8 +103,17 @@ while [ $# -gt 0 ]; do
 done
 [ -n "$config" ] || { echo "run_scenario.sh: error: give a scenario file" >&2; usage >&2; exit 2; }
 [ -n "$out" ] || { echo "run_scenario.sh: error: --out DIR is required" >&2; exit 2; }
+case "$sched" in batch|normal) ;;
+  *) echo "run_scenario.sh: error: --sched expects batch or normal, got '$sched'" >&2; exit 2 ;;
+esac
 case "$affinity" in shared|none|auto) ;;
   *) echo "run_scenario.sh: error: --affinity expects shared, none or auto, got '$affinity'" >&2; exit 2 ;;
+esac
+case "$max_restarts" in ''|*[!0-9]*)
+  echo "run_scenario.sh: error: --restart-controllers expects a whole number >= 0, got '$max_restarts'" >&2; exit 2 ;;
+esac
+case "$on_log_error" in stop|continue) ;;
+  *) echo "run_scenario.sh: error: --on-log-error expects stop or continue, got '$on_log_error'" >&2; exit 2 ;;
 esac
 plant="$build/plant_sim/uvms_plant"
 ctrl="$build/vehicle_ctrl/uvms_ctrl"
@@ -67,12 +124,49 @@ for b in "$plant" "$ctrl" "$logger"; do
   [ -x "$b" ] || { echo "run_scenario.sh: error: $b not built; run ./run_tests.sh or cmake --build build" >&2; exit 2; }
 done
 
-# 1. Check the config before anything starts.
-"$plant" --config "$config" --check >/dev/null || exit 2
-mapfile -t vehicles < <("$plant" --config "$config" --list-vehicles | awk '{print $1}')
+# The authenticated bus: the arguments every process on the bus gets (none when off).
+bus=()
+if [ "$bus_key" = new ]; then
+  mkdir -p "$out" || { echo "run_scenario.sh: error: cannot create --out $out" >&2; exit 2; }
+  bus_key="$(cd "$out" && pwd)/bus.key"
+  rm -f "$bus_key"
+  ( umask 077 && head -c 32 /dev/urandom > "$bus_key" ) ||
+    { echo "run_scenario.sh: error: cannot write the bus key $bus_key" >&2; exit 2; }
+fi
+[ -z "$bus_key" ] || bus+=(--bus-key "$bus_key")
+[ -z "$bus_allow" ] || bus+=(--bus-allow-sources "$bus_allow")
+# 1. Check the config (and the bus key or allowlist) before anything starts. The plant's check
+# (it builds the world) runs while the controllers' quick queries below do.
+"$plant" --config "$config" --check "${bus[@]}" >/dev/null &
+check_pid=$!
+check_passed() { [ -z "${check_pid:-}" ] && return 0; wait "$check_pid" || exit 2; check_pid=""; }
+# (A query that fails waits for the check first, so that the plant's message comes first, as
+# when the check ran alone.)
+mapfile -t vehicles < <("$plant" --config "$config" --list-vehicles 2>/dev/null | awk '{print $1}')
+[ ${#vehicles[@]} -gt 0 ] || check_passed
 for v in "${vehicles[@]}"; do
-  "$ctrl" --config "$config" --vehicle "$v" --print-subscriptions >/dev/null || exit 2
+  err=$("$ctrl" --config "$config" --vehicle "$v" --print-subscriptions 2>&1 >/dev/null) ||
+    { check_passed; printf '%s\n' "$err" >&2; exit 2; }
 done
+check_passed
+for v in "${!plugin[@]}"; do
+  printf '%s\n' "${vehicles[@]}" | grep -qx -- "$v" ||
+    { echo "run_scenario.sh: error: --controller $v=...: no vehicle $v in $config (its vehicles: ${vehicles[*]})" >&2; exit 2; }
+  read -ra words <<< "${plugin[$v]}"
+  [ -f "${words[0]}" ] || command -v "${words[0]}" >/dev/null ||
+    { echo "run_scenario.sh: error: --controller $v=${plugin[$v]}: '${words[0]}' is neither a file nor a command on PATH" >&2; exit 2; }
+  [[ "${words[0]}" != *.py ]] || [ -x "$root/.venv/bin/python" ] ||
+    { echo "run_scenario.sh: error: --controller $v=${plugin[$v]}: a .py controller runs with $root/.venv/bin/python, which is missing; run scripts/install_deps.sh" >&2; exit 2; }
+done
+venv_python="$root/.venv/bin/python"
+export PYTHONPATH="$build/python${PYTHONPATH:+:$PYTHONPATH}"
+# controller_of V: the command words of vehicle V's controller (uvms_ctrl or its --controller).
+controller_of() {
+  if [ -z "${plugin[$1]:-}" ]; then printf '%s\n' "$ctrl"; return; fi
+  local words; read -ra words <<< "${plugin[$1]}"
+  [[ "${words[0]}" != *.py ]] || printf '%s\n' "$venv_python"
+  printf '%s\n' "${words[@]}"
+}
 nav_source=$("$plant" --config "$config" --nav-source) || exit 2
 if [ "$nav_source" = onboard ]; then
   [ -x "$nav" ] || { echo "run_scenario.sh: error: $nav not built (sensors.nav.source: onboard needs it); run ./run_tests.sh or cmake --build build" >&2; exit 2; }
@@ -106,6 +200,15 @@ cp "$config" "$out/scenario.yaml"
 "$plant" --config "$config" --print-belief > "$out/belief.json.tmp" &&
   mv "$out/belief.json.tmp" "$out/belief.json" || exit 2
 belief="$out/belief.json"
+if [ "$max_restarts" -gt 0 ]; then
+  policy=$(/usr/bin/python3 -c 'import json, sys
+l = json.load(open(sys.argv[1])).get("sim", {}).get("lockstep", {})
+print(l.get("on_lost", "abort"), str(l.get("rejoin", True)).lower())' "$out/config.json") || exit 2
+  if [ "$policy" != "failsafe true" ]; then
+    echo "run_scenario.sh: error: --restart-controllers needs sim.lockstep.on_lost: failsafe and rejoin: true in $config (it has on_lost/rejoin: $policy): with abort the plant ends the run at the loss, without rejoin it never takes a restarted controller back" >&2
+    exit 2
+  fi
+fi
 for v in "${vehicles[@]}"; do
   "$ctrl" --config "$belief" --vehicle "$v" --check >/dev/null || exit 2
 done
@@ -116,20 +219,30 @@ started() {  # started PID NAME LOG: remember a process this script started
   pids+=("$1"); names+=("$2"); logs+=("$3")
   echo "$1 $2" >> "$out/pids.txt"
 }
-# stop PID SIGNAL: signal the process, wait up to 3 s, then SIGKILL it; returns its exit code.
+# stop PID SIGNAL [SECONDS]: signal the process, wait up to SECONDS (default 3), then SIGKILL it;
+# returns its exit code.
 stop() {
   kill -"$2" "$1" 2>/dev/null
-  for _ in $(seq 1 30); do kill -0 "$1" 2>/dev/null || break; sleep 0.1; done
-  kill -0 "$1" 2>/dev/null && kill -KILL "$1" 2>/dev/null
+  for _ in $(seq 1 $(( ${3:-3} * 50 ))); do dead "$1" && break; sleep 0.02; done
+  dead "$1" || kill -KILL "$1" 2>/dev/null
   wait "$1"
 }
-# describe CODE: "exited with code N" or "was killed by signal SIGX (code N)".
+# dead PID: true once the process has ended (gone, or a zombie waiting to be reaped).
+dead() {
+  local stat
+  { read -r stat < "/proc/$1/stat"; } 2>/dev/null || return 0
+  stat="${stat##*) }"
+  [ "${stat%% *}" = Z ]
+}
+# how CODE: "exit code N" or "killed by signal SIGX" (the lines naming a death as it happens).
+how() {
+  if [ "$1" -gt 128 ] && [ "$1" -lt 160 ]; then echo "killed by signal SIG$(kill -l "$(( $1 - 128 ))")"
+  else echo "exit code $1"; fi
+}
+# describe CODE: "exited with code N" or "was killed by signal SIGX (code N)" (the end of run).
 describe() {
-  if [ "$1" -gt 128 ] && [ "$1" -lt 160 ]; then
-    echo "was killed by signal SIG$(kill -l "$(( $1 - 128 ))") (code $1)"
-  else
-    echo "exited with code $1"
-  fi
+  if [ "$1" -gt 128 ] && [ "$1" -lt 160 ]; then echo "was $(how "$1") (code $1)"
+  else echo "exited with code $1"; fi
 }
 on_signal() {
   echo "run_scenario.sh: interrupted; stopping every process" >&2
@@ -141,7 +254,19 @@ on_signal() {
 trap on_signal INT TERM
 
 via() { [ -n "$launcher" ] && printf '%s\n' "$launcher" "$1"; }  # the launcher prefix for ROLE
-# CPU placement (--affinity): the allowed CPUs, the idlest of them over 0.2 s for the plant and
+# Progress of the long steps (the run, the CSV export, the video) on this script's stderr: their
+# "NN% (... ETA ...)" lines, followed in their logs while they run; on a terminal one line
+# rewritten in place, otherwise (CI logs) each line as it comes (a line per tenth of the work).
+if [ -t 2 ]; then progress_mode=terminal; else progress_mode=lines; fi
+follow_progress() {  # follow_progress LOG PID
+  if [ "$progress_mode" = terminal ]; then
+    tail -n +1 -F --pid="$2" "$1" 2>/dev/null |
+      awk 'BEGIN { RS = "[\r\n]+" } /%.*ETA/ { printf "\r%s   ", $0; fflush() } END { printf "\n" }' >&2 &
+  else
+    tail -n +1 -F --pid="$2" "$1" 2>/dev/null | grep --line-buffered -E '%.*ETA' >&2 &
+  fi
+}
+# CPU placement (--affinity): the allowed CPUs, the idlest of them over 0.05 s for the plant and
 # the controllers, the others for the logger.
 lockstep_cpu=() logger_cpu=()
 if [ "$affinity" = auto ]; then
@@ -152,7 +277,7 @@ if [ "$affinity" = shared ] && command -v taskset >/dev/null; then
   allowed=$(awk '/^Cpus_allowed_list:/ { n = split($2, part, ","); for (i = 1; i <= n; ++i) {
               m = split(part[i], r, "-"); for (c = r[1]; c <= (m > 1 ? r[2] : r[1]); ++c) printf "%d ", c } }' /proc/self/status)
   idle() { awk '/^cpu[0-9]/ { printf "%s %s\n", substr($1, 4), $5 + $6 }' /proc/stat; }
-  before=$(idle); sleep 0.2; after=$(idle)
+  before=$(idle); sleep 0.05; after=$(idle)
   core=$(printf '%s\n%s\n' "$before" "$after" | awk -v allowed="$allowed" '
     BEGIN { n = split(allowed, a, " "); for (i = 1; i <= n; ++i) ok[a[i]] = 1 }
     ($1 in ok) { if ($1 in first) { d = $2 - first[$1]; if (best == "" || d > bestd) { best = $1; bestd = d } } else first[$1] = $2 }
@@ -164,6 +289,14 @@ if [ "$affinity" = shared ] && command -v taskset >/dev/null; then
 fi
 echo "affinity: ${affinity}${lockstep_cpu[*]:+; plant and controllers on CPU $core, logger on ${others%,}}" \
   > "$out/logs/affinity.txt"
+# In lockstep the processes of the tick chain (plant, controllers, uvms_nav, uvms_acomms) run as
+# batch processes (tools/uvms_batch: SCHED_BATCH, a 20 ms time slice): each runs until it
+# waits instead of being woken, and taking the core, by every datagram of a tick
+# (docs/PERFORMANCE.md, issue 22, "Results now"). Not in real time; --sched normal turns it off.
+if [ "$sched" = batch ] && [ ${#realtime[@]} -eq 0 ] && [ -x "$build/tools/uvms_batch" ]; then
+  lockstep_cpu+=("$build/tools/uvms_batch" --slice-ms 20)
+  echo "sched: batch (tools/uvms_batch --slice-ms 20: plant, controllers, uvms_nav, uvms_acomms)" >> "$out/logs/affinity.txt"
+fi
 # The logger gets a 4 MiB receive buffer (the kernel caps it at net.core.rmem_max, which
 # scripts/setup_multicast.sh raises) so that it loses nothing while descheduled for a moment.
 case "$url" in udpm://*\?*) logger_url="$url&recv_buf_size=4194304" ;;
@@ -176,15 +309,15 @@ case "$url" in udpm://*\?*) logger_url="$url&recv_buf_size=4194304" ;;
 # 4 MiB), so it runs at the normal priority: at nice -10 it took the cores from the controllers
 # right after each tick, and the lockstep round trip doubled (docs/PERFORMANCE.md).
 mapfile -t pre < <(via logger)
-"${logger_cpu[@]}" "${pre[@]}" "$logger" --lcm-url "$logger_url" "$out/run.lcm" > "$out/logs/logger.log" 2>&1 &
+"${logger_cpu[@]}" "${pre[@]}" "$logger" --lcm-url "$logger_url" --on-write-error "$on_log_error" "$out/run.lcm" > "$out/logs/logger.log" 2>&1 &
 logger_pid=$!
 echo "$logger_pid uvms_logger" >> "$out/pids.txt"
 # Wait until it has subscribed (it says so), at most 15 s (on a loaded machine 5 s was not
 # always enough).
-for _ in $(seq 1 150); do
+for _ in $(seq 1 750); do
   grep -q "uvms_logger: recording" "$out/logs/logger.log" 2>/dev/null && break
   kill -0 "$logger_pid" 2>/dev/null || break
-  sleep 0.1
+  sleep 0.02
 done
 if ! grep -q "uvms_logger: recording" "$out/logs/logger.log" 2>/dev/null; then
   echo "run_scenario.sh: error: uvms_logger did not start recording; its log:" >&2
@@ -195,7 +328,7 @@ fi
 if [ "$nav_source" = onboard ]; then
   for v in "${vehicles[@]}"; do
     mapfile -t pre < <(via "$v")
-    "${lockstep_cpu[@]}" "${pre[@]}" "$nav" --config "$belief" --vehicle "$v" --lcm-url "$url" > "$out/logs/nav_$v.log" 2>&1 &
+    "${lockstep_cpu[@]}" "${pre[@]}" "$nav" --config "$belief" --vehicle "$v" --lcm-url "$url" "${bus[@]}" > "$out/logs/nav_$v.log" 2>&1 &
     started $! "uvms_nav --vehicle $v" "$out/logs/nav_$v.log"
   done
   for i in "${!pids[@]}"; do
@@ -210,7 +343,7 @@ fi
 # launcher role), ready before the controllers say hello.
 if [ "$comms" = acoustic ]; then
   mapfile -t pre < <(via plant)
-  "${lockstep_cpu[@]}" "${pre[@]}" "$acomms" --config "$config" --lcm-url "$url" > "$out/logs/acomms.log" 2>&1 &
+  "${lockstep_cpu[@]}" "${pre[@]}" "$acomms" --config "$config" --lcm-url "$url" "${bus[@]}" > "$out/logs/acomms.log" 2>&1 &
   acomms_pid=$!
   started "$acomms_pid" "uvms_acomms" "$out/logs/acomms.log"
   for _ in $(seq 1 50); do
@@ -219,80 +352,205 @@ if [ "$comms" = acoustic ]; then
     sleep 0.1
   done
 fi
-for v in "${vehicles[@]}"; do
-  mapfile -t pre < <(via "$v")
-  "${lockstep_cpu[@]}" "${pre[@]}" "$ctrl" --config "$belief" --vehicle "$v" --lcm-url "$url" > "$out/logs/$v.log" 2>&1 &
-  started $! "uvms_ctrl --vehicle $v" "$out/logs/$v.log"
-done
+# start_ctrl V LOG: vehicle V's controller (uvms_ctrl or its --controller; again after a crash:
+# --restart-controllers).
+start_ctrl() {
+  local pre cmd
+  mapfile -t pre < <(via "$1")
+  mapfile -t cmd < <(controller_of "$1")
+  "${lockstep_cpu[@]}" "${pre[@]}" "${cmd[@]}" --config "$belief" --vehicle "$1" --lcm-url "$url" "${bus[@]}" > "$2" 2>&1 &
+  if [ -n "${plugin[$1]:-}" ]; then
+    started $! "$(basename "${plugin[$1]%% *}") (--controller) --vehicle $1" "$2"
+  else
+    started $! "uvms_ctrl --vehicle $1" "$2"
+  fi
+  vehicle_of[$(( ${#pids[@]} - 1 ))]="$1"
+}
+declare -A vehicle_of=() restarts=() restart_at=()
+for v in "${vehicles[@]}"; do start_ctrl "$v" "$out/logs/$v.log"; done
 t0=$(date +%s.%N)
 mapfile -t pre < <(via plant)
-"${lockstep_cpu[@]}" "${pre[@]}" "$plant" --config "$config" --lcm-url "$url" --world-out "$out/world.bt" "${realtime[@]}" "${duration[@]}" \
+"${lockstep_cpu[@]}" "${pre[@]}" "$plant" --config "$config" --lcm-url "$url" --world-out "$out/world.bt" "${realtime[@]}" "${duration[@]}" "${bus[@]}" \
   > "$out/logs/plant.log" 2>&1 &
 plant_pid=$!
 echo "$plant_pid uvms_plant" >> "$out/pids.txt"
-wait "$plant_pid"; plant_rc=$?
+
+# 2. Watch every process until the plant ends: one that dies is named at once; a
+# controller is restarted if --restart-controllers allows; a log that cannot be written ends
+# the run (--on-log-error stop).
+follow_progress "$out/logs/plant.log" "$plant_pid"
+declare -A rcs=()      # exit code of each process reaped (by index in pids; plant, logger)
+plant_rc="" logger_rc="" stopped_by_us="" crash_loop="" log_error=""
+announce() {  # announce NAME PID CODE
+  local now; now=$(date +%s.%N)
+  echo "run_scenario.sh: $1 (pid $2) died: $(how "$3"), at wall time $(date -u -d "@$now" +%Y-%m-%dT%H:%M:%S.%3NZ) (epoch ${now:0:14})" >&2
+}
+# end_run CAUSE: stop the plant (it ends the run on the bus, the others get the end tick).
+end_run() {
+  [ -n "$stopped_by_us" ] && return
+  stopped_by_us="$1"
+  echo "run_scenario.sh: ending the run: $1" >&2
+  kill -TERM "$plant_pid" 2>/dev/null
+}
+log_failure_text() {  # the logger's error line (the cause of a failed write)
+  grep -m1 'uvms_logger: error:' "$out/logs/logger.log" 2>/dev/null | sed 's/^uvms_logger: error: //'
+}
+# nap: 0.2 s, or less if one of the run's processes ends first (wait -n on them and a timer:
+# the plant's end, or a death, is seen at once, not at the next poll; bash keeps the exit
+# status of a process wait -n reaped for the later `wait PID`).
+nap() {
+  local ids=("$plant_pid") i timer
+  for i in "${!pids[@]}"; do [ -n "${rcs[$i]:-}" ] || ids+=("${pids[$i]}"); done
+  [ -n "$logger_rc" ] || ids+=("$logger_pid")
+  sleep 0.2 & timer=$!
+  wait -n "$timer" "${ids[@]}" 2>/dev/null
+  kill "$timer" 2>/dev/null
+  wait "$timer" 2>/dev/null
+  return 0
+}
+while :; do
+  for i in "${!pids[@]}"; do
+    [ -n "${rcs[$i]:-}" ] && continue
+    dead "${pids[$i]}" || continue
+    wait "${pids[$i]}"; rcs[$i]=$?
+    [ "${rcs[$i]}" -eq 0 ] && continue
+    announce "${names[$i]}" "${pids[$i]}" "${rcs[$i]}"
+    v="${vehicle_of[$i]:-}"
+    if [ -n "$v" ] && [ -z "$stopped_by_us" ] && ! dead "$plant_pid"; then
+      n=${restarts[$v]:-0}
+      if [ "$n" -lt "$max_restarts" ]; then
+        delay=$(awk -v n="$n" 'BEGIN { printf "%.1f", 0.5 * 2 ^ n }')
+        restarts[$v]=$(( n + 1 ))
+        restart_at[$v]=$(awk -v t="$(date +%s.%N)" -v d="$delay" 'BEGIN { printf "%.3f", t + d }')
+        echo "run_scenario.sh: restarting ${names[$i]} in $delay s (restart $(( n + 1 )) of $max_restarts, --restart-controllers)" >&2
+      elif [ "$max_restarts" -gt 0 ]; then
+        crash_loop="${names[$i]} died $(( n + 1 )) times (restarted $n times, the limit of --restart-controllers $max_restarts): crash loop"
+        echo "run_scenario.sh: error: $crash_loop" >&2
+        end_run "$crash_loop"
+      fi
+    fi
+  done
+  if [ -z "$logger_rc" ] && dead "$logger_pid"; then
+    wait "$logger_pid"; logger_rc=$?
+    announce uvms_logger "$logger_pid" "$logger_rc"
+    log_error=$(log_failure_text)
+    [ -n "$log_error" ] || log_error="uvms_logger $(how "$logger_rc") (last lines of $out/logs/logger.log below)"
+    end_run "the log cannot be written: $log_error"
+  elif [ -z "$log_error" ] && [ "$on_log_error" = continue ] && grep -q 'uvms_logger: error:' "$out/logs/logger.log" 2>/dev/null; then
+    log_error=$(log_failure_text)
+    echo "run_scenario.sh: warning: $log_error" >&2
+  fi
+  for v in "${!restart_at[@]}"; do
+    if [ -n "$stopped_by_us" ] || dead "$plant_pid"; then unset "restart_at[$v]"; continue; fi
+    if awk -v t="$(date +%s.%N)" -v d="${restart_at[$v]}" 'BEGIN { exit !(t >= d) }'; then
+      unset "restart_at[$v]"
+      start_ctrl "$v" "$out/logs/$v.restart${restarts[$v]}.log"
+      echo "run_scenario.sh: restarted ${names[-1]} (pid ${pids[-1]}, log $out/logs/$v.restart${restarts[$v]}.log) at epoch $(date +%s.%3N)" >&2
+    fi
+  done
+  if dead "$plant_pid"; then
+    wait "$plant_pid"; plant_rc=$?
+    [ "$plant_rc" -eq 0 ] || [ -n "$stopped_by_us" ] || announce uvms_plant "$plant_pid" "$plant_rc"
+    break
+  fi
+  nap
+done
 t1=$(date +%s.%N)
 
 fail=0
-if [ "$plant_rc" -ne 0 ]; then
+if [ -n "$stopped_by_us" ]; then
+  echo "run_scenario.sh: uvms_plant (pid $plant_pid) $(describe "$plant_rc") after run_scenario.sh stopped it ($stopped_by_us)" >&2
+elif [ "$plant_rc" -ne 0 ]; then
   echo "run_scenario.sh: error: uvms_plant (pid $plant_pid) $(describe "$plant_rc"); last lines of $out/logs/plant.log:" >&2
   tail -n 15 "$out/logs/plant.log" >&2
   fail=$plant_rc
 fi
+[ -n "$crash_loop" ] && fail=7
 # Controllers exit on the end tick: give them 5 s. If the plant failed there may be no end
 # tick: give them 20 s to notice on their own (sim.lockstep.tick_timeout_s, default 5 s).
 # Then stop them.
-grace=50; [ "$plant_rc" -eq 0 ] || grace=200
+grace=250; [ "$plant_rc" -eq 0 ] || [ -n "$stopped_by_us" ] || grace=1000
 for i in "${!pids[@]}"; do
-  for _ in $(seq 1 "$grace"); do kill -0 "${pids[$i]}" 2>/dev/null || break; sleep 0.1; done
-  if kill -0 "${pids[$i]}" 2>/dev/null; then
-    echo "run_scenario.sh: ${names[$i]} (pid ${pids[$i]}) still running after the plant ended; stopping it" >&2
-    stop "${pids[$i]}" TERM; rc=$?
-  else
-    wait "${pids[$i]}"; rc=$?
+  if [ -z "${rcs[$i]:-}" ]; then
+    for _ in $(seq 1 "$grace"); do dead "${pids[$i]}" && break; sleep 0.02; done
+    if ! dead "${pids[$i]}"; then
+      echo "run_scenario.sh: ${names[$i]} (pid ${pids[$i]}) still running after the plant ended; stopping it" >&2
+      stop "${pids[$i]}" TERM; rcs[$i]=$?
+    else
+      wait "${pids[$i]}"; rcs[$i]=$?
+    fi
   fi
+  rc=${rcs[$i]}
   if [ "$rc" -ne 0 ]; then
     echo "run_scenario.sh: error: ${names[$i]} (pid ${pids[$i]}) $(describe "$rc"); last lines of its log:" >&2
     tail -n 15 "${logs[$i]}" >&2
     [ "$fail" -ne 0 ] || fail=$rc
   fi
 done
-# The logger may still be behind (its socket buffer holds up to 4 MiB of the run's last
-# datagrams when the machine is busy): wait until run.lcm has stopped growing for 0.3 s
-# (at most 20 s) before stopping it, so that the end of the run is in the log.
-last=-1; still=0
-for _ in $(seq 1 200); do
-  size=$(stat -c %s "$out/run.lcm" 2>/dev/null || echo 0)
-  if [ "$size" = "$last" ]; then still=$((still + 1)); [ "$still" -ge 3 ] && break; else still=0; fi
-  last=$size; sleep 0.1
-done
-# The logger's CPU seconds (user + system, from /proc; it only idles from here on).
-awk -v hz="$(getconf CLK_TCK)" '{ printf "%.2f\n", ($14 + $15) / hz }' "/proc/$logger_pid/stat" \
-  > "$out/logs/logger.cpu_s" 2>/dev/null
-stop "$logger_pid" INT
+# Every other process has ended, so what they sent is in the logger's socket: the logger, once
+# stopped, records until that socket and LCM's queue are empty (it may be behind: its socket
+# buffer holds up to 4 MiB of the run's last datagrams on a busy machine; at most 20 s), then
+# writes and exits. Its CPU seconds (user + system, from /proc) are taken as it is stopped.
+if [ -z "$logger_rc" ]; then
+  awk -v hz="$(getconf CLK_TCK)" '{ printf "%.2f\n", ($14 + $15) / hz }' "/proc/$logger_pid/stat" \
+    > "$out/logs/logger.cpu_s" 2>/dev/null
+  stop "$logger_pid" INT 25; logger_rc=$?
+  [ "$logger_rc" -ne 137 ] || echo "run_scenario.sh: uvms_logger (pid $logger_pid) still draining after 25 s; it was killed" >&2
+fi
 trap - INT TERM
 wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
-echo "$wall" > "$out/wall_time_s.txt"
+{ echo "$wall" > "$out/wall_time_s.txt"; } 2>/dev/null  # (not on a full disk)
+if [ "$logger_rc" -ne 0 ]; then
+  [ -n "$log_error" ] || log_error=$(log_failure_text)
+  if [ -z "$log_error" ]; then
+    # Its log may be on the full disk too: then the free space tells.
+    avail=$(df -Pk "$out" 2>/dev/null | awk 'NR == 2 { print $4 }')
+    log_error="uvms_logger (pid $logger_pid) $(describe "$logger_rc")"
+    [ "$logger_rc" -eq 6 ] && [ -n "$avail" ] && [ "$avail" -lt 64 ] &&
+      log_error="$log_error: No space left on device ($avail kB free on the file system of $out)"
+  fi
+  case "$log_error" in
+    *"No space left"*) cause="disk full while recording run.lcm: $log_error" ;;
+    *) cause="run.lcm could not be recorded: $log_error" ;;
+  esac
+  echo "run_scenario.sh: error: $cause; last lines of $out/logs/logger.log:" >&2
+  tail -n 5 "$out/logs/logger.log" >&2
+  exit 6
+fi
 [ "$fail" -eq 0 ] || exit "$fail"
 [ "$export" -eq 1 ] || { echo "run_scenario.sh: done in ${wall} s wall (log only): $out"; exit 0; }
 
-# 2. Exports (each tool is optional until it exists in the build).
+# 3. Exports (each tool is optional until it exists in the build).
 if [ -x "$build/tools/uvms_log2csv" ]; then
-  "$build/tools/uvms_log2csv" "$out/run.lcm" "$out/csv" > "$out/logs/log2csv.log" 2>&1 ||
+  "$build/tools/uvms_log2csv" "$out/run.lcm" "$out/csv" --progress "$progress_mode" > "$out/logs/log2csv.log" 2>&1 &
+  step_pid=$!; follow_progress "$out/logs/log2csv.log" "$step_pid"
+  wait "$step_pid" ||
     { echo "run_scenario.sh: error: uvms_log2csv failed:" >&2; tail -n 15 "$out/logs/log2csv.log" >&2; exit 1; }
+fi
+# The summary and the plots run side by side (the plots take the obstacles, goal and team
+# radius from config.json, the same as summary.json's; summary.json is replaced atomically).
+plots_pid=""
+if [ "$plots" -eq 1 ] && [ -x "$root/tools/uvms_plots.py" ] && [ -d "$out/csv" ]; then
+  echo "run_scenario.sh: plotting $out/plots (logs/plots.log)" >&2
+  /usr/bin/python3 "$root/tools/uvms_plots.py" --run "$out" > "$out/logs/plots.log" 2>&1 &
+  plots_pid=$!; follow_progress "$out/logs/plots.log" "$plots_pid"
 fi
 if [ -x "$root/tools/uvms_summary.py" ] && [ -d "$out/csv" ]; then
   /usr/bin/python3 "$root/tools/uvms_summary.py" --run "$out" --config "$config" --plant "$plant" --lcm-url "$url" \
     --wall-time "$wall" > "$out/logs/summary.log" 2>&1 ||
-    { echo "run_scenario.sh: error: summary failed:" >&2; tail -n 15 "$out/logs/summary.log" >&2; exit 1; }
+    { echo "run_scenario.sh: error: summary failed:" >&2; tail -n 15 "$out/logs/summary.log" >&2
+      [ -z "$plots_pid" ] || stop "$plots_pid" TERM; exit 1; }
 fi
-if [ "$plots" -eq 1 ] && [ -x "$root/tools/uvms_plots.py" ] && [ -d "$out/csv" ]; then
-  /usr/bin/python3 "$root/tools/uvms_plots.py" --run "$out" > "$out/logs/plots.log" 2>&1 ||
+if [ -n "$plots_pid" ]; then
+  wait "$plots_pid" ||
     { echo "run_scenario.sh: error: plots failed:" >&2; tail -n 15 "$out/logs/plots.log" >&2; exit 1; }
 fi
 if [ "$video" -eq 1 ] && [ -x "$build/tools/uvms_render" ]; then
-  "$build/tools/uvms_render" "$out/run.lcm" --out "$out/video.mp4" --config "$config" --quiet \
-    > "$out/logs/render.log" 2>&1 ||
+  echo "run_scenario.sh: rendering $out/video.mp4 (logs/render.log)" >&2
+  "$build/tools/uvms_render" "$out/run.lcm" --out "$out/video.mp4" --config "$config" --progress "$progress_mode" \
+    > "$out/logs/render.log" 2>&1 &
+  step_pid=$!; follow_progress "$out/logs/render.log" "$step_pid"
+  wait "$step_pid" ||
     { echo "run_scenario.sh: error: uvms_render failed:" >&2; tail -n 15 "$out/logs/render.log" >&2; exit 1; }
 fi
 echo "run_scenario.sh: done in ${wall} s wall: $out"

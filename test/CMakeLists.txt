@@ -1,6 +1,8 @@
-# Tests, by ctest label: math, bus, config, control, physics, scenario, tools, faults, campaign.
-# LCM ports: every test that uses UDP multicast has its own port (17700-17799; faults 17800-17859;
-# campaign 17860-17899, one per sample)
+# Tests, by ctest label: math, bus, config, control, physics, scenario, tools, faults, security,
+# campaign, ecosystem.
+# LCM ports: every test that uses UDP multicast has its own port (17700-17799; faults 17800-17859
+# and 17920-17949; campaign 17860-17899, one per sample; security 17900-17919; ecosystem
+# 17950-17959)
 # so that `ctest -j` never mixes two tests on one group and port (README, "Build and test").
 
 # End-to-end tests through the real processes on loopback (labels scenario, faults).
@@ -28,7 +30,7 @@ function(uvms_process_test label name script)
 endfunction()
 
 foreach(dir math bus config control physics_unit physics_world physics nav comms scenario tools faults
-        faults_input faults_hosts campaign)
+        faults_input faults_hosts security campaign ecosystem)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

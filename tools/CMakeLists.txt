@@ -26,6 +26,9 @@ add_custom_command(
   DEPENDS ${UVMS_LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/gen_csv_writers.py
   COMMENT "gen_csv_writers.py: CSV writers for the uvms types"
   VERBATIM)
+# The launcher of a lockstep run's processes (SCHED_BATCH, a long time slice; run_scenario.sh).
+add_executable(uvms_batch uvms_batch.cc)
+
 # The recorder run_scenario.sh starts (lcm-logger's format, a deep dispatch queue).
 add_executable(uvms_logger uvms_logger.cc)
 target_link_libraries(uvms_logger PRIVATE uvms_bus PkgConfig::LCM)

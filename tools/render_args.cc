@@ -79,7 +79,13 @@ const char kUsage[] =
     "                      (default veryfast; x264's own default, medium, costs ~4x the CPU)\n"
     "  --benchmark         at the end, the time per frame of each stage, wall and CPU, and\n"
     "                      the load average (docs/PERFORMANCE.md, Rendering)\n"
-    "  --quiet             no progress lines\n"
+    "  --jobs N            render the frames in N segments, each in a process of its own, and\n"
+    "                      join them without re-encoding (each starts with a keyframe; the\n"
+    "                      frames are those of one pass), at least 60 frames each. Default\n"
+    "                      1: one process (always with --benchmark, --snapshot); 0: per core\n"
+    "  --quiet             no progress lines (--progress none)\n"
+    "  --progress MODE     auto (default: terminal if stderr is one, else lines), terminal\n"
+    "                      (one line rewritten), lines (a line per tenth), none\n"
     "  -h, --help          this text\n"
     "\n"
     "Colours: leader blue, followers orange, object yellow, goal green (wireframe), obstacles\n"
@@ -179,9 +185,32 @@ Options ParseArgs(int argc, char** argv) {
     } else if (a == "--benchmark") {
       no_value();
       o.benchmark = true;
+    } else if (a == "--jobs") {
+      o.jobs = ParseInt(a, value(), 0, 64);
+    } else if (a == "--segment") {
+      const std::string v = value();
+      const size_t colon = v.find(':');
+      long k0 = -1, k1 = -1;
+      try {
+        if (colon != std::string::npos) {
+          k0 = std::stol(v.substr(0, colon));
+          k1 = std::stol(v.substr(colon + 1));
+        }
+      } catch (const std::exception&) {
+        k0 = k1 = -1;
+      }
+      if (k0 < 0 || k1 <= k0) throw UsageError("--segment expects K0:K1 with 0 <= K0 < K1, got '" + v + "'");
+      o.segment = std::make_pair(k0, k1);
+    } else if (a == "--progress-fd") {
+      o.progress_fd = ParseInt(a, value(), 0, 1 << 20);
     } else if (a == "--quiet") {
       no_value();
       o.quiet = true;
+    } else if (a == "--progress") {
+      const std::string m = value();
+      if (!uvms::progress::ParseMode(m, &o.progress)) {
+        throw UsageError("--progress must be auto, terminal, lines or none, got '" + m + "'");
+      }
     } else if (a.size() > 1 && a[0] == '-') {
       throw UsageError("unknown option '" + a + "'");
     } else if (o.log.empty()) {

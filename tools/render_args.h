@@ -6,9 +6,11 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "render_scene.h"
 #include "uvms/bus/channels.h"
+#include "uvms/common/progress.h"
 
 namespace uvms::tools {
 
@@ -44,6 +46,16 @@ struct Options {
   int msaa = 4;         // samples with aa == kMsaa
   enum class Aa { kFxaa, kMsaa, kNone } aa = Aa::kFxaa;
   bool quiet = false;
+  /// --jobs N: render the frames in N contiguous segments, each by a process of its own, and
+  /// join them without re-encoding (1, the default: one process, one stream; 0: one per core).
+  /// On the 2-core machine one process already keeps both cores busy (llvmpipe's threads, the
+  /// sink's, x264's), so the default stays 1 (docs/PERFORMANCE.md, "Results now").
+  int jobs = 1;
+  /// --segment K0:K1 (internal, set by the parent of --jobs): render only frames [K0, K1) of
+  /// the range, after stepping the camera and the trail through the frames before K0.
+  std::optional<std::pair<long, long>> segment;
+  int progress_fd = -1;  ///< --progress-fd FD (internal): a byte per frame written
+  uvms::progress::Mode progress = uvms::progress::AutoMode();  ///< --progress
   bool help = false;
 };
 

@@ -511,4 +511,71 @@ SinkTiming VideoSink::timing() const {
   return timing_;
 }
 
+void ConcatMp4(const std::vector<std::string>& parts, const std::vector<long>& first_frame, double fps,
+               const std::string& path) {
+  if (parts.empty() || parts.size() != first_frame.size()) throw std::runtime_error("ConcatMp4: no parts");
+  AVFormatContext* out = nullptr;
+  int err = avformat_alloc_output_context2(&out, nullptr, "mp4", path.c_str());
+  if (err < 0 || out == nullptr) throw std::runtime_error("libavformat has no MP4 muxer: " + AvError(err));
+  struct Closer {
+    AVFormatContext*& out;
+    AVFormatContext* in = nullptr;
+    AVPacket* pkt = av_packet_alloc();
+    ~Closer() {
+      av_packet_free(&pkt);
+      if (in != nullptr) avformat_close_input(&in);
+      if (out != nullptr) {
+        if (out->pb != nullptr) avio_closep(&out->pb);
+        avformat_free_context(out);
+      }
+    }
+  } c{out};
+  AVStream* os = nullptr;
+  std::vector<uint8_t> extradata;
+  const AVRational frame_period = av_inv_q(av_d2q(fps, 100000));
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    err = avformat_open_input(&c.in, part.c_str(), nullptr, nullptr);
+    if (err < 0) throw std::runtime_error("cannot open the segment " + part + ": " + AvError(err));
+    err = avformat_find_stream_info(c.in, nullptr);
+    if (err < 0 || c.in->nb_streams != 1 || c.in->streams[0]->codecpar->codec_type != AVMEDIA_TYPE_VIDEO) {
+      throw std::runtime_error("segment " + part + ": not one video stream");
+    }
+    AVStream* is = c.in->streams[0];
+    const std::vector<uint8_t> x(is->codecpar->extradata, is->codecpar->extradata + is->codecpar->extradata_size);
+    if (i == 0) {
+      extradata = x;
+      os = avformat_new_stream(out, nullptr);
+      err = avcodec_parameters_copy(os->codecpar, is->codecpar);
+      if (err < 0) throw std::runtime_error("cannot copy the stream parameters: " + AvError(err));
+      os->codecpar->codec_tag = 0;
+      os->time_base = is->time_base;
+      os->avg_frame_rate = is->avg_frame_rate;
+      err = avio_open(&out->pb, path.c_str(), AVIO_FLAG_WRITE);
+      if (err < 0) throw std::runtime_error("cannot create " + path + ": " + AvError(err));
+      err = avformat_write_header(out, nullptr);
+      if (err < 0) throw std::runtime_error("cannot write the MP4 header of " + path + ": " + AvError(err));
+    } else if (x != extradata || is->codecpar->width != os->codecpar->width ||
+               is->codecpar->height != os->codecpar->height) {
+      throw std::runtime_error("segment " + part + ": another encoder configuration than the first "
+                               "(SPS/PPS or size differ); cannot join without re-encoding");
+    }
+    const int64_t shift = av_rescale_q(first_frame[i], frame_period, os->time_base);
+    while ((err = av_read_frame(c.in, c.pkt)) >= 0) {
+      av_packet_rescale_ts(c.pkt, is->time_base, os->time_base);
+      if (c.pkt->pts != AV_NOPTS_VALUE) c.pkt->pts += shift;
+      if (c.pkt->dts != AV_NOPTS_VALUE) c.pkt->dts += shift;
+      c.pkt->stream_index = os->index;
+      c.pkt->pos = -1;
+      err = av_interleaved_write_frame(out, c.pkt);
+      if (err < 0) throw std::runtime_error("cannot write " + path + " (segment " + part + "): " + AvError(err));
+    }
+    if (err != AVERROR_EOF) throw std::runtime_error("cannot read the segment " + part + ": " + AvError(err));
+    avformat_close_input(&c.in);
+  }
+  err = av_write_trailer(out);
+  if (err < 0) throw std::runtime_error("cannot finish " + path + ": " + AvError(err));
+}
+
 }  // namespace uvms::tools::render
+

@@ -122,4 +122,11 @@ class VideoSink {
   std::thread worker_;
 };
 
+/// Joins MP4 files of one H.264 stream each, written by VideoSink with the same size, rate and
+/// encoder settings (so the same SPS/PPS), into one MP4 without re-encoding: every part starts
+/// with a keyframe (each was its own encoder), and part i's timestamps are moved by
+/// first_frame[i] frame periods at `fps`. Throws std::runtime_error naming the part at fault.
+void ConcatMp4(const std::vector<std::string>& parts, const std::vector<long>& first_frame, double fps,
+               const std::string& path);
+
 }  // namespace uvms::tools::render

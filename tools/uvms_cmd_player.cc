@@ -14,6 +14,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "cmd_script.h"
+#include "uvms/bus/auth.h"
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
@@ -51,6 +52,8 @@ void PrintHelp(std::ostream& out) {
          "                      " << bus::kDefaultLcmUrl << ")\n"
          "  --idle-timeout S    exit 4 when no SIM_TICK arrives for S seconds of wall time\n"
          "                      (default " << kDefaultIdleTimeout_s << ")\n"
+         "  --bus-key FILE      authenticated bus (docs/SECURITY.md): sign each <V>_CMD as V's\n"
+         "                      controller with the run's key, verify SIM_TICK\n"
          "  -h, --help          this text\n"
          "\n"
          "CSV script:\n"
@@ -93,6 +96,7 @@ struct Options {
   std::string log;
   std::string lcm_url;
   double idle_timeout_s = kDefaultIdleTimeout_s;
+  std::string bus_key;
 };
 
 std::vector<std::string> SplitVehicles(const std::string& list) {
@@ -148,6 +152,8 @@ Options ParseArgs(int argc, char** argv) {
       if (o.log.empty()) UsageError("--log needs a file name");
     } else if (arg == "--lcm-url") {
       o.lcm_url = next();
+    } else if (arg == "--bus-key") {
+      o.bus_key = next();
     } else if (arg == "--idle-timeout") {
       const std::string text = next();
       char* end = nullptr;
@@ -177,6 +183,11 @@ struct TickWatch {
 
 int DoMain(int argc, char** argv) {
   const Options options = ParseArgs(argc, argv);
+  // The key first: a bad key file is refused before anything is read.
+  if (!options.bus_key.empty()) {
+    bus::ApplyBusSecurityOrExit(options.bus_key, "", "tool:uvms_cmd_player", kProcess);
+    bus::ProcessBusAuth()->set_sign_as_owner(true);  // it stands in for the controllers
+  }
 
   // Read and check the whole script before touching the network.
   std::unique_ptr<CommandSource> source;

@@ -28,6 +28,7 @@ import glob
 import json
 import os
 import sys
+import time
 
 import matplotlib
 
@@ -87,11 +88,71 @@ def scene(run_dir, config, plant=None):
     return [], None, None
 
 
+FIGURES = 6          # the figures main() writes (for the progress lines)
+_progress = {"done": 0, "start": time.monotonic()}
+
+
 def savefig(fig, out_dir, name):
     path = os.path.join(out_dir, name)
-    fig.savefig(path, dpi=DPI)
+    # zlib level 1: the same pixels as the default level 6 (compared), files 12% larger, the
+    # six figures of the paper run 8% faster (2.05-2.21 s against 2.22-2.30 s wall).
+    fig.savefig(path, dpi=DPI, pil_kwargs={"compress_level": 1})
     plt.close(fig)
-    print(f"uvms_plots: wrote {path}")
+    if _progress.get("child"):
+        return  # a figure of run_parallel: the parent says when it is done
+    progress_line(path)
+
+
+def progress_line(path):
+    _progress["done"] += 1
+    k = _progress["done"]
+    elapsed = time.monotonic() - _progress["start"]
+    eta = elapsed * max(FIGURES - k, 0) / k
+    # Progress (docs/PLUGIN.md): scripts/run_scenario.sh shows these lines as they come.
+    print(f"uvms_plots: {100.0 * min(k, FIGURES) / FIGURES:3.0f}% ({k} of {FIGURES} figures), "
+          f"{elapsed:.0f} s elapsed, ETA {eta:.0f} s: wrote {path}", flush=True)
+
+
+def run_parallel(jobs, workers, run_dir=""):
+    """Runs the figures [(file name, callable)] in forked children, `workers` at a time (each
+    figure is independent and single-threaded in matplotlib; the data read before the fork is
+    shared). A child's exception is printed by the child; returns 0, or the first non-zero exit
+    code (input problems: 2, as in the serial path)."""
+    if workers <= 1 or not hasattr(os, "fork"):
+        for _, job in jobs:
+            job()
+        return 0
+    sys.stdout.flush()
+    sys.stderr.flush()
+    running, rc, queue = {}, 0, list(jobs)
+    while queue or running:
+        while queue and len(running) < workers:
+            name, job = queue.pop(0)
+            pid = os.fork()
+            if pid == 0:
+                code = 0
+                try:
+                    _progress["child"] = True
+                    job()
+                except uvms_summary.INPUT_PROBLEMS as e:
+                    code = uvms_summary.report_input_problem("uvms_plots", run_dir, e) or 2
+                except BaseException:  # noqa: B036 (a child must never return into the parent's loop)
+                    import traceback
+                    traceback.print_exc()
+                    code = 1
+                sys.stdout.flush()
+                sys.stderr.flush()
+                os._exit(code)
+            running[pid] = name
+        pid, status = os.wait()
+        name = running.pop(pid)
+        code = os.waitstatus_to_exitcode(status)
+        if code != 0:
+            rc = rc or (code if code > 0 else 1)
+            print(f"uvms_plots: error: {name} failed (exit {code})", file=sys.stderr)
+        else:
+            progress_line(name)
+    return rc
 
 
 def vehicle_tracks(truth):
@@ -390,18 +451,24 @@ def run(run_dir, config, plant=None):
         return 2
     out_dir = os.path.join(run_dir, "plots")
     os.makedirs(out_dir, exist_ok=True)
-    plot_trajectory(truth, obstacles, goal, R, out_dir, "top")
-    plot_trajectory(truth, obstacles, goal, R, out_dir, "side")
     ctrls = ctrl_tables(csv_dir)
+    vehicles = [truth[f"vehicle_name_{i}"][0] for i in range(int(truth["num_vehicles"][0]))]
+    # The most expensive figures first, so that the last one to start is a short one.
+    jobs = []
     if not ctrls:
         note("no <V>_CTRL.csv: tracking_errors.png and estimation_errors.png skipped")
     else:
-        plot_tracking(ctrls, out_dir)
-        plot_estimation(ctrls, out_dir)
-    plot_thrust(truth, out_dir)
-    vehicles = [truth[f"vehicle_name_{i}"][0] for i in range(int(truth["num_vehicles"][0]))]
-    plot_ft(csv_dir, vehicles, out_dir)
-    return 0
+        jobs.append((os.path.join(out_dir, "estimation_errors.png"), lambda: plot_estimation(ctrls, out_dir)))
+    jobs.append((os.path.join(out_dir, "thrust.png"), lambda: plot_thrust(truth, out_dir)))
+    if ctrls:
+        jobs.append((os.path.join(out_dir, "tracking_errors.png"), lambda: plot_tracking(ctrls, out_dir)))
+    jobs += [(os.path.join(out_dir, "trajectory_top.png"),
+              lambda: plot_trajectory(truth, obstacles, goal, R, out_dir, "top")),
+             (os.path.join(out_dir, "trajectory_side.png"),
+              lambda: plot_trajectory(truth, obstacles, goal, R, out_dir, "side")),
+             (os.path.join(out_dir, "ft.png"), lambda: plot_ft(csv_dir, vehicles, out_dir))]
+    workers = int(os.environ.get("UVMS_PLOTS_JOBS", "0")) or len(os.sched_getaffinity(0))
+    return run_parallel(jobs, min(workers, len(jobs)), run_dir)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,10 @@
 // not writable; 3 LCM could not be opened (--live; uvms::bus::OpenLcmOrExit); 130 a log render
 // interrupted by SIGINT/SIGTERM (the frames so far are a valid, finalised file; --live exits 0
 // then).
+#include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,8 +24,10 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -44,6 +49,7 @@
 #include <opencv2/core.hpp>
 
 #include "render_args.h"
+#include "uvms/common/progress.h"
 #include "render_gl.h"
 #include "render_scene.h"
 #include "render_video.h"
@@ -65,6 +71,7 @@ using render::TruthSample;
 constexpr const char* kProcess = "uvms_render";
 
 volatile std::sig_atomic_t g_stop = 0;
+std::vector<std::string> g_argv;  // the command line, for the segment processes of --jobs
 extern "C" void OnSignal(int) { g_stop = 1; }
 
 TruthSample FromMessage(const uvms::truth_t& m) {
@@ -239,38 +246,6 @@ std::string LoadAverage() {
   return buf;
 }
 
-// Once a second: frames done of total, rate, time left.
-class Progress {
- public:
-  Progress(bool quiet, long total) : quiet_(quiet), total_(total) {
-    start_ = last_ = std::chrono::steady_clock::now();
-  }
-  void Tick(long done, double sim_t_s, const std::string& extra = "") {
-    const auto now = std::chrono::steady_clock::now();
-    if (quiet_ || std::chrono::duration<double>(now - last_).count() < 1.0) return;
-    last_ = now;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double rate = elapsed > 0 ? done / elapsed : 0.0;
-    char buf[256];
-    if (total_ > 0) {
-      std::snprintf(buf, sizeof(buf), "%s: frame %ld/%ld (%.0f %%), sim t = %.1f s, %.1f fps, %s left%s",
-                    kProcess, done, total_, 100.0 * done / total_, sim_t_s, rate,
-                    Duration(rate > 0 ? (total_ - done) / rate : -1).c_str(), extra.c_str());
-    } else {
-      std::snprintf(buf, sizeof(buf), "%s: frame %ld, sim t = %.1f s, %.1f fps%s", kProcess, done,
-                    sim_t_s, rate, extra.c_str());
-    }
-    std::cerr << buf << std::endl;
-  }
-  double Elapsed() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  bool quiet_;
-  long total_;
-  std::chrono::steady_clock::time_point start_, last_;
-};
 
 // Turns samples into frames of one video: GL scene, HUD, file.
 class FrameMaker {
@@ -302,23 +277,25 @@ class FrameMaker {
     }
   }
 
+  // The state a frame at t_s leaves behind without drawing it: the trail and the camera rig
+  // (--segment: the frames before the segment, so that its first frame is the one a single
+  // pass draws).
+  void Skip(const std::vector<TruthSample>& samples, double t_s) {
+    const TruthSample s = render::SampleAt(samples, t_s, &hint_);
+    AdvanceTrail(samples, t_s);
+    rig_.Update(t_s, Focus(s), s.v_WO);
+  }
+
   // Renders and writes the frame at t_s from `samples` (sorted by time). The HUD, the colour
   // conversion and the encoding run on the sink's thread while the next frame is drawn.
   void Frame(const std::vector<TruthSample>& samples, double t_s) {
     if (sink_->frames() == 0) start_ = Clocks::Full();
     const Clocks c0 = Clocks::Now();
     const TruthSample s = render::SampleAt(samples, t_s, &hint_);
-    // The trail: every recorded object position up to t_s, at least 2 cm apart.
-    while (trail_next_ < samples.size() && samples[trail_next_].time_s() <= t_s) {
-      const TruthSample& p = samples[trail_next_++];
-      if (!p.has_object || !p.p_WO.allFinite()) continue;
-      if (trail_.empty() || (trail_.back() - p.p_WO).norm() >= 0.02) trail_.push_back(p.p_WO);
-    }
+    AdvanceTrail(samples, t_s);
     if (s.has_object) trail_.push_back(s.p_WO);
     const size_t leader = render::LeaderIndex(s, scene_.leader_name);
-    Eigen::Vector3d focus = s.p_WO;
-    if (!s.has_object && !s.vehicles.empty()) focus = s.vehicles[leader].p_WB;
-    const render::CameraPose cam = rig_.Update(t_s, focus, s.v_WO);
+    const render::CameraPose cam = rig_.Update(t_s, Focus(s), s.v_WO);
     const Clocks c1 = Clocks::Now();
     renderer_->Draw(s, trail_, cam);
     if (s.has_object) trail_.pop_back();
@@ -426,6 +403,20 @@ class FrameMaker {
   const std::string& codec() const { return sink_->codec(); }
 
  private:
+  // The trail: every recorded object position up to t_s, at least 2 cm apart.
+  void AdvanceTrail(const std::vector<TruthSample>& samples, double t_s) {
+    while (trail_next_ < samples.size() && samples[trail_next_].time_s() <= t_s) {
+      const TruthSample& p = samples[trail_next_++];
+      if (!p.has_object || !p.p_WO.allFinite()) continue;
+      if (trail_.empty() || (trail_.back() - p.p_WO).norm() >= 0.02) trail_.push_back(p.p_WO);
+    }
+  }
+  // What the camera follows: the object, else the leader.
+  Eigen::Vector3d Focus(const TruthSample& s) const {
+    if (!s.has_object && !s.vehicles.empty()) return s.vehicles[render::LeaderIndex(s, scene_.leader_name)].p_WB;
+    return s.p_WO;
+  }
+
   const Options& opt_;
   render::SceneSpec scene_;
   std::string title_;
@@ -475,6 +466,156 @@ std::unique_ptr<render::VoxelWorld> LoadWorld(const Options& opt) {
   return w;
 }
 
+// The fewest frames a segment of --jobs gets (below that, the processes' start-up, the log's
+// loading and the shaders' compilation would cost more than they save).
+constexpr long kMinSegmentFrames = 60;
+
+// --jobs: `jobs` processes of this program (the same command line plus --segment K0:K1 --out
+// PART), each with its own encoder (so each part starts with a keyframe), then the parts joined
+// without re-encoding (render::ConcatMp4). Every frame is the one a single pass draws: each
+// process steps the camera and the trail through the frames before its segment. The parts
+// are in OUT.parts/ (removed at the end); a failing process's log is shown.
+int RunSegments(const Options& opt, long total, int jobs) {
+  const fs::path out(opt.out);
+  const fs::path dir = fs::path(opt.out + ".parts");
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  fs::create_directories(dir, ec);
+  if (ec) {
+    std::cerr << kProcess << ": error: --out: cannot create " << dir << ": " << ec.message() << std::endl;
+    return 2;
+  }
+  struct Part {
+    long first = 0, end = 0;
+    std::string file, log;
+    pid_t pid = -1;
+    int fd = -1;  // read end of its progress pipe
+    long frames = 0;
+  };
+  std::vector<Part> parts(jobs);
+  for (int i = 0; i < jobs; ++i) {
+    Part& p = parts[i];
+    p.first = total * i / jobs;
+    p.end = total * (i + 1) / jobs;
+    p.file = (dir / ("part" + std::to_string(i) + ".mp4")).string();
+    p.log = (dir / ("part" + std::to_string(i) + ".log")).string();
+    int fds[2];
+    if (::pipe(fds) != 0) {
+      std::cerr << kProcess << ": error: pipe: " << std::strerror(errno) << std::endl;
+      return 1;
+    }
+    std::vector<std::string> args = g_argv;
+    for (const std::string& a : {std::string("--jobs"), std::string("1"), std::string("--segment"),
+                                 std::to_string(p.first) + ":" + std::to_string(p.end), std::string("--out"), p.file,
+                                 std::string("--quiet"), std::string("--progress-fd"), std::to_string(fds[1])}) {
+      args.push_back(a);
+    }
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+      std::cerr << kProcess << ": error: fork: " << std::strerror(errno) << std::endl;
+      return 1;
+    }
+    if (pid == 0) {
+      ::close(fds[0]);
+      const int log = ::open(p.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (log >= 0) {
+        ::dup2(log, 1);
+        ::dup2(log, 2);
+      }
+      std::vector<char*> argv;
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv("/proc/self/exe", argv.data());
+      std::fprintf(stderr, "%s: error: exec: %s\n", kProcess, std::strerror(errno));
+      ::_exit(127);
+    }
+    ::close(fds[1]);
+    p.pid = pid;
+    p.fd = fds[0];
+  }
+  std::cerr << kProcess << ": rendering " << total << " frames in " << jobs << " segments, one process each"
+            << std::endl;
+  uvms::progress::Progress progress(kProcess, static_cast<double>(total), "frames",
+                                    opt.quiet ? uvms::progress::Mode::kNone : opt.progress);
+  long done = 0;
+  int open_pipes = jobs;
+  bool stopped = false;
+  while (open_pipes > 0) {
+    std::vector<pollfd> pfd;
+    for (const Part& p : parts) {
+      if (p.fd >= 0) pfd.push_back({p.fd, POLLIN, 0});
+    }
+    const int n = ::poll(pfd.data(), pfd.size(), 200);
+    if (g_stop && !stopped) {
+      for (const Part& p : parts) ::kill(p.pid, SIGINT);
+      stopped = true;
+    }
+    if (n <= 0) continue;
+    for (Part& p : parts) {
+      if (p.fd < 0) continue;
+      for (const pollfd& f : pfd) {
+        if (f.fd != p.fd || !(f.revents & (POLLIN | POLLHUP | POLLERR))) continue;
+        char buf[256];
+        const ssize_t r = ::read(p.fd, buf, sizeof(buf));
+        if (r > 0) {
+          p.frames += r;
+          done += r;
+        } else if (r == 0 || errno != EINTR) {
+          ::close(p.fd);
+          p.fd = -1;
+          --open_pipes;
+        }
+      }
+    }
+    const double elapsed = progress.Elapsed();
+    char extra[64];
+    std::snprintf(extra, sizeof(extra), ", %.1f frames/s", elapsed > 0 ? done / elapsed : 0.0);
+    progress.Update(static_cast<double>(done), extra);
+  }
+  int rc = 0;
+  for (Part& p : parts) {
+    int status = 0;
+    while (::waitpid(p.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (code != 0 && rc == 0) {
+      rc = code;
+      std::cerr << kProcess << ": error: the segment of frames " << p.first << " .. " << p.end - 1
+                << " failed (exit " << code << "); its log " << p.log << ":" << std::endl;
+      std::ifstream in(p.log);
+      std::cerr << in.rdbuf() << std::endl;
+    }
+  }
+  if (rc != 0 || g_stop) {
+    if (g_stop) std::cerr << kProcess << ": interrupted: no video written" << std::endl;
+    fs::remove_all(dir, ec);
+    return g_stop ? 130 : rc;
+  }
+  std::vector<std::string> files;
+  std::vector<long> firsts;
+  for (const Part& p : parts) {
+    files.push_back(p.file);
+    firsts.push_back(p.first);
+  }
+  try {
+    render::ConcatMp4(files, firsts, opt.fps, opt.out);
+  } catch (const std::exception& e) {
+    std::cerr << kProcess << ": error: joining the segments: " << e.what() << " (the parts are in " << dir << ")"
+              << std::endl;
+    return 1;
+  }
+  fs::remove_all(dir, ec);
+  const double wall = progress.Elapsed();
+  progress.Done();
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%s: wrote %s: %ld frames %dx%d at %.4g fps in %d segments joined without "
+                "re-encoding, in %.1f s (%.1f frames/s)",
+                kProcess, opt.out.c_str(), total, opt.width, opt.height, opt.fps, jobs, wall,
+                wall > 0 ? total / wall : 0.0);
+  std::cerr << buf << std::endl;
+  return 0;
+}
+
 int RunLog(const Options& opt) {
   uvms::replay::LogReader log(opt.log);
   std::vector<TruthSample> samples;
@@ -520,6 +661,16 @@ int RunLog(const Options& opt) {
     return 2;
   }
   const long total = static_cast<long>(std::floor((t1 - t0) * opt.fps + 1e-6)) + 1;
+  // --jobs: the frames in segments, each by a process of its own, joined without re-encoding.
+  const long jobs = std::min<long>(opt.jobs > 0 ? opt.jobs : Cores(), total / kMinSegmentFrames);
+  if (!opt.segment && jobs > 1 && opt.snapshot.empty() && !opt.benchmark) {
+    return RunSegments(opt, total, static_cast<int>(jobs));
+  }
+  long first = 0, end = total;  // the frames this process writes
+  if (opt.segment) {
+    first = std::min(opt.segment->first, total);
+    end = std::min(opt.segment->second, total);
+  }
 
   render::SceneSpec scene;
   std::unique_ptr<render::VoxelWorld> world;
@@ -556,15 +707,25 @@ int RunLog(const Options& opt) {
   std::cerr << kProcess << ": " << samples.size() << " " << opt.channel << " samples, "
             << t_first << " .. " << t_last << " s; rendering " << total << " frames of " << t0
             << " .. " << t1 << " s at " << opt.fps << " fps" << std::endl;
-  Progress progress(opt.quiet, total);
-  long done = 0;
-  for (; done < total && !g_stop; ++done) {
+  uvms::progress::Progress progress(kProcess, static_cast<double>(total), "frames",
+                                    opt.quiet ? uvms::progress::Mode::kNone : opt.progress);
+  for (long k = 0; k < first && !g_stop; ++k) maker->Skip(samples, t0 + static_cast<double>(k) / opt.fps);
+  long done = first;
+  for (; done < end && !g_stop; ++done) {
     const double t = t0 + static_cast<double>(done) / opt.fps;
     maker->Frame(samples, t);
-    progress.Tick(done + 1, t);
+    if (opt.progress_fd >= 0 && ::write(opt.progress_fd, "f", 1) < 0) {
+      // The parent is gone: finish the segment anyway (it removes the parts if it failed).
+    }
+    const double elapsed = progress.Elapsed();
+    char extra[96];
+    std::snprintf(extra, sizeof(extra), ", sim t = %.1f s, %.1f frames/s", t,
+                  elapsed > 0 ? (done + 1) / elapsed : 0.0);
+    progress.Update(static_cast<double>(done + 1), extra);
   }
   maker->Close();
   const double wall = progress.Elapsed();
+  if (!g_stop) progress.Done();
   if (g_stop) {
     std::cerr << kProcess << ": interrupted: " << done << " of " << total << " frames written"
               << std::endl;
@@ -635,7 +796,12 @@ int RunLive(const Options& opt) {
   int rc = 0;
   bool idle = false;
   bool reached_to = false;
-  Progress progress(opt.quiet, -1);
+  // Live: no total to reach; a line every 5 s (frames, simulation time, lag behind the truth).
+  const auto live_start = std::chrono::steady_clock::now();
+  auto live_last = live_start;
+  auto live_elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - live_start).count();
+  };
   while (!g_stop) {
     {
       std::unique_lock<std::mutex> lock(collector.mu_);
@@ -681,9 +847,13 @@ int RunLive(const Options& opt) {
       if (t > t_have || (t == t_have && !idle)) break;
       maker->Frame(local, t);
       ++done;
-      char extra[64];
-      std::snprintf(extra, sizeof(extra), ", %.1f s of truth behind", t_have - t);
-      progress.Tick(done, t, extra);
+      const auto now = std::chrono::steady_clock::now();
+      if (!opt.quiet && opt.progress != uvms::progress::Mode::kNone &&
+          std::chrono::duration<double>(now - live_last).count() >= 5.0) {
+        live_last = now;
+        std::fprintf(stderr, "%s: frame %ld, sim t = %.1f s, %.1f frames/s, %.1f s of truth behind\n",
+                     kProcess, done, t, done / live_elapsed(), t_have - t);
+      }
     }
     reached_to = finished;
     if (finished || idle) break;
@@ -712,7 +882,7 @@ int RunLive(const Options& opt) {
               << " samples older than their predecessor were dropped (a second run on the bus?)"
               << std::endl;
   }
-  const double wall = progress.Elapsed();
+  const double wall = live_elapsed();
   char buf[256];
   std::snprintf(buf, sizeof(buf), "%s: wrote %s: %ld frames %dx%d at %.4g fps, %s, from %ld samples (%s)",
                 kProcess, opt.out.c_str(), maker->frames(), opt.width, opt.height, opt.fps,
@@ -723,6 +893,7 @@ int RunLive(const Options& opt) {
 }
 
 int Main(int argc, char** argv) {
+  g_argv.assign(argv, argv + argc);
   Options opt;
   try {
     opt = ParseArgs(argc, argv);

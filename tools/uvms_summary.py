@@ -33,9 +33,19 @@ Keys of summary.json (SI units, angles in rad):
   mission), team_radius_m (+ team_radius_source: "mission" or "computed"), lcm_url,
   events {code: count} (SIM_EVENT.csv; {} without it), plus scenario, config, goal_tolerance,
   final_object_position, final_object_rpy, truth_samples.
+  deadline_misses                 real-time runs (null in lockstep): from the plant's SIM_EVENT
+                                  REALTIME_REPORT at the end of the run: physics_late_ticks (a
+                                  tick whose physics ended after the next tick was due) of ticks,
+                                  commands_late {<V>: ticks whose command had not arrived when
+                                  the physics started} and commands_late_total, achieved_speed,
+                                  target_speed, slowest_window_speed (over 5 s of wall time),
+                                  cannot_keep_real_time (the plant said so: REALTIME_OVERRUN),
+                                  controller_skipped_ticks {<V>: ticks a controller never stepped,
+                                  from DIR/logs/<V>.log}
 """
 import argparse
 import csv
+import glob
 import json
 import math
 import os
@@ -172,8 +182,9 @@ def dh_transform(a, alpha, d, theta):
                      [0.0, 0.0, 0.0, 1.0]])
 
 
-def end_effector_in_body(arm, q):
-    """p_BE_B, the end effector in the body frame for joint angles q [rad].
+def arm_points_in_body(arm, q):
+    """[p_BM, p_B1, ..., p_Bn, p_BE] in the body frame for joint angles q [rad]: the mount, the
+    origin of each DH frame and the end effector (uvms_log2mcap draws the arm through them).
 
     Mirrors math::ForwardKinematics of common/src/uvms_kinematics.cc with the vehicle at the
     origin: X_BE = X_BM A1(q1) A2(q2) A3(q3) A4(q4) X_4E, X_BM from arm_model.mount_position_m
@@ -187,13 +198,21 @@ def end_effector_in_body(arm, q):
     dh = arm["dh"]
     if not isinstance(dh, list) or len(dh) != len(q):
         raise ConfigProblem(f"config key 'arm_model.dh': expected {len(q)} DH rows")
+    points = [X[:3, 3].copy()]
     for k, row in enumerate(dh):
         theta = q[k] + num(row["theta_offset"], "dh.theta_offset")
         X = X @ dh_transform(num(row["a"], "dh.a"), num(row["alpha"], "dh.alpha"),
                              num(row["d"], "dh.d"), theta)
+        points.append(X[:3, 3].copy())
     X_4E = np.eye(4)
     X_4E[:3, 3] = nums(arm.get("tool_offset_m", [0.0, 0.0, 0.0]), 3, "arm_model.tool_offset_m")
-    return (X @ X_4E)[:3, 3]
+    points.append((X @ X_4E)[:3, 3])
+    return points
+
+
+def end_effector_in_body(arm, q):
+    """p_BE_B, the end effector in the body frame for joint angles q [rad]."""
+    return arm_points_in_body(arm, q)[-1]
 
 
 def team_radius(cfg, leader):
@@ -221,13 +240,21 @@ def read_csv(path):
     """{column: numpy float array, or list of str for quoted (string) columns}, row count.
 
     uvms_log2csv quotes strings and nothing else, so QUOTE_NONNUMERIC gives floats for numbers
-    (nan and inf included) and str for strings."""
+    (nan and inf included) and str for strings. The common case (every row with the header's
+    cell count, string columns quoted in every row, no empty cell) is parsed by numpy's C reader
+    (np.loadtxt: the same exact conversion, the same arrays); anything else by the csv module,
+    whose errors name the line."""
     broken = (f"{path}: truncated or corrupted (not as uvms_log2csv writes it); export it again: "
               "uvms_log2csv RUN/run.lcm RUN/csv")
     try:
         with open(path, newline="", encoding="utf-8") as f:
             header = f.readline().rstrip("\r\n").split(",")
-            rows = list(csv.reader(f, quoting=csv.QUOTE_NONNUMERIC))
+            body = f.read()
+        lines = body.splitlines()
+        fast = _read_csv_fast(header, lines) if lines else None
+        if fast is not None:
+            return fast, len(lines)
+        rows = list(csv.reader(lines, quoting=csv.QUOTE_NONNUMERIC))
         for i, r in enumerate(rows):
             if len(r) != len(header):
                 raise ValueError(f"line {i + 2} has {len(r)} cells, the header {len(header)}")
@@ -241,6 +268,50 @@ def read_csv(path):
     except (csv.Error, ValueError, UnicodeDecodeError) as e:
         raise SummaryError(f"{broken} ({e})") from e
     return cols, len(rows)
+
+
+def _read_csv_fast(header, lines):
+    """The columns of read_csv by np.loadtxt, or None when the rows are not the common case
+    (then the csv module reads them)."""
+    cells = lines[0].split(",")
+    if len(cells) != len(header) or any(c.count('"') not in (0, 2) for c in cells):
+        return None
+    strings = [k for k, c in enumerate(cells) if c.startswith('"')]
+    numbers = [k for k in range(len(header)) if not cells[k].startswith('"')]
+    commas = len(header) - 1
+    if any(line.count(",") != commas for line in lines):
+        return None
+    try:
+        cols = {}
+        if numbers:
+            data = np.loadtxt(lines, delimiter=",", dtype=float, usecols=numbers, ndmin=2,
+                              quotechar='"' if strings else None, comments=None)
+            for j, k in enumerate(numbers):
+                cols[header[k]] = np.ascontiguousarray(data[:, j])
+        if strings:
+            text = np.loadtxt(lines, delimiter=",", dtype=str, usecols=strings, ndmin=2, quotechar='"',
+                              comments=None)
+            for j, k in enumerate(strings):
+                if any(line.split(",")[k][:1] != '"' for line in lines[:1]):
+                    return None
+                cols[header[k]] = [str(v) for v in text[:, j]]
+    except ValueError:
+        return None
+    return {name: cols[name] for name in header}
+
+
+def plugin_vehicles(run_dir):
+    """The vehicles whose controller was one of the user's own (run_scenario.sh --controller,
+    named so in DIR/pids.txt): they may publish no <V>_CTRL."""
+    found = set()
+    try:
+        with open(os.path.join(run_dir, "pids.txt")) as f:
+            for line in f:
+                if "(--controller) --vehicle " in line:
+                    found.add(line.rsplit("--vehicle ", 1)[1].strip())
+    except OSError:
+        pass
+    return found
 
 
 def need_csv(csv_dir, channel, why):
@@ -393,12 +464,20 @@ def summarize(run_dir, config_path, lcm_url, wall_time, plant=None, cfg=None):
         # No object: the leader's controller steers its own end effector (docs/CONTROL.md), and
         # SIM_TRUTH carries no end-effector pose; its pose as the controller measured it (nav +
         # joints) is <V>_CTRL x_object.
+        # A controller of one's own (run_scenario.sh --controller) may publish no <V>_CTRL:
+        # then the hull's true pose (SIM_TRUTH) is what is reported.
         name = leaders[0][0]
-        controlled = f"{name} end effector ({name}_CTRL x_object)"
         lpath = os.path.join(csv_dir, f"{name}_CTRL.csv")
-        lctrl = need_csv(csv_dir, f"{name}_CTRL", "the end-effector path of a run without object")
-        p_WO = np.stack([column(lctrl, f"x_object_{i}", lpath) for i in range(3)], axis=1)
-        rpy_WO = np.stack([column(lctrl, f"x_object_{i}", lpath) for i in range(3, 6)], axis=1)
+        if os.path.isfile(lpath) or name not in plugin_vehicles(run_dir):
+            controlled = f"{name} end effector ({name}_CTRL x_object)"
+            lctrl = need_csv(csv_dir, f"{name}_CTRL", "the end-effector path of a run without object")
+            p_WO = np.stack([column(lctrl, f"x_object_{i}", lpath) for i in range(3)], axis=1)
+            rpy_WO = np.stack([column(lctrl, f"x_object_{i}", lpath) for i in range(3, 6)], axis=1)
+        else:
+            controlled = f"{name} hull (SIM_TRUTH; its controller of its own publishes no {name}_CTRL)"
+            k = [tcol(f"vehicle_name_{i}")[0] for i in range(int(tcol("num_vehicles")[0]))].index(name)
+            p_WO = np.stack([tcol(f"vehicle_position_{k}_{i}") for i in range(3)], axis=1)
+            rpy_WO = np.stack([tcol(f"vehicle_rpy_{k}_{i}") for i in range(3)], axis=1)
     pos_err = float(np.linalg.norm(p_WO[-1] - goal_p))
     ori_err = rotation_angle(rot_rpy(rpy_WO[-1]).T @ rot_rpy(goal_rpy))
 
@@ -418,6 +497,9 @@ def summarize(run_dir, config_path, lcm_url, wall_time, plant=None, cfg=None):
         if role == "leader":
             continue
         path = os.path.join(csv_dir, f"{name}_CTRL.csv")
+        if not os.path.isfile(path) and name in plugin_vehicles(run_dir):
+            ratios[name] = None  # a controller of its own, without <V>_CTRL: no estimate known
+            continue
         ctrl = need_csv(csv_dir, f"{name}_CTRL",
                         f"the estimation error of follower {name} (max_estimation_error_ratio)")
         follower = column(ctrl, "role", path) == ROLE_FOLLOWER
@@ -483,7 +565,78 @@ def summarize(run_dir, config_path, lcm_url, wall_time, plant=None, cfg=None):
         "navigation": navigation,
         "internal_force": squeeze,
         "truth": truth_summary(run_dir),
+        "deadline_misses": deadline_summary(run_dir, csv_dir),
+        "bus_checks": bus_checks_summary(run_dir),
     }
+
+
+REALTIME_REPORT = re.compile(
+    r"deadline misses: physics (\d+) of (\d+) ticks; commands late or missing:(.*) \(total (\d+)\); "
+    r"achieved speed ([-+0-9.e]+)x of ([-+0-9.e]+)x; slowest [0-9.]+ s window (?:([-+0-9.e]+)x|none[^;]*)")
+
+
+def deadline_summary(run_dir, csv_dir):
+    """deadline_misses of summary.json (see the module's doc), None without REALTIME_REPORT."""
+    event_path = os.path.join(csv_dir, "SIM_EVENT.csv")
+    if not os.path.isfile(event_path):
+        return None
+    ev, n = read_csv(event_path)
+    if not n:
+        return None
+    codes, texts = column(ev, "code", event_path), column(ev, "text", event_path)
+    reports = [t for c, t in zip(codes, texts) if c == "REALTIME_REPORT"]
+    if not reports:
+        return None
+    m = REALTIME_REPORT.search(reports[-1])
+    if not m:
+        raise SummaryError(f"{event_path}: REALTIME_REPORT text not understood: {reports[-1]!r}")
+    parts = m.group(3).split()
+    late = {parts[i]: int(parts[i + 1]) for i in range(0, len(parts) - 1, 2)}
+    skipped = {}
+    for v in late:
+        try:
+            with open(os.path.join(run_dir, "logs", v + ".log"), encoding="utf-8", errors="replace") as f:
+                found = re.findall(r"real time: (\d+) tick\(s\) skipped", f.read())
+            skipped[v] = int(found[-1]) if found else 0
+        except OSError:
+            skipped[v] = None
+    return {
+        "physics_late_ticks": int(m.group(1)),
+        "ticks": int(m.group(2)),
+        "commands_late": late,
+        "commands_late_total": int(m.group(4)),
+        "achieved_speed": finite(float(m.group(5))),
+        "target_speed": finite(float(m.group(6))),
+        "slowest_window_speed": finite(float(m.group(7))) if m.group(7) else None,
+        "cannot_keep_real_time": "REALTIME_OVERRUN" in codes,
+        "controller_skipped_ticks": skipped,
+    }
+
+
+BUS_CHECKS = re.compile(r"^(\S+): bus checks: accepted (\d+), dropped (\d+)(?: \((.*)\))?$")
+
+
+def bus_checks_summary(run_dir):
+    """The authenticated bus (docs/SECURITY.md): per process, the messages its receive side
+    accepted and those it dropped, per channel and reason, from the "bus checks:" line each
+    process prints when it exits (logs/*.log). None when no process checked (authentication and
+    the source allowlist off)."""
+    out = {}
+    for log in sorted(glob.glob(os.path.join(run_dir, "logs", "*.log"))):
+        with open(log, encoding="utf-8", errors="replace") as f:
+            for line in f:
+                m = BUS_CHECKS.match(line.strip())
+                if not m:
+                    continue
+                drops = {}
+                for item in (m.group(4) or "").split(", "):
+                    if " " in item and "=" in item:
+                        channel, rest = item.split(" ", 1)
+                        reason, n = rest.split("=", 1)
+                        drops.setdefault(channel, {})[reason] = int(n)
+                out[m.group(1)] = {"accepted": int(m.group(2)), "dropped": int(m.group(3)),
+                                   "drops": drops}
+    return out or None
 
 
 def truth_summary(run_dir):

@@ -9,6 +9,7 @@ add_library(uvms_bus_defaults INTERFACE)
 target_include_directories(uvms_bus_defaults INTERFACE defaults/include)
 
 add_library(uvms_bus STATIC
+  src/auth.cc
   src/channels.cc
   src/command_messages.cc
   src/ctrl_messages.cc
@@ -27,4 +28,5 @@ add_library(uvms_bus STATIC
   src/sensor_messages.cc
   src/validate.cc)
 target_include_directories(uvms_bus PUBLIC include)
-target_link_libraries(uvms_bus PUBLIC uvms_bus_defaults uvms_lcmtypes uvms_common PkgConfig::LCM Threads::Threads)
+target_link_libraries(uvms_bus PUBLIC uvms_bus_defaults uvms_lcmtypes uvms_common PkgConfig::LCM Threads::Threads
+                      PkgConfig::NETTLE)

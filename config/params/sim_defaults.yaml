@@ -3,7 +3,8 @@
 include:
   - sensors_typical.yaml
 sim:
-  physics_step_s: 0.001     # Bullet step
+  physics_step_s: 0.0025    # Bullet step (40 per control period; docs/PERFORMANCE.md, issue 22)
+  joint_damper: exponential # arm joint dampers exact per joint: stable at this step (docs/MODEL.md)
   control_period_s: 0.1     # the paper's sampling time
   duration_s: 120.0
   truth_rate_hz: 30.0

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "uvms/acomms/channel.h"
+#include "uvms/bus/auth.h"
 #include "uvms/bus/channels.h"
 #include "uvms/bus/events.h"
 #include "uvms/bus/lcm_open.h"
@@ -44,6 +45,9 @@ constexpr const char* kUsage =
     "                  seconds (60); after it, sim.lockstep.tick_timeout_s applies\n"
     "  --print-subscriptions  print the channels it listens to and exit\n"
     "  --check         load the comms config and exit (0 = valid)\n"
+    "  --bus-key FILE  authenticated bus: sign every message with the run's key (FILE: 32..4096\n"
+    "                  bytes, mode 0600) and drop received ones that fail (docs/SECURITY.md)\n"
+    "  --bus-allow-sources CH=ADDR[,ADDR][;CH=...]  accept CH only from these IPv4 addresses\n"
     "exit codes: 0 end of run, 2 bad config or arguments, 3 LCM unusable, 4 no SIM_TICK\n"
     "(the plant is gone)\n";
 
@@ -291,7 +295,7 @@ class AcommsProcess {
   }
 
   void PublishRx() {
-    for (size_t v = 0; v < rx_.size(); ++v) lcm_->publish(rx_channels_[v], &rx_[v]);
+    for (size_t v = 0; v < rx_.size(); ++v) uvms::bus::Publish(lcm_, rx_channels_[v], &rx_[v]);
   }
 
   void PublishEvent(int8_t severity, const std::string& code, const std::string& vehicle,
@@ -344,6 +348,10 @@ int main(int argc, char** argv) {
     std::cout << "uvms_acomms: " << config_path << ": valid comms config (modem "
               << cfg.channel.modem.name << ", " << cfg.channel.num_modems << " modems)\n";
     return 0;
+  }
+  if (!print_subscriptions) {
+    uvms::bus::ApplyBusSecurityOrExit(args.bus_key, args.bus_allow_sources,
+                                      uvms::bus::AcommsSender(), "uvms_acomms");
   }
   std::unique_ptr<lcm::LCM> lcm = print_subscriptions ? std::make_unique<lcm::LCM>("memq://")
                                                       : uvms::bus::OpenLcmOrExit(url, "uvms_acomms");

@@ -91,6 +91,7 @@ Plant::Plant(const PlantConfig& config) : impl_(std::make_unique<Impl>()), confi
   Impl& m = *impl_;
   m.cfg = config;
   m.h = config.sim.physics_step_s;
+  m.exponential_dampers = config.sim.joint_damper == "exponential";
   m.truth_every = std::max<int64_t>(
       1, static_cast<int64_t>(std::llround(1.0 / (config.sim.truth_rate_hz * m.h))));
   CheckPlantConfig(config);
@@ -372,6 +373,7 @@ void Plant::Impl::CheckJointDampers(const PlantConfig& config) {
     veh.dyn->Update(*veh.mb);
     veh.joint_inverse_inertia0.resize(veh.num_links);
     for (int i = 0; i < veh.num_links; ++i) veh.joint_inverse_inertia0(i) = veh.dyn->JointInverseInertia(i);
+    if (exponential_dampers) continue;  // stable at any step
     for (int i = 0; i < veh.num_links; ++i) {
       const double c = arm.joint_damping_nm_s(i) + arm.servo_damping_nms_rad(i);
       const double hgc = h * veh.dyn->JointInverseInertia(i) * c;

@@ -59,7 +59,7 @@ void LoadRealtimeSection(const Node& r, SimSpec* cfg) {
 
 void LoadSimSection(const Node& sim, SimSpec* cfg) {
   sim.CheckKeys({"physics_step_s", "control_period_s", "duration_s", "truth_rate_hz",
-                 "solver_iterations", "grasp_solver", "lockstep", "realtime"});
+                 "solver_iterations", "grasp_solver", "joint_damper", "lockstep", "realtime"});
   cfg->physics_step_s = sim["physics_step_s"].AsInRange(1e-5, 0.01, "[s]");
   cfg->control_period_s = sim["control_period_s"].AsInRange(1e-3, 1.0, "[s]");
   const double ratio = cfg->control_period_s / cfg->physics_step_s;
@@ -79,6 +79,11 @@ void LoadSimSection(const Node& sim, SimSpec* cfg) {
   cfg->grasp_solver = sim.GetString("grasp_solver", "direct");
   if (cfg->grasp_solver != "direct" && cfg->grasp_solver != "bullet") {
     sim["grasp_solver"].Fail("'direct' (exact grasp solve) or 'bullet' (btMultiBodyFixedConstraint)");
+  }
+  cfg->joint_damper = sim.GetString("joint_damper", "explicit");
+  if (cfg->joint_damper != "explicit" && cfg->joint_damper != "exponential") {
+    sim["joint_damper"].Fail("'explicit' (c qdot, stable while h g c < 2) or 'exponential' (exact for the "
+                             "joint's damper alone, stable at any step)");
   }
   if (sim.Has("lockstep")) LoadLockstepSection(sim["lockstep"], cfg);
   if (sim.Has("realtime")) LoadRealtimeSection(sim["realtime"], cfg);

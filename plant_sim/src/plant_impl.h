@@ -142,6 +142,7 @@ struct Plant::Impl {
   StepProfile profile;
 
   double h = 0.001;
+  bool exponential_dampers = false;  // sim.joint_damper: exponential
   int64_t truth_every = 33;  // physics steps between truth samples (rounded)
   int accel_history = 0;  // steps of acceleration history available (0, 1, 2)
 

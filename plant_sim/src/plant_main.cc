@@ -7,10 +7,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
+#include <iomanip>
+#include <sstream>
 #include <iostream>
 #include <string>
 #include <thread>
 
+#include "uvms/bus/auth.h"
 #include "uvms/bus/channels.h"
 #include "uvms/bus/command_messages.h"
 #include "uvms/bus/events.h"
@@ -20,6 +24,7 @@
 #include "uvms/bus/sensor_messages.h"
 #include "uvms/bus/validate.h"
 #include "uvms/common/cpu_time.h"
+#include "uvms/common/progress.h"
 #include "uvms/config/config.h"
 #include "uvms/config/models.h"
 #include "uvms/plant/plant.h"
@@ -63,8 +68,14 @@ constexpr const char* kUsage =
     "                   merged config with its nominal: sections, without the truth sections\n"
     "                   (config/models.h BeliefOnly), as JSON, and exit (a run's belief.json,\n"
     "                   the config run_scenario.sh gives every uvms_ctrl and uvms_nav)\n"
+    "  --bus-key FILE   authenticated bus: sign every message with the run's key (FILE: 32..4096\n"
+    "                   bytes, mode 0600), drop received ones that fail (docs/SECURITY.md)\n"
+    "  --bus-allow-sources CH=ADDR[,ADDR][;CH=...]  accept CH only from these IPv4 addresses\n"
     "exit codes: 0 done, 2 bad config or arguments, 3 LCM unusable, 4 a controller never said\n"
-    "hello, 5 a controller was lost (on_lost: abort), 130/143 interrupted\n"
+    "hello, 5 a controller was lost (sim.lockstep.on_lost: abort; lockstep or real time), 130/143\n"
+    "interrupted\n"
+    "real time: the end lines give the deadline misses (physics late, commands late per vehicle)\n"
+    "and the achieved speed; below 0.9 x --speed over 3 s it says 'cannot keep real time' once\n"
     "environment: UVMS_BUS_DROP, UVMS_BUS_DELAY_MS, UVMS_BUS_SEED make the bus lossy (tests;\n"
     "docs/RELIABILITY.md)\n";
 
@@ -100,6 +111,7 @@ struct Options {
   bool print_truth = false;
   bool print_belief = false;
   std::string key_report;
+  std::string bus_key, bus_allow_sources;
 };
 
 bool ParseArgs(int argc, char** argv, Options* o) {
@@ -137,6 +149,8 @@ bool ParseArgs(int argc, char** argv, Options* o) {
     else if (a == "--print-truth") o->print_truth = true;
     else if (a == "--print-belief") o->print_belief = true;
     else if (a == "--key-report") o->key_report = value("--key-report");
+    else if (a == "--bus-key") o->bus_key = value("--bus-key");
+    else if (a == "--bus-allow-sources") o->bus_allow_sources = value("--bus-allow-sources");
     else if (a == "-h" || a == "--help") { std::cout << kUsage; std::exit(0); }
     else {
       std::cerr << "uvms_plant: error: unknown argument '" << a << "'\n" << kUsage;
@@ -151,6 +165,8 @@ bool ParseArgs(int argc, char** argv, Options* o) {
     std::cerr << "uvms_plant: error: --config SCENARIO.yaml is required\n" << kUsage;
     return false;
   }
+  // A bad key file or allowlist is refused before anything else (also with --check).
+  uvms::bus::CheckBusSecurityOrExit(o->bus_key, o->bus_allow_sources, "uvms_plant");
   return true;
 }
 
@@ -218,6 +234,20 @@ int LoadScenario(const Options& opt, Setup* setup) {
       std::cout << uvms::plant::TruthJson(cfg) << std::flush;
       return std::cout ? 0 : 1;
     }
+    // The queries of the config alone answer before the world is built (run_scenario.sh asks
+    // them after --check, which builds it).
+    if (opt.nav_source) {
+      std::cout << cfg.sensors.nav_source << "\n";
+      return 0;
+    }
+    if (opt.comms) {
+      std::cout << (cfg.comms ? "acoustic" : "none") << "\n";
+      return 0;
+    }
+    if (opt.list_vehicles) {
+      for (const auto& v : cfg.vehicles) std::cout << v.name << " " << v.role << "\n";
+      return 0;
+    }
     if (opt.duration > 0) cfg.sim.duration_s = opt.duration;
     setup->plant = std::make_unique<uvms::plant::Plant>(cfg);
   } catch (const uvms::config::ConfigError& e) {
@@ -226,18 +256,6 @@ int LoadScenario(const Options& opt, Setup* setup) {
   } catch (const std::exception& e) {
     std::cerr << "uvms_plant: config error: " << opt.config << ": " << e.what() << std::endl;
     return 2;
-  }
-  if (opt.nav_source) {
-    std::cout << cfg.sensors.nav_source << "\n";
-    return 0;
-  }
-  if (opt.comms) {
-    std::cout << (cfg.comms ? "acoustic" : "none") << "\n";
-    return 0;
-  }
-  if (opt.list_vehicles) {
-    for (const auto& v : cfg.vehicles) std::cout << v.name << " " << v.role << "\n";
-    return 0;
   }
   if (opt.check) {
     if (!opt.key_report.empty()) uvms::config::WriteKeyUses(opt.key_report);
@@ -388,12 +406,35 @@ class PlantRun {
         exit_code = 5;
         break;
       }
+      CountCommandMisses(r, k_);
       ApplyCommands(r, k_, utime);
       StepPhysics(k_);
+      WatchRealTime(k_, utime);
+      ReportProgress(k_ + 1);
+    }
+    wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+    // A run shorter than the speed window that did not keep up is told so at its end.
+    if (opt_.realtime && !said_slow_ && wall_s_ >= 1.0 &&
+        plant_.time() / wall_s_ < kSlowFraction * opt_.speed) {
+      std::ostringstream over;
+      over << std::fixed << std::setprecision(1) << "the whole run (" << wall_s_ << " s of wall time)";
+      SaySlow(plant_.time() / wall_s_, over.str(), k_, ToUtime(plant_.time()));
+    }
+    if (opt_.realtime) {
+      server_.PublishEvent(ToUtime(plant_.time()), uvms::bus::kSeverityInfo, "REALTIME_REPORT", "",
+                           DeadlineReport());
     }
     server_.RunTick(k_, ToUtime(plant_.time()), true, nullptr);
-    wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
     return exit_code;
+  }
+
+  // A line at each tenth of the run (simulated time), for scripts/run_scenario.sh to show.
+  void ReportProgress(int64_t ticks_done) {
+    const double wall = progress_.Elapsed();
+    char extra[64];
+    std::snprintf(extra, sizeof(extra), ", real-time factor %.1f",
+                  wall > 0 ? static_cast<double>(ticks_done) * T_ / wall : 0.0);
+    progress_.Update(static_cast<double>(ticks_done) * T_, extra);
   }
 
   // The end-of-run line on stderr.
@@ -410,6 +451,29 @@ class PlantRun {
                 << server_.link().received() << " datagrams received";
     }
     std::cerr << std::endl;
+    if (opt_.realtime) std::cerr << "uvms_plant: " << DeadlineReport() << std::endl;
+  }
+
+  // Real time: "deadline misses: physics N of K ticks, ..." (one line, read by
+  // tools/uvms_summary.py from logs/plant.log, and the text of the REALTIME_REPORT event).
+  std::string DeadlineReport() const {
+    std::ostringstream o;
+    const double wall = wall_s_ > 0 ? wall_s_ : 0.0;
+    o << "deadline misses: physics " << physics_late_ << " of " << k_ << " ticks; commands late or missing:";
+    int64_t total = 0;
+    for (int v = 0; v < n_; ++v) {
+      o << " " << names_[static_cast<size_t>(v)] << " " << cmd_late_[static_cast<size_t>(v)];
+      total += cmd_late_[static_cast<size_t>(v)];
+    }
+    o << " (total " << total << "); achieved speed " << (wall > 0 ? plant_.time() / wall : 0.0)
+      << "x of " << opt_.speed << "x; slowest " << kSpeedWindowS << " s window ";
+    if (slowest_speed_ < 1e9) {
+      o << slowest_speed_ << "x";
+    } else {
+      o << "none (shorter run)";
+    }
+    o << "; cannot-keep-real-time notices " << (said_slow_ ? 1 : 0);
+    return o.str();
   }
 
  private:
@@ -429,7 +493,7 @@ class PlantRun {
 
   void PublishTruth(const uvms::plant::TruthSample& s, int64_t k) {
     const auto m = uvms::bus::ToTruthMessage(ToTruthValues(s), names_, k, rejected_);
-    lcm_->publish(uvms::bus::kTruthChannel, &m);
+    uvms::bus::Publish(lcm_, uvms::bus::kTruthChannel, &m);
   }
 
   // The sensor messages of tick k, built once so that a re-publication repeats them exactly,
@@ -497,24 +561,24 @@ class PlantRun {
 
   // One publication of the tick's sensors; `all` (a re-publication): the newest of every kind.
   void PublishSensors(bool all) {
-    if (cfg_.comms) lcm_->publish(uvms::bus::kModemGeometryChannel, &geometry_);
+    if (cfg_.comms) uvms::bus::Publish(lcm_, uvms::bus::kModemGeometryChannel, &geometry_);
     for (int v = 0; v < n_; ++v) {
       const size_t i = static_cast<size_t>(v);
       const std::string& name = cfg_.vehicles[i].name;
       if (onboard_) {
         // Every raw message of the tick, on a re-publication too (uvms_nav needs them all).
         const auto& m = raw_[i];
-        for (const auto& x : m.imu) lcm_->publish(uvms::bus::ImuChannel(name), &x);
-        for (const auto& x : m.dvl) lcm_->publish(uvms::bus::DvlChannel(name), &x);
-        for (const auto& x : m.depth) lcm_->publish(uvms::bus::DepthChannel(name), &x);
-        for (const auto& x : m.ahrs) lcm_->publish(uvms::bus::AhrsChannel(name), &x);
-        for (const auto& x : m.usbl) lcm_->publish(uvms::bus::UsblChannel(name), &x);
+        for (const auto& x : m.imu) uvms::bus::Publish(lcm_, uvms::bus::ImuChannel(name), &x);
+        for (const auto& x : m.dvl) uvms::bus::Publish(lcm_, uvms::bus::DvlChannel(name), &x);
+        for (const auto& x : m.depth) uvms::bus::Publish(lcm_, uvms::bus::DepthChannel(name), &x);
+        for (const auto& x : m.ahrs) uvms::bus::Publish(lcm_, uvms::bus::AhrsChannel(name), &x);
+        for (const auto& x : m.usbl) uvms::bus::Publish(lcm_, uvms::bus::UsblChannel(name), &x);
       } else if (nav_due_ || (all && stamps_.nav >= 0)) {
-        lcm_->publish(uvms::bus::NavChannel(name), &nav_[i]);
+        uvms::bus::Publish(lcm_, uvms::bus::NavChannel(name), &nav_[i]);
       }
-      if (ft_due_ || (all && stamps_.ft >= 0)) lcm_->publish(uvms::bus::FtChannel(name), &ft_[i]);
+      if (ft_due_ || (all && stamps_.ft >= 0)) uvms::bus::Publish(lcm_, uvms::bus::FtChannel(name), &ft_[i]);
       if (joints_due_ || (all && stamps_.joints >= 0)) {
-        lcm_->publish(uvms::bus::JointsChannel(name), &joints_[i]);
+        uvms::bus::Publish(lcm_, uvms::bus::JointsChannel(name), &joints_[i]);
       }
     }
   }
@@ -526,6 +590,62 @@ class PlantRun {
     const double wait =
         std::chrono::duration<double>(target - std::chrono::steady_clock::now()).count();
     if (wait > 0) server_.Pump(wait);
+  }
+
+  // Real time: a deadline miss of the commands is a tick whose command of a vehicle (one not
+  // lost) had not arrived when the physics of the tick started (the plant used an older one,
+  // or none).
+  void CountCommandMisses(const TickResult& r, int64_t k) {
+    if (!opt_.realtime) return;
+    for (int v = 0; v < n_; ++v) {
+      const std::string& name = names_[static_cast<size_t>(v)];
+      if (std::find(server_.lost().begin(), server_.lost().end(), name) != server_.lost().end()) continue;
+      const auto it = r.commands.find(name);
+      if (it == r.commands.end() || it->second.tick < k) ++cmd_late_[static_cast<size_t>(v)];
+    }
+  }
+
+  // Real time: a deadline miss of the physics is a tick whose physics ended after the wall time
+  // at which the next tick was due. When the achieved speed over the last kSpeedWindowS of wall
+  // time is below kSlowFraction of the target, the plant says so once (stderr and a SIM_EVENT
+  // REALTIME_OVERRUN) with the achieved speed; the run goes on as fast as it can.
+  static constexpr double kSpeedWindowS = 3.0;
+  static constexpr double kSlowFraction = 0.9;
+  void WatchRealTime(int64_t k, int64_t utime) {
+    if (!opt_.realtime) return;
+    const auto now = std::chrono::steady_clock::now();
+    const auto due = wall0_ + std::chrono::duration<double>((k + 1) * T_ / opt_.speed);
+    if (now > due) ++physics_late_;
+    const double wall = std::chrono::duration<double>(now - wall0_).count();
+    const double sim = plant_.time();
+    speed_samples_.emplace_back(wall, sim);
+    while (speed_samples_.size() > 2 && wall - speed_samples_[1].first >= kSpeedWindowS) {
+      speed_samples_.pop_front();
+    }
+    const auto& [w0, s0] = speed_samples_.front();
+    if (wall - w0 < kSpeedWindowS) return;
+    const double speed = (sim - s0) / (wall - w0);
+    slowest_speed_ = std::min(slowest_speed_, speed);
+    if (speed >= kSlowFraction * opt_.speed || said_slow_) return;
+    std::ostringstream over;
+    over << std::fixed << std::setprecision(1) << "the last " << (wall - w0) << " s of wall time";
+    SaySlow(speed, over.str(), k + 1, utime);
+  }
+
+  // "cannot keep real time: achieved ..." on stderr and as SIM_EVENT REALTIME_OVERRUN (once).
+  void SaySlow(double speed, const std::string& over, int64_t ticks, int64_t utime) {
+    said_slow_ = true;
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(2) << "cannot keep real time: achieved " << speed << "x over "
+      << over << " (target " << opt_.speed << "x, t = " << plant_.time()
+      << " s); deadline misses so far: physics "
+      << physics_late_ << " of " << ticks << " ticks, commands";
+    int64_t total = 0;
+    for (auto c : cmd_late_) total += c;
+    o << " " << total << " (all vehicles); the run goes on as fast as it can (fewer vehicles, "
+      << "idle cores or a lower --speed would keep it)";
+    std::cerr << "uvms_plant: " << o.str() << std::endl;
+    server_.PublishEvent(utime, uvms::bus::kSeverityWarning, "REALTIME_OVERRUN", "", o.str());
   }
 
   // --commands-from: the recorded command of tick k for every vehicle.
@@ -554,8 +674,14 @@ class PlantRun {
       const size_t i = static_cast<size_t>(v);
       const std::string& name = cfg_.vehicles[i].name;
       const auto it = r.commands.find(name);
-      const bool stale = it == r.commands.end() ||
-                         (opt_.realtime && r.command_age_s.at(name) > cfg_.sim.stale_command_limit_s);
+      // Real time: stale is older than stale_command_limit_s of simulated time and, so that a
+      // controller that is alive but slow (an overloaded machine: its commands come, but a few
+      // ticks late) is not taken for a dead one, nothing heard from it for as long in wall time.
+      const bool stale =
+          it == r.commands.end() ||
+          (opt_.realtime && r.command_age_s.at(name) > cfg_.sim.stale_command_limit_s &&
+           (r.silent_s.count(name) == 0 ||
+            r.silent_s.at(name) > cfg_.sim.stale_command_limit_s / opt_.speed));
       if (stale) {
         if (!failsafe_[i] && (k > 0 || !opt_.realtime)) {
           failsafe_[i] = true;
@@ -625,7 +751,15 @@ class PlantRun {
   std::vector<uvms::plant::TruthSample> truth_;
   std::chrono::steady_clock::time_point wall0_;
   double wall_s_ = 0.0;
+  // Real time: deadline misses and the achieved speed (WatchRealTime, CountCommandMisses).
+  int64_t physics_late_ = 0;
+  std::vector<int64_t> cmd_late_ = std::vector<int64_t>(static_cast<size_t>(n_), 0);
+  std::deque<std::pair<double, double>> speed_samples_;  // (wall, sim) after each tick
+  double slowest_speed_ = 1e9;
+  bool said_slow_ = false;
   int64_t k_ = 0;
+  uvms::progress::Progress progress_{"uvms_plant", static_cast<double>(ticks_) * T_,
+                                     "s simulated", uvms::progress::Mode::kLines};
 };
 
 }  // namespace
@@ -637,6 +771,8 @@ int main(int argc, char** argv) {
   if (const int rc = LoadScenario(opt, &setup); rc >= 0) return rc;
   if (const int rc = LoadReplay(opt, &setup); rc >= 0) return rc;
 
+  uvms::bus::ApplyBusSecurityOrExit(opt.bus_key, opt.bus_allow_sources,
+                                    uvms::bus::PlantSender(), "uvms_plant");
   auto lcm = uvms::bus::OpenLcmOrExit(opt.lcm_url, "uvms_plant");
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);

@@ -118,7 +118,7 @@ void Plant::Impl::ApplyActuators() {
     veh.mb->addBaseForce(ToBtVec(Eigen::Vector3d(R_WB * tw.head<3>())));
     veh.mb->addBaseTorque(ToBtVec(Eigen::Vector3d(R_WB * tw.tail<3>())));
     // M at the start of the step: for the grasp solve, and for an engaged end stop.
-    bool need_dynamics = veh.has_grasp();
+    bool need_dynamics = veh.has_grasp() || exponential_dampers;
     for (int i = 0; i < veh.num_links && !need_dynamics; ++i) {
       const double q = veh.mb->getJointPos(i);
       need_dynamics = q < cfg.arm.joint_lower_rad(i) || q > cfg.arm.joint_upper_rad(i);
@@ -143,14 +143,24 @@ void Plant::Impl::ApplyActuators() {
 double Plant::Impl::JointTorque(Vehicle& veh, int i) {
   const ArmModel& arm = cfg.arm;
   const double q = veh.mb->getJointPos(i), qd = veh.mb->getJointVel(i);
+  // sim.joint_damper: exponential: the dampers c = gearbox + servo, integrated exactly over the
+  // step for this joint alone (qdot' = -g c qdot, g its effective inverse inertia at this
+  // step's pose): the torque c_h qdot, c_h = c (1 - exp(-x)) / x with x = h g c (-> c as h -> 0;
+  // the velocity is never reversed, stable at any step). Otherwise c_h = c (explicit).
+  double damper_scale = 1.0;
+  if (exponential_dampers && veh.dyn) {
+    const double c = arm.joint_damping_nm_s(i) + (veh.servo ? arm.servo_damping_nms_rad(i) : 0.0);
+    const double x = h * veh.dyn->M_chol.InverseDiagonal(6 + i) * c;
+    if (x > 1e-12) damper_scale = -std::expm1(-x) / x;
+  }
   double drive = veh.tau_cmd(i);
   if (veh.servo) {
     // The arm's own joint loop at the physics rate (firmware), feed-forward included,
     // limited by the joint's torque limit (docs/MODEL.md, "Arm joint drives").
-    drive += arm.servo_stiffness_nm_rad(i) * (veh.q_ref(i) - q) - arm.servo_damping_nms_rad(i) * qd;
+    drive += arm.servo_stiffness_nm_rad(i) * (veh.q_ref(i) - q) - damper_scale * arm.servo_damping_nms_rad(i) * qd;
     drive = std::clamp(drive, -arm.joint_torque_limit_nm(i), arm.joint_torque_limit_nm(i));
   }
-  double tau = drive - arm.joint_damping_nm_s(i) * qd;
+  double tau = drive - damper_scale * arm.joint_damping_nm_s(i) * qd;
   // Unmodelled Coulomb friction (truth_perturbation.faults): at most f against the motion; a
   // joint that this torque can stop within the step sticks. The stopping torque is implicit for
   // this joint alone, taken with twice its start inverse inertia (so it never reverses the

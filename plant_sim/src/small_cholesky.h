@@ -1,6 +1,7 @@
 #pragma once
 // Small dense Cholesky solvers for the grasp solve (fixed size 6) and the UVMS mass matrix
 // (run-time size 6 + m, m the arm's joints, at most MaxN: BoundedCholesky). Internal to the plant (plant_sim/src).
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -139,6 +140,19 @@ class BoundedCholesky {
     cholesky::Factor(A, n_, &L_, &inv_diag_);
   }
   int size() const { return n_; }
+  /// (A^-1)_jj = |L^-1 e_j|^2: one forward substitution that starts at row j (the rows above
+  /// are zero).
+  double InverseDiagonal(int j) const {
+    std::array<double, MaxN> y{};
+    double sum = 0.0;
+    for (int i = j; i < n_; ++i) {
+      double v = i == j ? 1.0 : 0.0;
+      for (int k = j; k < i; ++k) v -= L_(i, k) * y[k];
+      y[i] = v * inv_diag_(i);
+      sum += y[i] * y[i];
+    }
+    return sum;
+  }
   Vector ForwardSolve(const Vector& b) const {
     Vector y(n_);
     cholesky::Forward(L_, inv_diag_, n_, b, &y);

@@ -12,6 +12,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -70,6 +71,28 @@ struct EventLog {
   }
 };
 
+// The server's config of a two-vehicle team (UVMS0, UVMS1; 8 thrusters, 4 joints each).
+LockstepServerConfig TwoVehicleConfig() {
+  LockstepServerConfig cfg;
+  cfg.vehicles = {"UVMS0", "UVMS1"};
+  for (const auto& name : cfg.vehicles) cfg.counts[name] = ActuatorCounts{8, 4};
+  return cfg;
+}
+
+// The two clients of that team on `lcm`, each stepping its own Recorder; Hello() says hello
+// for both.
+struct TwoRecordedClients {
+  Recorder ra, rb;
+  LockstepClient a, b;
+  explicit TwoRecordedClients(lcm::LCM* lcm)
+      : a(lcm, "UVMS0", 4, [this](const tick_t& t, const SensorSnapshot& s) { return ra.Step(t, s); }),
+        b(lcm, "UVMS1", 4, [this](const tick_t& t, const SensorSnapshot& s) { return rb.Step(t, s); }) {}
+  void Hello() {
+    a.SendHello();
+    b.SendHello();
+  }
+};
+
 using Run = std::vector<std::vector<double>>;  // per tick, per vehicle: thrust values
 
 struct MemqRun {
@@ -88,10 +111,8 @@ MemqRun RunMemq(int ticks, const std::set<int64_t>& drop_ticks,
                 const std::set<int64_t>& drop_nav_of_b = {}) {
   lcm::LCM lcm("memq://");
   EXPECT_TRUE(lcm.good());
-  const std::vector<std::string> vehicles = {"UVMS0", "UVMS1"};
-  LockstepServerConfig cfg;
-  cfg.vehicles = vehicles;
-  for (const auto& name : cfg.vehicles) cfg.counts[name] = ActuatorCounts{8, 4};
+  LockstepServerConfig cfg = TwoVehicleConfig();
+  const std::vector<std::string> vehicles = cfg.vehicles;
   cfg.retransmit_timeout_s = 0.02;
   cfg.lost_limit_s = 2.0;
   LockstepServer server(&lcm, cfg);
@@ -253,23 +274,15 @@ TEST(LockstepMemq, SilentControllerIsDeclaredLostWithinTheLimit) {
     lcm::LCM lcm("memq://");
     EventLog log;
     lcm.subscribe(kEventChannel, &EventLog::Handle, &log);
-    LockstepServerConfig cfg;
-    cfg.vehicles = {"UVMS0", "UVMS1"};
-    for (const auto& name : cfg.vehicles) cfg.counts[name] = ActuatorCounts{8, 4};
+    LockstepServerConfig cfg = TwoVehicleConfig();
     cfg.retransmit_timeout_s = 0.02;
     cfg.lost_limit_s = 0.3;
     cfg.lost_policy = policy;
     LockstepServer server(&lcm, cfg);
-    Recorder ra, rb;
-    LockstepClient a(&lcm, "UVMS0", 4, [&](const tick_t& t, const SensorSnapshot& s) {
-      return ra.Step(t, s);
-    });
-    LockstepClient b(&lcm, "UVMS1", 4, [&](const tick_t& t, const SensorSnapshot& s) {
-      return rb.Step(t, s);
-    });
-    b.answer_filter = [](int64_t k) { return k < 5; };  // silent from tick 5 on
-    a.SendHello();
-    b.SendHello();
+    TwoRecordedClients team(&lcm);
+    const Recorder& ra = team.ra;
+    team.b.answer_filter = [](int64_t k) { return k < 5; };  // silent from tick 5 on
+    team.Hello();
     ASSERT_TRUE(server.WaitForHellos().empty());
     for (int64_t k = 0; k < 10; ++k) {
       const auto t0 = Clock::now();
@@ -305,6 +318,67 @@ TEST(LockstepMemq, SilentControllerIsDeclaredLostWithinTheLimit) {
     EXPECT_EQ(log.events[0].severity, event_t::SEVERITY_ERROR);
     EXPECT_EQ(log.events[0].utime, 5 * kDtUs);
     EXPECT_EQ(ra.ticks.size(), policy == LostPolicy::kAbort ? 6u : 10u);
+  }
+}
+
+// Real time (issue 23): a vehicle that answers none of the ticks published over lost_limit_s of
+// wall time is lost as in lockstep (abort: kLost; failsafe: left out, then taken back when it
+// speaks again); a plant that stalls for longer than the limit takes nobody for dead.
+TEST(LockstepMemq, RealTimeSilentControllerIsLostAndAStalledPlantIsNot) {
+  for (LostPolicy policy : {LostPolicy::kAbort, LostPolicy::kFailsafe}) {
+    lcm::LCM lcm("memq://");
+    EventLog log;
+    lcm.subscribe(kEventChannel, &EventLog::Handle, &log);
+    LockstepServerConfig cfg = TwoVehicleConfig();
+    cfg.lockstep = false;
+    cfg.realtime_command_wait_s = 0.01;
+    cfg.lost_limit_s = 0.3;
+    cfg.lost_policy = policy;
+    LockstepServer server(&lcm, cfg);
+    TwoRecordedClients team(&lcm);
+    const Recorder& rb = team.rb;
+    bool b_answers = true;
+    team.b.answer_filter = [&](int64_t) { return b_answers; };
+    team.Hello();
+    ASSERT_TRUE(server.WaitForHellos().empty());
+    int64_t lost_at = -1, rejoined_at = -1;
+    for (int64_t k = 0; k < 40; ++k) {
+      if (k == 3) std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the plant stalls
+      if (k == 5) b_answers = false;                                             // UVMS1 goes silent
+      if (k == 20) b_answers = true;                                             // and comes back
+      const TickResult r = server.RunTick(k, k * kDtUs, false, nullptr);
+      server.Pump(0.04);
+      if (r.status == TickResult::Status::kLost) {
+        ASSERT_EQ(policy, LostPolicy::kAbort);
+        EXPECT_EQ(r.missing, std::vector<std::string>{"UVMS1"});
+        lost_at = k;
+        break;
+      }
+      if (lost_at < 0 && !server.lost().empty()) lost_at = k;
+      if (lost_at >= 0 && rejoined_at < 0 && server.lost().empty()) rejoined_at = k;
+      if (lost_at >= 0 && rejoined_at < 0) {
+        EXPECT_EQ(r.commands.count("UVMS1"), 0u) << "tick " << k << ": a lost vehicle's command was handed over";
+      }
+    }
+    while (lcm.handleTimeout(0) > 0) {
+    }
+    // Silent from tick 5, ~0.05 s per tick: lost once 0.3 s have passed since the first
+    // unanswered tick, i.e. at tick 10-12; never at the stall before tick 3.
+    EXPECT_GE(lost_at, 10) << "declared lost too early (the stall counted?)";
+    EXPECT_LE(lost_at, 12);
+    std::vector<std::string> codes;
+    for (const auto& e : log.events) codes.push_back(e.code);
+    ASSERT_GE(codes.size(), 1u);
+    EXPECT_EQ(codes[0], "VEHICLE_LOST");
+    EXPECT_EQ(log.events[0].vehicle, "UVMS1");
+    if (policy == LostPolicy::kFailsafe) {
+      EXPECT_GE(rejoined_at, 20);
+      EXPECT_LE(rejoined_at, 22);
+      EXPECT_EQ(codes, (std::vector<std::string>{"VEHICLE_LOST", "VEHICLE_REJOINED"}));
+      EXPECT_GT(rb.ticks.size(), 20u) << "UVMS1 stepped only " << rb.ticks.size() << " ticks";
+    } else {
+      EXPECT_EQ(codes, std::vector<std::string>{"VEHICLE_LOST"});
+    }
   }
 }
 

@@ -13,8 +13,12 @@ set -u
 setup "$@"
 mode="$4"
 limit=1.0
+# In failsafe the run goes on at full speed after the loss, and the restarted controller must
+# say hello before it ends: 180 s simulated leave it 2-3 s of wall time here (10 s at a load
+# that makes the run 5x slower); at 60 s a busy machine could end the run before the rejoin.
+duration=60.0; [ "$mode" = failsafe ] && duration=180.0
 cfg=$(scenario_with killed team_2uvms \
-  "sim: {duration_s: 60.0, lockstep: {lost_limit_s: $limit, on_lost: $mode, rejoin: true}}")
+  "sim: {duration_s: $duration, lockstep: {lost_limit_s: $limit, on_lost: $mode, rejoin: true}}")
 start_run "$run" "$cfg"
 victim=$(pid_of "$run" "uvms_ctrl --vehicle UVMS1") || exit 1
 pid_of "$run" uvms_plant > /dev/null || exit 1
@@ -35,16 +39,16 @@ grep -h 'run_scenario.sh: error' "$run.log"
 all_dead "$run" || exit 1
 "$build/tools/uvms_log2csv" "$run/run.lcm" "$run/csv" > "$tmp/log2csv.log" 2>&1 ||
   { echo "FAIL: uvms_log2csv cannot read the log:"; tail -n 5 "$tmp/log2csv.log"; exit 1; }
-exec /usr/bin/python3 - "$run" "$run.log" "$mode" "$limit" "$run_rc" "$restarted_rc" "$victim" "$here" <<'PY'
+exec /usr/bin/python3 - "$run" "$run.log" "$mode" "$limit" "$run_rc" "$restarted_rc" "$victim" "$here" "$duration" <<'PY'
 import math, re, sys
-run, run_log, mode, limit, run_rc, restarted_rc, victim, here = sys.argv[1:]
-limit = float(limit); run_rc = int(run_rc)
+run, run_log, mode, limit, run_rc, restarted_rc, victim, here, duration = sys.argv[1:]
+limit = float(limit); run_rc = int(run_rc); duration = float(duration)
 sys.path.insert(0, here)
 from faults import table, log_events, events, t
 fails = []
 def check(ok, text):
     if not ok: fails.append(text)
-dt, duration = 0.1, 60.0
+dt = 0.1
 
 # run_scenario.sh names the killed process and the plant's verdict.
 text = open(run_log).read()

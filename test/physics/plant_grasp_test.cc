@@ -81,6 +81,8 @@ TEST(PlantGrasp, StartErrorsAreConfigErrors) {
   {
     // An explicit joint damper beyond its stability limit (h c / I >= 2 at the wrist).
     PlantConfig c = PaperStill();
+    c.sim.joint_damper = "explicit";
+    c.sim.physics_step_s = 0.001;  // the other joints' dampers are stable at 1 ms
     c.arm.servo_damping_nms_rad(3) = 50.0;
     try {
       Plant plant(c);
@@ -88,6 +90,25 @@ TEST(PlantGrasp, StartErrorsAreConfigErrors) {
     } catch (const config::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find("servo_damping_nms_rad[3]"), std::string::npos) << e.what();
     }
+  }
+}
+
+// sim.joint_damper: exponential (the default): the same damper, far beyond the explicit limit
+// at the default step, is accepted and stable: over 5 s with the arms holding their joints no
+// joint velocity grows and the grasps hold.
+TEST(PlantGrasp, ExponentialJointDamperIsStableFarBeyondTheExplicitLimit) {
+  PlantConfig c = PaperStill();
+  c.sim.joint_damper = "exponential";
+  c.arm.servo_damping_nms_rad(3) = 50.0;
+  Plant plant(c);
+  for (int v = 0; v < plant.num_vehicles(); ++v) plant.SetJointServo(v, plant.StartConfiguration(v).tail(plant.num_joints(v)));
+  const int per_tick = static_cast<int>(std::llround(c.sim.control_period_s / c.sim.physics_step_s));
+  for (int k = 0; k < 50; ++k) plant.Advance(per_tick, nullptr);
+  const TruthSample s = plant.Truth();
+  EXPECT_LT(s.max_grasp_error, 1e-4);
+  for (int v = 0; v < plant.num_vehicles(); ++v) {
+    const Eigen::VectorXd qd = plant.ReadJoints(v).qdot;
+    EXPECT_LT(qd.cwiseAbs().maxCoeff(), 0.05) << "vehicle " << v;
   }
 }
 
@@ -129,7 +150,7 @@ TEST(PlantGrasp, TeamDrivenIntoAnObstacleIsStoppedAndTheGraspsHold) {
       w.head<3>() = R_WB.transpose() * Eigen::Vector3d(30.0, 0.0, -2.0);
       plant.SetCommand(v, Allocate(c, w), Eigen::VectorXd::Zero(plant.num_joints(v)));
     }
-    plant.Advance(100, nullptr);
+    plant.Advance(static_cast<int>(std::llround(c.sim.control_period_s / c.sim.physics_step_s)), nullptr);
     max_grasp = std::max(max_grasp, plant.Truth().max_grasp_error);
   }
   const TruthSample s = plant.Truth();

@@ -53,3 +53,13 @@ target_compile_definitions(test_render PRIVATE UVMS_RENDER_PATH="$<TARGET_FILE:u
                            UVMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_render uvms_render)
 gtest_discover_tests(test_render TEST_PREFIX "tools." PROPERTIES LABELS tools TIMEOUT 120)
+
+# uvms::progress: the progress lines of the renderer, the exports and the plant.
+add_executable(test_progress test_progress.cc)
+target_link_libraries(test_progress PRIVATE uvms_common GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_progress TEST_PREFIX "tools." PROPERTIES LABELS tools TIMEOUT 60)
+
+# tools/uvms_batch (run_scenario.sh --sched batch): SCHED_BATCH, the slice, exit codes, errors.
+add_test(NAME tools.uvms_batch_runs_the_command_as_a_batch_process
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/uvms_batch_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(tools.uvms_batch_runs_the_command_as_a_batch_process PROPERTIES LABELS tools TIMEOUT 30)

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <thread>
 #include <vector>
 
@@ -490,6 +492,36 @@ TEST(RenderBinary, SameInputSameBytesAndMsaa) {
   EXPECT_EQ(v.frames, 4);
   for (int i = 0; i < v.frames; ++i) EXPECT_GT(v.yellow_pixels[i], 60) << "frame " << i;
   fs::remove_all(dir);
+}
+
+// --jobs 2: two segment processes joined without re-encoding: every frame there, in order,
+// the same picture as one pass up to the encoder's rounding (the second segment's encoder
+// starts afresh), the parts removed, and the same bytes for the same input.
+TEST(RenderBinary, JobsJoinSegmentsIntoTheSameVideo) {
+  const std::string dir = Scratch("jobs");
+  const std::string log = dir + "/run.lcm";
+  WriteTruthLog(log, 150);  // 5 s at 30 Hz
+  const std::string args = " --width 320 --height 180 --fps 30 --quiet";
+  const std::string one = dir + "/one.mp4", two = dir + "/two.mp4", again = dir + "/again.mp4";
+  for (const auto& [out, jobs] : {std::pair{one, "1"}, std::pair{two, "2"}, std::pair{again, "2"}}) {
+    const RunResult r = RunRender(Quote(log) + " --out " + Quote(out) + args + " --jobs " + jobs, dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(two + ".parts"));
+  EXPECT_TRUE(ReadFile(two) == ReadFile(again)) << "two segmented renders of the same log differ";
+  cv::VideoCapture a(one, cv::CAP_FFMPEG), b(two, cv::CAP_FFMPEG);
+  ASSERT_TRUE(a.isOpened() && b.isOpened());
+  cv::Mat fa, fb;
+  int frames = 0;
+  double worst_psnr = 1e9;
+  while (a.read(fa)) {
+    ASSERT_TRUE(b.read(fb)) << "the joined video ends at frame " << frames;
+    worst_psnr = std::min(worst_psnr, cv::PSNR(fa, fb));
+    ++frames;
+  }
+  EXPECT_FALSE(b.read(fb)) << "the joined video has more frames than " << frames;
+  EXPECT_EQ(frames, 150);
+  EXPECT_GT(worst_psnr, 30.0);  // the same picture: x264 at CRF 23 differs by far less
 }
 
 TEST(RenderBinary, EveryCameraAndNoConfig) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "uvms/bus/auth.h"
 #include "uvms/bus/channels.h"
 #include "uvms/bus/command_messages.h"
 #include "uvms/bus/ctrl_messages.h"
@@ -38,6 +39,10 @@ constexpr const char* kUsage =
     "  --key-report FILE      with --check: write how the loader used each key to FILE\n"
     "  --report-compute-time  fill ctrl_status_t.step_compute_time (wall clock; makes <V>_CTRL\n"
     "                         differ between runs)\n"
+    "  --bus-key FILE         authenticated bus: sign every message with the run's key (FILE:\n"
+    "                         32..4096 bytes, mode 0600), drop received ones that fail\n"
+    "                         (docs/SECURITY.md)\n"
+    "  --bus-allow-sources CH=ADDR[,ADDR][;CH=...]  accept CH only from these IPv4 addresses\n"
     "exit codes: 0 end of run, 2 bad config or arguments, 3 LCM unusable, 4 no SIM_TICK\n"
     "(the plant is gone)\n"
     "environment: UVMS_BUS_DROP, UVMS_BUS_DELAY_MS, UVMS_BUS_SEED make the bus lossy (tests;\n"
@@ -91,6 +96,7 @@ struct Args {
   double idle_timeout = 60.0;
   bool print_subscriptions = false, report_compute = false, check = false;
   std::string key_report;
+  std::string bus_key, bus_allow_sources;
 };
 
 int ParseArgs(int argc, char** argv, Args* args) {
@@ -118,6 +124,8 @@ int ParseArgs(int argc, char** argv, Args* args) {
     else if (a == "--report-compute-time") args->report_compute = true;
     else if (a == "--check") args->check = true;
     else if (a == "--key-report") args->key_report = value();
+    else if (a == "--bus-key") args->bus_key = value();
+    else if (a == "--bus-allow-sources") args->bus_allow_sources = value();
     else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
     else {
       std::cerr << "uvms_ctrl: error: unknown argument '" << a << "'\n" << kUsage;
@@ -217,6 +225,9 @@ void ReportEnd(const std::string& who, int rc, const uvms::bus::LockstepClient& 
   const double cpu_s = uvms::cpu::ProcessSeconds();
   std::cerr << who << ": " << (rc == 0 ? "end of run" : "stopped") << " after " << client.steps()
             << " ticks, cpu " << cpu_s << " s";
+  if (client.skipped_ticks() > 0) {
+    std::cerr << ", real time: " << client.skipped_ticks() << " tick(s) skipped (deadline misses)";
+  }
   if (client.link().config().active()) {
     std::cerr << "; lossy bus: dropped " << client.link().dropped() << " of "
               << client.link().received() << " datagrams received, " << client.sensor_waits()
@@ -245,6 +256,8 @@ int main(int argc, char** argv) {
   if (print_subscriptions) {
     lcm = std::make_unique<lcm::LCM>("memq://");
   } else {
+    uvms::bus::ApplyBusSecurityOrExit(args.bus_key, args.bus_allow_sources,
+                                      uvms::bus::CtrlSender(vehicle), who);
     lcm = uvms::bus::OpenLcmOrExit(url, who);
   }
   bool failed = false;
@@ -307,12 +320,36 @@ int main(int argc, char** argv) {
         last_utime = tick.utime;
         return out;
       });
+  // Test option (docs/RELIABILITY.md, crash loop): UVMS_TEST_CTRL_ABORT_AFTER=V:N makes the
+  // controller of vehicle V abort (SIGABRT) after it has published N commands.
+  int64_t abort_after = -1;
+  if (const char* e = std::getenv("UVMS_TEST_CTRL_ABORT_AFTER")) {
+    const std::string spec = e;
+    const auto colon = spec.find(':');
+    char* end = nullptr;
+    const long n = colon == std::string::npos ? -1 : std::strtol(spec.c_str() + colon + 1, &end, 10);
+    if (colon == std::string::npos || n < 1 || *end != '\0') {
+      std::cerr << who << ": error: UVMS_TEST_CTRL_ABORT_AFTER expects VEHICLE:N (N >= 1), got '"
+                << spec << "'" << std::endl;
+      return 2;
+    }
+    if (spec.substr(0, colon) == vehicle) {
+      abort_after = n;
+      std::cerr << who << ": test option: aborting after " << n
+                << " commands (UVMS_TEST_CTRL_ABORT_AFTER)" << std::endl;
+    }
+  }
   client.after_command = [&](const uvms::tick_t& tick) {
+    if (abort_after > 0 && client.steps() >= abort_after) {
+      std::cerr << who << ": test option UVMS_TEST_CTRL_ABORT_AFTER: aborting at tick " << tick.tick
+                << std::endl;
+      std::abort();
+    }
     if (ccfg.comms) {
       tx = uvms::bus::ModemTxPacket(tick.utime, tx_seq++, tick.tick, ccfg.vehicle_index, outgoing);
       if (!outgoing.empty()) ++frames_sent;
       has_tx = true;
-      lcm->publish(tx_channel, &tx);
+      uvms::bus::Publish(lcm.get(), tx_channel, &tx);
     }
     if (last_utime != tick.utime) return;
     uvms::bus::CtrlStatusValues values = StatusValues(leader, last);
@@ -321,12 +358,12 @@ int main(int argc, char** argv) {
     values.frames_sent = frames_sent;
     values.frames_received = frames_received;
     const auto st = uvms::bus::ToCtrlStatusMessage(tick.utime, tick.tick, values);
-    lcm->publish(uvms::bus::CtrlChannel(vehicle), &st);
+    uvms::bus::Publish(lcm.get(), uvms::bus::CtrlChannel(vehicle), &st);
   };
   if (ccfg.comms) {
     client.EnableModem(ccfg.team_size);
     client.on_tick_not_stepped = [&](const uvms::tick_t&) {
-      if (has_tx) lcm->publish(tx_channel, &tx);
+      if (has_tx) uvms::bus::Publish(lcm.get(), tx_channel, &tx);
     };
   }
   if (print_subscriptions) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "uvms/bus/auth.h"
 #include "uvms/bus/channels.h"
 #include "uvms/bus/events.h"
 #include "uvms/bus/lcm_open.h"
@@ -42,6 +43,9 @@ constexpr const char* kUsage =
     "                  seconds (60); after it, sim.lockstep.tick_timeout_s applies\n"
     "  --print-subscriptions  print the channels it listens to and exit\n"
     "  --check         load the navigation config and exit (0 = valid)\n"
+    "  --bus-key FILE  authenticated bus: sign every message with the run's key (FILE: 32..4096\n"
+    "                  bytes, mode 0600) and drop received ones that fail (docs/SECURITY.md)\n"
+    "  --bus-allow-sources CH=ADDR[,ADDR][;CH=...]  accept CH only from these IPv4 addresses\n"
     "exit codes: 0 end of run, 2 bad config or arguments, 3 LCM unusable, 4 no SIM_TICK\n"
     "(the plant is gone)\n";
 
@@ -321,8 +325,8 @@ class NavProcess {
   }
 
   void Publish() {
-    lcm_->publish(nav_channel_, &nav_);
-    lcm_->publish(status_channel_, &status_);
+    uvms::bus::Publish(lcm_, nav_channel_, &nav_);
+    uvms::bus::Publish(lcm_, status_channel_, &status_);
   }
 
   void PublishEvent(int8_t severity, const std::string& code, const std::string& text) {
@@ -380,6 +384,10 @@ int main(int argc, char** argv) {
   if (check) {
     std::cout << "uvms_nav: " << config_path << ": valid navigation config\n";
     return 0;
+  }
+  if (!print_subscriptions) {
+    uvms::bus::ApplyBusSecurityOrExit(args.bus_key, args.bus_allow_sources,
+                                      uvms::bus::NavSender(vehicle), who);
   }
   std::unique_ptr<lcm::LCM> lcm = print_subscriptions ? std::make_unique<lcm::LCM>("memq://")
                                                       : uvms::bus::OpenLcmOrExit(url, who);

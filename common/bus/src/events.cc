@@ -1,5 +1,6 @@
 #include "uvms/bus/events.h"
 
+#include "uvms/bus/auth.h"
 #include "uvms/bus/channels.h"
 
 namespace uvms::bus {
@@ -20,7 +21,7 @@ event_t ToEventMessage(int64_t utime, int8_t severity, const std::string& source
 void PublishEvent(lcm::LCM* lcm, int64_t utime, int8_t severity, const std::string& source,
                   const std::string& code, const std::string& vehicle, const std::string& text) {
   const event_t ev = ToEventMessage(utime, severity, source, code, vehicle, text);
-  lcm->publish(kEventChannel, &ev);
+  uvms::bus::Publish(lcm, kEventChannel, &ev);
 }
 
 }  // namespace uvms::bus

@@ -4,6 +4,7 @@
 #include <dirent.h>
 #include <linux/filter.h>
 #include <netinet/in.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -211,6 +212,14 @@ bool UdpmEndpoint(const lcm::LCM* lcm, std::string* group, int* port) {
   *group = r.group;
   *port = r.port;
   return true;
+}
+
+long QueuedOnLcmSocket(const lcm::LCM* lcm) {
+  Registered r;
+  if (!LcmSocket(lcm, &r).empty()) return -1;
+  int queued = 0;
+  if (ioctl(r.fd, FIONREAD, &queued) != 0) return -1;
+  return queued;
 }
 
 }  // namespace internal

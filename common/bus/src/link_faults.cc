@@ -1,10 +1,15 @@
 #include "uvms/bus/link_faults.h"
 
+#include "uvms/bus/events.h"
 #include "uvms/bus/kernel_filter.h"
+#include "uvms/event_t.hpp"
+
+#include <arpa/inet.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 
 namespace uvms::bus {
 namespace {
@@ -37,7 +42,7 @@ LinkFaultConfig LinkFaultConfigFromEnv() {
 }
 
 FaultyLink::FaultyLink(lcm::LCM* lcm, LinkFaultConfig config, const std::string& salt)
-    : lcm_(lcm), config_(config) {
+    : lcm_(lcm), config_(config), source_(salt) {
   if (lcm_ == nullptr) throw std::invalid_argument("FaultyLink: lcm is null");
   // FNV-1a of the salt, so that each process draws its own sequence from one seed.
   uint64_t h = 1469598103934665603ull;
@@ -52,7 +57,7 @@ FaultyLink::~FaultyLink() {
 }
 
 void FaultyLink::Subscribe(const std::string& channel, Deliver deliver) {
-  taps_.push_back(std::make_unique<Tap>(Tap{this, channel, std::move(deliver)}));
+  taps_.push_back(std::make_unique<Tap>(Tap{this, channel, std::move(deliver), nullptr, {}}));
   Tap* tap = taps_.back().get();
   if (receiver_) {
     SubscribeInline(tap);
@@ -92,6 +97,10 @@ std::string FaultyLink::ReceiveInline() {
     note("LCM's receive thread kept (UVMS_BUS_INLINE_RECEIVE=0)");
   }
   if (!receiver_) {
+    if (!ProcessSourceAllowlist().empty()) {
+      note("the source allowlist cannot be checked on LCM's receive path: every message on a "
+           "listed channel is dropped");
+    }
     const std::string why = RestrictToChannels(lcm_, channels());
     if (!why.empty()) note("no kernel channel filter (" + why + ")");
     return notes;
@@ -102,6 +111,18 @@ std::string FaultyLink::ReceiveInline() {
     t->sub = nullptr;
     SubscribeInline(t.get());
   }
+  if (!ProcessSourceAllowlist().empty()) {
+    receiver_->SetSourceFilter([this](const std::string& channel, uint32_t source) {
+      const auto& allow = ProcessSourceAllowlist();
+      const auto it = allow.find(channel);
+      if (it == allow.end()) return true;
+      for (const uint32_t a : it->second) {
+        if (a == source) return true;
+      }
+      Refuse(channel, AuthDrop::kSourceAddress, "", source);
+      return false;
+    });
+  }
   std::string why = RestrictSocketToChannels(receiver_->fd(), channels());
   if (!why.empty()) note("no kernel channel filter (" + why + ")");
   why = SilenceLcmReceiveSocket(lcm_);
@@ -111,8 +132,55 @@ std::string FaultyLink::ReceiveInline() {
 
 int FaultyLink::Wait(int ms) { return receiver_ ? receiver_->Handle(ms) : lcm_->handleTimeout(ms); }
 
-void FaultyLink::OnRaw(const Tap& tap, const lcm::ReceiveBuffer* rbuf,
+void FaultyLink::Refuse(const std::string& channel, AuthDrop reason, const std::string& sender,
+                        uint32_t source) {
+  ++auth_dropped_;
+  BusDrops& drops = ProcessBusDrops();
+  drops.CountDrop(channel, reason);
+  if (!drops.ShouldReport(channel, reason)) return;
+  const BusAuth* auth = ProcessBusAuth();
+  std::string text = channel + ": dropped a message";
+  if (!sender.empty()) text += " signed as '" + sender + "'";
+  if (source != 0) {
+    in_addr a{};
+    a.s_addr = htonl(source);
+    char buf[INET_ADDRSTRLEN] = "";
+    inet_ntop(AF_INET, &a, buf, sizeof(buf));
+    text += std::string(" from ") + buf;
+  }
+  const auto it = drops.drops().find({channel, reason});
+  text += std::string(": ") + AuthDropName(reason) + ", " + AuthDropMeaning(reason) + "; " +
+          std::to_string(it == drops.drops().end() ? 0 : it->second) +
+          " dropped on this channel for this reason so far (reported at most once a second)";
+  const std::string who = auth != nullptr                 ? auth->sender()
+                          : !ProcessBusName().empty() ? ProcessBusName()
+                                                      : source_;
+  std::cerr << who << ": warning: BUS_AUTH_DROP " << text << std::endl;
+  PublishEvent(lcm_, drops.newest_utime(), event_t::SEVERITY_WARNING, who, "BUS_AUTH_DROP", "",
+               text);
+}
+
+void FaultyLink::OnRaw(Tap& tap, const lcm::ReceiveBuffer* rbuf,
                        const std::string& channel) {
+  lcm::ReceiveBuffer payload{};
+  if (BusAuth* auth = ProcessBusAuth()) {
+    const BusAuth::Verdict v = auth->Verify(channel, rbuf->data, rbuf->data_size, &tap.auth);
+    if (!v.ok) {
+      Refuse(channel, v.reason, v.sender, 0);
+      return;
+    }
+    payload = *rbuf;
+    payload.data_size = static_cast<uint32_t>(v.payload_size);
+    rbuf = &payload;
+    ProcessBusDrops().CountAccepted(rbuf->data, rbuf->data_size);
+  }
+  if (!ProcessSourceAllowlist().empty()) {
+    if (!receiver_ && ProcessSourceAllowlist().count(channel) != 0) {
+      Refuse(channel, AuthDrop::kSourceAddress, "", 0);  // no address on LCM's path: fail closed
+      return;
+    }
+    if (ProcessBusAuth() == nullptr) ProcessBusDrops().CountAccepted(rbuf->data, rbuf->data_size);
+  }
   ++received_;
   touched_ = true;
   if (config_.drop > 0.0 &&

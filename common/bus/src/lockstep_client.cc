@@ -2,6 +2,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "uvms/bus/auth.h"
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lockstep.h"
 #include "uvms/bus/validate.h"
@@ -35,7 +36,7 @@ std::vector<std::string> LockstepClient::SubscribedChannels() const { return lin
 void LockstepClient::SendHello() {
   actuator_cmd_t hello{};
   hello.tick = -1;
-  lcm_->publish(cmd_channel_, &hello);
+  uvms::bus::Publish(lcm_, cmd_channel_, &hello);
 }
 
 bool LockstepClient::Reject(const std::string& problem) {
@@ -123,7 +124,7 @@ bool LockstepClient::HoldsSensorsOf(const tick_t& tick) const {
 
 void LockstepClient::Publish(int64_t tick, int attempt) {
   if (drop_command_filter && drop_command_filter(tick, attempt)) return;
-  lcm_->publish(cmd_channel_, &last_cmd_);
+  uvms::bus::Publish(lcm_, cmd_channel_, &last_cmd_);
 }
 
 void LockstepClient::OnTick(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -170,6 +171,7 @@ void LockstepClient::StepWaitingTick() {
 void LockstepClient::StepTick(const tick_t& tick) {
   const tick_t* msg = &tick;
   waiting_.reset();
+  if (!msg->lockstep && last_tick_ >= 0 && msg->tick > last_tick_ + 1) skipped_ += msg->tick - last_tick_ - 1;
   last_cmd_ = step_(*msg, sensors_);
   last_cmd_.tick = msg->tick;
   last_cmd_.utime = msg->utime;
@@ -208,7 +210,7 @@ int LockstepClient::Run(double first_tick_timeout_s, double tick_timeout_s) {
       ev.code = "PLANT_LOST";
       ev.vehicle = vehicle_;
       ev.text = text;
-      lcm_->publish(kEventChannel, &ev);
+      uvms::bus::Publish(lcm_, kEventChannel, &ev);
       return 4;
     }
     if (link_.HandleTimeout(50) < 0) {

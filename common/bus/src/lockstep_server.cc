@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "uvms/bus/auth.h"
 #include "uvms/bus/channels.h"
 #include "uvms/bus/lockstep.h"
 #include "uvms/bus/validate.h"
@@ -68,12 +69,13 @@ void LockstepServer::OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string
   if (IsLost(v)) {
     // A lost controller speaks again (restarted: its hello; or late). It is waited for again
     // from the next tick on, if the config allows; until then its commands are ignored.
-    if (config_.rejoin && config_.lockstep &&
+    if (config_.rejoin && config_.lost_policy == LostPolicy::kFailsafe &&
         std::find(rejoining_.begin(), rejoining_.end(), v) == rejoining_.end()) {
       rejoining_.push_back(v);
     }
     return;
   }
+  last_heard_[v] = Clock::now();
   if (msg->tick < 0) {
     hello_[v] = true;
     return;
@@ -99,6 +101,7 @@ void LockstepServer::OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string
   if (config_.lockstep) {
     newest_[v] = *msg;
   } else {
+    unanswered_since_.erase(v);
     const auto n = newest_.find(v);
     if (n == newest_.end() || msg->tick >= n->second.tick) newest_[v] = *msg;
   }
@@ -157,7 +160,7 @@ void LockstepServer::PublishTick(int64_t k, int64_t utime, bool end, int attempt
   tick.ahrs_utime = stamps.ahrs;
   tick.usbl_utime = stamps.usbl;
   tick.modem_utime = stamps.modem;
-  lcm_->publish(kTickChannel, &tick);
+  uvms::bus::Publish(lcm_, kTickChannel, &tick);
 }
 
 void LockstepServer::Pump(double seconds) {
@@ -176,6 +179,7 @@ TickResult LockstepServer::RunTick(int64_t k, int64_t utime, bool end,
   awaited_tick_ = k;
   for (const auto& v : rejoining_) {
     lost_.erase(std::find(lost_.begin(), lost_.end(), v));
+    unanswered_since_.erase(v);
     PublishEvent(utime, event_t::SEVERITY_INFO, "VEHICLE_REJOINED", v,
                  "controller of " + v + " is back (sim.lockstep.rejoin: true); waited for "
                  "again from tick " + std::to_string(k));
@@ -200,8 +204,12 @@ TickResult LockstepServer::RunTick(int64_t k, int64_t utime, bool end,
 
   if (!config_.lockstep) {
     const auto published = Clock::now();
+    for (const auto& v : config_.vehicles) {
+      if (!IsLost(v) && unanswered_since_.count(v) == 0) unanswered_since_[v] = published;
+    }
     auto all_in = [&] {
       for (const auto& v : config_.vehicles) {
+        if (IsLost(v)) continue;  // not waited for (failsafe) until it rejoins
         const auto it = newest_.find(v);
         if (it == newest_.end() || it->second.tick < k) return false;
       }
@@ -214,9 +222,16 @@ TickResult LockstepServer::RunTick(int64_t k, int64_t utime, bool end,
       if (all_in() || left <= 0.0) break;
       link_.HandleTimeout(ToWaitMs(std::min(left, 0.005)));
     }
+    CheckRealtimeLoss(k, utime, &result);
+    if (result.status == TickResult::Status::kLost) return result;
+    const auto now = Clock::now();
     for (const auto& v : config_.vehicles) {
+      const auto heard = last_heard_.find(v);
+      if (heard != last_heard_.end()) {
+        result.silent_s[v] = std::chrono::duration<double>(now - heard->second).count();
+      }
       const auto it = newest_.find(v);
-      if (it == newest_.end()) {
+      if (it == newest_.end() || IsLost(v)) {
         result.missing.push_back(v);
       } else {
         result.commands[v] = it->second;
@@ -282,6 +297,41 @@ TickResult LockstepServer::RunTick(int64_t k, int64_t utime, bool end,
   return result;
 }
 
+void LockstepServer::CheckRealtimeLoss(int64_t k, int64_t utime, TickResult* result) {
+  const auto now = Clock::now();
+  std::vector<std::string> lost;
+  for (const auto& v : config_.vehicles) {
+    const auto it = unanswered_since_.find(v);
+    if (IsLost(v) || it == unanswered_since_.end()) continue;
+    if (std::chrono::duration<double>(now - it->second).count() >= config_.lost_limit_s) {
+      lost.push_back(v);
+    }
+  }
+  for (const auto& v : lost) {
+    lost_.push_back(v);
+    unanswered_since_.erase(v);
+    newest_.erase(v);
+    const auto heard = last_heard_.find(v);
+    const std::string silent =
+        heard == last_heard_.end()
+            ? std::string("nothing heard from it")
+            : "its last datagram, a command or a hello, " +
+                  std::to_string(std::chrono::duration<double>(now - heard->second).count()) +
+                  " s ago";
+    PublishEvent(utime, event_t::SEVERITY_ERROR, "VEHICLE_LOST", v,
+                 "controller of " + v + " answered no tick for " +
+                     std::to_string(config_.lost_limit_s) + " s of wall time up to tick " +
+                     std::to_string(k) + " (real time; " + silent + "); " +
+                     (config_.lost_policy == LostPolicy::kAbort
+                          ? "aborting the run"
+                          : "failsafe: its actuators are zeroed from now on"));
+  }
+  if (!lost.empty() && config_.lost_policy == LostPolicy::kAbort) {
+    result->status = TickResult::Status::kLost;
+    result->missing = lost;
+  }
+}
+
 void LockstepServer::PublishEvent(int64_t utime, int8_t severity, const std::string& code,
                                   const std::string& vehicle, const std::string& text) {
   event_t ev{};
@@ -291,7 +341,7 @@ void LockstepServer::PublishEvent(int64_t utime, int8_t severity, const std::str
   ev.code = code;
   ev.vehicle = vehicle;
   ev.text = text;
-  lcm_->publish(kEventChannel, &ev);
+  uvms::bus::Publish(lcm_, kEventChannel, &ev);
   if (severity >= event_t::SEVERITY_ERROR) {
     std::cerr << config_.source << ": SIM_EVENT " << code << " " << vehicle << " at t = "
               << static_cast<double>(utime) * 1e-6 << " s: " << text << std::endl;

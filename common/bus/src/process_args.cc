@@ -10,7 +10,8 @@ int ParseClientArgs(int argc, char** argv, const std::string& program, const cha
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool needs_value = a == "--config" || a == "--lcm-url" || a == "--key-report" ||
-                             a == "--idle-timeout" || (takes_vehicle && a == "--vehicle");
+                             a == "--idle-timeout" || a == "--bus-key" ||
+                             a == "--bus-allow-sources" || (takes_vehicle && a == "--vehicle");
     if (needs_value && i + 1 >= argc) {
       std::cerr << program << ": error: " << a << " needs a value\n" << usage;
       return 2;
@@ -19,6 +20,8 @@ int ParseClientArgs(int argc, char** argv, const std::string& program, const cha
     else if (takes_vehicle && a == "--vehicle") out->vehicle = argv[++i];
     else if (a == "--lcm-url") out->lcm_url = argv[++i];
     else if (a == "--key-report") out->key_report = argv[++i];
+    else if (a == "--bus-key") out->bus_key = argv[++i];
+    else if (a == "--bus-allow-sources") out->bus_allow_sources = argv[++i];
     else if (a == "--idle-timeout") {
       const std::string s = argv[++i];
       char* end = nullptr;

@@ -123,9 +123,10 @@ int UdpmReceiver::Handle(int timeout_ms) {
 }
 
 void UdpmReceiver::Dispatch(const std::string& channel, const uint8_t* data, uint32_t size,
-                            int64_t utime) {
+                            int64_t utime, uint32_t source) {
   const auto it = handlers_.find(channel);
   if (it == handlers_.end()) return;
+  if (source_filter_ && !source_filter_(channel, source)) return;
   lcm::ReceiveBuffer rbuf{};
   rbuf.data = const_cast<uint8_t*>(data);
   rbuf.data_size = size;
@@ -149,7 +150,8 @@ void UdpmReceiver::Datagram(const uint8_t* data, size_t size, const sockaddr_in&
     const std::string channel(reinterpret_cast<const char*>(data + kShortHeader),
                               static_cast<size_t>(n));
     const size_t start = kShortHeader + static_cast<size_t>(n) + 1;
-    Dispatch(channel, data + start, static_cast<uint32_t>(size - start), utime);
+    Dispatch(channel, data + start, static_cast<uint32_t>(size - start), utime,
+             ntohl(from.sin_addr.s_addr));
     return;
   }
   if (magic != kMagicFragment || size < kFragmentHeader) {
@@ -218,7 +220,8 @@ void UdpmReceiver::Datagram(const uint8_t* data, size_t size, const sockaddr_in&
     }
     const Partial whole = std::move(p);
     partial_.erase(it);
-    Dispatch(whole.channel, whole.data.data(), static_cast<uint32_t>(whole.data.size()), utime);
+    Dispatch(whole.channel, whole.data.data(), static_cast<uint32_t>(whole.data.size()), utime,
+             ntohl(from.sin_addr.s_addr));
   }
 }
 

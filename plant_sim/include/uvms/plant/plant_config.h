@@ -33,6 +33,12 @@ struct SimSpec {
   /// constraints' linear system each step) or "bullet" (btMultiBodyFixedConstraint rows in
   /// Bullet's sequential-impulse solver, solver_iterations iterations; for cross-checks).
   std::string grasp_solver = "direct";
+  /// The arm joints' viscous dampers (gearbox friction + servo damping): "explicit" (c qdot at
+  /// the start of the step; stable only while h g c < 2, checked at construction) or
+  /// "exponential" (each joint's damper integrated exactly for its effective inverse inertia g
+  /// at the step's pose, the other torques held: the torque c_h qdot with
+  /// c_h = (1 - exp(-h g c)) / (h g), stable at any step; docs/MODEL.md, "Arm joint drives").
+  std::string joint_damper = "explicit";
   // Lockstep protocol (docs/ICD.md); the defaults are uvms/bus/lockstep_defaults.h.
   double retransmit_timeout_s = bus::kDefaultRetransmitTimeoutS;
   double lost_limit_s = bus::kDefaultLostLimitS;

@@ -53,6 +53,9 @@ void RegisterUdpmSocket(const lcm::LCM* lcm, const std::string& group, int port,
 /// apart, and that socket still exists (so that a later instance at the same address is not
 /// taken for it); else false.
 bool UdpmEndpoint(const lcm::LCM* lcm, std::string* group, int* port);
+/// The bytes waiting on `lcm`'s receive socket (FIONREAD: the next datagram's size, 0 when it
+/// is empty) that LCM's receive thread has not read yet; -1 if the socket is not known.
+long QueuedOnLcmSocket(const lcm::LCM* lcm);
 /// The inodes of this process's UDP sockets bound to `port` (OpenLcm takes them before it
 /// creates an instance, so that the new one is told apart from those of other instances).
 std::vector<unsigned long> UdpSocketInodes(int port);

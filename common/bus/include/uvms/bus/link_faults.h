@@ -20,6 +20,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "uvms/bus/auth.h"
 #include "uvms/bus/udpm_receiver.h"
 
 namespace uvms::bus {
@@ -88,6 +89,15 @@ class FaultyLink {
   /// The channels subscribed to, in the order of subscription.
   std::vector<std::string> channels() const;
 
+  /// Bus checks (auth.h): with authentication on (ProcessBusAuth) every message is verified
+  /// before the faults, and its handlers get the payload without the trailer; one that fails is
+  /// dropped, counted (ProcessBusDrops) and reported (SIM_EVENT BUS_AUTH_DROP, at most one per
+  /// channel and reason per second, and on stderr). With a source allowlist
+  /// (ProcessSourceAllowlist) a message on a listed channel from another address is dropped
+  /// the same way; on LCM's receive path, which does not give the address, every message on a
+  /// listed channel is dropped (ReceiveInline says so).
+  int64_t auth_dropped() const { return auth_dropped_; }
+
   const LinkFaultConfig& config() const { return config_; }
   int64_t received() const { return received_; }
   int64_t dropped() const { return dropped_; }
@@ -99,6 +109,7 @@ class FaultyLink {
     std::string channel;
     Deliver deliver;
     lcm::Subscription* sub = nullptr;  // on the LCM instance (nullptr once inline)
+    BusAuth::ReceiveState auth;        // what this subscription has accepted (auth.h)
     void OnRaw(const lcm::ReceiveBuffer* rbuf, const std::string& ch) {
       link->OnRaw(*this, rbuf, ch);
     }
@@ -110,7 +121,9 @@ class FaultyLink {
     std::vector<uint8_t> data;
     int64_t recv_utime;
   };
-  void OnRaw(const Tap& tap, const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void OnRaw(Tap& tap, const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void Refuse(const std::string& channel, AuthDrop reason, const std::string& sender,
+              uint32_t source);
   void SubscribeInline(Tap* tap);  // the tap's channel on receiver_
   int DeliverDue();
   int Wait(int ms);  // one wait on the current path
@@ -123,6 +136,8 @@ class FaultyLink {
   std::deque<Delayed> queue_;  // in arrival order; one delay for all, so also in due order
   int64_t received_ = 0;
   int64_t dropped_ = 0;
+  int64_t auth_dropped_ = 0;
+  std::string source_;  // the salt: `source` of its SIM_EVENTs when authentication is off
   bool touched_ = false;  // a datagram was dropped or queued during the last wait
 };
 

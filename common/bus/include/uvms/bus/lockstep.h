@@ -10,7 +10,12 @@
 /// that speaks again (a restarted controller's hello, or any command) is waited for again from
 /// the next tick on. The last tick carries the end flag. In real-time mode the server waits at
 /// most `realtime_command_wait_s` of wall time for the commands of tick k (never re-publishes),
-/// then hands over the newest command of each vehicle and reports its age.
+/// then hands over the newest command of each vehicle and reports its age. A vehicle that has
+/// answered none of the ticks published over `lost_limit_s` of wall time (counted from the
+/// first tick it left unanswered, so that a plant that stalled does not take everyone for
+/// dead) is declared lost as in lockstep: `on_lost` abort ends the run, failsafe drops its
+/// command (the plant zeroes its actuators), and with `rejoin` it is taken back when it speaks
+/// again.
 ///
 /// Controller side (LockstepClient): subscribes to SIM_TICK and its own <V>_NAV, <V>_FT,
 /// <V>_JOINTS only; on each new tick calls the step function once with the newest sensor
@@ -93,6 +98,9 @@ struct TickResult {
   std::vector<std::string> missing;
   /// Real time: age of each vehicle's newest command, t_k - t(cmd) [s].
   std::map<std::string, double> command_age_s;
+  /// Real time: wall time since the newest valid datagram of each vehicle (a command or a
+  /// hello) arrived [s]; vehicles never heard are absent.
+  std::map<std::string, double> silent_s;
   int republications = 0;  ///< how often tick k was re-published
 };
 
@@ -176,6 +184,12 @@ class LockstepServer {
   std::map<std::string, actuator_cmd_t> newest_;
   std::vector<std::string> lost_;
   std::vector<std::string> rejoining_;  // lost vehicles heard again; rejoin at the next tick
+  // Real time: when each vehicle last sent a valid datagram, and the first publication of a
+  // tick it has not answered since (absent: it answered after the newest publication).
+  std::map<std::string, std::chrono::steady_clock::time_point> last_heard_;
+  std::map<std::string, std::chrono::steady_clock::time_point> unanswered_since_;
+  // Real time: declares lost every vehicle that has left the ticks unanswered for lost_limit_s.
+  void CheckRealtimeLoss(int64_t k, int64_t utime, TickResult* result);
   int64_t awaited_tick_ = -1;
   int64_t republications_ = 0;
   int stale_commands_ = 0;
@@ -238,6 +252,10 @@ class LockstepClient {
   int rejected_messages() const { return rejected_; }
   /// Ticks not stepped at first because a sensor message they name had not arrived.
   int sensor_waits() const { return sensor_waits_; }
+  /// Real time: ticks never stepped because a newer one was stepped first (its tick or one of
+  /// its sensor messages was lost, or came too late): the controller's deadline misses, as the
+  /// tick numbers tell them.
+  int64_t skipped_ticks() const { return skipped_; }
   const FaultyLink& link() const { return link_; }
 
   /// Test hook: return true to drop (not publish) the command for `tick`, `attempt` 0 first.
@@ -286,6 +304,7 @@ class LockstepClient {
   int republished_ = 0;
   int rejected_ = 0;
   int sensor_waits_ = 0;
+  int64_t skipped_ = 0;
   bool got_tick_ = false;
   bool finished_ = false;
   std::chrono::steady_clock::time_point last_tick_wall_{};

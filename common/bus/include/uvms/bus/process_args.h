@@ -1,7 +1,7 @@
 #pragma once
 /// The command line of the lockstep client processes that are not controllers (uvms_nav,
 /// uvms_acomms): --config FILE [--vehicle NAME] [--lcm-url URL] [--idle-timeout S] [--check]
-/// [--key-report FILE] [--print-subscriptions] [-h|--help].
+/// [--key-report FILE] [--bus-key FILE] [--bus-allow-sources SPEC] [--print-subscriptions] [-h|--help].
 #include <string>
 
 #include "uvms/bus/lcm_open.h"
@@ -13,6 +13,8 @@ struct ClientArgs {
   std::string vehicle;                  ///< --vehicle (only where it is taken)
   std::string lcm_url = DefaultLcmUrl();
   std::string key_report;               ///< --key-report FILE (with --check)
+  std::string bus_key;                  ///< --bus-key FILE (auth.h)
+  std::string bus_allow_sources;        ///< --bus-allow-sources SPEC (auth.h)
   double idle_timeout_s = 60.0;         ///< --idle-timeout: wall seconds to wait for the first tick
   bool check = false;
   bool print_subscriptions = false;

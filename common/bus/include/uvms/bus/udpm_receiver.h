@@ -48,6 +48,12 @@ class UdpmReceiver {
   /// Returns the number of datagrams read (> 0), 0 on timeout, < 0 on a socket error.
   int Handle(int timeout_ms);
 
+  /// Called for every complete message before its handlers with its channel and its sender's
+  /// IPv4 address (host byte order); false drops it (a per-channel allowlist of source
+  /// addresses, auth.h). Unset: every message is handed on.
+  using SourceFilter = std::function<bool(const std::string& channel, uint32_t source)>;
+  void SetSourceFilter(SourceFilter filter) { source_filter_ = std::move(filter); }
+
   /// The socket (for a kernel filter, kernel_filter.h).
   int fd() const { return fd_; }
   /// Datagrams read that were not LCM's (bad magic, truncated header, bad fragment fields):
@@ -65,7 +71,8 @@ class UdpmReceiver {
   explicit UdpmReceiver(int fd) : fd_(fd) {}
   // One datagram from `from`: a short message or a fragment.
   void Datagram(const uint8_t* data, size_t size, const sockaddr_in& from, int64_t utime);
-  void Dispatch(const std::string& channel, const uint8_t* data, uint32_t size, int64_t utime);
+  void Dispatch(const std::string& channel, const uint8_t* data, uint32_t size, int64_t utime,
+                uint32_t source);
 
   struct Partial {           // a fragmented message being reassembled, one per sender
     uint32_t seqno = 0;
@@ -80,6 +87,7 @@ class UdpmReceiver {
 
   int fd_ = -1;
   std::map<std::string, std::vector<Handler>> handlers_;
+  SourceFilter source_filter_;
   std::vector<std::string> channels_;
   std::map<uint64_t, Partial> partial_;  // key: sender address and port
   std::vector<uint8_t> buf_;
