@@ -205,14 +205,26 @@ void NavFilter::PropagateTo(double t) {
   x.v_W += a_W * dt;
   x.q_WB = (x.q_WB * QuaternionExp(w * dt)).normalized();
 
-  // Error state: P <- F P F^T + Q, F = d(dx_{k+1})/d(dx_k).
-  Matrix15d F = Matrix15d::Identity();
-  F.block<3, 3>(kIdxP, kIdxV) = Matrix3d::Identity() * dt;
-  F.block<3, 3>(kIdxV, kIdxTh) = -R * math::Skew(f) * dt;
-  F.block<3, 3>(kIdxV, kIdxBa) = -R * dt;
-  F.block<3, 3>(kIdxTh, kIdxTh) = math::ExpSO3(w * dt).transpose();
-  F.block<3, 3>(kIdxTh, kIdxBg) = -Matrix3d::Identity() * dt;
-  Matrix15d P = F * core_.P * F.transpose();
+  // Error state: P <- F P F^T + Q, F = d(dx_{k+1})/d(dx_k), which is the identity but for
+  //   F(p, v) = I dt, F(v, th) = -R [f]x dt, F(v, ba) = -R dt, F(th, th) = Exp(w dt)^T,
+  //   F(th, bg) = -I dt.
+  // F X only mixes block rows of X, so F P F^T = F (F P)^T (P symmetric) is two such row
+  // operations: ~1/7 of the multiplications of the dense products, which for 15x15 also go
+  // through Eigen's blocked matrix product.
+  const Matrix3d F_vth = -R * math::Skew(f) * dt;
+  const Matrix3d F_vba = -R * dt;
+  const Matrix3d F_thth = math::ExpSO3(w * dt).transpose();
+  auto apply_F = [&](const Matrix15d& X) {
+    Matrix15d Y = X;
+    Y.middleRows<3>(kIdxP) += dt * X.middleRows<3>(kIdxV);
+    Y.middleRows<3>(kIdxV).noalias() += F_vth.lazyProduct(X.middleRows<3>(kIdxTh));
+    Y.middleRows<3>(kIdxV).noalias() += F_vba.lazyProduct(X.middleRows<3>(kIdxBa));
+    Y.middleRows<3>(kIdxTh).noalias() = F_thth.lazyProduct(X.middleRows<3>(kIdxTh));
+    Y.middleRows<3>(kIdxTh) -= dt * X.middleRows<3>(kIdxBg);
+    return Y;
+  };
+  const Matrix15d FP = apply_F(core_.P);
+  Matrix15d P = apply_F(FP.transpose());  // F (F P)^T = F P F^T
   const double qv = config_.accel_noise_density * config_.accel_noise_density * dt;
   const double qth = config_.gyro_noise_density * config_.gyro_noise_density * dt;
   const double qba = config_.accel_bias_walk * config_.accel_bias_walk * dt;
@@ -238,8 +250,10 @@ UpdateResult NavFilter::Update(const Eigen::Matrix<double, N, 1>& y,
                                SensorHealth& health) {
   using MatN = Eigen::Matrix<double, N, N>;
   const Matrix15d& P = core_.P;
-  const Eigen::Matrix<double, kErrorDim, N> PHt = P * H.transpose();
-  const MatN S = H * PHt + R;
+  // Coefficient-wise (lazy) products throughout: at these sizes Eigen's blocked product costs
+  // more in packing than it saves.
+  const Eigen::Matrix<double, kErrorDim, N> PHt = P.lazyProduct(H.transpose());
+  const MatN S = H.lazyProduct(PHt) + R;
   const Eigen::LLT<MatN> llt(S);
   health.last_innovation.setZero();
   health.last_innovation.template head<N>() = y;
@@ -255,8 +269,11 @@ UpdateResult NavFilter::Update(const Eigen::Matrix<double, N, 1>& y,
   // K = P H^T S^-1.
   const Eigen::Matrix<double, kErrorDim, N> K = llt.solve(PHt.transpose()).transpose();
   const Vector15d dx = K * y;
-  const Matrix15d IKH = Matrix15d::Identity() - K * H;
-  Matrix15d P_new = IKH * P * IKH.transpose() + K * R * K.transpose();  // Joseph form
+  const Matrix15d IKH = Matrix15d::Identity() - K.lazyProduct(H);
+  const Matrix15d IKH_P = IKH.lazyProduct(P);
+  const Eigen::Matrix<double, kErrorDim, N> KR = K.lazyProduct(R);
+  Matrix15d P_new = IKH_P.lazyProduct(IKH.transpose());  // Joseph form
+  P_new.noalias() += KR.lazyProduct(K.transpose());
   core_.P = 0.5 * (P_new + P_new.transpose());
   Inject(dx);
   ++health.accepted;
@@ -274,9 +291,15 @@ void NavFilter::Inject(const Vector15d& dx) {
   x.gyro_bias_B += dx.segment<3>(kIdxBg);
   // Reset of the error state to zero: P <- G P G^T, G = d(dx+)/d(dx) (identity except the
   // attitude block I - [dtheta/2]x, Sola section 6.3).
-  Matrix15d G = Matrix15d::Identity();
-  G.block<3, 3>(kIdxTh, kIdxTh) -= math::Skew(0.5 * dtheta);
-  const Matrix15d P = G * core_.P * G.transpose();
+  // G X changes only the attitude rows of X, so G P G^T = G (G P)^T as two row operations.
+  const Matrix3d G_thth = Matrix3d::Identity() - math::Skew(0.5 * dtheta);
+  auto apply_G = [&](const Matrix15d& X) {
+    Matrix15d Y = X;
+    Y.middleRows<3>(kIdxTh).noalias() = G_thth.lazyProduct(X.middleRows<3>(kIdxTh));
+    return Y;
+  };
+  const Matrix15d GP = apply_G(core_.P);
+  const Matrix15d P = apply_G(GP.transpose());
   core_.P = 0.5 * (P + P.transpose());
 }
 
