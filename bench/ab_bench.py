@@ -37,7 +37,7 @@ import statistics
 import subprocess
 import time
 
-from run_benchmarks import HERE, ROOT, fail, last_line, load1, plant_figures, run
+from run_benchmarks import HERE, ROOT, fail, last_line, load1, plant_figures, run, write_results
 
 TARGETS = {  # measurement -> (ratio key, target, "ge" / "le")
     "paper_rtf": (3.0, "ge"),
@@ -224,11 +224,7 @@ def main():
                            "workers": 2, "load_before": l0, "load_after": load1()}
 
     res["ratios"] = ratios
-    with open(a.json, "w") as fh:
-        json.dump(res, fh, indent=2)
-        fh.write("\n")
-    print_table(res)
-    print(f"written: {a.json}")
+    write_results(a.json, res, print_table)
 
 
 def print_table(res):

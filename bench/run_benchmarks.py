@@ -54,6 +54,15 @@ def run(cmd, log=None, **kw):
     return r.stdout
 
 
+def write_results(path, res, print_table):
+    """Writes res as JSON to path, then prints its table (print_table(res))."""
+    with open(path, "w") as fh:
+        json.dump(res, fh, indent=2)
+        fh.write("\n")
+    print_table(res)
+    print(f"written: {path}")
+
+
 def last_line(path, pattern):
     with open(path) as f:
         lines = [l for l in f if re.search(pattern, l)]
@@ -237,11 +246,7 @@ def main():
         cmp["fine_run_wall_s"] = runs["fine"]["wall_s"]
         res["accuracy"] = cmp
 
-    with open(a.json, "w") as fh:
-        json.dump(res, fh, indent=2)
-        fh.write("\n")
-    print_table(res)
-    print(f"written: {a.json}")
+    write_results(a.json, res, print_table)
 
 
 def print_table(res):
