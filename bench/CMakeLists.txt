@@ -10,3 +10,9 @@ target_compile_definitions(uvms_bench_plant PRIVATE
 # (docs/SECURITY.md). Not a test: `build/bench/uvms_bench_auth [ITERATIONS]`.
 add_executable(uvms_bench_auth uvms_bench_auth.cc)
 target_link_libraries(uvms_bench_auth PRIVATE uvms_bus)
+
+# uvms_bench_nav: CPU of the navigation filter alone per simulated second and per IMU sample, on
+# the nav tests' synthetic vehicle (docs/PERFORMANCE.md). Not a test: `build/bench/uvms_bench_nav`.
+add_executable(uvms_bench_nav uvms_bench_nav.cc)
+target_include_directories(uvms_bench_nav PRIVATE ${PROJECT_SOURCE_DIR}/test)
+target_link_libraries(uvms_bench_nav PRIVATE uvms_nav_filter)
