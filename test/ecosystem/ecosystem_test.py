@@ -267,6 +267,37 @@ def case_mcap():
     want = {"hull/UVMS0", "hull/UVMS3", "object", "obstacles", "goal", "arm/UVMS2"}
     check(want <= scene_ids, "/scene entities include %s: %s" % (sorted(want), sorted(scene_ids)))
 
+    # Onboard navigation: the raw sensor channels too (dvl_t and usbl_t carry boolean arrays).
+    out = os.path.join(TMP, "onboard")
+    res = scenario(os.path.join(SRC, "config/scenarios/team_2uvms_onboard.yaml"), out, "--duration", "3")
+    check(res.returncode == 0, "a short team_2uvms_onboard run exits 0: " + res.stderr[-2000:])
+    if res.returncode != 0:
+        return
+    mcap_path = os.path.join(out, "run.mcap")
+    res = run([os.path.join(SRC, "tools/uvms_log2mcap"), os.path.join(out, "run.lcm"), mcap_path],
+              env=dict(os.environ, UVMS_BUILD_DIR=BUILD))
+    check(res.returncode == 0, "uvms_log2mcap of the onboard run exits 0: " + res.stderr[-1500:])
+    if res.returncode != 0:
+        return
+    lcm_counts = channel_counts(os.path.join(out, "run.lcm"))
+    mcap_counts, dvl_json = {}, []
+    with open(mcap_path, "rb") as f:
+        for _schema, channel, message in make_reader(f).iter_messages():
+            mcap_counts[channel.topic] = mcap_counts.get(channel.topic, 0) + 1
+            if channel.topic == "/UVMS1_DVL":
+                dvl_json.append(json.loads(message.data))
+    raw = [ch for ch in lcm_counts if ch.endswith(("_IMU", "_DVL", "_DEPTH", "_AHRS", "_USBL"))]
+    check(len(raw) == 10, "the onboard log has 5 raw channels per vehicle: %s" % sorted(raw))
+    for ch, n in sorted(lcm_counts.items()):
+        check(mcap_counts.get("/" + ch) == n, "onboard: /%s: %s messages in the MCAP, %d in run.lcm"
+              % (ch, mcap_counts.get("/" + ch), n))
+    dvl = Run(out).messages("UVMS1_DVL")
+    check(len(dvl) == len(dvl_json) > 0 and
+          all(m.beam_valid == j["beam_valid"] and all(isinstance(b, bool) for b in m.beam_valid)
+              for m, j in zip(dvl, dvl_json)),
+          "UVMS1_DVL beam_valid: lists of booleans, the same in the reader and the MCAP (%d messages)"
+          % len(dvl))
+
 
 def case_bad_controller():
     out = os.path.join(TMP, "run")

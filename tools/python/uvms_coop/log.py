@@ -33,9 +33,18 @@ def type_of(data):
 
 
 def decode(data):
-    """Decodes one message of any uvms type; None if its fingerprint is not one of ours."""
+    """Decodes one message of any uvms type; None if its fingerprint is not one of ours.
+    Boolean arrays come back as lists (lcm-gen's Python decoder makes them `map` objects, which
+    can be read once and are not JSON: e.g. dvl_t.beam_valid, usbl_t.fix_valid)."""
     cls = type_of(data)
-    return cls.decode(bytes(data)) if cls is not None else None
+    if cls is None:
+        return None
+    msg = cls.decode(bytes(data))
+    for name in cls.__slots__:
+        value = getattr(msg, name)
+        if isinstance(value, map):
+            setattr(msg, name, list(value))
+    return msg
 
 
 def open_log(path):
