@@ -8,21 +8,26 @@ usage: wire.py LOG [--channel CH ...]   prints one line per channel:
   CHANNEL messages=N signed=S payload_sha256=HEX
 """
 import hashlib
+import importlib.util
+import os
 import struct
 import sys
 
 MAGIC_EVENT = 0xEDA1DA01
-TRAILER_MAGIC = b"UVA1"
-FIXED = 1 + 8 + 32 + 4
+
+# The trailer's parser of the Python side of the bus (tools/python/uvms_coop/auth.py, standard
+# library only), loaded by its path: the package itself needs the build's generated types.
+_spec = importlib.util.spec_from_file_location(
+    "uvms_coop_auth", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools",
+                                   "python", "uvms_coop", "auth.py"))
+auth = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(auth)
 
 
 def payload(data):
     """(payload, signed): the LCM payload of a datagram, without its trailer if it has one."""
-    if len(data) >= FIXED and data[-4:] == TRAILER_MAGIC:
-        n = data[-FIXED]
-        if 0 < n <= 64 and len(data) >= FIXED + n:
-            return data[:len(data) - FIXED - n], True
-    return data, False
+    trailer = auth.parse_trailer(data)
+    return (data, False) if trailer is None else (data[:trailer[2]], True)
 
 
 def events(path):

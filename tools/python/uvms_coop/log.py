@@ -76,12 +76,15 @@ def read_log(path, channels=None):
         log.close()
 
 
-def channel_counts(path):
-    """{channel: number of events} of the log at `path` (every channel, our types or not)."""
+def channel_counts(path, ours_only=False):
+    """{channel: number of events} of the log at `path`: every channel, our types or not, or
+    with `ours_only` the messages of a uvms type only (by fingerprint, nothing decoded)."""
     counts = {}
     log = open_log(path)
     try:
         for event in log:
+            if ours_only and type_of(event.data) is None:
+                continue
             counts[event.channel] = counts.get(event.channel, 0) + 1
     finally:
         log.close()

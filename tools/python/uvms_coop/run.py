@@ -17,7 +17,7 @@ import os
 
 import numpy as np
 
-from .log import read_log
+from .log import channel_counts, read_log
 
 
 class Run:
@@ -63,10 +63,7 @@ class Run:
 
     def channels(self):
         """The channels in run.lcm with uvms messages, and their message counts."""
-        counts = {}
-        for channel, _msg, _t in read_log(self.log_path):
-            counts[channel] = counts.get(channel, 0) + 1
-        return counts
+        return channel_counts(self.log_path, ours_only=True)
 
     def messages(self, channel):
         """The decoded messages of one channel, in recorded order."""
