@@ -50,6 +50,12 @@
 # --on-log-error stop|continue: when uvms_logger cannot write run.lcm (disk full; run.lcm keeps
 # every whole event written before), `stop` (default) ends the run at once, `continue` lets it
 # go on without a log; either way the exit code is 6 and no exports are made.
+# --receiver-wait on|off: in lockstep the plant waits before a tick while the logger (any
+# process's socket on the bus, on this host) holds a quarter of its receive buffer unread, so
+# that a logger that falls behind (no core, a slow disk) loses nothing (default on;
+# docs/RELIABILITY.md, "The log"). If the logger still finds that the kernel dropped datagrams
+# meant for it (its exit code 7: off, real time, or a logger stopped for > 2 s), the script
+# says so, makes the exports of what run.lcm holds and exits 8.
 # Watching: every process it started is checked every 0.2 s and whenever one of them ends (bash's
 # wait -n); one that dies (an exit code other
 # than 0, or a signal) is named at once on stderr: "run_scenario.sh: NAME (pid P) died: exit
@@ -65,6 +71,7 @@ set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 build="$root/build"
+receiver_wait=on
 config="" out="" realtime=() video=1 plots=1 duration=() url="" export=1 launcher="" affinity=auto
 sched=batch
 max_restarts=0 on_log_error=stop
@@ -87,6 +94,7 @@ while [ $# -gt 0 ]; do
     --sched) sched="$2"; shift 2 ;;
     --restart-controllers) max_restarts="$2"; shift 2 ;;
     --on-log-error) on_log_error="$2"; shift 2 ;;
+    --receiver-wait) receiver_wait="$2"; shift 2 ;;
     --controller)
       case "$2" in
         ?*=?*) plugin["${2%%=*}"]="${2#*=}" ;;
@@ -105,6 +113,9 @@ done
 [ -n "$out" ] || { echo "run_scenario.sh: error: --out DIR is required" >&2; exit 2; }
 case "$sched" in batch|normal) ;;
   *) echo "run_scenario.sh: error: --sched expects batch or normal, got '$sched'" >&2; exit 2 ;;
+esac
+case "$receiver_wait" in on|off) ;;
+  *) echo "run_scenario.sh: error: --receiver-wait expects on or off, got '$receiver_wait'" >&2; exit 2 ;;
 esac
 case "$affinity" in shared|none|auto) ;;
   *) echo "run_scenario.sh: error: --affinity expects shared, none or auto, got '$affinity'" >&2; exit 2 ;;
@@ -371,7 +382,7 @@ for v in "${vehicles[@]}"; do start_ctrl "$v" "$out/logs/$v.log"; done
 t0=$(date +%s.%N)
 mapfile -t pre < <(via plant)
 "${lockstep_cpu[@]}" "${pre[@]}" "$plant" --config "$config" --lcm-url "$url" --world-out "$out/world.bt" "${realtime[@]}" "${duration[@]}" "${bus[@]}" \
-  > "$out/logs/plant.log" 2>&1 &
+  --receiver-wait "$receiver_wait" > "$out/logs/plant.log" 2>&1 &
 plant_pid=$!
 echo "$plant_pid uvms_plant" >> "$out/pids.txt"
 
@@ -500,6 +511,13 @@ fi
 trap - INT TERM
 wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
 { echo "$wall" > "$out/wall_time_s.txt"; } 2>/dev/null  # (not on a full disk)
+log_missed=""
+if [ "$logger_rc" -eq 7 ]; then
+  # The log is whole but misses datagrams the kernel dropped: say so, export what it holds.
+  log_missed=$(grep -m1 'uvms_logger: error: the kernel dropped' "$out/logs/logger.log")
+  echo "run_scenario.sh: error: run.lcm misses messages: ${log_missed#uvms_logger: error: }" >&2
+  logger_rc=0
+fi
 if [ "$logger_rc" -ne 0 ]; then
   [ -n "$log_error" ] || log_error=$(log_failure_text)
   if [ -z "$log_error" ]; then
@@ -518,7 +536,9 @@ if [ "$logger_rc" -ne 0 ]; then
   exit 6
 fi
 [ "$fail" -eq 0 ] || exit "$fail"
-[ "$export" -eq 1 ] || { echo "run_scenario.sh: done in ${wall} s wall (log only): $out"; exit 0; }
+final_rc=0
+[ -z "$log_missed" ] || final_rc=8
+[ "$export" -eq 1 ] || { echo "run_scenario.sh: done in ${wall} s wall (log only): $out"; exit "$final_rc"; }
 
 # 3. Exports (each tool is optional until it exists in the build).
 if [ -x "$build/tools/uvms_log2csv" ]; then
@@ -554,3 +574,4 @@ if [ "$video" -eq 1 ] && [ -x "$build/tools/uvms_render" ]; then
     { echo "run_scenario.sh: error: uvms_render failed:" >&2; tail -n 15 "$out/logs/render.log" >&2; exit 1; }
 fi
 echo "run_scenario.sh: done in ${wall} s wall: $out"
+exit "$final_rc"

@@ -26,7 +26,9 @@
 // Where the socket cannot be found (not udpm://) it records until 0.3 s pass without a message.
 // Then it writes what it holds. Exit codes: 0 after a stop, 2 bad
 // arguments or FILE not writable, 3 LCM could not be opened, 6 a write failed (disk full; the
-// file holds every whole event written before).
+// file holds every whole event written before), 7 the file is whole but the kernel dropped
+// datagrams meant for the logger (its receive buffer overflowed: /proc/net/udp's drop count of
+// its socket), so the log misses messages; it says how many.
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -45,6 +47,7 @@
 
 #include "uvms/bus/channels.h"
 #include "uvms/bus/events.h"
+#include "uvms/bus/host_sockets.h"
 #include "uvms/bus/kernel_filter.h"
 #include "uvms/bus/lcm_open.h"
 
@@ -57,6 +60,7 @@ constexpr int kQueueCapacity = 50000;
 constexpr uint32_t kSync = 0xEDA1DA01;  // LCM log format: the sync word of every event
 constexpr size_t kFlushBytes = 1 << 20;  // write when this much is buffered (or every 100 ms)
 constexpr int kWriteFailedExit = 6;
+constexpr int kMissedExit = 7;  // the log is whole but misses datagrams the kernel dropped
 
 volatile std::sig_atomic_t g_stop = 0;
 void OnSignal(int) { g_stop = 1; }
@@ -261,5 +265,21 @@ int main(int argc, char** argv) {
                rec.written, file.c_str(), rec.self_tests);
   if (rec.failed) std::fprintf(stderr, "; %lld messages not recorded after the write failure", rec.dropped);
   std::fprintf(stderr, "\n");
-  return rec.failed ? kWriteFailedExit : 0;
+  if (rec.failed) return kWriteFailedExit;
+  // Datagrams the kernel dropped for this logger (its receive buffer was full: it did not get
+  // a core for long enough, and nothing made the publishers wait): the log misses them.
+  unsigned long inode = 0;
+  int port = 0;
+  uvms::bus::HostUdpSocket sock;
+  if (uvms::bus::internal::LcmSocketInode(lcm.get(), &inode, &port) &&
+      uvms::bus::HostUdpSocketByInode(port, inode, &sock) && sock.drops > 0) {
+    std::fprintf(stderr,
+                 "%s: error: the kernel dropped %llu datagram(s) meant for this logger (its receive buffer "
+                 "was full): %s misses messages. The logger did not get a core for long enough; in "
+                 "lockstep uvms_plant waits for it (its receiver backlog wait) unless started with "
+                 "--receiver-wait off; otherwise run on a less loaded machine\n",
+                 kProcess, static_cast<unsigned long long>(sock.drops), file.c_str());
+    return kMissedExit;
+  }
+  return 0;
 }

@@ -15,6 +15,7 @@ add_library(uvms_bus STATIC
   src/ctrl_messages.cc
   src/events.cc
   src/kernel_filter.cc
+  src/host_sockets.cc
   src/lcm_open.cc
   src/link_faults.cc
   src/modem_messages.cc

@@ -18,6 +18,8 @@
 #include "uvms/bus/channels.h"
 #include "uvms/bus/command_messages.h"
 #include "uvms/bus/events.h"
+#include "uvms/bus/host_sockets.h"
+#include "uvms/bus/kernel_filter.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
 #include "uvms/bus/plant_messages.h"
@@ -52,6 +54,9 @@ constexpr const char* kUsage =
     "  --commands-from RUN.lcm  play the <V>_CMD of a recorded run instead of waiting for\n"
     "               controllers (tick k gets the command recorded for tick k); everything is\n"
     "               published as in lockstep, nothing is awaited (benchmarks: the plant alone)\n"
+    "  --receiver-wait on|off  lockstep: before a tick, wait while another process's socket on\n"
+    "               the bus (this host) holds >= 1/4 of the logger's receive buffer unread, so that\n"
+    "               a logger that falls behind loses nothing (default on; docs/RELIABILITY.md)\n"
     "  --check      load the scenario, build the world and the start, then exit (0 = valid)\n"
     "  --list-vehicles  print 'NAME ROLE' per vehicle and exit\n"
     "  --nav-source     print sensors.nav.source (plant or onboard) and exit\n"
@@ -112,6 +117,7 @@ struct Options {
   bool print_belief = false;
   std::string key_report;
   std::string bus_key, bus_allow_sources;
+  bool receiver_wait = true;
 };
 
 bool ParseArgs(int argc, char** argv, Options* o) {
@@ -151,6 +157,14 @@ bool ParseArgs(int argc, char** argv, Options* o) {
     else if (a == "--key-report") o->key_report = value("--key-report");
     else if (a == "--bus-key") o->bus_key = value("--bus-key");
     else if (a == "--bus-allow-sources") o->bus_allow_sources = value("--bus-allow-sources");
+    else if (a == "--receiver-wait") {
+      const std::string v = value("--receiver-wait");
+      if (v != "on" && v != "off") {
+        std::cerr << "uvms_plant: error: --receiver-wait expects on or off, got '" << v << "'\n";
+        std::exit(2);
+      }
+      o->receiver_wait = v == "on";
+    }
     else if (a == "-h" || a == "--help") { std::cout << kUsage; std::exit(0); }
     else {
       std::cerr << "uvms_plant: error: unknown argument '" << a << "'\n" << kUsage;
@@ -380,6 +394,15 @@ class PlantRun {
       raw_suite_ = std::make_unique<uvms::plant::RawSensorSuite>(cfg_, plant_.world());
       raw_suite_->Sample(plant_);
     }
+    // Lockstep: the other receivers of this host may not fall behind (the logger).
+    std::string group;
+    int port = 0;
+    if (opt_.receiver_wait && !opt_.realtime && replay_ == nullptr &&
+        uvms::bus::internal::UdpmEndpoint(lcm_, &group, &port)) {
+      backlog_ = std::make_unique<uvms::bus::ReceiverBacklog>(port, uvms::bus::internal::UdpSocketInodes(port),
+                                                              uvms::bus::ReceiverBacklog::DefaultThreshold());
+      backlog_->warn = [](const std::string& text) { std::cerr << "uvms_plant: warning: " << text << std::endl; };
+    }
   }
 
   // Runs the ticks and ends the run on the bus; returns the exit code (0, or 5: a controller
@@ -395,6 +418,7 @@ class PlantRun {
       int publications = 0;
       auto publish_sensors = [&] { PublishSensors(publications++ > 0); };
       Pace(k_);
+      if (backlog_) backlog_->Wait(k_);
       TickResult r = server_.RunTick(k_, utime, false, publish_sensors, stamps_);
       if (replay_) ReplayCommands(k_, utime, &r);
       ReportRejectedCommands(utime);
@@ -452,6 +476,10 @@ class PlantRun {
     }
     std::cerr << std::endl;
     if (opt_.realtime) std::cerr << "uvms_plant: " << DeadlineReport() << std::endl;
+    if (backlog_ && backlog_->waits() > 0) {
+      std::cerr << "uvms_plant: waited " << backlog_->waited_s() << " s of wall time before " << backlog_->waits()
+                << " tick(s) for a receiver on this host that fell behind (the logger, typically)" << std::endl;
+    }
   }
 
   // Real time: "deadline misses: physics N of K ticks, ..." (one line, read by
@@ -738,6 +766,7 @@ class PlantRun {
   std::vector<bool> failsafe_;
   const bool onboard_;
   std::unique_ptr<uvms::plant::RawSensorSuite> raw_suite_;
+  std::unique_ptr<uvms::bus::ReceiverBacklog> backlog_;  // lockstep: --receiver-wait
   std::vector<RawMessages> raw_;
   uvms::plant::FtDriftSet ft_drift_;
   const bool ft_drifts_;

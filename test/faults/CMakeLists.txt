@@ -36,3 +36,6 @@ set_tests_properties(faults.disk_full_log_intact_run_stopped_exit_6 PROPERTIES S
 # 16 UVMSs in real time on 2 cores next to 2 busy loops, at speed 1 and 10: deadline misses in
 # summary.json, no failsafe, "cannot keep real time" said exactly once when it could not.
 uvms_process_test(faults realtime_overload_16uvms_misses_counted_no_failsafe overload.sh SERIAL)
+# A logger stopped for 1.5 s in lockstep: the plant waits for it (receiver backlog), run.lcm has
+# the whole run; with --receiver-wait off the loss is counted, named and exit 8. LCM 17930-17931.
+uvms_process_test(faults logger_stalled_plant_waits_nothing_lost logger_stalled.sh)

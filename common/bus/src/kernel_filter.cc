@@ -222,6 +222,14 @@ long QueuedOnLcmSocket(const lcm::LCM* lcm) {
   return queued;
 }
 
+bool LcmSocketInode(const lcm::LCM* lcm, unsigned long* inode, int* port) {
+  Registered r;
+  if (!LcmSocket(lcm, &r).empty()) return false;
+  *inode = r.inode;
+  *port = r.port;
+  return true;
+}
+
 }  // namespace internal
 
 std::string RestrictSocketToChannels(int fd, const std::vector<std::string>& channels) {

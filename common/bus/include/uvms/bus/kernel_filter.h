@@ -56,6 +56,9 @@ bool UdpmEndpoint(const lcm::LCM* lcm, std::string* group, int* port);
 /// The bytes waiting on `lcm`'s receive socket (FIONREAD: the next datagram's size, 0 when it
 /// is empty) that LCM's receive thread has not read yet; -1 if the socket is not known.
 long QueuedOnLcmSocket(const lcm::LCM* lcm);
+/// The inode and port of `lcm`'s receive socket (host_sockets.h reads its drop count); false
+/// if the socket is not known.
+bool LcmSocketInode(const lcm::LCM* lcm, unsigned long* inode, int* port);
 /// The inodes of this process's UDP sockets bound to `port` (OpenLcm takes them before it
 /// creates an instance, so that the new one is told apart from those of other instances).
 std::vector<unsigned long> UdpSocketInodes(int port);
