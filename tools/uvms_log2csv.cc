@@ -26,11 +26,24 @@
 //   - a channel name is used as the file name with every character outside [A-Za-z0-9_.-]
 //     replaced by '_'.
 //
+// --npy DIR (scripts/run_scenario.sh gives RUN/csv/.npy): the numbers of every CSV once more,
+// binary, for the Python tools (uvms_summary.read_csv), which otherwise spend most of their
+// time parsing the text: DIR/<file>.npy, the CSV's cells parsed back from the very text
+// written (std::from_chars: the same doubles as any correct reader of the CSV), float64,
+// column-major (one contiguous array per column; a string column's cells NaN), and
+// DIR/<file>.json: {"columns", "rows", "csv_size", "csv_mtime_ns", "strings": {column:
+// [values]}}. A reader uses them only while the CSV is that file (size, mtime, header); a
+// channel whose CSV is anything but the plain case (an empty cell, a string that is not
+// printable ASCII, a column quoted in some rows only) gets none, and the CSV is read.
+//
 // Exit codes: 0 all converted, empty cells included; 2 bad arguments, a log missing, unreadable,
 // truncated or corrupted (the whole events before the defect are written, the defect reported
 // with its byte offset; a logger killed while writing leaves a cut last event), messages that do
 // not decode (each reported), output directory not writable.
+#include <sys/stat.h>
+
 #include <cerrno>
+#include <charconv>
 #include <cinttypes>
 #include <cstdint>
 #include <cstdio>
@@ -38,6 +51,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -57,7 +71,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
-    "usage: uvms_log2csv LOG OUTDIR [--progress auto|terminal|lines|none]\n"
+    "usage: uvms_log2csv LOG OUTDIR [--progress auto|terminal|lines|none] [--npy DIR]\n"
     "\n"
     "Converts an LCM log (e.g. run.lcm from lcm-logger) into one CSV per channel,\n"
     "OUTDIR/<CHANNEL>.csv, for every channel whose messages are uvms types (found by their\n"
@@ -78,6 +92,9 @@ constexpr const char* kUsage =
     "(--progress auto, the default), or none.\n"
     "A truncated or corrupted log: the whole events before the defect are written, the\n"
     "defect is reported (byte offset, events before it), exit 2.\n"
+    "\n"
+    "--npy DIR: also DIR/<file>.npy (the CSV's numbers, float64, column-major) and\n"
+    "DIR/<file>.json (columns, strings, the CSV's size and mtime) for the Python tools.\n"
     "\n"
     "Exit codes: 0 converted, 2 bad arguments, a log missing, unreadable, truncated or\n"
     "corrupted, messages that do not decode, or an output directory that cannot be written.\n";
@@ -130,6 +147,64 @@ struct Layout {
   std::vector<int64_t> dims;             // per size field, the maximum over the channel
 };
 
+// --npy: the cells of a channel's CSV, parsed back from the text written.
+struct Numbers {
+  bool ok = true;                          // false: not the plain case, no .npy
+  size_t columns = 0;
+  std::vector<double> values;              // row-major
+  std::vector<char> quoted;                // per column: a string column
+  std::vector<std::vector<std::string>> strings;  // per column (string columns only)
+
+  void Add(const std::string& line) {
+    if (!ok) return;
+    const bool first = quoted.empty();
+    const char* p = line.data();
+    const char* end = p + line.size();
+    size_t col = 0;
+    while (true) {
+      if (col >= columns) { ok = false; return; }
+      const bool q = p < end && *p == '"';
+      if (first) {
+        quoted.push_back(q);
+        strings.emplace_back();
+      } else if (static_cast<bool>(quoted[col]) != q) {
+        ok = false;
+        return;
+      }
+      if (q) {
+        std::string text;
+        ++p;
+        while (true) {
+          if (p >= end) { ok = false; return; }
+          if (*p == '"') {
+            if (p + 1 < end && p[1] == '"') { text += '"'; p += 2; continue; }
+            ++p;
+            break;
+          }
+          const unsigned char c = static_cast<unsigned char>(*p);
+          if (c < 0x20 || c >= 0x7f) { ok = false; return; }  // JSON and splitlines-safe only
+          text += *p++;
+        }
+        strings[col].push_back(std::move(text));
+        values.push_back(std::numeric_limits<double>::quiet_NaN());
+      } else {
+        const char* cell_end = p;
+        while (cell_end < end && *cell_end != ',') ++cell_end;
+        double v = 0.0;
+        const auto r = std::from_chars(p, cell_end, v);
+        if (p == cell_end || r.ec != std::errc() || r.ptr != cell_end) { ok = false; return; }
+        values.push_back(v);
+        p = cell_end;
+      }
+      ++col;
+      if (p >= end) break;
+      if (*p != ',') { ok = false; return; }
+      ++p;
+    }
+    if (col != columns) ok = false;
+  }
+};
+
 // Pass 2: the CSV being written.
 struct Channel {
   const csv::TypeEntry* type = nullptr;  // nullptr: unknown type, skipped
@@ -139,12 +214,46 @@ struct Channel {
   int64_t rows = 0;
   int64_t padded_rows = 0;  // rows with empty cells (the message had fewer elements)
   int64_t skipped = 0;
+  std::unique_ptr<Numbers> numbers;  // --npy
+  std::vector<std::string> names;    // the header's columns (--npy)
 };
+
+std::string JsonString(const std::string& s) {  // printable ASCII only (Numbers::Add)
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// Writes `path` through a temporary file renamed into place; false on an I/O error.
+bool WriteFileAtomic(const fs::path& path, const std::string& a, const std::string& b = "") {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f.write(a.data(), static_cast<std::streamsize>(a.size()));
+    f.write(b.data(), static_cast<std::streamsize>(b.size()));
+    f.close();
+    if (f.fail()) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      return false;
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  return !ec;
+}
 
 class Converter {
  public:
-  Converter(std::string log_path, fs::path out_dir, uvms::progress::Mode progress)
-      : log_path_(std::move(log_path)), out_dir_(std::move(out_dir)), progress_(progress) {}
+  Converter(std::string log_path, fs::path out_dir, uvms::progress::Mode progress,
+            fs::path npy_dir = {})
+      : log_path_(std::move(log_path)),
+        out_dir_(std::move(out_dir)),
+        progress_(progress),
+        npy_dir_(std::move(npy_dir)) {}
 
   // Returns the exit code.
   int Run() {
@@ -158,6 +267,14 @@ class Converter {
       Fail("cannot create output directory '" + out_dir_.string() + "': " +
            (ec ? ec.message() : std::string("exists and is not a directory")));
       return 2;
+    }
+    if (!npy_dir_.empty()) {
+      fs::create_directories(npy_dir_, ec);
+      if (ec || !fs::is_directory(npy_dir_)) {
+        Fail("cannot create --npy directory '" + npy_dir_.string() + "': " +
+             (ec ? ec.message() : std::string("exists and is not a directory")));
+        return 2;
+      }
     }
 
     // Pass 1: every message decoded, the largest size of every variable-length dimension.
@@ -206,6 +323,15 @@ class Converter {
       if (ch.out->fail()) {
         Error("cannot write '" + ch.path + "' (disk full?)");
         code = 2;
+      }
+    }
+    if (!npy_dir_.empty() && code == 0) {
+      for (auto& [name, ch] : channels_) {
+        if (ch.out && !WriteNumbers(ch)) {
+          Error("cannot write the --npy files of '" + ch.path + "' in '" + npy_dir_.string() +
+                "' (disk full?)");
+          code = 2;
+        }
       }
     }
     if (!log_error.empty()) {
@@ -312,6 +438,16 @@ class Converter {
         *ch.out << (i ? "," : "") << header.names[i];
       }
       *ch.out << "\n";
+      if (!npy_dir_.empty()) {
+        // A stale pair of an earlier export of this file goes first (a reader checks the
+        // CSV's size and mtime anyway).
+        std::error_code rm;
+        fs::remove(npy_dir_ / (file + ".json"), rm);
+        fs::remove(npy_dir_ / (file + ".npy"), rm);
+        ch.numbers = std::make_unique<Numbers>();
+        ch.numbers->columns = header.names.size();
+        ch.names = header.names;
+      }
       WriteRow(*row, &ch);
       channels_.emplace(ev.channel, std::move(ch));
       return true;
@@ -341,6 +477,54 @@ class Converter {
     *ch->out << row.line << "\n";
     ++ch->rows;
     if (row.empty_cells > 0) ++ch->padded_rows;
+    if (ch->numbers) ch->numbers->Add(row.line);
+  }
+
+  // --npy: DIR/<file>.npy and DIR/<file>.json of a closed CSV (none for a channel that is not
+  // the plain case). False on an I/O error.
+  bool WriteNumbers(const Channel& ch) const {
+    if (!ch.numbers || !ch.numbers->ok || ch.rows == 0) return true;
+    const Numbers& n = *ch.numbers;
+    const size_t rows = static_cast<size_t>(ch.rows), cols = n.columns;
+    if (n.values.size() != rows * cols) return true;
+    struct stat st {};
+    if (::stat(ch.path.c_str(), &st) != 0) return false;
+    const std::string file = fs::path(ch.path).filename().string();
+    // .npy version 1.0: magic, header length, a dict padded with blanks to a multiple of 64.
+    std::string header = "{'descr': '<f8', 'fortran_order': True, 'shape': (" +
+                         std::to_string(rows) + ", " + std::to_string(cols) + "), }";
+    while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+    header += '\n';
+    std::string head = std::string("\x93NUMPY\x01\x00", 8);
+    head += static_cast<char>(header.size() & 0xff);
+    head += static_cast<char>((header.size() >> 8) & 0xff);
+    head += header;
+    std::string body(rows * cols * sizeof(double), '\0');
+    auto* out = reinterpret_cast<double*>(body.data());
+    for (size_t c = 0; c < cols; ++c) {
+      for (size_t r = 0; r < rows; ++r) out[c * rows + r] = n.values[r * cols + c];
+    }
+    if (!WriteFileAtomic(npy_dir_ / (file + ".npy"), head, body)) return false;
+    std::string json = "{\"csv\": " + JsonString(file) + ", \"rows\": " + std::to_string(rows) +
+                       ", \"csv_size\": " + std::to_string(static_cast<int64_t>(st.st_size)) +
+                       ", \"csv_mtime_ns\": " +
+                       std::to_string(static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000 +
+                                      st.st_mtim.tv_nsec) +
+                       ",\n \"columns\": [";
+    for (size_t c = 0; c < cols; ++c) json += (c ? ", " : "") + JsonString(ch.names[c]);
+    json += "],\n \"strings\": {";
+    bool any = false;
+    for (size_t c = 0; c < cols; ++c) {
+      if (!n.quoted[c]) continue;
+      json += std::string(any ? ",\n  " : "\n  ") + JsonString(ch.names[c]) + ": [";
+      for (size_t r = 0; r < n.strings[c].size(); ++r) {
+        json += (r ? ", " : "") + JsonString(n.strings[c][r]);
+      }
+      json += "]";
+      any = true;
+    }
+    json += "}}\n";
+    return WriteFileAtomic(npy_dir_ / (file + ".json"), json);
   }
 
   void ReportWriteError(const std::string& where, const Channel& ch, csv::WriteResult result,
@@ -358,6 +542,7 @@ class Converter {
   std::string log_path_;
   fs::path out_dir_;
   uvms::progress::Mode progress_;
+  fs::path npy_dir_;  // --npy (empty: none)
   std::map<std::string, Layout> layouts_;    // pass 1
   std::map<std::string, Channel> channels_;  // pass 2
   std::set<std::string> used_files_;
@@ -370,6 +555,7 @@ class Converter {
 int main(int argc, char** argv) {
   std::vector<std::string> all(argv + 1, argv + argc), args;
   uvms::progress::Mode progress = uvms::progress::AutoMode();
+  std::string npy_dir;
   for (size_t i = 0; i < all.size(); ++i) {
     const std::string& a = all[i];
     if (a == "-h" || a == "--help") {
@@ -384,6 +570,14 @@ int main(int argc, char** argv) {
       ++i;
       continue;
     }
+    if (a == "--npy") {
+      if (i + 1 >= all.size() || all[i + 1].empty()) {
+        std::cerr << "uvms_log2csv: error: --npy expects a directory\n";
+        return 2;
+      }
+      npy_dir = all[++i];
+      continue;
+    }
     args.push_back(a);
   }
   if (args.size() != 2) {
@@ -392,6 +586,6 @@ int main(int argc, char** argv) {
               << uvms::tools::kUsage;
     return 2;
   }
-  uvms::tools::Converter converter(args[0], args[1], progress);
+  uvms::tools::Converter converter(args[0], args[1], progress, npy_dir);
   return converter.Run();
 }
