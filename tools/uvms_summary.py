@@ -246,6 +246,9 @@ def read_csv(path):
     whose errors name the line."""
     broken = (f"{path}: truncated or corrupted (not as uvms_log2csv writes it); export it again: "
               "uvms_log2csv RUN/run.lcm RUN/csv")
+    cached = _read_npy(path)
+    if cached is not None:
+        return cached
     try:
         with open(path, newline="", encoding="utf-8") as f:
             header = f.readline().rstrip("\r\n").split(",")
@@ -268,6 +271,44 @@ def read_csv(path):
     except (csv.Error, ValueError, UnicodeDecodeError) as e:
         raise SummaryError(f"{broken} ({e})") from e
     return cols, len(rows)
+
+
+def npy_paths(path):
+    """(DIR/.npy/<file>.npy, DIR/.npy/<file>.json) of a CSV DIR/<file> (uvms_log2csv --npy)."""
+    d, f = os.path.split(path)
+    base = os.path.join(d, ".npy", f)
+    return base + ".npy", base + ".json"
+
+
+def _read_npy(path):
+    """The columns of read_csv from the binary copy uvms_log2csv --npy wrote beside the CSV
+    (DIR/.npy/<file>.npy and .json: the numbers parsed back from the CSV's own text), or None
+    when there is none or it is not that of this CSV (size, mtime or header differ; then the
+    text is read)."""
+    npy, meta = npy_paths(path)
+    try:
+        with open(meta, encoding="utf-8") as f:
+            m = json.load(f)
+        st = os.stat(path)
+        if st.st_size != m["csv_size"] or st.st_mtime_ns != m["csv_mtime_ns"]:
+            return None
+        with open(path, encoding="utf-8") as f:
+            header = f.readline().rstrip("\r\n").split(",")
+        names, n = m["columns"], int(m["rows"])
+        strings = m["strings"]
+        if header != names:
+            return None
+        data = np.load(npy, allow_pickle=False)
+        if data.dtype != np.float64 or data.shape != (n, len(names)) or \
+                not data.flags.f_contiguous or \
+                any(len(v) != n for v in strings.values()):
+            return None
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+    cols = {}
+    for k, name in enumerate(names):
+        cols[name] = [str(v) for v in strings[name]] if name in strings else data[:, k]
+    return cols, n
 
 
 def _read_csv_fast(header, lines):
@@ -402,7 +443,7 @@ def navigation_summary(cfg, csv_dir, truth, truth_names, leader_name):
 
 
 def internal_force_summary(csv_dir, names):
-    forces = {}
+    forces, rows = {}, {}
     for name in names:
         path = os.path.join(csv_dir, f"{name}_CTRL.csv")
         if not os.path.isfile(path):
@@ -410,18 +451,18 @@ def internal_force_summary(csv_dir, names):
         ctrl, n = read_csv(path)
         if n == 0 or "measured_wrench_0" not in ctrl:
             return None
-        forces[name] = {int(u): np.array([ctrl[f"measured_wrench_{j}"][k] for j in range(3)])
-                        for k, u in enumerate(np.rint(ctrl["utime"]).astype(np.int64))}
+        forces[name] = np.stack([ctrl[f"measured_wrench_{j}"] for j in range(3)], axis=1)
+        # utime -> its row (the last one of a utime logged twice)
+        rows[name] = {int(u): k for k, u in enumerate(np.rint(ctrl["utime"]).astype(np.int64))}
     if len(forces) < 2:
         return None
-    common = set.intersection(*[set(f) for f in forces.values()])
-    squeeze = []
-    for u in sorted(common):
-        f = np.stack([forces[nm][u] for nm in names])
-        squeeze.append(float(np.sqrt(np.mean(np.sum((f - f.mean(axis=0)) ** 2, axis=1)))))
-    if not squeeze:
+    common = sorted(set.intersection(*[set(r) for r in rows.values()]))
+    if not common:
         return None
-    q = np.array(squeeze)
+    # f[t, vehicle, axis]; per tick the same operations, in the same order, as one tick at a
+    # time: the mean over the vehicles, the squares summed over the axes, their mean.
+    f = np.stack([forces[nm][[rows[nm][u] for u in common]] for nm in names], axis=1)
+    q = np.sqrt(np.mean(np.sum((f - f.mean(axis=1, keepdims=True)) ** 2, axis=2), axis=1))
     return {"rms_n": finite(np.sqrt(np.mean(q ** 2))),
             "median_n": finite(np.median(q)), "p95_n": finite(np.percentile(q, 95)),
             "max_n": finite(np.max(q)), "ticks": len(q)}
@@ -834,6 +875,52 @@ def to_json(s):
 INPUT_PROBLEMS = (SummaryError, KeyError, IndexError, ValueError)
 
 
+def wait_for_go(path, tool):
+    """--wait-for FIFO (scripts/run_scenario.sh starts the exports while the run goes on, so
+    that Python, numpy and matplotlib are loaded and the config merged by the time the CSVs are
+    there): blocks until a line comes through the FIFO `path` and returns its words after "go"
+    (["4.310"]: the run's wall time for the summary), or None on "stop", on the FIFO's end
+    (every writer gone) or when the process that started this one is gone (checked twice a
+    second)."""
+    import select
+    parent = os.getppid()
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+    except OSError as e:
+        print(f"{tool}: error: --wait-for {path}: {e}", file=sys.stderr)
+        return None
+    data = b""
+    try:
+        while b"\n" not in data:
+            ready, _, _ = select.select([fd], [], [], 0.5)
+            if not ready:
+                if os.getppid() != parent:
+                    return None
+                continue
+            try:
+                chunk = os.read(fd, 4096)
+            except BlockingIOError:
+                continue
+            if not chunk:
+                # No writer yet (or no more): a FIFO opened before its writer reads as ended.
+                if os.getppid() != parent:
+                    return None
+                import time
+                time.sleep(0.05)
+                continue
+            data += chunk
+    finally:
+        os.close(fd)
+    words = data.split(b"\n", 1)[0].decode("utf-8", "replace").split()
+    if not words or words[0] != "go":
+        return None
+    try:  # started on the logger's CPUs (run_scenario.sh --affinity shared): every CPU now
+        os.sched_setaffinity(0, range(os.cpu_count() or 1))
+    except (AttributeError, OSError, ValueError):
+        pass
+    return words[1:]
+
+
 def report_input_problem(tool, run_dir, e):
     """Prints one clear line for an INPUT_PROBLEMS exception; returns the exit code, 2."""
     if isinstance(e, SummaryError):
@@ -853,20 +940,40 @@ def main():
     ap.add_argument("--wall-time", type=float, help="wall-clock duration of the run [s]")
     ap.add_argument("--plant", help="the uvms_plant binary that merges the config "
                     "(--print-config); default $UVMS_PLANT, else build/plant_sim/uvms_plant")
+    ap.add_argument("--wait-for", metavar="FIFO",
+                    help="merge the config, then wait for a line 'go WALL_TIME' on FIFO before "
+                    "reading the run (scripts/run_scenario.sh: started while the run goes on); "
+                    "'stop' or the FIFO's end: exit 0 without a summary")
     ap.add_argument("--self-test", action="store_true", help="check this script and exit")
     a = ap.parse_args()
     if a.self_test:
         return self_test(a.plant)
     missing = [o for o, v in (("--run", a.run), ("--config", a.config),
-                              ("--wall-time", a.wall_time)) if v is None]
+                              ("--wall-time", a.wall_time or a.wait_for)) if v is None]
     if missing:
         print(f"uvms_summary: error: missing {', '.join(missing)} (see --help)", file=sys.stderr)
         return 2
+    try:
+        cfg = merged_config(a.config, a.plant)
+    except ConfigProblem as e:
+        print(f"uvms_summary: error: {e}", file=sys.stderr)
+        return 2
+    if a.wait_for:
+        go = wait_for_go(a.wait_for, "uvms_summary")
+        if go is None:
+            return 0
+        if a.wall_time is None:
+            try:
+                a.wall_time = float(go[0])
+            except (IndexError, ValueError):
+                print(f"uvms_summary: error: --wait-for {a.wait_for}: expected 'go WALL_TIME', "
+                      f"got 'go {' '.join(go)}'", file=sys.stderr)
+                return 2
     if not os.path.isdir(a.run):
         print(f"uvms_summary: error: run directory '{a.run}' does not exist", file=sys.stderr)
         return 2
     try:
-        s = summarize(a.run, a.config, a.lcm_url, a.wall_time, plant=a.plant)
+        s = summarize(a.run, a.config, a.lcm_url, a.wall_time, plant=a.plant, cfg=cfg)
     except ConfigProblem as e:
         print(f"uvms_summary: error: {e}", file=sys.stderr)
         return 2
