@@ -88,6 +88,47 @@ def scene(run_dir, config, plant=None):
     return [], None, None
 
 
+# The margins of every figure in inches (and the gaps between its subplots): what matplotlib's
+# tight_layout gave on the paper run (config/scenarios/paper_4uvms.yaml, Agg at the figure's 100
+# dpi), fixed, since tight_layout was a quarter of the plots' time (it lays every tick label
+# out once more before the drawing does). A legend outside the axes (loc="upper left" at x =
+# 1.01) adds its own width, measured, to the right margin, so that longer vehicle names still
+# fit. UVMS_PLOTS_LAYOUT=tight: tight_layout as before (to compare or to update this table).
+LAYOUT = {  # figure: left, right, bottom, top margins [in], gaps between subplots [in]
+    "estimation_errors.png": dict(left=0.8415, right=0.2528, bottom=0.5828, top=0.5597,
+                                  wgap=0.9443, hgap=0.1986),
+    "thrust.png": dict(left=0.8985, right=0.2946, bottom=0.5828, top=0.6454, wgap=0.0,
+                       hgap=0.4111),
+    "tracking_errors.png": dict(left=0.869, right=0.2275, bottom=0.5828, top=0.4063, wgap=0.0,
+                                hgap=0.1986),
+    "trajectory_top.png": dict(left=0.6478, right=0.3024, bottom=0.5828, top=0.3533, wgap=0.0,
+                               hgap=0.0),
+    "trajectory_side.png": dict(left=0.6203, right=0.3025, bottom=0.5828, top=0.3533, wgap=0.0,
+                                hgap=0.0),
+    "ft.png": dict(left=0.6603, right=0.2275, bottom=0.5828, top=0.3533, wgap=0.0, hgap=0.2514),
+}
+
+
+def fixed_layout(fig, name, legend=None):
+    """The subplot parameters of LAYOUT[name] for this figure's size (and `legend`, one outside
+    the axes on the right: its width is added to the right margin)."""
+    if os.environ.get("UVMS_PLOTS_LAYOUT") == "tight":
+        fig.tight_layout()
+        return
+    m = LAYOUT[name]
+    W, H = fig.get_size_inches()
+    right = m["right"]
+    if legend is not None:
+        right += legend.get_window_extent(fig.canvas.get_renderer()).width / fig.dpi
+    gs = fig.axes[0].get_subplotspec().get_gridspec()
+    nrows, ncols = gs.get_geometry()
+    w = (W - m["left"] - right - (ncols - 1) * m["wgap"]) / ncols
+    h = (H - m["bottom"] - m["top"] - (nrows - 1) * m["hgap"]) / nrows
+    fig.subplots_adjust(left=m["left"] / W, right=1.0 - right / W, bottom=m["bottom"] / H,
+                        top=1.0 - m["top"] / H, wspace=m["wgap"] / w if w > 0 else 0.2,
+                        hspace=m["hgap"] / h if h > 0 else 0.2)
+
+
 FIGURES = 6          # the figures main() writes (for the progress lines)
 _progress = {"done": 0, "start": time.monotonic()}
 
@@ -210,8 +251,8 @@ def plot_trajectory(truth, obstacles, goal, R, out_dir, view):
         ax.invert_yaxis()  # depth grows downwards
         ax.set_title("Trajectories seen from the side (from the east, y out of the page; "
                      "depth down)")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, framealpha=0.9)
-    fig.tight_layout()
+    legend = ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, framealpha=0.9)
+    fixed_layout(fig, f"trajectory_{view}.png", legend)
     savefig(fig, out_dir, f"trajectory_{view}.png")
 
 
@@ -247,7 +288,7 @@ def plot_tracking(ctrls, out_dir):
         ax.grid(True, alpha=0.3)
         ax.axhline(0.0, color="k", lw=0.6)
         ax.legend(loc="upper right", fontsize=8, ncol=3)
-    fig.tight_layout()
+    fixed_layout(fig, "tracking_errors.png")
     savefig(fig, out_dir, "tracking_errors.png")
 
 
@@ -291,7 +332,7 @@ def plot_estimation(ctrls, out_dir):
     axs[0, 0].legend(loc="upper right", fontsize=7, ncol=2)
     fig.suptitle(r"Followers' estimation errors $e_i = x_O - \hat x_O^{d_i}$ inside "
                  r"$\pm\rho_i(t)$ (cf. paper Fig. 4; symmetric log scale, linear near 0)")
-    fig.tight_layout()
+    fixed_layout(fig, "estimation_errors.png")
     savefig(fig, out_dir, "estimation_errors.png")
 
 
@@ -317,10 +358,10 @@ def plot_thrust(truth, out_dir):
                      f"{float(np.sqrt(np.mean(T ** 2))):.1f} N, "
                      f"peak |T| {float(np.max(np.abs(T))):.1f} N",
                      fontsize=9, loc="right")
-    axs[0, 0].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    legend = axs[0, 0].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     axs[-1, 0].set_xlabel("time [s]")
     fig.suptitle("Thruster effort per vehicle (SIM_TRUTH: actual thrust after lag and saturation)")
-    fig.tight_layout()
+    fixed_layout(fig, "thrust.png", legend)
     savefig(fig, out_dir, "thrust.png")
 
 
@@ -349,8 +390,29 @@ def plot_ft(csv_dir, vehicles, out_dir):
     for ax in axs:
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper right", fontsize=8, ncol=len(vehicles))
-    fig.tight_layout()
+    fixed_layout(fig, "ft.png")
     savefig(fig, out_dir, "ft.png")
+
+
+def warm_up():
+    """What every figure's first drawing in a fresh process pays once, paid ahead (--wait-for;
+    the forked figures inherit it): the fonts, the math text of the labels and titles, the Agg
+    canvas and the PNG writer, on a small figure written nowhere."""
+    import io
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.plot([0.0, 1.0], [0.0, 1.0], lw=1.0, label="x")
+    ax.plot([0.0, 1.0], [1.0, 0.0], lw=1.0, ls="--")
+    ax.set_yscale("symlog", linthresh=0.1)
+    ax.set_title(r"$\tilde e_O = x_O - x_O^d$ $e_i = x_O - \hat x_O^{d_i}$ $\pm\rho_i(t)$",
+                 fontsize=9, loc="right")
+    ax.set_xlabel(r"$e_{i1}$ $|\tau|$ [N m] time [s]")
+    ax.set_ylabel(r"$\pm\rho_{ij}(t)$")
+    ax.annotate("t = 0 s", (0.5, 0.5), fontsize=8)
+    ax.legend(fontsize=8)
+    ax.legend(fontsize=7)
+    fig.suptitle("Trajectories")
+    fig.savefig(io.BytesIO(), format="png", dpi=DPI, pil_kwargs={"compress_level": 1})
+    plt.close(fig)
 
 
 PLOTS = ["trajectory_top.png", "trajectory_side.png", "tracking_errors.png",
@@ -424,6 +486,10 @@ def main():
     ap.add_argument("--config", help="scenario YAML, used only when DIR/summary.json is missing")
     ap.add_argument("--plant", help="the uvms_plant binary that merges --config (--print-config); "
                     "default $UVMS_PLANT, else build/plant_sim/uvms_plant")
+    ap.add_argument("--wait-for", metavar="FIFO",
+                    help="get ready (matplotlib loaded, its fonts and math text warmed up), then "
+                    "wait for a line 'go' on FIFO before reading the run (scripts/run_scenario.sh: "
+                    "started while the run goes on); 'stop' or the FIFO's end: exit 0, no plots")
     ap.add_argument("--self-test", action="store_true", help="plot a synthetic run and exit")
     a = ap.parse_args()
     if a.self_test:
@@ -431,6 +497,11 @@ def main():
     if not a.run:
         print("uvms_plots: error: --run DIR is required (see --help)", file=sys.stderr)
         return 2
+    if a.wait_for:
+        warm_up()
+        if uvms_summary.wait_for_go(a.wait_for, "uvms_plots") is None:
+            return 0
+        _progress["start"] = time.monotonic()
     try:
         return run(a.run, a.config, a.plant)
     except uvms_summary.INPUT_PROBLEMS as e:
