@@ -375,6 +375,45 @@ mapfile -t pre < <(via plant)
 plant_pid=$!
 echo "$plant_pid uvms_plant" >> "$out/pids.txt"
 
+# The exports' Python processes (tools/uvms_summary.py, tools/uvms_plots.py) start now, while the
+# run goes on: by the time the CSVs are there they have loaded Python, numpy and matplotlib
+# (0.5 s each), merged the config and warmed matplotlib up, which would otherwise come after the
+# run. Each waits (--wait-for) for a line on a FIFO of its own that this script holds open
+# (read-write, so that neither side blocks): "go [WALL]" once the CSVs are written (3. below);
+# the FIFO's end (this script gone) or "stop" ends it without output. They are no processes of
+# the run (their death ends nothing); with --affinity shared they start on the logger's CPUs (not
+# the plant's) and take every CPU again once told to go. The FIFOs' descriptors are closed in
+# every process started after them (the redirections {plots_fd}>&- {summary_fd}>&-).
+exports_tmp="" plots_pid="" summary_pid=""
+exec {plots_fd}</dev/null {summary_fd}</dev/null
+stop_exports() {  # on every exit: none of them outlives the script
+  local p
+  for p in "$plots_pid" "$summary_pid"; do
+    [ -n "$p" ] || continue
+    dead "$p" || kill -TERM "$p" 2>/dev/null
+    wait "$p" 2>/dev/null
+  done
+  plots_pid="" summary_pid=""
+  [ -z "$exports_tmp" ] || rm -rf "$exports_tmp"
+}
+trap stop_exports EXIT
+if [ "$export" -eq 1 ] && exports_tmp=$(mktemp -d "${TMPDIR:-/tmp}/uvms_exports.XXXXXX"); then
+  if [ "$plots" -eq 1 ] && [ -x "$root/tools/uvms_plots.py" ] &&
+     mkfifo "$exports_tmp/plots" && exec {plots_fd}>&- && exec {plots_fd}<>"$exports_tmp/plots"; then
+    "${logger_cpu[@]}" /usr/bin/python3 "$root/tools/uvms_plots.py" --run "$out" --wait-for "$exports_tmp/plots" \
+      > "$out/logs/plots.log" 2>&1 {plots_fd}>&- &
+    plots_pid=$!
+    echo "$plots_pid uvms_plots.py" >> "$out/pids.txt"
+  fi
+  if [ -x "$root/tools/uvms_summary.py" ] &&
+     mkfifo "$exports_tmp/summary" && exec {summary_fd}>&- && exec {summary_fd}<>"$exports_tmp/summary"; then
+    "${logger_cpu[@]}" /usr/bin/python3 "$root/tools/uvms_summary.py" --run "$out" --config "$config" --plant "$plant" \
+      --lcm-url "$url" --wait-for "$exports_tmp/summary" > "$out/logs/summary.log" 2>&1 {plots_fd}>&- {summary_fd}>&- &
+    summary_pid=$!
+    echo "$summary_pid uvms_summary.py" >> "$out/pids.txt"
+  fi
+fi
+
 # 2. Watch every process until the plant ends: one that dies is named at once; a
 # controller is restarted if --restart-controllers allows; a log that cannot be written ends
 # the run (--on-log-error stop).
@@ -520,29 +559,50 @@ fi
 [ "$fail" -eq 0 ] || exit "$fail"
 [ "$export" -eq 1 ] || { echo "run_scenario.sh: done in ${wall} s wall (log only): $out"; exit 0; }
 
-# 3. Exports (each tool is optional until it exists in the build).
+# 3. Exports (each tool is optional until it exists in the build). uvms_log2csv also writes the
+# CSVs' numbers as csv/.npy/*.npy (--npy), which the summary and the plots read instead of
+# parsing the text again.
 if [ -x "$build/tools/uvms_log2csv" ]; then
-  "$build/tools/uvms_log2csv" "$out/run.lcm" "$out/csv" --progress "$progress_mode" > "$out/logs/log2csv.log" 2>&1 &
+  "$build/tools/uvms_log2csv" "$out/run.lcm" "$out/csv" --npy "$out/csv/.npy" --progress "$progress_mode" \
+    > "$out/logs/log2csv.log" 2>&1 {plots_fd}>&- {summary_fd}>&- &
   step_pid=$!; follow_progress "$out/logs/log2csv.log" "$step_pid"
   wait "$step_pid" ||
     { echo "run_scenario.sh: error: uvms_log2csv failed:" >&2; tail -n 15 "$out/logs/log2csv.log" >&2; exit 1; }
 fi
 # The summary and the plots run side by side (the plots take the obstacles, goal and team
-# radius from config.json, the same as summary.json's; summary.json is replaced atomically).
-plots_pid=""
+# radius from config.json, the same as summary.json's; summary.json is replaced atomically),
+# each in the process started with the run (above), told to go now; one that is not there (it
+# died early, or could not be started) is started now as before.
 if [ "$plots" -eq 1 ] && [ -x "$root/tools/uvms_plots.py" ] && [ -d "$out/csv" ]; then
   echo "run_scenario.sh: plotting $out/plots (logs/plots.log)" >&2
-  /usr/bin/python3 "$root/tools/uvms_plots.py" --run "$out" > "$out/logs/plots.log" 2>&1 &
-  plots_pid=$!; follow_progress "$out/logs/plots.log" "$plots_pid"
+  if [ -n "$plots_pid" ] && ! dead "$plots_pid" && printf 'go\n' >&"$plots_fd"; then :; else
+    [ -z "$plots_pid" ] || wait "$plots_pid" 2>/dev/null
+    /usr/bin/python3 "$root/tools/uvms_plots.py" --run "$out" > "$out/logs/plots.log" 2>&1 {plots_fd}>&- {summary_fd}>&- &
+    plots_pid=$!
+  fi
+  follow_progress "$out/logs/plots.log" "$plots_pid"
+else
+  [ -z "$plots_pid" ] || { stop "$plots_pid" TERM 1; plots_pid=""; }
 fi
 if [ -x "$root/tools/uvms_summary.py" ] && [ -d "$out/csv" ]; then
-  /usr/bin/python3 "$root/tools/uvms_summary.py" --run "$out" --config "$config" --plant "$plant" --lcm-url "$url" \
-    --wall-time "$wall" > "$out/logs/summary.log" 2>&1 ||
+  if [ -n "$summary_pid" ] && ! dead "$summary_pid" && printf 'go %s\n' "$wall" >&"$summary_fd"; then
+    wait "$summary_pid"; summary_rc=$?
+  else
+    [ -z "$summary_pid" ] || wait "$summary_pid" 2>/dev/null
+    /usr/bin/python3 "$root/tools/uvms_summary.py" --run "$out" --config "$config" --plant "$plant" --lcm-url "$url" \
+      --wall-time "$wall" > "$out/logs/summary.log" 2>&1 {plots_fd}>&- {summary_fd}>&-
+    summary_rc=$?
+  fi
+  summary_pid=""
+  [ "$summary_rc" -eq 0 ] ||
     { echo "run_scenario.sh: error: summary failed:" >&2; tail -n 15 "$out/logs/summary.log" >&2
-      [ -z "$plots_pid" ] || stop "$plots_pid" TERM; exit 1; }
+      [ -z "$plots_pid" ] || stop "$plots_pid" TERM; plots_pid=""; exit 1; }
+else
+  [ -z "$summary_pid" ] || { stop "$summary_pid" TERM 1; summary_pid=""; }
 fi
 if [ -n "$plots_pid" ]; then
-  wait "$plots_pid" ||
+  wait "$plots_pid"; plots_rc=$?; plots_pid=""
+  [ "$plots_rc" -eq 0 ] ||
     { echo "run_scenario.sh: error: plots failed:" >&2; tail -n 15 "$out/logs/plots.log" >&2; exit 1; }
 fi
 if [ "$video" -eq 1 ] && [ -x "$build/tools/uvms_render" ]; then
