@@ -257,14 +257,20 @@ via() { [ -n "$launcher" ] && printf '%s\n' "$launcher" "$1"; }  # the launcher 
 # Progress of the long steps (the run, the CSV export, the video) on this script's stderr: their
 # "NN% (... ETA ...)" lines, followed in their logs while they run; on a terminal one line
 # rewritten in place, otherwise (CI logs) each line as it comes (a line per tenth of the work).
+# tail checks PID every SECONDS (default 0.2; the exports' steps 0.05): the follower, which holds
+# this script's stderr, ends that soon after its step (tail's default, 1 s, kept a pipe reading
+# this script's output open for up to 1 s after the script, longer than the exports themselves).
+# The script waits for the followers before it returns.
 if [ -t 2 ]; then progress_mode=terminal; else progress_mode=lines; fi
-follow_progress() {  # follow_progress LOG PID
+followers=()
+follow_progress() {  # follow_progress LOG PID [SECONDS]
   if [ "$progress_mode" = terminal ]; then
-    tail -n +1 -F --pid="$2" "$1" 2>/dev/null |
+    tail -s "${3:-0.2}" -n +1 -F --pid="$2" "$1" 2>/dev/null |
       awk 'BEGIN { RS = "[\r\n]+" } /%.*ETA/ { printf "\r%s   ", $0; fflush() } END { printf "\n" }' >&2 &
   else
-    tail -n +1 -F --pid="$2" "$1" 2>/dev/null | grep --line-buffered -E '%.*ETA' >&2 &
+    tail -s "${3:-0.2}" -n +1 -F --pid="$2" "$1" 2>/dev/null | grep --line-buffered -E '%.*ETA' >&2 &
   fi
+  followers+=($!)
 }
 # CPU placement (--affinity): the allowed CPUs, the idlest of them over 0.05 s for the plant and
 # the controllers, the others for the logger.
@@ -557,7 +563,7 @@ if [ "$logger_rc" -ne 0 ]; then
   exit 6
 fi
 [ "$fail" -eq 0 ] || exit "$fail"
-[ "$export" -eq 1 ] || { echo "run_scenario.sh: done in ${wall} s wall (log only): $out"; exit 0; }
+[ "$export" -eq 1 ] || { wait "${followers[@]}" 2>/dev/null; echo "run_scenario.sh: done in ${wall} s wall (log only): $out"; exit 0; }
 
 # 3. Exports (each tool is optional until it exists in the build). uvms_log2csv also writes the
 # CSVs' numbers as csv/.npy/*.npy (--npy), which the summary and the plots read instead of
@@ -565,7 +571,7 @@ fi
 if [ -x "$build/tools/uvms_log2csv" ]; then
   "$build/tools/uvms_log2csv" "$out/run.lcm" "$out/csv" --npy "$out/csv/.npy" --progress "$progress_mode" \
     > "$out/logs/log2csv.log" 2>&1 {plots_fd}>&- {summary_fd}>&- &
-  step_pid=$!; follow_progress "$out/logs/log2csv.log" "$step_pid"
+  step_pid=$!; follow_progress "$out/logs/log2csv.log" "$step_pid" 0.05
   wait "$step_pid" ||
     { echo "run_scenario.sh: error: uvms_log2csv failed:" >&2; tail -n 15 "$out/logs/log2csv.log" >&2; exit 1; }
 fi
@@ -580,7 +586,7 @@ if [ "$plots" -eq 1 ] && [ -x "$root/tools/uvms_plots.py" ] && [ -d "$out/csv" ]
     /usr/bin/python3 "$root/tools/uvms_plots.py" --run "$out" > "$out/logs/plots.log" 2>&1 {plots_fd}>&- {summary_fd}>&- &
     plots_pid=$!
   fi
-  follow_progress "$out/logs/plots.log" "$plots_pid"
+  follow_progress "$out/logs/plots.log" "$plots_pid" 0.05
 else
   [ -z "$plots_pid" ] || { stop "$plots_pid" TERM 1; plots_pid=""; }
 fi
@@ -609,8 +615,9 @@ if [ "$video" -eq 1 ] && [ -x "$build/tools/uvms_render" ]; then
   echo "run_scenario.sh: rendering $out/video.mp4 (logs/render.log)" >&2
   "$build/tools/uvms_render" "$out/run.lcm" --out "$out/video.mp4" --config "$config" --progress "$progress_mode" \
     > "$out/logs/render.log" 2>&1 &
-  step_pid=$!; follow_progress "$out/logs/render.log" "$step_pid"
+  step_pid=$!; follow_progress "$out/logs/render.log" "$step_pid" 0.05
   wait "$step_pid" ||
     { echo "run_scenario.sh: error: uvms_render failed:" >&2; tail -n 15 "$out/logs/render.log" >&2; exit 1; }
 fi
+wait "${followers[@]}" 2>/dev/null
 echo "run_scenario.sh: done in ${wall} s wall: $out"

@@ -846,6 +846,34 @@ def self_test(plant=None):
               "object" not in s1["min_obstacle_clearance_m"]["per_body"],
               "no object: named, and no object clearance")
         check(s["controlled"] == "object", "with an object: the object")
+        # uvms_log2csv --npy: read_csv takes the .npy while it is that CSV's (here its numbers
+        # differ from the text on purpose, to tell which was read), the text once the CSV changed.
+        ft_path = os.path.join(tmp, "csv", "Z_FT.csv")
+        with open(ft_path, "w") as f:
+            f.write('utime,name,force_0\n0,"a",1.5\n100,"b",-2\n')
+        npy, meta = npy_paths(ft_path)
+        os.makedirs(os.path.dirname(npy))
+        np.save(npy, np.asfortranarray([[0.0, math.nan, 7.0], [100.0, math.nan, 8.0]]))
+        st = os.stat(ft_path)
+
+        def write_meta(columns):
+            with open(meta, "w") as f:
+                json.dump({"csv": "Z_FT.csv", "rows": 2, "csv_size": st.st_size,
+                           "csv_mtime_ns": st.st_mtime_ns, "columns": columns,
+                           "strings": {"name": ["a", "b"]}}, f)
+        write_meta(["utime", "name", "force_0"])
+        c, n = read_csv(ft_path)
+        check(n == 2 and c["force_0"].tolist() == [7.0, 8.0] and c["name"] == ["a", "b"] and
+              c["force_0"].flags.c_contiguous, "read_csv takes a matching --npy copy")
+        write_meta(["utime", "name", "force_1"])
+        c, n = read_csv(ft_path)
+        check(c["force_0"].tolist() == [1.5, -2.0], "read_csv: a --npy copy of another header is ignored")
+        write_meta(["utime", "name", "force_0"])
+        with open(ft_path, "a") as f:
+            f.write('200,"c",3\n')
+        c, n = read_csv(ft_path)
+        check(n == 3 and c["force_0"].tolist() == [1.5, -2.0, 3.0] and c["name"] == ["a", "b", "c"],
+              "read_csv: a --npy copy of an older CSV is ignored")
         os.remove(os.path.join(tmp, "csv", "B_CTRL.csv"))
         try:
             summarize(tmp, os.path.join(tmp, "s.yaml"), "udpm://x", 4.0, cfg=s_cfg)

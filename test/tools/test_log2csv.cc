@@ -17,6 +17,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -68,10 +69,11 @@ struct RunResult {
 
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
-RunResult RunTool(const std::string& log, const std::string& outdir, const std::string& scratch) {
+RunResult RunTool(const std::string& log, const std::string& outdir, const std::string& scratch,
+                  const std::string& extra = "") {
   const std::string o = scratch + "/tool.stdout", e = scratch + "/tool.stderr";
-  const std::string cmd = Quote(BinaryPath()) + " " + Quote(log) + " " + Quote(outdir) + " >" +
-                          Quote(o) + " 2>" + Quote(e);
+  const std::string cmd = Quote(BinaryPath()) + " " + Quote(log) + " " + Quote(outdir) + extra +
+                          " >" + Quote(o) + " 2>" + Quote(e);
   const int status = std::system(cmd.c_str());
   RunResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -657,6 +659,63 @@ TEST(Log2Csv, EveryWrenchFieldIsAColumn) {
     ExpectClose(Num(ft.rows[0], "force_" + std::to_string(i)), w.force[i], "force");
     ExpectClose(Num(ft.rows[0], "torque_" + std::to_string(i)), w.torque[i], "torque");
   }
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
+}
+
+// --npy DIR: every plain CSV's cells once more as a column-major float64 .npy (the very numbers
+// of the CSV's text) and a .json with the columns, the string cells and the CSV's size; a CSV
+// that is not plain (here: a string with a newline) gets none.
+TEST(Log2Csv, NpyHoldsTheNumbersOfEveryPlainCsv) {
+  const std::string dir = ScratchDir("npy");
+  const std::string log_path = dir + "/run.lcm", out = dir + "/csv", npy = out + "/.npy";
+  {
+    lcm::LogFile log(log_path, "w");
+    ASSERT_TRUE(log.good());
+    int64_t n = 0;
+    for (int k = 0; k < 3; ++k) {
+      Write(&log, "SIM_TICK", Tick(k), n++);
+      Write(&log, "SIM_TRUTH", Truth(k, 2), n++);
+    }
+    Write(&log, "SIM_EVENT", Event(50000, "two\nlines"), n++);
+  }
+  const RunResult r = RunTool(log_path, out, dir, " --npy " + Quote(npy));
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const std::string ch : {"SIM_TRUTH", "SIM_TICK"}) {
+    const Table t = ParseCsv(ReadFile(out + "/" + ch + ".csv"));
+    ASSERT_EQ(t.size(), 4u) << ch;
+    const size_t rows = 3, cols = t[0].size();
+    const std::string bin = ReadFile(npy + "/" + ch + ".csv.npy");
+    ASSERT_GT(bin.size(), 10u) << ch;
+    EXPECT_EQ(bin.substr(0, 8), std::string("\x93NUMPY\x01\x00", 8));
+    const size_t header = 10 + (static_cast<unsigned char>(bin[8]) |
+                                (static_cast<unsigned char>(bin[9]) << 8));
+    EXPECT_EQ(header % 64, 0u);
+    EXPECT_NE(bin.find("'fortran_order': True, 'shape': (3, " + std::to_string(cols) + ")"),
+              std::string::npos) << bin.substr(0, header);
+    ASSERT_EQ(bin.size(), header + rows * cols * sizeof(double)) << ch;
+    const std::string json = ReadFile(npy + "/" + ch + ".csv.json");
+    EXPECT_NE(json.find("\"csv_size\": " + std::to_string(fs::file_size(out + "/" + ch + ".csv"))),
+              std::string::npos) << json;
+    for (size_t c = 0; c < cols; ++c) {
+      EXPECT_NE(json.find("\"" + t[0][c].text + "\""), std::string::npos) << t[0][c].text;
+      for (size_t row = 0; row < rows; ++row) {
+        double v = 0.0;
+        std::memcpy(&v, bin.data() + header + (c * rows + row) * sizeof(double), sizeof v);
+        const Cell& cell = t[row + 1][c];
+        if (cell.quoted) {
+          EXPECT_TRUE(std::isnan(v)) << ch << " " << t[0][c].text;
+          EXPECT_NE(json.find("\"" + cell.text + "\""), std::string::npos) << cell.text;
+        } else {
+          const double want = std::strtod(cell.text.c_str(), nullptr);
+          EXPECT_TRUE(std::memcmp(&v, &want, sizeof v) == 0 || (std::isnan(v) && std::isnan(want)))
+              << ch << " " << t[0][c].text << " row " << row << ": " << v << " vs " << cell.text;
+        }
+      }
+    }
+  }
+  EXPECT_TRUE(fs::exists(out + "/SIM_EVENT.csv"));
+  EXPECT_FALSE(fs::exists(npy + "/SIM_EVENT.csv.npy"));
+  EXPECT_FALSE(fs::exists(npy + "/SIM_EVENT.csv.json"));
   if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
 }
 
