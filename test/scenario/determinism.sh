@@ -20,9 +20,11 @@ done
 if [ $# -gt 0 ]; then
   echo "run b with $*:"
   grep -h 'lossy bus: dropped' "$tmp/b/logs/"*.log | sed 's/^/  /'
-  procs=$(grep -c . "$tmp/b/pids.txt")  # lcm-logger does not read the option
+  # The processes on the bus: not the logger (it does not read the option), not the exports'
+  # Python tools (started with the run, they read files).
+  procs=$(grep -c -v -E ' (uvms_logger|uvms_plots\.py|uvms_summary\.py)$' "$tmp/b/pids.txt")
   lossy=$(grep -h 'lossy bus: dropped [1-9]' "$tmp/b/logs/"*.log | wc -l)
-  [ "$lossy" -eq $((procs - 1)) ] || { echo "FAIL: $lossy of $((procs - 1)) processes report dropped datagrams"; exit 1; }
+  [ "$lossy" -eq "$procs" ] || { echo "FAIL: $lossy of $procs processes report dropped datagrams"; exit 1; }
 fi
 a="$tmp/a/csv/SIM_TRUTH.csv"; b="$tmp/b/csv/SIM_TRUTH.csv"
 [ -s "$a" ] && [ -s "$b" ] || { echo "FAIL: no SIM_TRUTH.csv"; exit 1; }
