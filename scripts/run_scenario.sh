@@ -155,10 +155,26 @@ check_passed() { [ -z "${check_pid:-}" ] && return 0; wait "$check_pid" || exit 
 # when the check ran alone.)
 mapfile -t vehicles < <("$plant" --config "$config" --list-vehicles 2>/dev/null | awk '{print $1}')
 [ ${#vehicles[@]} -gt 0 ] || check_passed
-for v in "${vehicles[@]}"; do
-  err=$("$ctrl" --config "$config" --vehicle "$v" --print-subscriptions 2>&1 >/dev/null) ||
-    { check_passed; printf '%s\n' "$err" >&2; exit 2; }
-done
+# The controllers' queries side by side (a process each, ~10 ms; a 16-UVMS team's took 0.2 s one
+# after the other); their errors in vehicle order.
+query_dir=$(mktemp -d "${TMPDIR:-/tmp}/uvms_queries.XXXXXX") ||
+  { echo "run_scenario.sh: error: cannot create a temporary directory" >&2; exit 2; }
+trap 'rm -rf "$query_dir"' EXIT  # (until the checks are done)
+# each_vehicle NAME CMD...: CMD with {} replaced by each vehicle, all at once; fails (after the
+# plant's check, whose message comes first) with the first failing vehicle's stderr.
+each_vehicle() {
+  local name="$1" i v; shift
+  local qpids=()
+  for i in "${!vehicles[@]}"; do
+    v="${vehicles[$i]}"
+    ( "${@//\{\}/$v}" >/dev/null 2> "$query_dir/$name.$i" ) &
+    qpids+=($!)
+  done
+  for i in "${!qpids[@]}"; do
+    wait "${qpids[$i]}" || { check_passed; cat "$query_dir/$name.$i" >&2; rm -rf "$query_dir"; exit 2; }
+  done
+}
+each_vehicle subscriptions "$ctrl" --config "$config" --vehicle {} --print-subscriptions
 check_passed
 for v in "${!plugin[@]}"; do
   printf '%s\n' "${vehicles[@]}" | grep -qx -- "$v" ||
@@ -178,13 +194,13 @@ controller_of() {
   [[ "${words[0]}" != *.py ]] || printf '%s\n' "$venv_python"
   printf '%s\n' "${words[@]}"
 }
-nav_source=$("$plant" --config "$config" --nav-source) || exit 2
+nav_source=$("$plant" --config "$config" --nav-source) || { rm -rf "$query_dir"; exit 2; }
 if [ "$nav_source" = onboard ]; then
   [ -x "$nav" ] || { echo "run_scenario.sh: error: $nav not built (sensors.nav.source: onboard needs it); run ./run_tests.sh or cmake --build build" >&2; exit 2; }
   "$nav" --config "$config" --check >/dev/null || exit 2
 fi
 
-comms=$("$plant" --config "$config" --comms) || exit 2
+comms=$("$plant" --config "$config" --comms) || { rm -rf "$query_dir"; exit 2; }
 if [ "$comms" = acoustic ]; then
   [ -x "$acomms" ] || { echo "run_scenario.sh: error: $acomms not built (a comms: section needs it); run ./run_tests.sh or cmake --build build" >&2; exit 2; }
   "$acomms" --config "$config" --check >/dev/null || exit 2
@@ -200,16 +216,17 @@ if [ -z "$url" ]; then
 fi
 echo "$url" > "$out/lcm_url.txt"
 cp "$config" "$out/scenario.yaml"
-"$plant" --config "$config" --print-config > "$out/config.json.tmp" &&
-  mv "$out/config.json.tmp" "$out/config.json" || exit 2
-# Truth and belief (docs/MODEL.md): truth.json, the dynamic parameters the plant simulates (after
-# truth_perturbation) and the hardware faults; belief.json, the config every uvms_ctrl and
-# uvms_nav is given: the scenario with its nominal: sections and without the truth sections,
-# so that no controller can read the plant's truth.
-"$plant" --config "$config" --print-truth > "$out/truth.json.tmp" &&
-  mv "$out/truth.json.tmp" "$out/truth.json" || exit 2
-"$plant" --config "$config" --print-belief > "$out/belief.json.tmp" &&
-  mv "$out/belief.json.tmp" "$out/belief.json" || exit 2
+# config.json, and truth and belief (docs/MODEL.md): truth.json, the dynamic parameters the
+# plant simulates (after truth_perturbation) and the hardware faults; belief.json, the config
+# every uvms_ctrl and uvms_nav is given: the scenario with its nominal: sections and without the
+# truth sections, so that no controller can read the plant's truth. The three side by side.
+print_pids=()
+for what in config truth belief; do
+  ( "$plant" --config "$config" --print-$what > "$out/$what.json.tmp" &&
+      mv "$out/$what.json.tmp" "$out/$what.json" ) &
+  print_pids+=($!)
+done
+for p in "${print_pids[@]}"; do wait "$p" || { rm -rf "$query_dir"; exit 2; }; done
 belief="$out/belief.json"
 if [ "$max_restarts" -gt 0 ]; then
   policy=$(/usr/bin/python3 -c 'import json, sys
@@ -220,9 +237,8 @@ print(l.get("on_lost", "abort"), str(l.get("rejoin", True)).lower())' "$out/conf
     exit 2
   fi
 fi
-for v in "${vehicles[@]}"; do
-  "$ctrl" --config "$belief" --vehicle "$v" --check >/dev/null || exit 2
-done
+each_vehicle check "$ctrl" --config "$belief" --vehicle {} --check
+rm -rf "$query_dir"
 
 pids=() names=() logs=()
 : > "$out/pids.txt"
@@ -349,10 +365,10 @@ if [ "$nav_source" = onboard ]; then
     started $! "uvms_nav --vehicle $v" "$out/logs/nav_$v.log"
   done
   for i in "${!pids[@]}"; do
-    for _ in $(seq 1 50); do
+    for _ in $(seq 1 500); do
       grep -q ": ready on" "${logs[$i]}" 2>/dev/null && break
       kill -0 "${pids[$i]}" 2>/dev/null || break
-      sleep 0.1
+      sleep 0.01
     done
   done
 fi
@@ -363,10 +379,10 @@ if [ "$comms" = acoustic ]; then
   "${lockstep_cpu[@]}" "${pre[@]}" "$acomms" --config "$config" --lcm-url "$url" "${bus[@]}" > "$out/logs/acomms.log" 2>&1 &
   acomms_pid=$!
   started "$acomms_pid" "uvms_acomms" "$out/logs/acomms.log"
-  for _ in $(seq 1 50); do
+  for _ in $(seq 1 500); do
     grep -q ": ready on" "$out/logs/acomms.log" 2>/dev/null && break
     kill -0 "$acomms_pid" 2>/dev/null || break
-    sleep 0.1
+    sleep 0.01
   done
 fi
 # start_ctrl V LOG: vehicle V's controller (uvms_ctrl or its --controller; again after a crash:
