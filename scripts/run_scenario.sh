@@ -415,7 +415,8 @@ echo "$plant_pid uvms_plant" >> "$out/pids.txt"
 # (read-write, so that neither side blocks): "go [WALL]" once the CSVs are written (3. below);
 # the FIFO's end (this script gone) or "stop" ends it without output. They are no processes of
 # the run (their death ends nothing); with --affinity shared they start on the logger's CPUs (not
-# the plant's) and take every CPU again once told to go. The FIFOs' descriptors are closed in
+# the plant's), at nice 10 so that the logger beside them keeps its core while they import, and
+# take every CPU again once told to go. The FIFOs' descriptors are closed in
 # every process started after them (the redirections {plots_fd}>&- {summary_fd}>&-).
 exports_tmp="" plots_pid="" summary_pid=""
 exec {plots_fd}</dev/null {summary_fd}</dev/null
@@ -433,14 +434,14 @@ trap stop_exports EXIT
 if [ "$export" -eq 1 ] && exports_tmp=$(mktemp -d "${TMPDIR:-/tmp}/uvms_exports.XXXXXX"); then
   if [ "$plots" -eq 1 ] && [ -x "$root/tools/uvms_plots.py" ] &&
      mkfifo "$exports_tmp/plots" && exec {plots_fd}>&- && exec {plots_fd}<>"$exports_tmp/plots"; then
-    "${logger_cpu[@]}" /usr/bin/python3 "$root/tools/uvms_plots.py" --run "$out" --wait-for "$exports_tmp/plots" \
+    "${logger_cpu[@]}" nice -n 10 /usr/bin/python3 "$root/tools/uvms_plots.py" --run "$out" --wait-for "$exports_tmp/plots" \
       > "$out/logs/plots.log" 2>&1 {plots_fd}>&- &
     plots_pid=$!
     echo "$plots_pid uvms_plots.py" >> "$out/pids.txt"
   fi
   if [ -x "$root/tools/uvms_summary.py" ] &&
      mkfifo "$exports_tmp/summary" && exec {summary_fd}>&- && exec {summary_fd}<>"$exports_tmp/summary"; then
-    "${logger_cpu[@]}" /usr/bin/python3 "$root/tools/uvms_summary.py" --run "$out" --config "$config" --plant "$plant" \
+    "${logger_cpu[@]}" nice -n 10 /usr/bin/python3 "$root/tools/uvms_summary.py" --run "$out" --config "$config" --plant "$plant" \
       --lcm-url "$url" --wait-for "$exports_tmp/summary" > "$out/logs/summary.log" 2>&1 {plots_fd}>&- {summary_fd}>&- &
     summary_pid=$!
     echo "$summary_pid uvms_summary.py" >> "$out/pids.txt"
