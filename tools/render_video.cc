@@ -8,6 +8,7 @@
 #include <ctime>
 #include <iostream>
 #include <stdexcept>
+#include <tuple>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -47,9 +48,60 @@ std::string Fixed(double v, int decimals) {
   return buf;
 }
 
+// cv::putText, or (with a cache) the same text as a coverage mask rendered once by putText
+// and blended onto the frame: putText's anti-aliased strokes are successive "over" blends
+// towards the colour, which compose into one blend by the accumulated coverage, so the result
+// equals putText's up to rounding (+-1 grey level on the text's edge pixels). A mask is
+// reused while its text, font, scale and thickness stay the same (the titles, the legend, the
+// vehicle labels, and the HUD rows whose values did not change), so most frames draw no text.
+void Text(cv::Mat* img, const std::string& text, cv::Point org, int font, double scale,
+          const cv::Scalar& colour, int thick, HudCache* cache) {
+  if (cache == nullptr) {
+    cv::putText(*img, text, org, font, scale, colour, thick, cv::LINE_AA);
+    return;
+  }
+  HudCache::Key key{text, font, scale, thick};
+  auto it = cache->masks.find(key);
+  if (it == cache->masks.end()) {
+    if (cache->masks.size() >= 512) cache->masks.clear();  // values seen once: start afresh
+    int base = 0;
+    const cv::Size size = cv::getTextSize(text, font, scale, thick, &base);
+    // Generous margins: strokes' round ends and some glyphs reach beyond the text box.
+    const int margin = thick + 4 + size.height / 2;
+    HudCache::Mask m;
+    m.org = cv::Point(margin, margin + size.height);
+    m.mask = cv::Mat::zeros(size.height + base + 2 * margin, size.width + 2 * margin, CV_8UC1);
+    cv::putText(m.mask, text, m.org, font, scale, cv::Scalar(255), thick, cv::LINE_AA);
+    it = cache->masks.emplace(std::move(key), std::move(m)).first;
+  }
+  const HudCache::Mask& m = it->second;
+  const cv::Point at = org - m.org;  // the mask's top left corner in the frame
+  const cv::Rect r = cv::Rect(at, m.mask.size()) & cv::Rect(0, 0, img->cols, img->rows);
+  if (r.area() <= 0) return;
+  const int channels = img->channels();
+  const int c[4] = {static_cast<int>(colour[0]), static_cast<int>(colour[1]),
+                    static_cast<int>(colour[2]), static_cast<int>(colour[3])};
+  const int colour_channels = std::min(channels, 3);
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    const uint8_t* a = m.mask.ptr<uint8_t>(y - at.y) + (r.x - at.x);
+    uint8_t* p = img->ptr<uint8_t>(y) + static_cast<ptrdiff_t>(r.x) * channels;
+    for (int x = 0; x < r.width; ++x, p += channels) {
+      const int ax = a[x];
+      if (ax == 0) continue;
+      for (int k = 0; k < colour_channels; ++k) {
+        p[k] = static_cast<uint8_t>((p[k] * (255 - ax) + c[k] * ax + 127) / 255);
+      }
+    }
+  }
+}
+
 }  // namespace
 
-void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba) {
+bool HudCache::Key::operator<(const Key& o) const {
+  return std::tie(text, font, scale, thick) < std::tie(o.text, o.font, o.scale, o.thick);
+}
+
+void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba, HudCache* cache) {
   // The colours above are BGR; an RGBA frame takes them with red and blue swapped.
   const auto C = [rgba](const cv::Scalar& c) { return rgba ? cv::Scalar(c[2], c[1], c[0]) : c; };
   const double k = bgr->rows / 720.0;  // 1 at 720p
@@ -80,8 +132,8 @@ void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba) {
   Panel(cv::Rect(pad / 2, pad / 2, width + 2 * pad, static_cast<int>(rows.size()) * line + pad),
         bgr);
   for (size_t i = 0; i < rows.size(); ++i) {
-    cv::putText(*bgr, rows[i].text, cv::Point(pad + pad / 2, pad / 2 + (static_cast<int>(i) + 1) * line - line / 4),
-                font, scale, C(rows[i].colour), thick, cv::LINE_AA);
+    Text(bgr, rows[i].text, cv::Point(pad + pad / 2, pad / 2 + (static_cast<int>(i) + 1) * line - line / 4),
+         font, scale, C(rows[i].colour), thick, cache);
   }
 
   // Top right: title and camera.
@@ -90,8 +142,8 @@ void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba) {
   const cv::Size rs = cv::getTextSize(right, font, 0.85 * scale, thick, &base);
   Panel(cv::Rect(bgr->cols - rs.width - 2 * pad - pad / 2, pad / 2, rs.width + 2 * pad, line + pad / 2),
         bgr);
-  cv::putText(*bgr, right, cv::Point(bgr->cols - rs.width - pad - pad / 2, pad / 2 + line - line / 4),
-              font, 0.85 * scale, C(kDim), thick, cv::LINE_AA);
+  Text(bgr, right, cv::Point(bgr->cols - rs.width - pad - pad / 2, pad / 2 + line - line / 4),
+       font, 0.85 * scale, C(kDim), thick, cache);
 
   // Bottom left: legend.
   struct Entry {
@@ -115,7 +167,7 @@ void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba) {
   for (const Entry& e : legend) {
     cv::rectangle(*bgr, cv::Rect(x, y - box, box, box), C(e.colour), cv::FILLED);
     x += box + pad / 2;
-    cv::putText(*bgr, e.text, cv::Point(x, y), font, ls, C(kText), thick, cv::LINE_AA);
+    Text(bgr, e.text, cv::Point(x, y), font, ls, C(kText), thick, cache);
     x += cv::getTextSize(e.text, font, ls, thick, &base).width + pad;
   }
 
@@ -123,8 +175,8 @@ void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba) {
   const double lbs = 0.7 * scale;
   for (const HudInfo::Label& l : hud.labels) {
     const cv::Point p(static_cast<int>(l.px.x) + pad / 2, static_cast<int>(l.px.y) - pad / 2);
-    cv::putText(*bgr, l.text, p, font, lbs, cv::Scalar(0, 0, 0), thick + 2, cv::LINE_AA);
-    cv::putText(*bgr, l.text, p, font, lbs, C(l.is_leader ? kLeader : kFollower), thick, cv::LINE_AA);
+    Text(bgr, l.text, p, font, lbs, cv::Scalar(0, 0, 0), thick + 2, cache);
+    Text(bgr, l.text, p, font, lbs, C(l.is_leader ? kLeader : kFollower), thick, cache);
   }
 }
 
@@ -139,6 +191,31 @@ constexpr float kEdgeThresholdRel = 0.125f;        // local contrast below this 
 constexpr double kEdgeThresholdAbs = 24;            // ... or below this [grey levels]
 constexpr float kSubpixel = 0.75f;                  // weight of the sub-pixel aliasing term
 
+// One row of SmoothEdges' candidate test: out[i] = 255 where max - min of the cross around
+// m[i] (n above, s below, m[i - 1], m[i + 1]) is at least max(round(max / 8), 24) (rounding half
+// to even, as cv::saturate_cast), else 0. Plain byte arithmetic: GCC vectorises it.
+void CandidateRow(const uint8_t* __restrict n, const uint8_t* __restrict m,
+                  const uint8_t* __restrict s, uint8_t* __restrict out, int count) {
+  static_assert(kEdgeThresholdRel == 0.125f, "the relative threshold is hi / 8");
+  // (Ternaries, not std::max/std::min on references, which GCC 12 does not vectorise here.)
+  for (int i = 0; i < count; ++i) {
+    const uint8_t a = n[i], b = s[i], w = m[i - 1], e = m[i + 1], c = m[i];
+    const uint8_t hv = a > b ? a : b, lv = a < b ? a : b;
+    const uint8_t hh = w > e ? w : e, lh = w < e ? w : e;
+    uint8_t hi = hv > hh ? hv : hh, lo = lv < lh ? lv : lh;
+    hi = hi > c ? hi : c;
+    lo = lo < c ? lo : c;
+    const uint8_t q = static_cast<uint8_t>(hi >> 3);
+    // round(hi / 8), half to even: up when the remainder plus q's parity exceeds 4
+    const uint8_t up = static_cast<uint8_t>(((hi & 7) + (q & 1) + 3) >> 3);
+    const uint8_t rel = static_cast<uint8_t>(q + up);
+    constexpr uint8_t kAbs = static_cast<uint8_t>(kEdgeThresholdAbs);
+    const uint8_t threshold = rel > kAbs ? rel : kAbs;
+    const uint8_t range = static_cast<uint8_t>(hi - lo);
+    out[i] = range >= threshold ? 255 : 0;
+  }
+}
+
 }  // namespace
 
 void SmoothEdges(cv::Mat* rgba, EdgeScratch* scratch) {
@@ -148,15 +225,13 @@ void SmoothEdges(cv::Mat* rgba, EdgeScratch* scratch) {
   EdgeScratch& sc = *scratch;
   cv::Mat& luma = sc.luma;
   cv::cvtColor(*rgba, luma, cv::COLOR_RGBA2GRAY);
-  // Candidates first, with OpenCV's vectorised filters: the local contrast (max - min over the
-  // pixel and its 4 neighbours) against the thresholds. Most pixels stop here.
-  const cv::Mat cross = cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3));
-  cv::dilate(luma, sc.hi, cross);
-  cv::erode(luma, sc.lo, cross);
-  cv::subtract(sc.hi, sc.lo, sc.range);
-  sc.hi.convertTo(sc.threshold, CV_8U, kEdgeThresholdRel);
-  cv::max(sc.threshold, cv::Scalar(kEdgeThresholdAbs), sc.threshold);
-  cv::compare(sc.range, sc.threshold, sc.mask, cv::CMP_GE);
+  // Candidates first: the local contrast (max - min over the pixel and its 4 neighbours)
+  // against the thresholds, in one pass per row that the compiler vectorises (the same test as
+  // OpenCV's dilate/erode/convertTo/compare: threshold = max(round-half-even(hi / 8), 24)).
+  // Most pixels stop here.
+  sc.mask.create(1, cols, CV_8U);
+  uint8_t* candidate = sc.mask.ptr<uint8_t>(0);
+  candidate[0] = candidate[cols - 1] = 0;
   // New colours are collected and written at the end: every blend reads unsmoothed pixels.
   sc.writes.clear();
   const size_t step = luma.step[0];
@@ -164,7 +239,7 @@ void SmoothEdges(cv::Mat* rgba, EdgeScratch* scratch) {
     const uint8_t* ln = luma.ptr<uint8_t>(y - 1);
     const uint8_t* lm = luma.ptr<uint8_t>(y);
     const uint8_t* ls = luma.ptr<uint8_t>(y + 1);
-    const uint8_t* candidate = sc.mask.ptr<uint8_t>(y);
+    CandidateRow(ln + 1, lm + 1, ls + 1, candidate + 1, cols - 2);
     for (int x = 1; x + 1 < cols; ++x) {
       if (candidate[x] == 0) {  // skip 8 non-candidates at a time
         uint64_t word = 0;
@@ -406,6 +481,7 @@ void VideoSink::Work() {
   std::unique_lock<std::mutex> lock(mu_);
   bool first = true;
   EdgeScratch edge_scratch;
+  HudCache hud_cache;
   cv::Mat yuv;  // I420: Y, then U, then V
   for (;;) {
     cv_.wait(lock, [this] { return closing_ || !queue_.empty(); });
@@ -424,7 +500,7 @@ void VideoSink::Work() {
       double c0 = ThreadSeconds();
       t.smooth_s = std::chrono::duration<double>(w0 - ws).count();
       t.smooth_cpu_s = c0 - cs;
-      DrawHud(hud, &rgba, true);
+      DrawHud(hud, &rgba, true, &hud_cache);
       auto w1 = std::chrono::steady_clock::now();
       double c1 = ThreadSeconds();
       t.hud_s = std::chrono::duration<double>(w1 - w0).count();

@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -43,7 +44,23 @@ struct HudInfo {
 /// with sim time, the object's distance to the goal, the min clearance, the collision count
 /// (red when > 0) and the current; the camera and title top right; a colour legend bottom
 /// left; vehicle labels. Sizes scale with the frame height.
-void DrawHud(const HudInfo& hud, cv::Mat* frame, bool rgba = false);
+/// `cache` (optional): text rendered once as coverage masks and blended (the same picture up
+/// to rounding; most of the HUD's text repeats from frame to frame).
+struct HudCache {
+  struct Key {
+    std::string text;
+    int font = 0;
+    double scale = 0.0;
+    int thick = 0;
+    bool operator<(const Key& o) const;
+  };
+  struct Mask {
+    cv::Mat mask;   ///< 8-bit coverage, as putText draws the text in white on black
+    cv::Point org;  ///< the text's origin (putText's org) in the mask
+  };
+  std::map<Key, Mask> masks;
+};
+void DrawHud(const HudInfo& hud, cv::Mat* frame, bool rgba = false, HudCache* cache = nullptr);
 
 /// Anti-aliasing on the finished picture (after FXAA, T. Lottes, NVIDIA 2009): where the local
 /// luma contrast is high, finds the edge's direction, walks along it to both ends of the
@@ -51,7 +68,8 @@ void DrawHud(const HudInfo& hud, cv::Mat* frame, bool rgba = false);
 /// the nearer end (plus a term for single-pixel features). Costs a fraction of llvmpipe's 4x
 /// multisampling. `scratch`: images kept between calls (no allocation per frame).
 struct EdgeScratch {
-  cv::Mat luma, hi, lo, range, threshold, mask;
+  cv::Mat luma;  ///< the frame's luma
+  cv::Mat mask;  ///< one row: the candidates of the row being smoothed
   struct Write {
     int x, y;
     uint8_t rgb[3];
