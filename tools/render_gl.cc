@@ -59,7 +59,7 @@ struct SceneRenderer::Impl {
   GridSpec grid;
   int width = 0, height = 0;
   OSMesaContext ctx = nullptr;
-  std::vector<unsigned char> buffer;  // RGBA, bottom row first
+  std::vector<unsigned char> buffer;  // RGBA, top row first (OSMESA_Y_UP off): until the first Draw
   int msaa = 0;
   GLuint fbo = 0, color_rb = 0, depth_rb = 0;
   // Display lists.
@@ -129,7 +129,12 @@ void SceneRenderer::Impl::DrawGrid(bool filled) const {
   const double z = grid.depth_m - 0.02;
   const double x0 = std::floor(grid.min_xy.x()), x1 = std::ceil(grid.max_xy.x());
   const double y0 = std::floor(grid.min_xy.y()), y1 = std::ceil(grid.max_xy.y());
-  constexpr double kCell_m = 2.0;  // tessellation, for per-vertex light and fog
+  // Tessellation: for the texture, 2 m cells (its fog is per vertex, interpolated, and would
+  // be wrong on cells clipped at the near plane); the shader takes its fog distance per pixel
+  // (gl_FragCoord.w) and the light is the same over the plane (directional lights, one
+  // normal, no local viewer), so one quad gives the same picture with far less setup and
+  // binning in llvmpipe.
+  const double kCell_m = grid_program != 0 ? std::max(x1 - x0, y1 - y0) : 2.0;
   if (grid_program == 0) {
     glEnable(GL_TEXTURE_2D);
     glBindTexture(GL_TEXTURE_2D, grid_texture);
@@ -381,6 +386,9 @@ SceneRenderer::SceneRenderer(const SceneSpec& scene, const VoxelWorld* voxels,
   }
   const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const char* ver = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  // Rows top first, as OpenCV and the encoder want them: OSMesa's copy into the caller's buffer
+  // (at glFinish) then needs no flip of ours.
+  OSMesaPixelStore(OSMESA_Y_UP, 0);
   m.renderer_name = std::string(r ? r : "?") + ", OpenGL " + (ver ? ver : "?");
   m.SetUpMultisampling(msaa_samples);
 
@@ -582,8 +590,17 @@ void SceneRenderer::Impl::ResolveMultisampling() const {
 }
 
 void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d>& trail_W,
-                         const CameraPose& camera) {
+                         const CameraPose& camera, cv::Mat* rgba) {
   Impl& m = *impl_;
+  // The caller's buffer becomes OSMesa's: glFinish copies the colour buffer into it (rows top
+  // first). The same context, size and formats: OSMesa keeps its render target and GL state.
+  if (rgba->rows != m.height || rgba->cols != m.width || rgba->type() != CV_8UC4 ||
+      !rgba->isContinuous()) {
+    rgba->create(m.height, m.width, CV_8UC4);
+  }
+  if (!OSMesaMakeCurrent(m.ctx, rgba->data, GL_UNSIGNED_BYTE, m.width, m.height)) {
+    throw std::runtime_error("OSMesaMakeCurrent failed for the frame's buffer");
+  }
   if (m.fbo != 0) glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
   glClearColor(kFogColour.r, kFogColour.g, kFogColour.b, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -608,12 +625,6 @@ void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d
   m.DrawGoal();
   m.ResolveMultisampling();
   glFinish();
-}
-
-void SceneRenderer::ReadRgba(cv::Mat* rgba) const {
-  const Impl& m = *impl_;
-  const cv::Mat gl(m.height, m.width, CV_8UC4, const_cast<unsigned char*>(m.buffer.data()));
-  cv::flip(gl, *rgba, 0);  // GL's first row is the bottom of the picture
 }
 
 std::optional<cv::Point2f> SceneRenderer::Project(const Eigen::Vector3d& p_W) const {

@@ -45,11 +45,10 @@ class SceneRenderer {
 
   /// Draws one frame: the static world, the goal, the object and its trail (`trail_W`, past
   /// object positions), every vehicle with its arm, and the current arrow.
+  /// The picture goes into `rgba` (8-bit RGBA, width x height, continuous; top row first):
+  /// OSMesa copies its colour buffer there at glFinish (no second copy, no flip of ours).
   void Draw(const TruthSample& sample, const std::vector<Eigen::Vector3d>& trail_W,
-            const CameraPose& camera);
-  /// Copies the last frame into `rgba` (8-bit RGBA, top row first; reallocated only if its
-  /// size or type differ).
-  void ReadRgba(cv::Mat* rgba) const;
+            const CameraPose& camera, cv::Mat* rgba);
   /// Pixel (x right, y down) of a point in W for the camera of the last Draw; nullopt when
   /// the point is behind the camera or off screen.
   std::optional<cv::Point2f> Project(const Eigen::Vector3d& p_W) const;

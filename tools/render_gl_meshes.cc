@@ -171,23 +171,30 @@ GLuint MakeGridTexture() {
 // texture several times slower than it evaluates these few lines: with 4x MSAA the textured
 // seabed cost ~55 ms of CPU per 720p frame, the shader ~10 (docs/PERFORMANCE.md, Rendering).
 constexpr const char* kGridFragmentShader = R"(#version 120
-// Fraction of [a - w/2, a + w/2] covered by lines of half-width h centred on multiples of p.
-float Lines(float a, float w, float p, float h) {
-  float s0 = (a - 0.5 * w) / p + 0.5, s1 = (a + 0.5 * w) / p + 0.5;
-  float hw = h / p;
-  float f0 = floor(s0) * 2.0 * hw + clamp(fract(s0) - 0.5 + hw, 0.0, 2.0 * hw);
-  float f1 = floor(s1) * 2.0 * hw + clamp(fract(s1) - 0.5 + hw, 0.0, 2.0 * hw);
-  return clamp((f1 - f0) * p / max(w, 1e-5), 0.0, 1.0);
+// The integral of a line pattern of period 1 (lines of half-width hw centred on the integers
+// minus a half, i.e. s = 0.5 is a line centre) from 0 to s.
+vec2 F(vec2 s, float hw) {
+  vec2 f = floor(s);
+  return f * (2.0 * hw) + clamp(s - f + (hw - 0.5), 0.0, 2.0 * hw);
 }
 void main() {
   vec2 x = gl_TexCoord[0].xy * 5.0;  // [m]: the texture coordinate is one per 5 m repeat
   vec2 w = fwidth(x);
-  float minor = 1.0 - (1.0 - Lines(x.x, w.x, 1.0, 1.0 / 64.0)) * (1.0 - Lines(x.y, w.y, 1.0, 1.0 / 64.0));
-  float major = 1.0 - (1.0 - Lines(x.x, w.x, 5.0, 1.0 / 32.0)) * (1.0 - Lines(x.y, w.y, 5.0, 1.0 / 32.0));
+  // Fraction of the footprint [x - w/2, x + w/2] covered by lines: minor lines every 1 m
+  // (half-width 1/64 m), major every 5 m (half-width 1/32 m, i.e. 1/160 of a period).
+  vec2 inv_w = 1.0 / max(w, vec2(1e-5));
+  vec2 s0 = x - 0.5 * w + 0.5, s1 = x + 0.5 * w + 0.5;
+  vec2 minor2 = clamp((F(s1, 1.0 / 64.0) - F(s0, 1.0 / 64.0)) * inv_w, 0.0, 1.0);
+  vec2 major2 = clamp((F(s1 * 0.2 + 0.4, 1.0 / 160.0) - F(s0 * 0.2 + 0.4, 1.0 / 160.0)) * (5.0 * inv_w), 0.0, 1.0);
+  float minor = 1.0 - (1.0 - minor2.x) * (1.0 - minor2.y);
+  float major = 1.0 - (1.0 - major2.x) * (1.0 - major2.y);
   float grey = mix(mix(210.0, 130.0, minor), 255.0, major) / 255.0;
   float alpha = mix(110.0 * minor, 190.0, major) / 255.0;
   vec4 c = vec4(gl_Color.rgb * grey, gl_Color.a * alpha);
-  float fog = clamp((gl_Fog.end - gl_FogFragCoord) * gl_Fog.scale, 0.0, 1.0);
+  // Linear fog over the eye-plane distance, per pixel: -z_eye = w_clip = 1 / gl_FragCoord.w
+  // (what the fixed-function vertex stage would interpolate as gl_FogFragCoord on a plane in
+  // front of the camera, exact also where the plane is clipped at the near plane).
+  float fog = clamp((gl_Fog.end - 1.0 / gl_FragCoord.w) * gl_Fog.scale, 0.0, 1.0);
   gl_FragColor = vec4(mix(gl_Fog.color.rgb, c.rgb, fog), c.a);
 }
 )";

@@ -297,13 +297,11 @@ class FrameMaker {
     const size_t leader = render::LeaderIndex(s, scene_.leader_name);
     const render::CameraPose cam = rig_.Update(t_s, Focus(s), s.v_WO);
     const Clocks c1 = Clocks::Now();
-    renderer_->Draw(s, trail_, cam);
-    if (s.has_object) trail_.pop_back();
-    const Clocks c2 = Clocks::Now();
     cv::Mat frame = sink_->Buffer();  // waits while the encoder is behind
+    const Clocks c2 = Clocks::Now();
+    renderer_->Draw(s, trail_, cam, &frame);  // OSMesa writes the picture into it
+    if (s.has_object) trail_.pop_back();
     const Clocks c3 = Clocks::Now();
-    renderer_->ReadRgba(&frame);
-    const Clocks c4 = Clocks::Now();
 
     render::HudInfo hud;
     hud.sim_time_s = t_s;
@@ -324,10 +322,9 @@ class FrameMaker {
     sink_->Write(std::move(frame), std::move(hud));
     const Clocks c5 = Clocks::Now();
     scene_t_ += c1 - c0;
-    scene_t_ += c5 - c4;
-    gl_t_ += c2 - c1;
-    wait_t_ += c3 - c2;
-    read_t_ += c4 - c3;
+    scene_t_ += c5 - c3;
+    wait_t_ += c2 - c1;
+    gl_t_ += c3 - c2;
   }
 
   // Finalises the file (throws if encoding failed); the figures stop here.
@@ -341,9 +338,9 @@ class FrameMaker {
     const render::SinkTiming st = sink_->timing();
     char buf[256];
     std::snprintf(buf, sizeof(buf),
-                  "per frame: GL %.1f ms, read-back %.1f ms, waiting for the encoder %.1f ms; "
+                  "per frame: GL %.1f ms, waiting for the encoder %.1f ms; "
                   "encoder thread: edges %.1f ms, HUD %.1f ms, RGBA -> YUV %.1f ms, encoding %.1f ms",
-                  1e3 * gl_t_.wall / n, 1e3 * read_t_.wall / n, 1e3 * wait_t_.wall / n,
+                  1e3 * gl_t_.wall / n, 1e3 * wait_t_.wall / n,
                   1e3 * st.smooth_s / n, 1e3 * st.hud_s / n, 1e3 * st.convert_s / n, 1e3 * st.encode_s / n);
     return buf;
   }
@@ -373,10 +370,9 @@ class FrameMaker {
     out += line;
     out += "  per frame [ms]                                  wall     CPU\n";
     row("scene: interpolation, camera, HUD text", scene_t_.wall, scene_t_.thread);
-    row("GL: draw calls + glFinish (main thread)", gl_t_.wall, gl_t_.thread);
+    row("GL: draw calls + glFinish, copy (main thread)", gl_t_.wall, gl_t_.thread);
     row("GL: rasterisation (llvmpipe threads)", 0.0, gl_workers);
     row("waiting for a free buffer (encoder behind)", wait_t_.wall, wait_t_.thread);
-    row("read-back: flip into the buffer", read_t_.wall, read_t_.thread);
     row("edge smoothing (sink thread)", st.smooth_s, st.smooth_cpu_s);
     row("HUD (sink thread)", st.hud_s, st.hud_cpu_s);
     row("RGBA -> YUV 4:2:0, OpenCV (sink thread)", st.convert_s, st.convert_cpu_s);
@@ -427,7 +423,7 @@ class FrameMaker {
   size_t trail_next_ = 0;
   std::vector<Eigen::Vector3d> trail_;
   Clocks start_, end_;                        // the first frame, the file finalised
-  Clocks scene_t_, gl_t_, wait_t_, read_t_;  // per stage, summed
+  Clocks scene_t_, gl_t_, wait_t_;  // per stage, summed
 };
 
 // The config: --config, else config.yaml next to the log (a run directory), else none.
