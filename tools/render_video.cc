@@ -334,6 +334,9 @@ std::string AvError(int err) {
 
 using uvms::cpu::ThreadSeconds;
 
+// x264 options added to the veryfast preset (VideoSink's constructor).
+constexpr const char* kVeryfastX264Params = "subme=1:partitions=none";
+
 }  // namespace
 
 // libavformat's MP4 muxer, one video stream, its encoder.
@@ -413,9 +416,15 @@ VideoSink::VideoSink(const std::string& path, double fps, int width, int height,
   e.ctx->time_base = av_inv_q(rate);
   if (e.fmt->oformat->flags & AVFMT_GLOBALHEADER) e.ctx->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   AVDictionary* opts = nullptr;
+  // On top of veryfast (the default): subme 1 (SAD mode decision, one qpel iteration, instead
+  // of SATD and two) and no partitions of inter macroblocks (intra frames keep theirs). On
+  // this scene, at the same CRF: x264's CPU per 720p frame 8.8 -> 5.2 ms, PSNR against the
+  // rendered frames 43.08 -> 43.05 dB, the file ~30% larger (docs/PERFORMANCE.md, Rendering).
+  const char* tuning = x264_preset == "veryfast" ? kVeryfastX264Params : nullptr;
   if (h264) {
     av_dict_set(&opts, "preset", x264_preset.c_str(), 0);
     av_dict_set(&opts, "crf", "23", 0);
+    if (tuning != nullptr) av_dict_set(&opts, "x264-params", tuning, 0);
   } else {
     e.ctx->bit_rate = static_cast<int64_t>(0.15 * width * height * fps);  // ~4 Mbit/s at 720p30
     e.ctx->gop_size = static_cast<int>(std::lround(2 * fps));
@@ -427,7 +436,8 @@ VideoSink::VideoSink(const std::string& path, double fps, int width, int height,
                              (h264 ? " with preset '" + x264_preset + "'" : std::string()) + ": " +
                              AvError(err));
   }
-  codec_ = h264 ? "H.264 (libx264, " + x264_preset + ")" : "MPEG-4 Part 2 (libavcodec)";
+  codec_ = h264 ? "H.264 (libx264, " + x264_preset + (tuning ? std::string(", ") + tuning : "") + ")"
+               : "MPEG-4 Part 2 (libavcodec)";
   e.stream = avformat_new_stream(e.fmt, nullptr);
   e.stream->time_base = e.ctx->time_base;
   e.stream->avg_frame_rate = rate;

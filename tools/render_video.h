@@ -115,7 +115,7 @@ class VideoSink {
   /// Encodes what is queued, flushes the encoder and finalises the file (idempotent; also
   /// done by the destructor). @throws std::runtime_error if encoding or writing failed.
   void Close();
-  const std::string& codec() const { return codec_; }  ///< e.g. "H.264 (libx264, veryfast)"
+  const std::string& codec() const { return codec_; }  ///< e.g. "H.264 (libx264, veryfast, subme=1:partitions=none)"
   long frames() const { return frames_; }               ///< frames written (queued)
   SinkTiming timing() const;
 
