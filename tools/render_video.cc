@@ -263,44 +263,50 @@ void SmoothEdges(cv::Mat* rgba, EdgeScratch* scratch) {
       const int across = side < 0 ? a : b;
       const int local_sum = m + across;  // twice the luma on the edge
       const int steep = std::max(std::abs(a - m), std::abs(b - m));
-      // Walk both ways along the edge until the pair of pixels straddling it changes (their
-      // sum departs from local_sum by a quarter of the step, in doubled units: 2|d| >= steep).
-      const uint8_t* here = lm + x;
-      const ptrdiff_t along = horizontal ? 1 : static_cast<ptrdiff_t>(step);
-      const ptrdiff_t over = horizontal ? side * static_cast<ptrdiff_t>(step) : side;
-      const int max_neg = horizontal ? x : y;
-      const int max_pos = horizontal ? cols - 1 - x : rows - 1 - y;
-      const auto pair = [&](int k) {  // sum of the two pixels across the edge, k along it
-        const ptrdiff_t o = k * along;
-        return static_cast<int>(here[o]) + static_cast<int>(here[o + over]) - local_sum;
-      };
-      int end_neg = 0, end_pos = 0, d_neg = 0, d_pos = 0;
-      bool done_neg = false, done_pos = false;
-      for (const int st : kEdgeSteps) {
-        if (!done_neg) {
-          d_neg = std::min(d_neg + st, max_neg);
-          end_neg = pair(-d_neg);
-          done_neg = 2 * std::abs(end_neg) >= steep || d_neg == max_neg;
-        }
-        if (!done_pos) {
-          d_pos = std::min(d_pos + st, max_pos);
-          end_pos = pair(d_pos);
-          done_pos = 2 * std::abs(end_pos) >= steep || d_pos == max_pos;
-        }
-        if (done_neg && done_pos) break;
-      }
-      // Blend towards the across pixel by how near this pixel is to the end of the step.
-      const int end = d_neg < d_pos ? end_neg : end_pos;
-      const int dist = std::min(d_neg, d_pos);
-      const bool good = (end < 0) != (m - across < 0);
-      const float edge_offset =
-          good && d_neg + d_pos > 0 ? 0.5f - static_cast<float>(dist) / static_cast<float>(d_neg + d_pos)
-                                    : 0.0f;
       // Sub-pixel aliasing (single-pixel features): how far m is from its 3x3 neighbourhood.
       const float avg = (2.0f * (n + s + w + e) + (nw + ne + sw + se)) / 12.0f;
       const float sub = std::clamp(std::abs(avg - static_cast<float>(m)) / range, 0.0f, 1.0f);
       const float sh = (-2.0f * sub + 3.0f) * sub * sub;
-      const float offset = std::max(edge_offset, sh * sh * kSubpixel);
+      const float sub_offset = sh * sh * kSubpixel;
+      float edge_offset = 0.0f;
+      // The edge term is at most 0.5: when the sub-pixel term is at least that, it wins and the
+      // walk along the edge is not needed (the same result).
+      if (sub_offset < 0.5f) {
+        // Walk both ways along the edge until the pair of pixels straddling it changes (their
+        // sum departs from local_sum by a quarter of the step, in doubled units: 2|d| >= steep).
+        const uint8_t* here = lm + x;
+        const ptrdiff_t along = horizontal ? 1 : static_cast<ptrdiff_t>(step);
+        const ptrdiff_t over = horizontal ? side * static_cast<ptrdiff_t>(step) : side;
+        const int max_neg = horizontal ? x : y;
+        const int max_pos = horizontal ? cols - 1 - x : rows - 1 - y;
+        const auto pair = [&](int k) {  // sum of the two pixels across the edge, k along it
+          const ptrdiff_t o = k * along;
+          return static_cast<int>(here[o]) + static_cast<int>(here[o + over]) - local_sum;
+        };
+        int end_neg = 0, end_pos = 0, d_neg = 0, d_pos = 0;
+        bool done_neg = false, done_pos = false;
+        for (const int st : kEdgeSteps) {
+          if (!done_neg) {
+            d_neg = std::min(d_neg + st, max_neg);
+            end_neg = pair(-d_neg);
+            done_neg = 2 * std::abs(end_neg) >= steep || d_neg == max_neg;
+          }
+          if (!done_pos) {
+            d_pos = std::min(d_pos + st, max_pos);
+            end_pos = pair(d_pos);
+            done_pos = 2 * std::abs(end_pos) >= steep || d_pos == max_pos;
+          }
+          if (done_neg && done_pos) break;
+        }
+        // Blend towards the across pixel by how near this pixel is to the end of the step.
+        const int end = d_neg < d_pos ? end_neg : end_pos;
+        const int dist = std::min(d_neg, d_pos);
+        const bool good = (end < 0) != (m - across < 0);
+        edge_offset =
+            good && d_neg + d_pos > 0 ? 0.5f - static_cast<float>(dist) / static_cast<float>(d_neg + d_pos)
+                                      : 0.0f;
+      }
+      const float offset = std::max(edge_offset, sub_offset);
       if (offset <= 0.0f) continue;
       const int ox = horizontal ? x : x + side, oy = horizontal ? y + side : y;
       const uint8_t* p0 = rgba->ptr<uint8_t>(y) + 4 * x;
