@@ -42,7 +42,7 @@ target_link_libraries(uvms_log2csv PRIVATE uvms_replay uvms_lcmtypes PkgConfig::
 # The scene model (config, OctoMap leaves, interpolation, cameras) is a library without GL or
 # LCM, unit-tested in test/tools/test_render.cc along with the binary end to end.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 add_library(uvms_render_scene STATIC render_scene.cc)
 target_include_directories(uvms_render_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(uvms_render_scene PUBLIC uvms_common uvms_config octomap)
@@ -52,7 +52,9 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavuti
 # HUD, edge smoothing and the MP4 writer: a library, so that the edge smoothing is unit-tested.
 add_library(uvms_render_video STATIC render_video.cc)
 target_include_directories(uvms_render_video PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(uvms_render_video PUBLIC uvms_common opencv_core opencv_imgproc opencv_imgcodecs
+# No opencv_imgcodecs (the snapshot is written with libavcodec): it loads ~80 more shared
+# libraries at every start.
+target_link_libraries(uvms_render_video PUBLIC uvms_common opencv_core opencv_imgproc
                       PRIVATE PkgConfig::LIBAV)
 add_executable(uvms_render uvms_render.cc render_args.cc render_gl.cc render_gl_meshes.cc
                            ${UVMS_CSV_WRITERS_H})

@@ -1,6 +1,7 @@
 #include "render_video.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,7 +11,6 @@
 #include <stdexcept>
 #include <tuple>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 extern "C" {
@@ -340,6 +340,90 @@ std::string AvError(int err) {
 
 using uvms::cpu::ThreadSeconds;
 
+// Writes an RGBA frame as PNG (or JPEG for .jpg/.jpeg) with libavcodec's image encoders, so
+// that the binary need not link OpenCV's imgcodecs (with its ~80 further shared libraries:
+// ~0.1 s of dynamic loading at every start). False if the format or the file fails.
+bool WriteImage(const std::string& path, const cv::Mat& rgba) {
+  std::string ext = path.substr(path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.'));
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const bool jpeg = ext == ".jpg" || ext == ".jpeg";
+  if (!jpeg && ext != ".png") return false;
+  const AVCodec* codec = avcodec_find_encoder(jpeg ? AV_CODEC_ID_MJPEG : AV_CODEC_ID_PNG);
+  if (codec == nullptr) return false;
+  AVCodecContext* ctx = avcodec_alloc_context3(codec);
+  AVFrame* f = av_frame_alloc();
+  AVPacket* pkt = av_packet_alloc();
+  bool ok = false;
+  const int w = rgba.cols, h = rgba.rows;
+  ctx->width = w;
+  ctx->height = h;
+  ctx->time_base = AVRational{1, 25};
+  ctx->pix_fmt = jpeg ? AV_PIX_FMT_YUVJ420P : AV_PIX_FMT_RGB24;
+  if (jpeg) {  // quality ~90
+    ctx->flags |= AV_CODEC_FLAG_QSCALE;
+    ctx->global_quality = FF_QP2LAMBDA * 2;
+  }
+  f->format = ctx->pix_fmt;
+  f->width = w;
+  f->height = h;
+  if (avcodec_open2(ctx, codec, nullptr) >= 0 && av_frame_get_buffer(f, 0) >= 0) {
+    if (jpeg) {  // full-range BT.601 (JFIF), chroma averaged over 2x2
+      for (int y = 0; y < h; ++y) {
+        const uint8_t* p = rgba.ptr<uint8_t>(y);
+        for (int x = 0; x < w; ++x, p += 4) {
+          f->data[0][y * f->linesize[0] + x] =
+              cv::saturate_cast<uint8_t>(0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2]);
+        }
+      }
+      for (int y = 0; y < (h + 1) / 2; ++y) {
+        for (int x = 0; x < (w + 1) / 2; ++x) {
+          double r = 0, g = 0, b = 0;
+          int n = 0;
+          for (int dy = 0; dy < 2; ++dy) {
+            for (int dx = 0; dx < 2; ++dx) {
+              if (2 * y + dy >= h || 2 * x + dx >= w) continue;
+              const uint8_t* p = rgba.ptr<uint8_t>(2 * y + dy) + 4 * (2 * x + dx);
+              r += p[0];
+              g += p[1];
+              b += p[2];
+              ++n;
+            }
+          }
+          r /= n;
+          g /= n;
+          b /= n;
+          f->data[1][y * f->linesize[1] + x] =
+              cv::saturate_cast<uint8_t>(128.0 - 0.168736 * r - 0.331264 * g + 0.5 * b);
+          f->data[2][y * f->linesize[2] + x] =
+              cv::saturate_cast<uint8_t>(128.0 + 0.5 * r - 0.418688 * g - 0.081312 * b);
+        }
+      }
+    } else {
+      for (int y = 0; y < h; ++y) {
+        const uint8_t* p = rgba.ptr<uint8_t>(y);
+        uint8_t* q = f->data[0] + static_cast<ptrdiff_t>(y) * f->linesize[0];
+        for (int x = 0; x < w; ++x, p += 4, q += 3) {
+          q[0] = p[0];
+          q[1] = p[1];
+          q[2] = p[2];
+        }
+      }
+    }
+    f->pts = 0;
+    if (avcodec_send_frame(ctx, f) >= 0 && avcodec_send_frame(ctx, nullptr) >= 0 &&
+        avcodec_receive_packet(ctx, pkt) >= 0) {
+      if (FILE* out = std::fopen(path.c_str(), "wb")) {
+        ok = std::fwrite(pkt->data, 1, static_cast<size_t>(pkt->size), out) == static_cast<size_t>(pkt->size);
+        ok = std::fclose(out) == 0 && ok;
+      }
+    }
+  }
+  av_packet_free(&pkt);
+  av_frame_free(&f);
+  avcodec_free_context(&ctx);
+  return ok;
+}
+
 // x264 options added to the veryfast preset (VideoSink's constructor).
 constexpr const char* kVeryfastX264Params = "subme=1:partitions=none";
 
@@ -522,9 +606,7 @@ void VideoSink::Work() {
       t.hud_s = std::chrono::duration<double>(w1 - w0).count();
       t.hud_cpu_s = c1 - c0;
       if (first && !snapshot_.empty()) {
-        cv::Mat bgr;
-        cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
-        if (!cv::imwrite(snapshot_, bgr)) {
+        if (!WriteImage(snapshot_, rgba)) {
           std::cerr << "uvms_render: warning: could not write the snapshot " << snapshot_
                     << std::endl;
         }
