@@ -149,6 +149,10 @@ void SceneRenderer::Impl::DrawGrid(bool filled) const {
     Colour(Mix(kFogColour, Rgb{1, 1, 1}, 0.6f));
   }
   glNormal3d(0, 0, -1);  // facing up (towards the surface)
+  // One colour over the plane (directional lights, one normal, no local viewer: the same lit
+  // colour at every vertex), so flat shading gives the same picture, and llvmpipe need not
+  // interpolate the colour at every pixel.
+  glShadeModel(GL_FLAT);
   for (double x = x0; x < x1; x += kCell_m) {
     const double xn = std::min(x + kCell_m, x1);
     glBegin(GL_QUAD_STRIP);
@@ -161,6 +165,7 @@ void SceneRenderer::Impl::DrawGrid(bool filled) const {
     }
     glEnd();
   }
+  glShadeModel(GL_SMOOTH);
   if (!filled) {
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
