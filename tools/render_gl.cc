@@ -77,6 +77,7 @@ struct SceneRenderer::Impl {
   void DrawShadow(const Eigen::Vector3d& p, double radius) const;
   void DrawObstacles(const CameraPose& cam, bool in_the_way_pass) const;
   void DrawBackground() const;
+  bool SeabedCoveredRows(int* lo, int* hi) const;
   void DrawBox(const Eigen::Vector3d& p, const Eigen::Matrix3d& R, const Eigen::Vector3d& size,
                const Rgb& colour, bool edges) const;
   void DrawSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) const;
@@ -255,9 +256,86 @@ void SceneRenderer::Impl::CompileWorld(const VoxelWorld* voxels) {
   glEndList();
 }
 
+// The window rows (0 = bottom) [lo, hi) that the opaque seabed covers from edge to edge with a
+// margin of a pixel in both directions (so the rasteriser certainly covers every pixel of
+// them): the seabed plane clipped at the near and far planes, projected, and intersected
+// with horizontal lines (a convex polygon: the covered rows are one interval). False if none.
+bool SceneRenderer::Impl::SeabedCoveredRows(int* lo, int* hi) const {
+  if (!grid.enabled || !grid.is_seabed || list_grid == 0) return false;
+  const double z = grid.depth_m - 0.02;  // as DrawGrid
+  const double x0 = std::floor(grid.min_xy.x()), x1 = std::ceil(grid.max_xy.x());
+  const double y0 = std::floor(grid.min_xy.y()), y1 = std::ceil(grid.max_xy.y());
+  std::vector<Eigen::Vector4d> poly;
+  for (const auto& [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) {
+    poly.push_back(view * Eigen::Vector4d(x, y, z, 1.0));
+  }
+  // Sutherland-Hodgman against -z_eye >= near and -z_eye <= far (eye space, w = 1).
+  const auto clip = [&poly](double sign, double limit) {  // keep sign * (-z) >= sign * limit
+    std::vector<Eigen::Vector4d> out;
+    for (size_t i = 0; i < poly.size(); ++i) {
+      const Eigen::Vector4d& a = poly[i];
+      const Eigen::Vector4d& b = poly[(i + 1) % poly.size()];
+      const double da = sign * (-a.z() - limit), db = sign * (-b.z() - limit);
+      if (da >= 0) out.push_back(a);
+      if ((da >= 0) != (db >= 0)) out.push_back(a + (b - a) * (da / (da - db)));
+    }
+    poly = out;
+  };
+  clip(1.0, kNear_m);
+  clip(-1.0, kFar_m);
+  if (poly.size() < 3) return false;
+  std::vector<Eigen::Vector2d> px;
+  for (const Eigen::Vector4d& e : poly) {
+    const Eigen::Vector4d c = proj * e;
+    px.emplace_back((0.5 * c.x() / c.w() + 0.5) * width, (0.5 * c.y() / c.w() + 0.5) * height);
+  }
+  // Does the polygon contain the whole line at height v, from x = -1 to width + 1?
+  const auto line_covered = [&px, this](double v) {
+    double xl = 1e300, xr = -1e300;
+    for (size_t i = 0; i < px.size(); ++i) {
+      const Eigen::Vector2d& a = px[i];
+      const Eigen::Vector2d& b = px[(i + 1) % px.size()];
+      if ((a.y() <= v) == (b.y() <= v)) continue;  // the edge does not cross the line
+      const double x = a.x() + (b.x() - a.x()) * (v - a.y()) / (b.y() - a.y());
+      xl = std::min(xl, x);
+      xr = std::max(xr, x);
+    }
+    return xl <= -1.0 && xr >= width + 1.0;
+  };
+  // Row r (pixel centres at r + 0.5) counts when the lines 1 px below and above its centre are
+  // covered (convexity: so is every line between them).
+  int first = -1, last = -1;
+  for (int r = 0; r < height; ++r) {
+    if (line_covered(r - 0.5) && line_covered(r + 1.5)) {
+      if (first < 0) first = r;
+      last = r;
+    }
+  }
+  if (first < 0) return false;
+  *lo = first;
+  *hi = last + 1;
+  return true;
+}
+
 void SceneRenderer::Impl::DrawBackground() const {
   // A gradient quad on the far plane (depth 1: only where the depth buffer is still clear);
-  // then the camera's matrices again.
+  // then the camera's matrices again. Rows the seabed covers from edge to edge are left out
+  // (scissor): the depth test would reject all of their pixels anyway, but costs llvmpipe
+  // about a millisecond per 720p frame over the whole picture.
+  int covered_lo = 0, covered_hi = 0;
+  bool scissor = false;
+  if (SeabedCoveredRows(&covered_lo, &covered_hi)) {
+    if (covered_lo == 0 && covered_hi >= height) return;  // nothing to draw
+    if (covered_lo == 0 || covered_hi >= height) {  // a band at the top or at the bottom
+      scissor = true;
+      glEnable(GL_SCISSOR_TEST);
+      if (covered_lo == 0) {
+        glScissor(0, covered_hi, width, height - covered_hi);
+      } else {
+        glScissor(0, 0, width, covered_lo);
+      }
+    }
+  }
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
   glMatrixMode(GL_MODELVIEW);
@@ -276,6 +354,7 @@ void SceneRenderer::Impl::DrawBackground() const {
   glEnd();
   glDepthRange(0.0, 1.0);
   glDepthMask(GL_TRUE);
+  if (scissor) glDisable(GL_SCISSOR_TEST);
   glEnable(GL_LIGHTING);
   glEnable(GL_FOG);
   glMatrixMode(GL_PROJECTION);
