@@ -13,6 +13,7 @@
 // not writable; 3 LCM could not be opened (--live; uvms::bus::OpenLcmOrExit); 130 a log render
 // interrupted by SIGINT/SIGTERM (the frames so far are a valid, finalised file; --live exits 0
 // then).
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -904,6 +905,13 @@ int Main(int argc, char** argv) {
   // OpenCV's own worker threads would only compete with llvmpipe's and x264's for the cores
   // (the frame pipeline is parallel already), and they spin while waiting.
   cv::setNumThreads(0);
+  // OpenCV's core links LAPACK, on Debian OpenBLAS, whose worker threads (started when the
+  // library is loaded) spin in sched_yield for ~0.1 s of CPU before they sleep, competing with
+  // the start-up; nothing here calls BLAS, so stop them (OpenBLAS would start them again if
+  // something did). With another BLAS the symbol is absent and nothing happens.
+  if (auto* shutdown = reinterpret_cast<int (*)()>(::dlsym(RTLD_DEFAULT, "blas_thread_shutdown_"))) {
+    shutdown();
+  }
   struct sigaction sa {};
   sa.sa_handler = OnSignal;
   sigemptyset(&sa.sa_mask);
