@@ -231,6 +231,42 @@ TEST(RenderVideo, SmoothEdgesBringsAStaircaseCloserToTheAntialiasedEdge) {
   }
 }
 
+// The HUD through cached coverage masks is putText's picture up to rounding, also when the
+// masks are reused (second frame) and when a label is cut by the frame's edge (except in the
+// outermost pixels, where putText's clipping of its anti-aliased strokes loses some coverage
+// and the mask does not).
+TEST(RenderVideo, CachedHudTextMatchesPutText) {
+  cv::Mat base(360, 640, CV_8UC4);
+  cv::randu(base, cv::Scalar::all(0), cv::Scalar::all(255));
+  cv::GaussianBlur(base, base, cv::Size(0, 0), 4.0);
+  HudInfo hud;
+  hud.sim_time_s = 12.3;
+  hud.goal_error_m = 1.25;
+  hud.min_clearance_m = 0.4;
+  hud.collision_count = 2;
+  hud.camera = "chase";
+  hud.title = "run.lcm";
+  hud.leader_name = "UVMS0";
+  hud.labels = {{"UVMS0", cv::Point2f(300, 200), true}, {"UVMS1", cv::Point2f(630, 10), false}};
+  cv::Mat direct = base.clone();
+  DrawHud(hud, &direct, true);
+  HudCache cache;
+  const cv::Rect inner(2, 2, base.cols - 4, base.rows - 4);
+  for (int pass = 0; pass < 2; ++pass) {
+    cv::Mat cached = base.clone();
+    DrawHud(hud, &cached, true, &cache);
+    cv::Mat diff, rgb_diff, changed;
+    cv::absdiff(direct(inner), cached(inner), diff);
+    cv::cvtColor(diff, rgb_diff, cv::COLOR_RGBA2RGB);
+    double worst = 0.0;
+    cv::minMaxLoc(rgb_diff.reshape(1), nullptr, &worst);
+    EXPECT_LE(worst, 8.0) << "pass " << pass;
+    cv::cvtColor(rgb_diff, changed, cv::COLOR_RGB2GRAY);
+    EXPECT_LT(cv::countNonZero(changed), 0.01 * static_cast<double>(changed.total())) << "pass " << pass;
+  }
+  EXPECT_FALSE(cache.masks.empty());
+}
+
 TEST(RenderScene, InterpolatesPositionsAndAnglesTheShortWay) {
   TruthSample a, b;
   a.utime = 1000000;
