@@ -547,6 +547,10 @@ SceneRenderer::SceneRenderer(const SceneSpec& scene, const VoxelWorld* voxels,
 
 SceneRenderer::~SceneRenderer() {
   if (impl_ && impl_->ctx != nullptr) {
+    // The last frame's buffer belongs to the caller (and may be gone): OSMesa copies into its
+    // buffer only at glFinish/glFlush after drawing, but point it at our own before the
+    // context goes, in case its teardown flushes.
+    OSMesaMakeCurrent(impl_->ctx, impl_->buffer.data(), GL_UNSIGNED_BYTE, impl_->width, impl_->height);
     if (impl_->fbo != 0) {
       glDeleteRenderbuffers(1, &impl_->color_rb);
       glDeleteRenderbuffers(1, &impl_->depth_rb);
