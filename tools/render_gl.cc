@@ -59,7 +59,7 @@ struct SceneRenderer::Impl {
   GridSpec grid;
   int width = 0, height = 0;
   OSMesaContext ctx = nullptr;
-  std::vector<unsigned char> buffer;  // RGBA, bottom row first
+  std::vector<unsigned char> buffer;  // RGBA, top row first (OSMESA_Y_UP off): until the first Draw
   int msaa = 0;
   GLuint fbo = 0, color_rb = 0, depth_rb = 0;
   // Display lists.
@@ -77,6 +77,7 @@ struct SceneRenderer::Impl {
   void DrawShadow(const Eigen::Vector3d& p, double radius) const;
   void DrawObstacles(const CameraPose& cam, bool in_the_way_pass) const;
   void DrawBackground() const;
+  bool SeabedCoveredRows(int* lo, int* hi) const;
   void DrawBox(const Eigen::Vector3d& p, const Eigen::Matrix3d& R, const Eigen::Vector3d& size,
                const Rgb& colour, bool edges) const;
   void DrawSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) const;
@@ -129,7 +130,12 @@ void SceneRenderer::Impl::DrawGrid(bool filled) const {
   const double z = grid.depth_m - 0.02;
   const double x0 = std::floor(grid.min_xy.x()), x1 = std::ceil(grid.max_xy.x());
   const double y0 = std::floor(grid.min_xy.y()), y1 = std::ceil(grid.max_xy.y());
-  constexpr double kCell_m = 2.0;  // tessellation, for per-vertex light and fog
+  // Tessellation: for the texture, 2 m cells (its fog is per vertex, interpolated, and would
+  // be wrong on cells clipped at the near plane); the shader takes its fog distance per pixel
+  // (gl_FragCoord.w) and the light is the same over the plane (directional lights, one
+  // normal, no local viewer), so one quad gives the same picture with far less setup and
+  // binning in llvmpipe.
+  const double kCell_m = grid_program != 0 ? std::max(x1 - x0, y1 - y0) : 2.0;
   if (grid_program == 0) {
     glEnable(GL_TEXTURE_2D);
     glBindTexture(GL_TEXTURE_2D, grid_texture);
@@ -144,6 +150,10 @@ void SceneRenderer::Impl::DrawGrid(bool filled) const {
     Colour(Mix(kFogColour, Rgb{1, 1, 1}, 0.6f));
   }
   glNormal3d(0, 0, -1);  // facing up (towards the surface)
+  // One colour over the plane (directional lights, one normal, no local viewer: the same lit
+  // colour at every vertex), so flat shading gives the same picture, and llvmpipe need not
+  // interpolate the colour at every pixel.
+  glShadeModel(GL_FLAT);
   for (double x = x0; x < x1; x += kCell_m) {
     const double xn = std::min(x + kCell_m, x1);
     glBegin(GL_QUAD_STRIP);
@@ -156,6 +166,7 @@ void SceneRenderer::Impl::DrawGrid(bool filled) const {
     }
     glEnd();
   }
+  glShadeModel(GL_SMOOTH);
   if (!filled) {
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
@@ -245,9 +256,86 @@ void SceneRenderer::Impl::CompileWorld(const VoxelWorld* voxels) {
   glEndList();
 }
 
+// The window rows (0 = bottom) [lo, hi) that the opaque seabed covers from edge to edge with a
+// margin of a pixel in both directions (so the rasteriser certainly covers every pixel of
+// them): the seabed plane clipped at the near and far planes, projected, and intersected
+// with horizontal lines (a convex polygon: the covered rows are one interval). False if none.
+bool SceneRenderer::Impl::SeabedCoveredRows(int* lo, int* hi) const {
+  if (!grid.enabled || !grid.is_seabed || list_grid == 0) return false;
+  const double z = grid.depth_m - 0.02;  // as DrawGrid
+  const double x0 = std::floor(grid.min_xy.x()), x1 = std::ceil(grid.max_xy.x());
+  const double y0 = std::floor(grid.min_xy.y()), y1 = std::ceil(grid.max_xy.y());
+  std::vector<Eigen::Vector4d> poly;
+  for (const auto& [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) {
+    poly.push_back(view * Eigen::Vector4d(x, y, z, 1.0));
+  }
+  // Sutherland-Hodgman against -z_eye >= near and -z_eye <= far (eye space, w = 1).
+  const auto clip = [&poly](double sign, double limit) {  // keep sign * (-z) >= sign * limit
+    std::vector<Eigen::Vector4d> out;
+    for (size_t i = 0; i < poly.size(); ++i) {
+      const Eigen::Vector4d& a = poly[i];
+      const Eigen::Vector4d& b = poly[(i + 1) % poly.size()];
+      const double da = sign * (-a.z() - limit), db = sign * (-b.z() - limit);
+      if (da >= 0) out.push_back(a);
+      if ((da >= 0) != (db >= 0)) out.push_back(a + (b - a) * (da / (da - db)));
+    }
+    poly = out;
+  };
+  clip(1.0, kNear_m);
+  clip(-1.0, kFar_m);
+  if (poly.size() < 3) return false;
+  std::vector<Eigen::Vector2d> px;
+  for (const Eigen::Vector4d& e : poly) {
+    const Eigen::Vector4d c = proj * e;
+    px.emplace_back((0.5 * c.x() / c.w() + 0.5) * width, (0.5 * c.y() / c.w() + 0.5) * height);
+  }
+  // Does the polygon contain the whole line at height v, from x = -1 to width + 1?
+  const auto line_covered = [&px, this](double v) {
+    double xl = 1e300, xr = -1e300;
+    for (size_t i = 0; i < px.size(); ++i) {
+      const Eigen::Vector2d& a = px[i];
+      const Eigen::Vector2d& b = px[(i + 1) % px.size()];
+      if ((a.y() <= v) == (b.y() <= v)) continue;  // the edge does not cross the line
+      const double x = a.x() + (b.x() - a.x()) * (v - a.y()) / (b.y() - a.y());
+      xl = std::min(xl, x);
+      xr = std::max(xr, x);
+    }
+    return xl <= -1.0 && xr >= width + 1.0;
+  };
+  // Row r (pixel centres at r + 0.5) counts when the lines 1 px below and above its centre are
+  // covered (convexity: so is every line between them).
+  int first = -1, last = -1;
+  for (int r = 0; r < height; ++r) {
+    if (line_covered(r - 0.5) && line_covered(r + 1.5)) {
+      if (first < 0) first = r;
+      last = r;
+    }
+  }
+  if (first < 0) return false;
+  *lo = first;
+  *hi = last + 1;
+  return true;
+}
+
 void SceneRenderer::Impl::DrawBackground() const {
   // A gradient quad on the far plane (depth 1: only where the depth buffer is still clear);
-  // then the camera's matrices again.
+  // then the camera's matrices again. Rows the seabed covers from edge to edge are left out
+  // (scissor): the depth test would reject all of their pixels anyway, but costs llvmpipe
+  // about a millisecond per 720p frame over the whole picture.
+  int covered_lo = 0, covered_hi = 0;
+  bool scissor = false;
+  if (SeabedCoveredRows(&covered_lo, &covered_hi)) {
+    if (covered_lo == 0 && covered_hi >= height) return;  // nothing to draw
+    if (covered_lo == 0 || covered_hi >= height) {  // a band at the top or at the bottom
+      scissor = true;
+      glEnable(GL_SCISSOR_TEST);
+      if (covered_lo == 0) {
+        glScissor(0, covered_hi, width, height - covered_hi);
+      } else {
+        glScissor(0, 0, width, covered_lo);
+      }
+    }
+  }
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
   glMatrixMode(GL_MODELVIEW);
@@ -266,6 +354,7 @@ void SceneRenderer::Impl::DrawBackground() const {
   glEnd();
   glDepthRange(0.0, 1.0);
   glDepthMask(GL_TRUE);
+  if (scissor) glDisable(GL_SCISSOR_TEST);
   glEnable(GL_LIGHTING);
   glEnable(GL_FOG);
   glMatrixMode(GL_PROJECTION);
@@ -381,6 +470,9 @@ SceneRenderer::SceneRenderer(const SceneSpec& scene, const VoxelWorld* voxels,
   }
   const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const char* ver = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  // Rows top first, as OpenCV and the encoder want them: OSMesa's copy into the caller's buffer
+  // (at glFinish) then needs no flip of ours.
+  OSMesaPixelStore(OSMESA_Y_UP, 0);
   m.renderer_name = std::string(r ? r : "?") + ", OpenGL " + (ver ? ver : "?");
   m.SetUpMultisampling(msaa_samples);
 
@@ -455,6 +547,10 @@ SceneRenderer::SceneRenderer(const SceneSpec& scene, const VoxelWorld* voxels,
 
 SceneRenderer::~SceneRenderer() {
   if (impl_ && impl_->ctx != nullptr) {
+    // The last frame's buffer belongs to the caller (and may be gone): OSMesa copies into its
+    // buffer only at glFinish/glFlush after drawing, but point it at our own before the
+    // context goes, in case its teardown flushes.
+    OSMesaMakeCurrent(impl_->ctx, impl_->buffer.data(), GL_UNSIGNED_BYTE, impl_->width, impl_->height);
     if (impl_->fbo != 0) {
       glDeleteRenderbuffers(1, &impl_->color_rb);
       glDeleteRenderbuffers(1, &impl_->depth_rb);
@@ -582,8 +678,17 @@ void SceneRenderer::Impl::ResolveMultisampling() const {
 }
 
 void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d>& trail_W,
-                         const CameraPose& camera) {
+                         const CameraPose& camera, cv::Mat* rgba) {
   Impl& m = *impl_;
+  // The caller's buffer becomes OSMesa's: glFinish copies the colour buffer into it (rows top
+  // first). The same context, size and formats: OSMesa keeps its render target and GL state.
+  if (rgba->rows != m.height || rgba->cols != m.width || rgba->type() != CV_8UC4 ||
+      !rgba->isContinuous()) {
+    rgba->create(m.height, m.width, CV_8UC4);
+  }
+  if (!OSMesaMakeCurrent(m.ctx, rgba->data, GL_UNSIGNED_BYTE, m.width, m.height)) {
+    throw std::runtime_error("OSMesaMakeCurrent failed for the frame's buffer");
+  }
   if (m.fbo != 0) glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
   glClearColor(kFogColour.r, kFogColour.g, kFogColour.b, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -608,12 +713,6 @@ void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d
   m.DrawGoal();
   m.ResolveMultisampling();
   glFinish();
-}
-
-void SceneRenderer::ReadRgba(cv::Mat* rgba) const {
-  const Impl& m = *impl_;
-  const cv::Mat gl(m.height, m.width, CV_8UC4, const_cast<unsigned char*>(m.buffer.data()));
-  cv::flip(gl, *rgba, 0);  // GL's first row is the bottom of the picture
 }
 
 std::optional<cv::Point2f> SceneRenderer::Project(const Eigen::Vector3d& p_W) const {

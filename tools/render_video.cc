@@ -1,6 +1,7 @@
 #include "render_video.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,8 +9,8 @@
 #include <ctime>
 #include <iostream>
 #include <stdexcept>
+#include <tuple>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 extern "C" {
@@ -47,9 +48,60 @@ std::string Fixed(double v, int decimals) {
   return buf;
 }
 
+// cv::putText, or (with a cache) the same text as a coverage mask rendered once by putText
+// and blended onto the frame: putText's anti-aliased strokes are successive "over" blends
+// towards the colour, which compose into one blend by the accumulated coverage, so the result
+// equals putText's up to rounding (+-1 grey level on the text's edge pixels). A mask is
+// reused while its text, font, scale and thickness stay the same (the titles, the legend, the
+// vehicle labels, and the HUD rows whose values did not change), so most frames draw no text.
+void Text(cv::Mat* img, const std::string& text, cv::Point org, int font, double scale,
+          const cv::Scalar& colour, int thick, HudCache* cache) {
+  if (cache == nullptr) {
+    cv::putText(*img, text, org, font, scale, colour, thick, cv::LINE_AA);
+    return;
+  }
+  HudCache::Key key{text, font, scale, thick};
+  auto it = cache->masks.find(key);
+  if (it == cache->masks.end()) {
+    if (cache->masks.size() >= 512) cache->masks.clear();  // values seen once: start afresh
+    int base = 0;
+    const cv::Size size = cv::getTextSize(text, font, scale, thick, &base);
+    // Generous margins: strokes' round ends and some glyphs reach beyond the text box.
+    const int margin = thick + 4 + size.height / 2;
+    HudCache::Mask m;
+    m.org = cv::Point(margin, margin + size.height);
+    m.mask = cv::Mat::zeros(size.height + base + 2 * margin, size.width + 2 * margin, CV_8UC1);
+    cv::putText(m.mask, text, m.org, font, scale, cv::Scalar(255), thick, cv::LINE_AA);
+    it = cache->masks.emplace(std::move(key), std::move(m)).first;
+  }
+  const HudCache::Mask& m = it->second;
+  const cv::Point at = org - m.org;  // the mask's top left corner in the frame
+  const cv::Rect r = cv::Rect(at, m.mask.size()) & cv::Rect(0, 0, img->cols, img->rows);
+  if (r.area() <= 0) return;
+  const int channels = img->channels();
+  const int c[4] = {static_cast<int>(colour[0]), static_cast<int>(colour[1]),
+                    static_cast<int>(colour[2]), static_cast<int>(colour[3])};
+  const int colour_channels = std::min(channels, 3);
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    const uint8_t* a = m.mask.ptr<uint8_t>(y - at.y) + (r.x - at.x);
+    uint8_t* p = img->ptr<uint8_t>(y) + static_cast<ptrdiff_t>(r.x) * channels;
+    for (int x = 0; x < r.width; ++x, p += channels) {
+      const int ax = a[x];
+      if (ax == 0) continue;
+      for (int k = 0; k < colour_channels; ++k) {
+        p[k] = static_cast<uint8_t>((p[k] * (255 - ax) + c[k] * ax + 127) / 255);
+      }
+    }
+  }
+}
+
 }  // namespace
 
-void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba) {
+bool HudCache::Key::operator<(const Key& o) const {
+  return std::tie(text, font, scale, thick) < std::tie(o.text, o.font, o.scale, o.thick);
+}
+
+void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba, HudCache* cache) {
   // The colours above are BGR; an RGBA frame takes them with red and blue swapped.
   const auto C = [rgba](const cv::Scalar& c) { return rgba ? cv::Scalar(c[2], c[1], c[0]) : c; };
   const double k = bgr->rows / 720.0;  // 1 at 720p
@@ -80,8 +132,8 @@ void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba) {
   Panel(cv::Rect(pad / 2, pad / 2, width + 2 * pad, static_cast<int>(rows.size()) * line + pad),
         bgr);
   for (size_t i = 0; i < rows.size(); ++i) {
-    cv::putText(*bgr, rows[i].text, cv::Point(pad + pad / 2, pad / 2 + (static_cast<int>(i) + 1) * line - line / 4),
-                font, scale, C(rows[i].colour), thick, cv::LINE_AA);
+    Text(bgr, rows[i].text, cv::Point(pad + pad / 2, pad / 2 + (static_cast<int>(i) + 1) * line - line / 4),
+         font, scale, C(rows[i].colour), thick, cache);
   }
 
   // Top right: title and camera.
@@ -90,8 +142,8 @@ void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba) {
   const cv::Size rs = cv::getTextSize(right, font, 0.85 * scale, thick, &base);
   Panel(cv::Rect(bgr->cols - rs.width - 2 * pad - pad / 2, pad / 2, rs.width + 2 * pad, line + pad / 2),
         bgr);
-  cv::putText(*bgr, right, cv::Point(bgr->cols - rs.width - pad - pad / 2, pad / 2 + line - line / 4),
-              font, 0.85 * scale, C(kDim), thick, cv::LINE_AA);
+  Text(bgr, right, cv::Point(bgr->cols - rs.width - pad - pad / 2, pad / 2 + line - line / 4),
+       font, 0.85 * scale, C(kDim), thick, cache);
 
   // Bottom left: legend.
   struct Entry {
@@ -115,7 +167,7 @@ void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba) {
   for (const Entry& e : legend) {
     cv::rectangle(*bgr, cv::Rect(x, y - box, box, box), C(e.colour), cv::FILLED);
     x += box + pad / 2;
-    cv::putText(*bgr, e.text, cv::Point(x, y), font, ls, C(kText), thick, cv::LINE_AA);
+    Text(bgr, e.text, cv::Point(x, y), font, ls, C(kText), thick, cache);
     x += cv::getTextSize(e.text, font, ls, thick, &base).width + pad;
   }
 
@@ -123,8 +175,8 @@ void DrawHud(const HudInfo& hud, cv::Mat* bgr, bool rgba) {
   const double lbs = 0.7 * scale;
   for (const HudInfo::Label& l : hud.labels) {
     const cv::Point p(static_cast<int>(l.px.x) + pad / 2, static_cast<int>(l.px.y) - pad / 2);
-    cv::putText(*bgr, l.text, p, font, lbs, cv::Scalar(0, 0, 0), thick + 2, cv::LINE_AA);
-    cv::putText(*bgr, l.text, p, font, lbs, C(l.is_leader ? kLeader : kFollower), thick, cv::LINE_AA);
+    Text(bgr, l.text, p, font, lbs, cv::Scalar(0, 0, 0), thick + 2, cache);
+    Text(bgr, l.text, p, font, lbs, C(l.is_leader ? kLeader : kFollower), thick, cache);
   }
 }
 
@@ -139,6 +191,31 @@ constexpr float kEdgeThresholdRel = 0.125f;        // local contrast below this 
 constexpr double kEdgeThresholdAbs = 24;            // ... or below this [grey levels]
 constexpr float kSubpixel = 0.75f;                  // weight of the sub-pixel aliasing term
 
+// One row of SmoothEdges' candidate test: out[i] = 255 where max - min of the cross around
+// m[i] (n above, s below, m[i - 1], m[i + 1]) is at least max(round(max / 8), 24) (rounding half
+// to even, as cv::saturate_cast), else 0. Plain byte arithmetic: GCC vectorises it.
+void CandidateRow(const uint8_t* __restrict n, const uint8_t* __restrict m,
+                  const uint8_t* __restrict s, uint8_t* __restrict out, int count) {
+  static_assert(kEdgeThresholdRel == 0.125f, "the relative threshold is hi / 8");
+  // (Ternaries, not std::max/std::min on references, which GCC 12 does not vectorise here.)
+  for (int i = 0; i < count; ++i) {
+    const uint8_t a = n[i], b = s[i], w = m[i - 1], e = m[i + 1], c = m[i];
+    const uint8_t hv = a > b ? a : b, lv = a < b ? a : b;
+    const uint8_t hh = w > e ? w : e, lh = w < e ? w : e;
+    uint8_t hi = hv > hh ? hv : hh, lo = lv < lh ? lv : lh;
+    hi = hi > c ? hi : c;
+    lo = lo < c ? lo : c;
+    const uint8_t q = static_cast<uint8_t>(hi >> 3);
+    // round(hi / 8), half to even: up when the remainder plus q's parity exceeds 4
+    const uint8_t up = static_cast<uint8_t>(((hi & 7) + (q & 1) + 3) >> 3);
+    const uint8_t rel = static_cast<uint8_t>(q + up);
+    constexpr uint8_t kAbs = static_cast<uint8_t>(kEdgeThresholdAbs);
+    const uint8_t threshold = rel > kAbs ? rel : kAbs;
+    const uint8_t range = static_cast<uint8_t>(hi - lo);
+    out[i] = range >= threshold ? 255 : 0;
+  }
+}
+
 }  // namespace
 
 void SmoothEdges(cv::Mat* rgba, EdgeScratch* scratch) {
@@ -148,15 +225,13 @@ void SmoothEdges(cv::Mat* rgba, EdgeScratch* scratch) {
   EdgeScratch& sc = *scratch;
   cv::Mat& luma = sc.luma;
   cv::cvtColor(*rgba, luma, cv::COLOR_RGBA2GRAY);
-  // Candidates first, with OpenCV's vectorised filters: the local contrast (max - min over the
-  // pixel and its 4 neighbours) against the thresholds. Most pixels stop here.
-  const cv::Mat cross = cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3));
-  cv::dilate(luma, sc.hi, cross);
-  cv::erode(luma, sc.lo, cross);
-  cv::subtract(sc.hi, sc.lo, sc.range);
-  sc.hi.convertTo(sc.threshold, CV_8U, kEdgeThresholdRel);
-  cv::max(sc.threshold, cv::Scalar(kEdgeThresholdAbs), sc.threshold);
-  cv::compare(sc.range, sc.threshold, sc.mask, cv::CMP_GE);
+  // Candidates first: the local contrast (max - min over the pixel and its 4 neighbours)
+  // against the thresholds, in one pass per row that the compiler vectorises (the same test as
+  // OpenCV's dilate/erode/convertTo/compare: threshold = max(round-half-even(hi / 8), 24)).
+  // Most pixels stop here.
+  sc.mask.create(1, cols, CV_8U);
+  uint8_t* candidate = sc.mask.ptr<uint8_t>(0);
+  candidate[0] = candidate[cols - 1] = 0;
   // New colours are collected and written at the end: every blend reads unsmoothed pixels.
   sc.writes.clear();
   const size_t step = luma.step[0];
@@ -164,7 +239,7 @@ void SmoothEdges(cv::Mat* rgba, EdgeScratch* scratch) {
     const uint8_t* ln = luma.ptr<uint8_t>(y - 1);
     const uint8_t* lm = luma.ptr<uint8_t>(y);
     const uint8_t* ls = luma.ptr<uint8_t>(y + 1);
-    const uint8_t* candidate = sc.mask.ptr<uint8_t>(y);
+    CandidateRow(ln + 1, lm + 1, ls + 1, candidate + 1, cols - 2);
     for (int x = 1; x + 1 < cols; ++x) {
       if (candidate[x] == 0) {  // skip 8 non-candidates at a time
         uint64_t word = 0;
@@ -188,44 +263,50 @@ void SmoothEdges(cv::Mat* rgba, EdgeScratch* scratch) {
       const int across = side < 0 ? a : b;
       const int local_sum = m + across;  // twice the luma on the edge
       const int steep = std::max(std::abs(a - m), std::abs(b - m));
-      // Walk both ways along the edge until the pair of pixels straddling it changes (their
-      // sum departs from local_sum by a quarter of the step, in doubled units: 2|d| >= steep).
-      const uint8_t* here = lm + x;
-      const ptrdiff_t along = horizontal ? 1 : static_cast<ptrdiff_t>(step);
-      const ptrdiff_t over = horizontal ? side * static_cast<ptrdiff_t>(step) : side;
-      const int max_neg = horizontal ? x : y;
-      const int max_pos = horizontal ? cols - 1 - x : rows - 1 - y;
-      const auto pair = [&](int k) {  // sum of the two pixels across the edge, k along it
-        const ptrdiff_t o = k * along;
-        return static_cast<int>(here[o]) + static_cast<int>(here[o + over]) - local_sum;
-      };
-      int end_neg = 0, end_pos = 0, d_neg = 0, d_pos = 0;
-      bool done_neg = false, done_pos = false;
-      for (const int st : kEdgeSteps) {
-        if (!done_neg) {
-          d_neg = std::min(d_neg + st, max_neg);
-          end_neg = pair(-d_neg);
-          done_neg = 2 * std::abs(end_neg) >= steep || d_neg == max_neg;
-        }
-        if (!done_pos) {
-          d_pos = std::min(d_pos + st, max_pos);
-          end_pos = pair(d_pos);
-          done_pos = 2 * std::abs(end_pos) >= steep || d_pos == max_pos;
-        }
-        if (done_neg && done_pos) break;
-      }
-      // Blend towards the across pixel by how near this pixel is to the end of the step.
-      const int end = d_neg < d_pos ? end_neg : end_pos;
-      const int dist = std::min(d_neg, d_pos);
-      const bool good = (end < 0) != (m - across < 0);
-      const float edge_offset =
-          good && d_neg + d_pos > 0 ? 0.5f - static_cast<float>(dist) / static_cast<float>(d_neg + d_pos)
-                                    : 0.0f;
       // Sub-pixel aliasing (single-pixel features): how far m is from its 3x3 neighbourhood.
       const float avg = (2.0f * (n + s + w + e) + (nw + ne + sw + se)) / 12.0f;
       const float sub = std::clamp(std::abs(avg - static_cast<float>(m)) / range, 0.0f, 1.0f);
       const float sh = (-2.0f * sub + 3.0f) * sub * sub;
-      const float offset = std::max(edge_offset, sh * sh * kSubpixel);
+      const float sub_offset = sh * sh * kSubpixel;
+      float edge_offset = 0.0f;
+      // The edge term is at most 0.5: when the sub-pixel term is at least that, it wins and the
+      // walk along the edge is not needed (the same result).
+      if (sub_offset < 0.5f) {
+        // Walk both ways along the edge until the pair of pixels straddling it changes (their
+        // sum departs from local_sum by a quarter of the step, in doubled units: 2|d| >= steep).
+        const uint8_t* here = lm + x;
+        const ptrdiff_t along = horizontal ? 1 : static_cast<ptrdiff_t>(step);
+        const ptrdiff_t over = horizontal ? side * static_cast<ptrdiff_t>(step) : side;
+        const int max_neg = horizontal ? x : y;
+        const int max_pos = horizontal ? cols - 1 - x : rows - 1 - y;
+        const auto pair = [&](int k) {  // sum of the two pixels across the edge, k along it
+          const ptrdiff_t o = k * along;
+          return static_cast<int>(here[o]) + static_cast<int>(here[o + over]) - local_sum;
+        };
+        int end_neg = 0, end_pos = 0, d_neg = 0, d_pos = 0;
+        bool done_neg = false, done_pos = false;
+        for (const int st : kEdgeSteps) {
+          if (!done_neg) {
+            d_neg = std::min(d_neg + st, max_neg);
+            end_neg = pair(-d_neg);
+            done_neg = 2 * std::abs(end_neg) >= steep || d_neg == max_neg;
+          }
+          if (!done_pos) {
+            d_pos = std::min(d_pos + st, max_pos);
+            end_pos = pair(d_pos);
+            done_pos = 2 * std::abs(end_pos) >= steep || d_pos == max_pos;
+          }
+          if (done_neg && done_pos) break;
+        }
+        // Blend towards the across pixel by how near this pixel is to the end of the step.
+        const int end = d_neg < d_pos ? end_neg : end_pos;
+        const int dist = std::min(d_neg, d_pos);
+        const bool good = (end < 0) != (m - across < 0);
+        edge_offset =
+            good && d_neg + d_pos > 0 ? 0.5f - static_cast<float>(dist) / static_cast<float>(d_neg + d_pos)
+                                      : 0.0f;
+      }
+      const float offset = std::max(edge_offset, sub_offset);
       if (offset <= 0.0f) continue;
       const int ox = horizontal ? x : x + side, oy = horizontal ? y + side : y;
       const uint8_t* p0 = rgba->ptr<uint8_t>(y) + 4 * x;
@@ -258,6 +339,93 @@ std::string AvError(int err) {
 }
 
 using uvms::cpu::ThreadSeconds;
+
+// Writes an RGBA frame as PNG (or JPEG for .jpg/.jpeg) with libavcodec's image encoders, so
+// that the binary need not link OpenCV's imgcodecs (with its ~80 further shared libraries:
+// ~0.1 s of dynamic loading at every start). False if the format or the file fails.
+bool WriteImage(const std::string& path, const cv::Mat& rgba) {
+  std::string ext = path.substr(path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.'));
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const bool jpeg = ext == ".jpg" || ext == ".jpeg";
+  if (!jpeg && ext != ".png") return false;
+  const AVCodec* codec = avcodec_find_encoder(jpeg ? AV_CODEC_ID_MJPEG : AV_CODEC_ID_PNG);
+  if (codec == nullptr) return false;
+  AVCodecContext* ctx = avcodec_alloc_context3(codec);
+  AVFrame* f = av_frame_alloc();
+  AVPacket* pkt = av_packet_alloc();
+  bool ok = false;
+  const int w = rgba.cols, h = rgba.rows;
+  ctx->width = w;
+  ctx->height = h;
+  ctx->time_base = AVRational{1, 25};
+  ctx->pix_fmt = jpeg ? AV_PIX_FMT_YUVJ420P : AV_PIX_FMT_RGB24;
+  if (jpeg) {  // quality ~90
+    ctx->flags |= AV_CODEC_FLAG_QSCALE;
+    ctx->global_quality = FF_QP2LAMBDA * 2;
+  }
+  f->format = ctx->pix_fmt;
+  f->width = w;
+  f->height = h;
+  if (avcodec_open2(ctx, codec, nullptr) >= 0 && av_frame_get_buffer(f, 0) >= 0) {
+    if (jpeg) {  // full-range BT.601 (JFIF), chroma averaged over 2x2
+      for (int y = 0; y < h; ++y) {
+        const uint8_t* p = rgba.ptr<uint8_t>(y);
+        for (int x = 0; x < w; ++x, p += 4) {
+          f->data[0][y * f->linesize[0] + x] =
+              cv::saturate_cast<uint8_t>(0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2]);
+        }
+      }
+      for (int y = 0; y < (h + 1) / 2; ++y) {
+        for (int x = 0; x < (w + 1) / 2; ++x) {
+          double r = 0, g = 0, b = 0;
+          int n = 0;
+          for (int dy = 0; dy < 2; ++dy) {
+            for (int dx = 0; dx < 2; ++dx) {
+              if (2 * y + dy >= h || 2 * x + dx >= w) continue;
+              const uint8_t* p = rgba.ptr<uint8_t>(2 * y + dy) + 4 * (2 * x + dx);
+              r += p[0];
+              g += p[1];
+              b += p[2];
+              ++n;
+            }
+          }
+          r /= n;
+          g /= n;
+          b /= n;
+          f->data[1][y * f->linesize[1] + x] =
+              cv::saturate_cast<uint8_t>(128.0 - 0.168736 * r - 0.331264 * g + 0.5 * b);
+          f->data[2][y * f->linesize[2] + x] =
+              cv::saturate_cast<uint8_t>(128.0 + 0.5 * r - 0.418688 * g - 0.081312 * b);
+        }
+      }
+    } else {
+      for (int y = 0; y < h; ++y) {
+        const uint8_t* p = rgba.ptr<uint8_t>(y);
+        uint8_t* q = f->data[0] + static_cast<ptrdiff_t>(y) * f->linesize[0];
+        for (int x = 0; x < w; ++x, p += 4, q += 3) {
+          q[0] = p[0];
+          q[1] = p[1];
+          q[2] = p[2];
+        }
+      }
+    }
+    f->pts = 0;
+    if (avcodec_send_frame(ctx, f) >= 0 && avcodec_send_frame(ctx, nullptr) >= 0 &&
+        avcodec_receive_packet(ctx, pkt) >= 0) {
+      if (FILE* out = std::fopen(path.c_str(), "wb")) {
+        ok = std::fwrite(pkt->data, 1, static_cast<size_t>(pkt->size), out) == static_cast<size_t>(pkt->size);
+        ok = std::fclose(out) == 0 && ok;
+      }
+    }
+  }
+  av_packet_free(&pkt);
+  av_frame_free(&f);
+  avcodec_free_context(&ctx);
+  return ok;
+}
+
+// x264 options added to the veryfast preset (VideoSink's constructor).
+constexpr const char* kVeryfastX264Params = "subme=1:partitions=none";
 
 }  // namespace
 
@@ -338,9 +506,15 @@ VideoSink::VideoSink(const std::string& path, double fps, int width, int height,
   e.ctx->time_base = av_inv_q(rate);
   if (e.fmt->oformat->flags & AVFMT_GLOBALHEADER) e.ctx->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   AVDictionary* opts = nullptr;
+  // On top of veryfast (the default): subme 1 (SAD mode decision, one qpel iteration, instead
+  // of SATD and two) and no partitions of inter macroblocks (intra frames keep theirs). On
+  // this scene, at the same CRF: x264's CPU per 720p frame 8.8 -> 5.2 ms, PSNR against the
+  // rendered frames 43.08 -> 43.05 dB, the file ~30% larger (docs/PERFORMANCE.md, Rendering).
+  const char* tuning = x264_preset == "veryfast" ? kVeryfastX264Params : nullptr;
   if (h264) {
     av_dict_set(&opts, "preset", x264_preset.c_str(), 0);
     av_dict_set(&opts, "crf", "23", 0);
+    if (tuning != nullptr) av_dict_set(&opts, "x264-params", tuning, 0);
   } else {
     e.ctx->bit_rate = static_cast<int64_t>(0.15 * width * height * fps);  // ~4 Mbit/s at 720p30
     e.ctx->gop_size = static_cast<int>(std::lround(2 * fps));
@@ -352,7 +526,8 @@ VideoSink::VideoSink(const std::string& path, double fps, int width, int height,
                              (h264 ? " with preset '" + x264_preset + "'" : std::string()) + ": " +
                              AvError(err));
   }
-  codec_ = h264 ? "H.264 (libx264, " + x264_preset + ")" : "MPEG-4 Part 2 (libavcodec)";
+  codec_ = h264 ? "H.264 (libx264, " + x264_preset + (tuning ? std::string(", ") + tuning : "") + ")"
+               : "MPEG-4 Part 2 (libavcodec)";
   e.stream = avformat_new_stream(e.fmt, nullptr);
   e.stream->time_base = e.ctx->time_base;
   e.stream->avg_frame_rate = rate;
@@ -406,6 +581,7 @@ void VideoSink::Work() {
   std::unique_lock<std::mutex> lock(mu_);
   bool first = true;
   EdgeScratch edge_scratch;
+  HudCache hud_cache;
   cv::Mat yuv;  // I420: Y, then U, then V
   for (;;) {
     cv_.wait(lock, [this] { return closing_ || !queue_.empty(); });
@@ -424,15 +600,13 @@ void VideoSink::Work() {
       double c0 = ThreadSeconds();
       t.smooth_s = std::chrono::duration<double>(w0 - ws).count();
       t.smooth_cpu_s = c0 - cs;
-      DrawHud(hud, &rgba, true);
+      DrawHud(hud, &rgba, true, &hud_cache);
       auto w1 = std::chrono::steady_clock::now();
       double c1 = ThreadSeconds();
       t.hud_s = std::chrono::duration<double>(w1 - w0).count();
       t.hud_cpu_s = c1 - c0;
       if (first && !snapshot_.empty()) {
-        cv::Mat bgr;
-        cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
-        if (!cv::imwrite(snapshot_, bgr)) {
+        if (!WriteImage(snapshot_, rgba)) {
           std::cerr << "uvms_render: warning: could not write the snapshot " << snapshot_
                     << std::endl;
         }
