@@ -47,6 +47,7 @@
 #include <cinttypes>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -95,6 +96,8 @@ constexpr const char* kUsage =
     "\n"
     "--npy DIR: also DIR/<file>.npy (the CSV's numbers, float64, column-major) and\n"
     "DIR/<file>.json (columns, strings, the CSV's size and mtime) for the Python tools.\n"
+    "--npy-budget N: hold at most N numbers for those copies (default 33554432, 256 MiB);\n"
+    "a channel that would pass it gets none (its CSV is read instead).\n"
     "\n"
     "Exit codes: 0 converted, 2 bad arguments, a log missing, unreadable, truncated or\n"
     "corrupted, messages that do not decode, or an output directory that cannot be written.\n";
@@ -248,6 +251,8 @@ bool WriteFileAtomic(const fs::path& path, const std::string& a, const std::stri
 
 class Converter {
  public:
+  static constexpr size_t kNpyBudget = size_t{32} << 20;
+  void set_npy_budget(size_t n) { npy_budget_ = n; }
   Converter(std::string log_path, fs::path out_dir, uvms::progress::Mode progress,
             fs::path npy_dir = {})
       : log_path_(std::move(log_path)),
@@ -473,11 +478,21 @@ class Converter {
     return true;
   }
 
-  static void WriteRow(const csv::Row& row, Channel* ch) {
+  void WriteRow(const csv::Row& row, Channel* ch) {
     *ch->out << row.line << "\n";
     ++ch->rows;
     if (row.empty_cells > 0) ++ch->padded_rows;
-    if (ch->numbers) ch->numbers->Add(row.line);
+    if (ch->numbers) {
+      const size_t before = ch->numbers->values.size();
+      ch->numbers->Add(row.line);
+      held_ += ch->numbers->values.size() - before;
+      // --npy holds every number until the end: past the budget (a long run of a large team)
+      // this channel gets no copy (its memory is freed; the Python tools read its CSV).
+      if (held_ > npy_budget_) {
+        held_ -= ch->numbers->values.size();
+        ch->numbers.reset();
+      }
+    }
   }
 
   // --npy: DIR/<file>.npy and DIR/<file>.json of a closed CSV (none for a channel that is not
@@ -545,6 +560,10 @@ class Converter {
   fs::path npy_dir_;  // --npy (empty: none)
   std::map<std::string, Layout> layouts_;    // pass 1
   std::map<std::string, Channel> channels_;  // pass 2
+  // --npy: the numbers held for the copies, at most npy_budget_ (--npy-budget; default
+  // kNpyBudget, 256 MiB of doubles; a 240 s paper run holds 3.6 M).
+  size_t npy_budget_ = kNpyBudget;
+  size_t held_ = 0;
   std::set<std::string> used_files_;
   int64_t errors_ = 0;
 };
@@ -556,6 +575,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> all(argv + 1, argv + argc), args;
   uvms::progress::Mode progress = uvms::progress::AutoMode();
   std::string npy_dir;
+  size_t npy_budget = uvms::tools::Converter::kNpyBudget;
   for (size_t i = 0; i < all.size(); ++i) {
     const std::string& a = all[i];
     if (a == "-h" || a == "--help") {
@@ -578,6 +598,19 @@ int main(int argc, char** argv) {
       npy_dir = all[++i];
       continue;
     }
+    if (a == "--npy-budget") {
+      char* end = nullptr;
+      const char* v = i + 1 < all.size() ? all[i + 1].c_str() : "";
+      const unsigned long long n = std::strtoull(v, &end, 10);
+      if (*v == '\0' || *v == '-' || *end != '\0') {
+        std::cerr << "uvms_log2csv: error: --npy-budget expects a count of numbers (an integer >= 0), got '"
+                  << v << "'\n";
+        return 2;
+      }
+      npy_budget = static_cast<size_t>(n);
+      ++i;
+      continue;
+    }
     args.push_back(a);
   }
   if (args.size() != 2) {
@@ -587,5 +620,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   uvms::tools::Converter converter(args[0], args[1], progress, npy_dir);
+  converter.set_npy_budget(npy_budget);
   return converter.Run();
 }

@@ -719,5 +719,40 @@ TEST(Log2Csv, NpyHoldsTheNumbersOfEveryPlainCsv) {
   if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
 }
 
+// --npy holds the numbers until the end: past --npy-budget a channel gets no copy (the CSVs are
+// the same; the Python tools read the CSV of such a channel).
+TEST(Log2Csv, NpyBudgetLeavesOutTheCopiesThatWouldPassIt) {
+  const std::string dir = ScratchDir("npy_budget");
+  const std::string log_path = dir + "/run.lcm", npy = dir + "/b/.npy";
+  {
+    lcm::LogFile log(log_path, "w");
+    ASSERT_TRUE(log.good());
+    int64_t n = 0;
+    for (int k = 0; k < 3; ++k) {
+      Write(&log, "SIM_TICK", Tick(k), n++);
+      Write(&log, "SIM_TRUTH", Truth(k, 2), n++);
+    }
+  }
+  const RunResult a = RunTool(log_path, dir + "/a", dir);
+  const size_t truth_row = ParseCsv(ReadFile(dir + "/a/SIM_TRUTH.csv"))[0].size();
+  // A budget below one SIM_TRUTH row: no copy of it; a generous one: both copies.
+  const RunResult b = RunTool(log_path, dir + "/b", dir, " --npy " + Quote(npy) + " --npy-budget " +
+                                                          std::to_string(truth_row - 1));
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  for (const std::string ch : {"SIM_TRUTH", "SIM_TICK"}) {
+    EXPECT_EQ(ReadFile(dir + "/a/" + ch + ".csv"), ReadFile(dir + "/b/" + ch + ".csv")) << ch;
+  }
+  EXPECT_FALSE(fs::exists(npy + "/SIM_TRUTH.csv.npy"));
+  const RunResult c = RunTool(log_path, dir + "/c", dir, " --npy " + Quote(dir + "/c/.npy") + " --npy-budget 1000000");
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_TRUE(fs::exists(dir + "/c/.npy/SIM_TRUTH.csv.npy"));
+  EXPECT_TRUE(fs::exists(dir + "/c/.npy/SIM_TICK.csv.npy"));
+  const RunResult bad = RunTool(log_path, dir + "/d", dir, " --npy " + Quote(dir + "/d/.npy") + " --npy-budget -3");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--npy-budget expects"), std::string::npos) << bad.err;
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace uvms::tools
