@@ -665,19 +665,23 @@ TEST(Log2Csv, EveryWrenchFieldIsAColumn) {
 // --npy DIR: every plain CSV's cells once more as a column-major float64 .npy (the very numbers
 // of the CSV's text) and a .json with the columns, the string cells and the CSV's size; a CSV
 // that is not plain (here: a string with a newline) gets none.
+// A log of 3 ticks with their SIM_TRUTH (2 vehicles), and with `event` one SIM_EVENT whose text
+// spans two lines (a CSV that is not the plain case).
+void WriteTicksAndTruth(const std::string& log_path, bool event) {
+  lcm::LogFile log(log_path, "w");
+  ASSERT_TRUE(log.good());
+  int64_t n = 0;
+  for (int k = 0; k < 3; ++k) {
+    Write(&log, "SIM_TICK", Tick(k), n++);
+    Write(&log, "SIM_TRUTH", Truth(k, 2), n++);
+  }
+  if (event) Write(&log, "SIM_EVENT", Event(50000, "two\nlines"), n++);
+}
+
 TEST(Log2Csv, NpyHoldsTheNumbersOfEveryPlainCsv) {
   const std::string dir = ScratchDir("npy");
   const std::string log_path = dir + "/run.lcm", out = dir + "/csv", npy = out + "/.npy";
-  {
-    lcm::LogFile log(log_path, "w");
-    ASSERT_TRUE(log.good());
-    int64_t n = 0;
-    for (int k = 0; k < 3; ++k) {
-      Write(&log, "SIM_TICK", Tick(k), n++);
-      Write(&log, "SIM_TRUTH", Truth(k, 2), n++);
-    }
-    Write(&log, "SIM_EVENT", Event(50000, "two\nlines"), n++);
-  }
+  WriteTicksAndTruth(log_path, true);
   const RunResult r = RunTool(log_path, out, dir, " --npy " + Quote(npy));
   ASSERT_EQ(r.code, 0) << r.err;
   for (const std::string ch : {"SIM_TRUTH", "SIM_TICK"}) {
@@ -724,15 +728,7 @@ TEST(Log2Csv, NpyHoldsTheNumbersOfEveryPlainCsv) {
 TEST(Log2Csv, NpyBudgetLeavesOutTheCopiesThatWouldPassIt) {
   const std::string dir = ScratchDir("npy_budget");
   const std::string log_path = dir + "/run.lcm", npy = dir + "/b/.npy";
-  {
-    lcm::LogFile log(log_path, "w");
-    ASSERT_TRUE(log.good());
-    int64_t n = 0;
-    for (int k = 0; k < 3; ++k) {
-      Write(&log, "SIM_TICK", Tick(k), n++);
-      Write(&log, "SIM_TRUTH", Truth(k, 2), n++);
-    }
-  }
+  WriteTicksAndTruth(log_path, false);
   const RunResult a = RunTool(log_path, dir + "/a", dir);
   const size_t truth_row = ParseCsv(ReadFile(dir + "/a/SIM_TRUTH.csv"))[0].size();
   // A budget below one SIM_TRUTH row: no copy of it; a generous one: both copies.
