@@ -19,7 +19,6 @@
 #include "uvms/bus/command_messages.h"
 #include "uvms/bus/events.h"
 #include "uvms/bus/host_sockets.h"
-#include "uvms/bus/kernel_filter.h"
 #include "uvms/bus/lcm_open.h"
 #include "uvms/bus/lockstep.h"
 #include "uvms/bus/plant_messages.h"
@@ -395,12 +394,8 @@ class PlantRun {
       raw_suite_->Sample(plant_);
     }
     // Lockstep: the other receivers of this host may not fall behind (the logger).
-    std::string group;
-    int port = 0;
-    if (opt_.receiver_wait && !opt_.realtime && replay_ == nullptr &&
-        uvms::bus::internal::UdpmEndpoint(lcm_, &group, &port)) {
-      backlog_ = std::make_unique<uvms::bus::ReceiverBacklog>(port, uvms::bus::internal::UdpSocketInodes(port),
-                                                              uvms::bus::ReceiverBacklog::DefaultThreshold());
+    if (opt_.receiver_wait && !opt_.realtime && replay_ == nullptr) backlog_ = uvms::bus::ReceiverBacklog::For(lcm_);
+    if (backlog_) {
       backlog_->warn = [](const std::string& text) { std::cerr << "uvms_plant: warning: " << text << std::endl; };
     }
   }

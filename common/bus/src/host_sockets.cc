@@ -1,7 +1,11 @@
 #include "uvms/bus/host_sockets.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
-#include <cstring>
+#include <thread>
+
+#include "uvms/bus/kernel_filter.h"
 
 namespace uvms::bus {
 
@@ -49,18 +53,18 @@ bool HostUdpSocketByInode(int port, unsigned long inode, HostUdpSocket* out) {
   return false;
 }
 
-}  // namespace uvms::bus
-
-#include <algorithm>
-#include <chrono>
-#include <thread>
-
-namespace uvms::bus {
 
 ReceiverBacklog::ReceiverBacklog(int port, std::vector<unsigned long> own, long threshold_bytes, int check_every,
                                  double give_up_s)
     : port_(port), own_(std::move(own)), threshold_(threshold_bytes), check_every_(std::max(1, check_every)),
       give_up_s_(give_up_s) {}
+
+std::unique_ptr<ReceiverBacklog> ReceiverBacklog::For(const lcm::LCM* lcm) {
+  std::string group;
+  int port = 0;
+  if (!internal::UdpmEndpoint(lcm, &group, &port)) return nullptr;
+  return std::make_unique<ReceiverBacklog>(port, internal::UdpSocketInodes(port), DefaultThreshold());
+}
 
 long ReceiverBacklog::DefaultThreshold() {
   long rmem_max = 212992;

@@ -9,7 +9,13 @@
 /// "receiver backlog"; docs/RELIABILITY.md), and the logger to say at its end whether the
 /// kernel dropped anything meant for it.
 #include <cstdint>
+#include <functional>
+#include <memory>
+#include <set>
+#include <string>
 #include <vector>
+
+#include <lcm/lcm-cpp.hpp>
 
 namespace uvms::bus {
 
@@ -25,14 +31,6 @@ std::vector<HostUdpSocket> HostUdpSocketsOnPort(int port);
 
 /// The same for one socket, by inode; false if it is not there.
 bool HostUdpSocketByInode(int port, unsigned long inode, HostUdpSocket* out);
-
-}  // namespace uvms::bus
-
-#include <functional>
-#include <set>
-#include <string>
-
-namespace uvms::bus {
 
 /// Lockstep flow control towards the receivers of this host. The plant does not wait for
 /// the logger (it is no lockstep client), so a logger that gets no core for a while (a loaded
@@ -51,12 +49,14 @@ class ReceiverBacklog {
 
   /// A quarter of the receive buffer the logger gets (4 MiB, capped by net.core.rmem_max).
   static long DefaultThreshold();
+  /// For `lcm`'s bus (an instance OpenLcm made, udpm://): its port, this process's own sockets
+  /// on it, DefaultThreshold(); nullptr when the bus's port is not known.
+  static std::unique_ptr<ReceiverBacklog> For(const lcm::LCM* lcm);
 
   void Wait(int64_t tick);
 
   double waited_s() const { return waited_s_; }
   int64_t waits() const { return waits_; }
-  const std::set<unsigned long>& given_up() const { return given_up_; }
   std::function<void(const std::string&)> warn;
 
  private:
