@@ -159,7 +159,7 @@ mapfile -t vehicles < <("$plant" --config "$config" --list-vehicles 2>/dev/null 
 # after the other); their errors in vehicle order.
 query_dir=$(mktemp -d "${TMPDIR:-/tmp}/uvms_queries.XXXXXX") ||
   { echo "run_scenario.sh: error: cannot create a temporary directory" >&2; exit 2; }
-trap 'rm -rf "$query_dir"' EXIT  # (until the checks are done)
+trap '[ "$BASHPID" != "$$" ] || rm -rf "$query_dir"' EXIT  # (until the checks are done)
 # each_vehicle NAME CMD...: CMD with {} replaced by each vehicle, all at once; fails (after the
 # plant's check, whose message comes first) with the first failing vehicle's stderr.
 each_vehicle() {
@@ -271,7 +271,11 @@ describe() {
   if [ "$1" -gt 128 ] && [ "$1" -lt 160 ]; then echo "was $(how "$1") (code $1)"
   else echo "exited with code $1"; fi
 }
+# The traps act in this shell only: a child that bash forked (the timer `sleep 0.2 &` of nap()
+# below, killed before it has become sleep) runs the traps it inherited, and stop_exports there
+# killed the export processes started with the run (they were then started again, after it).
 on_signal() {
+  [ "$BASHPID" = "$$" ] || exit 130
   echo "run_scenario.sh: interrupted; stopping every process" >&2
   [ -n "${plant_pid:-}" ] && stop "$plant_pid" TERM
   for i in "${!pids[@]}"; do [ "${pids[$i]}" = "${logger_pid:-}" ] || stop "${pids[$i]}" TERM; done
@@ -418,31 +422,42 @@ echo "$plant_pid uvms_plant" >> "$out/pids.txt"
 # the plant's), at nice 10 so that the logger beside them keeps its core while they import, and
 # take every CPU again once told to go. The FIFOs' descriptors are closed in
 # every process started after them (the redirections {plots_fd}>&- {summary_fd}>&-).
-exports_tmp="" plots_pid="" summary_pid=""
-exec {plots_fd}</dev/null {summary_fd}</dev/null
+# uvms_log2csv starts now too (--follow): it converts run.lcm as the logger writes it, on the
+# logger's CPUs at nice 10, and finishes once told "go" after the logger is done (3. below); on
+# any other end it removes the CSVs it wrote.
+exports_tmp="" plots_pid="" summary_pid="" csv_pid=""
+exec {plots_fd}</dev/null {summary_fd}</dev/null {csv_fd}</dev/null
 stop_exports() {  # on every exit: none of them outlives the script
+  [ "$BASHPID" = "$$" ] || return 0
   local p
-  for p in "$plots_pid" "$summary_pid"; do
+  for p in "$csv_pid" "$plots_pid" "$summary_pid"; do
     [ -n "$p" ] || continue
     dead "$p" || kill -TERM "$p" 2>/dev/null
     wait "$p" 2>/dev/null
   done
-  plots_pid="" summary_pid=""
+  csv_pid="" plots_pid="" summary_pid=""
   [ -z "$exports_tmp" ] || rm -rf "$exports_tmp"
 }
 trap stop_exports EXIT
 if [ "$export" -eq 1 ] && exports_tmp=$(mktemp -d "${TMPDIR:-/tmp}/uvms_exports.XXXXXX"); then
+  if [ -x "$build/tools/uvms_log2csv" ] &&
+     mkfifo "$exports_tmp/csv" && exec {csv_fd}>&- && exec {csv_fd}<>"$exports_tmp/csv"; then
+    "${logger_cpu[@]}" nice -n 10 "$build/tools/uvms_log2csv" "$out/run.lcm" "$out/csv" --npy "$out/csv/.npy" \
+      --follow "$exports_tmp/csv" --progress "$progress_mode" > "$out/logs/log2csv.log" 2>&1 {csv_fd}>&- &
+    csv_pid=$!
+    echo "$csv_pid uvms_log2csv" >> "$out/pids.txt"
+  fi
   if [ "$plots" -eq 1 ] && [ -x "$root/tools/uvms_plots.py" ] &&
      mkfifo "$exports_tmp/plots" && exec {plots_fd}>&- && exec {plots_fd}<>"$exports_tmp/plots"; then
     "${logger_cpu[@]}" nice -n 10 /usr/bin/python3 "$root/tools/uvms_plots.py" --run "$out" --wait-for "$exports_tmp/plots" \
-      > "$out/logs/plots.log" 2>&1 {plots_fd}>&- &
+      > "$out/logs/plots.log" 2>&1 {csv_fd}>&- {plots_fd}>&- &
     plots_pid=$!
     echo "$plots_pid uvms_plots.py" >> "$out/pids.txt"
   fi
   if [ -x "$root/tools/uvms_summary.py" ] &&
      mkfifo "$exports_tmp/summary" && exec {summary_fd}>&- && exec {summary_fd}<>"$exports_tmp/summary"; then
     "${logger_cpu[@]}" nice -n 10 /usr/bin/python3 "$root/tools/uvms_summary.py" --run "$out" --config "$config" --plant "$plant" \
-      --lcm-url "$url" --wait-for "$exports_tmp/summary" > "$out/logs/summary.log" 2>&1 {plots_fd}>&- {summary_fd}>&- &
+      --lcm-url "$url" --wait-for "$exports_tmp/summary" > "$out/logs/summary.log" 2>&1 {csv_fd}>&- {plots_fd}>&- {summary_fd}>&- &
     summary_pid=$!
     echo "$summary_pid uvms_summary.py" >> "$out/pids.txt"
   fi
@@ -604,11 +619,19 @@ final_rc=0
 
 # 3. Exports (each tool is optional until it exists in the build). uvms_log2csv also writes the
 # CSVs' numbers as csv/.npy/*.npy (--npy), which the summary and the plots read instead of
-# parsing the text again.
+# parsing the text again. The one started with the run (--follow) has converted all but the
+# log's last events by now; one that is not there is started now, on the whole log.
 if [ -x "$build/tools/uvms_log2csv" ]; then
-  "$build/tools/uvms_log2csv" "$out/run.lcm" "$out/csv" --npy "$out/csv/.npy" --progress "$progress_mode" \
-    > "$out/logs/log2csv.log" 2>&1 {plots_fd}>&- {summary_fd}>&- &
-  step_pid=$!; follow_progress "$out/logs/log2csv.log" "$step_pid" 0.05
+  if [ -n "$csv_pid" ] && ! dead "$csv_pid" && printf 'go\n' >&"$csv_fd"; then
+    step_pid=$csv_pid
+  else
+    [ -z "$csv_pid" ] || wait "$csv_pid" 2>/dev/null
+    "$build/tools/uvms_log2csv" "$out/run.lcm" "$out/csv" --npy "$out/csv/.npy" --progress "$progress_mode" \
+      > "$out/logs/log2csv.log" 2>&1 {csv_fd}>&- {plots_fd}>&- {summary_fd}>&- &
+    step_pid=$!
+  fi
+  csv_pid=""
+  follow_progress "$out/logs/log2csv.log" "$step_pid" 0.05
   wait "$step_pid" ||
     { echo "run_scenario.sh: error: uvms_log2csv failed:" >&2; tail -n 15 "$out/logs/log2csv.log" >&2; exit 1; }
 fi
@@ -620,7 +643,7 @@ if [ "$plots" -eq 1 ] && [ -x "$root/tools/uvms_plots.py" ] && [ -d "$out/csv" ]
   echo "run_scenario.sh: plotting $out/plots (logs/plots.log)" >&2
   if [ -n "$plots_pid" ] && ! dead "$plots_pid" && printf 'go\n' >&"$plots_fd"; then :; else
     [ -z "$plots_pid" ] || wait "$plots_pid" 2>/dev/null
-    /usr/bin/python3 "$root/tools/uvms_plots.py" --run "$out" > "$out/logs/plots.log" 2>&1 {plots_fd}>&- {summary_fd}>&- &
+    /usr/bin/python3 "$root/tools/uvms_plots.py" --run "$out" > "$out/logs/plots.log" 2>&1 {csv_fd}>&- {plots_fd}>&- {summary_fd}>&- &
     plots_pid=$!
   fi
   follow_progress "$out/logs/plots.log" "$plots_pid" 0.05
@@ -633,7 +656,7 @@ if [ -x "$root/tools/uvms_summary.py" ] && [ -d "$out/csv" ]; then
   else
     [ -z "$summary_pid" ] || wait "$summary_pid" 2>/dev/null
     /usr/bin/python3 "$root/tools/uvms_summary.py" --run "$out" --config "$config" --plant "$plant" --lcm-url "$url" \
-      --wall-time "$wall" > "$out/logs/summary.log" 2>&1 {plots_fd}>&- {summary_fd}>&-
+      --wall-time "$wall" > "$out/logs/summary.log" 2>&1 {csv_fd}>&- {plots_fd}>&- {summary_fd}>&-
     summary_rc=$?
   fi
   summary_pid=""

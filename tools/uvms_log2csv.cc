@@ -36,13 +36,27 @@
 // channel whose CSV is anything but the plain case (an empty cell, a string that is not
 // printable ASCII, a column quoted in some rows only) gets none, and the CSV is read.
 //
+// --follow FIFO (scripts/run_scenario.sh starts it with the run): one pass over a log that the
+// logger is still writing, each event measured and written as it comes; a channel whose later
+// messages need a wider header than its first (a controller's hello <V>_CMD) has its CSV
+// written again from its first event. A line "go" on FIFO (the logger is done) reads the rest
+// and finishes: the files of the two passes, byte for byte. "stop", the FIFO's end, SIGTERM,
+// SIGINT, the parent's end or less than 256 MiB free on OUTDIR's file system: what it wrote is
+// removed, exit 0. A log the one pass cannot convert as the two do (a message that does not
+// decode, a defect of the file) is converted again with the two passes after the go.
+//
 // Exit codes: 0 all converted, empty cells included; 2 bad arguments, a log missing, unreadable,
 // truncated or corrupted (the whole events before the defect are written, the defect reported
 // with its byte offset; a logger killed while writing leaves a cut last event), messages that do
 // not decode (each reported), output directory not writable.
+#include <poll.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <charconv>
 #include <cinttypes>
 #include <cstdint>
@@ -71,8 +85,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
+volatile std::sig_atomic_t g_stop_signal = 0;  // --follow: SIGTERM or SIGINT
+volatile std::sig_atomic_t g_stop_sender = 0;  // its sender's pid
+extern "C" void OnStopSignal(int sig, siginfo_t* info, void*) {
+  g_stop_signal = sig;
+  g_stop_sender = info != nullptr ? info->si_pid : 0;
+}
+std::string StopSignalText() {
+  return std::string(g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM") + " from pid " +
+         std::to_string(g_stop_sender);
+}
+
 constexpr const char* kUsage =
     "usage: uvms_log2csv LOG OUTDIR [--progress auto|terminal|lines|none] [--npy DIR]\n"
+    "                    [--npy-budget N] [--follow FIFO]\n"
     "\n"
     "Converts an LCM log (e.g. run.lcm from lcm-logger) into one CSV per channel,\n"
     "OUTDIR/<CHANNEL>.csv, for every channel whose messages are uvms types (found by their\n"
@@ -98,6 +124,11 @@ constexpr const char* kUsage =
     "DIR/<file>.json (columns, strings, the CSV's size and mtime) for the Python tools.\n"
     "--npy-budget N: hold at most N numbers for those copies (default 33554432, 256 MiB);\n"
     "a channel that would pass it gets none (its CSV is read instead).\n"
+    "--follow FIFO: LOG is still being written (scripts/run_scenario.sh starts this with the\n"
+    "run): convert each event as it comes; a line 'go' on FIFO once the log is complete reads\n"
+    "the rest and finishes (the same files as without --follow); 'stop', the FIFO's end,\n"
+    "SIGTERM/SIGINT, or less than 256 MiB free under OUTDIR: the CSVs written so far are\n"
+    "removed, exit 0.\n"
     "\n"
     "Exit codes: 0 converted, 2 bad arguments, a log missing, unreadable, truncated or\n"
     "corrupted, messages that do not decode, or an output directory that cannot be written.\n";
@@ -219,6 +250,10 @@ struct Channel {
   int64_t skipped = 0;
   std::unique_ptr<Numbers> numbers;  // --npy
   std::vector<std::string> names;    // the header's columns (--npy)
+  // --follow: where the channel's first event starts in the log, and the layout its header was
+  // written for (a later, longer message makes the CSV be written again: Rewrite()).
+  int64_t first_offset = -1;
+  std::vector<int64_t> header_dims;
 };
 
 std::string JsonString(const std::string& s) {  // printable ASCII only (Numbers::Add)
@@ -266,21 +301,7 @@ class Converter {
       Fail("cannot read log " + probe.error());  // missing, a directory, unreadable, empty
       return 2;
     }
-    std::error_code ec;
-    fs::create_directories(out_dir_, ec);
-    if (ec || !fs::is_directory(out_dir_)) {
-      Fail("cannot create output directory '" + out_dir_.string() + "': " +
-           (ec ? ec.message() : std::string("exists and is not a directory")));
-      return 2;
-    }
-    if (!npy_dir_.empty()) {
-      fs::create_directories(npy_dir_, ec);
-      if (ec || !fs::is_directory(npy_dir_)) {
-        Fail("cannot create --npy directory '" + npy_dir_.string() + "': " +
-             (ec ? ec.message() : std::string("exists and is not a directory")));
-        return 2;
-      }
-    }
+    if (const int code = MakeDirectories(); code != 0) return code;
 
     // Pass 1: every message decoded, the largest size of every variable-length dimension.
     // A defect of the file (truncated, corrupted framing) ends the events; those before it are
@@ -314,7 +335,150 @@ class Converter {
               std::to_string(events) + " (did the log change while being converted?)");
       }
     }
+    return Finish(events, log_error);
+  }
 
+  // --follow FIFO: one pass over a log that a logger is still writing, each event measured and
+  // written as it comes (the run's idle core does the export while the run goes on); a line
+  // "go" on `fifo_fd` (the logger is done, the file whole) reads the rest and finishes, "stop",
+  // the FIFO's end or SIGTERM/SIGINT remove what was written and return kStopped. A channel
+  // whose later messages are longer than its first (a controller's hello <V>_CMD before its
+  // commands) gets its CSV written again for the wider header (Rewrite: its events re-read from
+  // the log), so the files are those of the two passes of Run(), byte for byte. Where the
+  // two could differ (a message that does not decode, a defect of the file), it returns
+  // kRedo and writes nothing more: the caller runs Run() on a new Converter, which reports.
+  static constexpr int kStopped = -1, kRedo = -2;
+  static constexpr uint64_t kFollowReserve = uint64_t{256} << 20;
+  int RunFollowing(int fifo_fd) {
+    uvms::replay::LogReader log(log_path_, /*follow=*/true);
+    if (!log.error().empty()) return kRedo;  // Run() says what is wrong
+    if (const int code = MakeDirectories(); code != 0) return code;
+    std::cout << "uvms_log2csv: converting " << log_path_ << " while it is written (--follow)"
+              << std::endl;
+    const pid_t parent = ::getppid();  // gone (the script killed): stop, as on the FIFO's end
+    csv::Row row;
+    bool finishing = false, redo = false;
+    std::string line;
+    for (;;) {
+      while (!redo) {
+        if (g_stop_signal != 0) return Stop(StopSignalText());
+        const int64_t at = log.offset();
+        const uvms::replay::LogEvent* ev = log.Next();
+        if (ev == nullptr) {
+          redo = !log.error().empty();  // a defect: Run() reports it as it does
+          break;
+        }
+        Measure(*ev);
+        if (auto it = channels_.find(ev->channel);
+            it != channels_.end() && it->second.out && it->second.header_dims != it->second.layout->dims) {
+          if (!Rewrite(&it->second, ev->channel, at, &row) && errors_ == 0) return 2;
+        }
+        if (!Convert(*ev, &row, at)) return 2;
+        // A message that does not decode: reported by Run(), after the go, as the two passes
+        // see it (this pass has not seen the rest of the channel).
+        redo = errors_ > 0;
+      }
+      if (finishing) break;
+      // Wait for more of the log, or for the word on the FIFO.
+      if (g_stop_signal != 0) return Stop(StopSignalText());
+      if (::getppid() != parent) return Stop("the process that started it is gone");
+      pollfd pfd{fifo_fd, POLLIN, 0};
+      const int r = ::poll(&pfd, 1, 20);
+      if (r < 0 && errno != EINTR) return Stop(std::string("poll: ") + std::strerror(errno));
+      if (r > 0) {
+        char buf[256];
+        const ssize_t got = ::read(fifo_fd, buf, sizeof(buf));
+        if (got == 0 || (got < 0 && errno != EAGAIN && errno != EINTR)) return Stop("the FIFO's end");  // no writer left
+        if (got > 0) line.append(buf, static_cast<size_t>(got));
+        if (const auto nl = line.find('\n'); nl != std::string::npos) {
+          if (line.compare(0, nl, "go") != 0 && line.compare(0, 3, "go ") != 0) {
+            return Stop("'" + line.substr(0, nl) + "' on the FIFO");
+          }
+          finishing = true;
+          log.StopFollowing();
+        }
+      }
+      if (!redo && !log.Refresh()) redo = true;
+      // The CSVs (about three times the log) must not take the space the logger needs: with
+      // less than kFollowReserve free on the output's file system this gives up (what it
+      // wrote removed), and the conversion is left to after the run, as without --follow.
+      if (struct statvfs fs_stat {}; ::statvfs(out_dir_.c_str(), &fs_stat) == 0 &&
+          static_cast<uint64_t>(fs_stat.f_bavail) * fs_stat.f_frsize < kFollowReserve) {
+        return Stop("less than " + std::to_string(kFollowReserve >> 20) + " MiB free on the file system of " +
+                    out_dir_.string() + ": the log's space first; convert it after the run");
+      }
+    }
+    if (redo) {
+      for (auto& [name, ch] : channels_) {
+        if (ch.out) ch.out->close();
+      }
+      return kRedo;
+    }
+    return Finish(log.events(), log.error());
+  }
+
+ private:
+  // --follow stopped: the files written so far are removed (the run did not end as a run).
+  int Stop(const std::string& why) {
+    for (auto& [name, ch] : channels_) {
+      if (!ch.out) continue;
+      ch.out->close();
+      std::error_code ec;
+      fs::remove(ch.path, ec);
+    }
+    channels_.clear();
+    std::cout << "uvms_log2csv: stopped (" << why << ") before the log was complete; nothing written"
+              << std::endl;
+    return kStopped;
+  }
+
+  // --follow: `ch`'s header was written for fewer elements than a message now needs: its CSV
+  // (and its numbers) again from its first event with the layout as it is now, from the events
+  // of the log before byte `upto`.
+  bool Rewrite(Channel* ch, const std::string& channel, int64_t upto, csv::Row* row) {
+    ch->out->close();
+    ch->out = std::make_unique<std::ofstream>(ch->path, std::ios::trunc);
+    if (!*ch->out) {
+      Fail("cannot write '" + ch->path + "': " + std::strerror(errno));
+      return false;
+    }
+    ch->rows = ch->padded_rows = ch->skipped = 0;
+    WriteHeader(ch);
+    uvms::replay::LogReader again(log_path_, /*follow=*/true);
+    again.SeekTo(ch->first_offset);
+    while (again.offset() < upto) {
+      const uvms::replay::LogEvent* ev = again.Next();
+      if (ev == nullptr) {
+        Error(log_path_ + ": could not read the events of channel '" + channel +
+              "' again (" + (again.error().empty() ? std::string("end of file") : again.error()) + ")");
+        return false;
+      }
+      if (ev->channel == channel && !Convert(*ev, row)) return false;
+    }
+    return true;
+  }
+
+  int MakeDirectories() {
+    std::error_code ec;
+    fs::create_directories(out_dir_, ec);
+    if (ec || !fs::is_directory(out_dir_)) {
+      Fail("cannot create output directory '" + out_dir_.string() + "': " +
+           (ec ? ec.message() : std::string("exists and is not a directory")));
+      return 2;
+    }
+    if (!npy_dir_.empty()) {
+      fs::create_directories(npy_dir_, ec);
+      if (ec || !fs::is_directory(npy_dir_)) {
+        Fail("cannot create --npy directory '" + npy_dir_.string() + "': " +
+             (ec ? ec.message() : std::string("exists and is not a directory")));
+        return 2;
+      }
+    }
+    return 0;
+  }
+
+  // The files closed, the --npy copies written, the outcome printed; returns the exit code.
+  int Finish(int64_t events, const std::string& log_error) {
     int code = 0;
     if (errors_ > 0) {
       Fail(log_path_ + ": " + std::to_string(errors_) +
@@ -360,7 +524,6 @@ class Converter {
     return code;
   }
 
- private:
   void Fail(const std::string& what) { std::cerr << "uvms_log2csv: error: " << what << "\n"; }
   void Error(const std::string& what) {
     ++errors_;
@@ -390,7 +553,7 @@ class Converter {
   }
 
   // Pass 2. False only on an I/O error that stops everything.
-  bool Convert(const uvms::replay::LogEvent& ev, csv::Row* row) {
+  bool Convert(const uvms::replay::LogEvent& ev, csv::Row* row, int64_t offset = -1) {
     const std::string where =
         "channel '" + ev.channel + "', event #" + std::to_string(ev.eventnum);
     int64_t hash = 0;
@@ -437,12 +600,6 @@ class Converter {
       if (file != ev.channel + ".csv") {
         std::cerr << "uvms_log2csv: note: " << where << ": written to " << ch.path << "\n";
       }
-      csv::Row header;
-      ch.type->header(ch.layout->dims.data(), &header);
-      for (size_t i = 0; i < header.names.size(); ++i) {
-        *ch.out << (i ? "," : "") << header.names[i];
-      }
-      *ch.out << "\n";
       if (!npy_dir_.empty()) {
         // A stale pair of an earlier export of this file goes first (a reader checks the
         // CSV's size and mtime anyway).
@@ -450,9 +607,9 @@ class Converter {
         fs::remove(npy_dir_ / (file + ".json"), rm);
         fs::remove(npy_dir_ / (file + ".npy"), rm);
         ch.numbers = std::make_unique<Numbers>();
-        ch.numbers->columns = header.names.size();
-        ch.names = header.names;
       }
+      ch.first_offset = offset;
+      WriteHeader(&ch);
       WriteRow(*row, &ch);
       channels_.emplace(ev.channel, std::move(ch));
       return true;
@@ -476,6 +633,24 @@ class Converter {
     }
     WriteRow(*row, &ch);
     return true;
+  }
+
+  // The header line for the channel's layout as it is now (and a fresh --npy copy, unless the
+  // budget dropped the channel's).
+  void WriteHeader(Channel* ch) {
+    csv::Row header;
+    ch->type->header(ch->layout->dims.data(), &header);
+    for (size_t i = 0; i < header.names.size(); ++i) {
+      *ch->out << (i ? "," : "") << header.names[i];
+    }
+    *ch->out << "\n";
+    ch->header_dims = ch->layout->dims;
+    if (ch->numbers) {
+      held_ -= ch->numbers->values.size();
+      ch->numbers = std::make_unique<Numbers>();
+      ch->numbers->columns = header.names.size();
+      ch->names = header.names;
+    }
   }
 
   void WriteRow(const csv::Row& row, Channel* ch) {
@@ -574,7 +749,7 @@ class Converter {
 int main(int argc, char** argv) {
   std::vector<std::string> all(argv + 1, argv + argc), args;
   uvms::progress::Mode progress = uvms::progress::AutoMode();
-  std::string npy_dir;
+  std::string npy_dir, follow;
   size_t npy_budget = uvms::tools::Converter::kNpyBudget;
   for (size_t i = 0; i < all.size(); ++i) {
     const std::string& a = all[i];
@@ -598,6 +773,14 @@ int main(int argc, char** argv) {
       npy_dir = all[++i];
       continue;
     }
+    if (a == "--follow") {
+      if (i + 1 >= all.size() || all[i + 1].empty()) {
+        std::cerr << "uvms_log2csv: error: --follow expects a FIFO (a line 'go' on it: the log is complete)\n";
+        return 2;
+      }
+      follow = all[++i];
+      continue;
+    }
     if (a == "--npy-budget") {
       char* end = nullptr;
       const char* v = i + 1 < all.size() ? all[i + 1].c_str() : "";
@@ -618,6 +801,29 @@ int main(int argc, char** argv) {
               << "\n\n"
               << uvms::tools::kUsage;
     return 2;
+  }
+  if (!follow.empty()) {
+    const int fd = ::open(follow.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) {
+      std::cerr << "uvms_log2csv: error: --follow " << follow << ": " << std::strerror(errno)
+                << " (give a FIFO that a line 'go' is written to once the log is complete)\n";
+      return 2;
+    }
+    struct sigaction sa {};
+    sa.sa_sigaction = uvms::tools::OnStopSignal;
+    sa.sa_flags = SA_SIGINFO;
+    sigaction(SIGTERM, &sa, nullptr);
+    sigaction(SIGINT, &sa, nullptr);
+    int code = 0;
+    {
+      uvms::tools::Converter converter(args[0], args[1], progress, npy_dir);
+      converter.set_npy_budget(npy_budget);
+      code = converter.RunFollowing(fd);
+    }
+    ::close(fd);
+    if (code == uvms::tools::Converter::kStopped) return 0;
+    if (code != uvms::tools::Converter::kRedo) return code;
+    std::cout << "uvms_log2csv: the log needs the two passes (see below); converting it again\n";
   }
   uvms::tools::Converter converter(args[0], args[1], progress, npy_dir);
   converter.set_npy_budget(npy_budget);

@@ -129,6 +129,59 @@ def fixed_layout(fig, name, legend=None):
                         hspace=m["hgap"] / h if h > 0 else 0.2)
 
 
+# Each figure's plt.subplots arguments (thrust.png: for `n` vehicles), for the plot functions and
+# for prepare(), which makes them ahead.
+def figure_arguments(name, n=0):
+    return {
+        "trajectory_top.png": ((), dict(figsize=(12.5, 6.5))),
+        "trajectory_side.png": ((), dict(figsize=(12.5, 6.5))),
+        "tracking_errors.png": ((2, 1), dict(figsize=(10, 6.5), sharex=True)),
+        "estimation_errors.png": ((3, 2), dict(figsize=(12, 8.5), sharex=True)),
+        "thrust.png": ((n, 1), dict(figsize=(11.5, 2.2 * n + 1), sharex=True, squeeze=False)),
+        "ft.png": ((2, 1), dict(figsize=(10, 6.5), sharex=True)),
+    }[name]
+
+
+_READY = {}          # prepare(): {figure name: ((args, kwargs), (fig, axes))}
+TICKS_AHEAD = 12     # tick objects made ahead per axis (a figure uses 5-11)
+
+
+def subplots(name, n=0):
+    """plt.subplots for figure `name` (figure_arguments), or the one prepare() made ahead with
+    the same arguments (one made ahead with others, e.g. for another team size, is dropped)."""
+    args = figure_arguments(name, n)
+    ready = _READY.pop(name, None)
+    if ready is not None:
+        if ready[0] == args:
+            return ready[1]
+        plt.close(ready[1][0])
+    return plt.subplots(*args[0], **args[1])
+
+
+def prepare(run_dir):
+    """--wait-for, while the run goes on: every figure's empty axes and their tick objects,
+    which matplotlib otherwise makes while drawing (a tick is a deep copy of a prototype with
+    its lines and texts): about a fifth of a figure's CPU, paid before the CSVs are there. A
+    drawing uses the first ticks it needs and never sees the others, so the PNGs are byte for
+    byte those of figures made afresh. thrust.png is made for the team of DIR/config.json (not
+    ahead if that cannot be read)."""
+    n = 0
+    try:
+        with open(os.path.join(run_dir, "config.json"), encoding="utf-8") as f:
+            n = len(json.load(f).get("vehicles") or [])
+    except (OSError, ValueError, AttributeError, TypeError):
+        n = 0
+    for name in PLOTS:
+        if name == "thrust.png" and n == 0:
+            continue
+        args = figure_arguments(name, n)
+        fig_axes = plt.subplots(*args[0], **args[1])
+        for ax in fig_axes[0].axes:
+            ax.xaxis.get_major_ticks(TICKS_AHEAD)
+            ax.yaxis.get_major_ticks(TICKS_AHEAD)
+        _READY[name] = (args, fig_axes)
+
+
 FIGURES = 6          # the figures main() writes (for the progress lines)
 _progress = {"done": 0, "start": time.monotonic()}
 
@@ -136,8 +189,10 @@ _progress = {"done": 0, "start": time.monotonic()}
 def savefig(fig, out_dir, name):
     path = os.path.join(out_dir, name)
     # zlib level 1: the same pixels as the default level 6 (compared), files 12% larger, the
-    # six figures of the paper run 8% faster (2.05-2.21 s against 2.22-2.30 s wall).
-    fig.savefig(path, dpi=DPI, pil_kwargs={"compress_level": 1})
+    # six figures of the paper run 8% faster (2.05-2.21 s against 2.22-2.30 s wall); with the
+    # run-length strategy (compress_type 3, Z_RLE) the same pixels again, 10% less time in the
+    # encoder and 8% smaller files than level 1 alone.
+    fig.savefig(path, dpi=DPI, pil_kwargs={"compress_level": 1, "compress_type": 3})
     plt.close(fig)
     if _progress.get("child"):
         return  # a figure of run_parallel: the parent says when it is done
@@ -211,7 +266,7 @@ def plot_trajectory(truth, obstacles, goal, R, out_dir, view):
     a, b = (0, 1) if view == "top" else (0, 2)
     p_O = np.stack([truth[f"object_position_{j}"] for j in range(3)], axis=1)
     t = seconds(truth)
-    fig, ax = plt.subplots(figsize=(12.5, 6.5))
+    fig, ax = subplots(f"trajectory_{view}.png")
     for k, ob in enumerate(obstacles):
         c = ob["center"]
         ax.add_patch(Circle((c[a], c[b]), ob["radius"], facecolor="0.55", edgecolor="0.2",
@@ -275,7 +330,7 @@ def plot_tracking(ctrls, out_dir):
     name, c = leaders[0]
     lead = c["role"] == uvms_summary.ROLE_LEADER
     t = seconds(c)[lead]
-    fig, axs = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True)
+    fig, axs = subplots("tracking_errors.png")
     for j in range(6):
         ax = axs[0 if j < 3 else 1]
         ax.plot(t, c[f"pose_error_{j}"][lead], lw=1.2, label=f"{AXES[j][0]}")
@@ -298,7 +353,7 @@ def plot_estimation(ctrls, out_dir):
     if not followers:
         note("no follower <V>_CTRL.csv (role 1): estimation_errors.png skipped")
         return
-    fig, axs = plt.subplots(3, 2, figsize=(12, 8.5), sharex=True)
+    fig, axs = subplots("estimation_errors.png")
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for j in range(6):
         ax = axs[j % 3, j // 3]
@@ -343,7 +398,7 @@ def plot_thrust(truth, out_dir):
         note("SIM_TRUTH has no thrusters: thrust.png skipped")
         return
     t = seconds(truth)
-    fig, axs = plt.subplots(n, 1, figsize=(11.5, 2.2 * n + 1), sharex=True, squeeze=False)
+    fig, axs = subplots("thrust.png", n)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i in range(n):
         ax = axs[i, 0]
@@ -366,7 +421,7 @@ def plot_thrust(truth, out_dir):
 
 
 def plot_ft(csv_dir, vehicles, out_dir):
-    fig, axs = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True)
+    fig, axs = subplots("ft.png")
     drawn = 0
     for name in vehicles:
         c = load(csv_dir, name + "_FT")
@@ -411,7 +466,7 @@ def warm_up():
     ax.legend(fontsize=8)
     ax.legend(fontsize=7)
     fig.suptitle("Trajectories")
-    fig.savefig(io.BytesIO(), format="png", dpi=DPI, pil_kwargs={"compress_level": 1})
+    fig.savefig(io.BytesIO(), format="png", dpi=DPI, pil_kwargs={"compress_level": 1, "compress_type": 3})
     plt.close(fig)
 
 
@@ -475,7 +530,30 @@ def self_test():
             print(f"uvms_plots self-test: FAILED: exit code {code}, missing or empty: {missing}",
                   file=sys.stderr)
             return 1
-        print(f"uvms_plots self-test: ok: {len(PLOTS)} plots made")
+        # The figures made ahead (prepare(), --wait-for) draw the same PNGs, byte for byte.
+        first = {p: open(os.path.join(tmp, "plots", p), "rb").read() for p in PLOTS}
+        with open(os.path.join(tmp, "config.json"), "w") as f:
+            json.dump({"vehicles": [{"name": "V0"}, {"name": "V1"}]}, f)
+        prepare(tmp)
+        made_ahead = sorted(_READY)
+        _progress["done"] = 0
+        jobs = os.environ.get("UVMS_PLOTS_JOBS")
+        os.environ["UVMS_PLOTS_JOBS"] = "1"  # in this process: each figure made ahead is used here
+        try:
+            code = run(tmp, None)
+        finally:
+            if jobs is None:
+                del os.environ["UVMS_PLOTS_JOBS"]
+            else:
+                os.environ["UVMS_PLOTS_JOBS"] = jobs
+        differ = [p for p in PLOTS if open(os.path.join(tmp, "plots", p), "rb").read() != first[p]]
+        if code != 0 or made_ahead != sorted(PLOTS) or _READY or differ:
+            print(f"uvms_plots self-test: FAILED: with the figures made ahead ({made_ahead}, "
+                  f"unused: {sorted(_READY)}): exit code {code}, PNGs that differ: {differ}",
+                  file=sys.stderr)
+            return 1
+        print(f"uvms_plots self-test: ok: {len(PLOTS)} plots made, the same with the figures "
+              "made ahead")
     return 0
 
 
@@ -499,6 +577,7 @@ def main():
         return 2
     if a.wait_for:
         warm_up()
+        prepare(a.run)
         if uvms_summary.wait_for_go(a.wait_for, "uvms_plots") is None:
             return 0
         _progress["start"] = time.monotonic()

@@ -21,8 +21,8 @@ if [ $# -gt 0 ]; then
   echo "run b with $*:"
   grep -h 'lossy bus: dropped' "$tmp/b/logs/"*.log | sed 's/^/  /'
   # The processes on the bus: not the logger (it does not read the option), not the exports'
-  # Python tools (started with the run, they read files).
-  procs=$(grep -c -v -E ' (uvms_logger|uvms_plots\.py|uvms_summary\.py)$' "$tmp/b/pids.txt")
+  # tools (uvms_log2csv and the Python ones, started with the run: they read files).
+  procs=$(grep -c -v -E ' (uvms_logger|uvms_log2csv|uvms_plots\.py|uvms_summary\.py)$' "$tmp/b/pids.txt")
   lossy=$(grep -h 'lossy bus: dropped [1-9]' "$tmp/b/logs/"*.log | wc -l)
   [ "$lossy" -eq "$procs" ] || { echo "FAIL: $lossy of $procs processes report dropped datagrams"; exit 1; }
 fi

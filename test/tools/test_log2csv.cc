@@ -6,8 +6,17 @@
 // passes), empty cells where a message has fewer elements (a controller's hello <V>_CMD with
 // empty arrays before the full commands, torque mode without joint references, a vehicle that
 // appears), exit 0; a message that does not decode is reported (exit 2, channel and event named).
+// --follow: the same files, byte for byte, from a log that grows while it is converted (cut
+// anywhere, channels that widen), 'stop' leaves nothing, a cut last event is reported as
+// without --follow.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
+#include <thread>
 
 #include <algorithm>
 #include <cmath>
@@ -748,6 +757,159 @@ TEST(Log2Csv, NpyBudgetLeavesOutTheCopiesThatWouldPassIt) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--npy-budget expects"), std::string::npos) << bad.err;
   if (!HasFailure()) fs::remove_all(dir);
+}
+
+
+// --follow: a log fed to the file in pieces while the tool converts it.
+// A log with what makes one pass differ from two: UVMS1_CMD's hello (empty arrays) before its
+// commands, a third vehicle in SIM_TRUTH late in the log, an event with a newline.
+void WriteGrowingTeamLog(const std::string& log_path) {
+  lcm::LogFile log(log_path, "w");
+  ASSERT_TRUE(log.good());
+  int64_t n = 0;
+  Write(&log, "UVMS1_CMD", Hello(), n++);
+  for (int k = 0; k < 40; ++k) {
+    Write(&log, "SIM_TICK", Tick(k), n++);
+    Write(&log, "SIM_TRUTH", Truth(k, k == 31 ? 3 : 2), n++);
+    Write(&log, "UVMS1_CMD", Command(k, k % 2 == 0), n++);
+  }
+  Write(&log, "SIM_EVENT", Event(50000, "two\nlines"), n++);
+}
+
+struct Follower {
+  pid_t pid = -1;
+  int fifo = -1;
+};
+
+// Starts `uvms_log2csv LOG OUT --npy OUT/.npy --follow FIFO` (stdout, stderr in scratch).
+Follower StartFollowing(const std::string& log, const std::string& out, const std::string& scratch) {
+  Follower f;
+  const std::string fifo = scratch + "/go";
+  EXPECT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+  f.fifo = ::open(fifo.c_str(), O_RDWR | O_CLOEXEC);  // read-write: neither side blocks
+  EXPECT_GE(f.fifo, 0) << std::strerror(errno);
+  const std::string bin = BinaryPath(), npy = out + "/.npy";
+  std::vector<std::string> args = {bin, log, out, "--npy", npy, "--follow", fifo, "--progress", "none"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, (scratch + "/tool.stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, (scratch + "/tool.stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  EXPECT_EQ(posix_spawn(&f.pid, bin.c_str(), &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  return f;
+}
+
+// Appends bytes [from, to) of `src` to `dst` in pieces of 1 to ~3000 bytes (cutting headers,
+// channel names and data), pausing now and then so that the tool finds the file ending inside
+// an event.
+void Feed(const std::string& src, const std::string& dst, size_t from, size_t to) {
+  std::ofstream out(dst, std::ios::binary | std::ios::app);
+  size_t at = from, piece = 0;
+  while (at < to) {
+    const size_t n = std::min(to - at, size_t{1} + (piece * 7919) % 3001);
+    out.write(src.data() + at, static_cast<std::streamsize>(n));
+    out.flush();
+    at += n;
+    if (++piece % 5 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+}
+
+int Finish(Follower* f, const std::string& word) {
+  const std::string line = word + "\n";
+  EXPECT_EQ(::write(f->fifo, line.data(), line.size()), static_cast<ssize_t>(line.size()));
+  int status = 0;
+  EXPECT_EQ(::waitpid(f->pid, &status, 0), f->pid);
+  ::close(f->fifo);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Every file of `ref` (a directory tree) in `got` with the same bytes; the .npy's .json files
+// without their "csv_mtime_ns" (the CSVs were written at other times).
+void ExpectSameTree(const std::string& ref, const std::string& got, size_t expected_files) {
+  size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(ref)) {
+    if (!e.is_regular_file()) continue;
+    const std::string rel = fs::relative(e.path(), ref).string();
+    ++files;
+    ASSERT_TRUE(fs::exists(fs::path(got) / rel)) << rel;
+    std::string a = ReadFile(e.path().string()), b = ReadFile((fs::path(got) / rel).string());
+    if (e.path().extension() == ".json") {
+      for (std::string* s : {&a, &b}) {
+        const size_t k = s->find("\"csv_mtime_ns\": ");
+        ASSERT_NE(k, std::string::npos) << rel;
+        s->erase(k, s->find(',', k) - k);
+      }
+    }
+    EXPECT_TRUE(a == b) << rel << " differs";
+  }
+  size_t others = 0;
+  for (const auto& e : fs::recursive_directory_iterator(got)) others += e.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(others, files) << "files that only --follow wrote";
+  EXPECT_EQ(files, expected_files);
+}
+
+TEST(Log2Csv, FollowWritesTheFilesOfTheTwoPassesFromAGrowingLog) {
+  const std::string dir = ScratchDir("follow");
+  const std::string whole = dir + "/whole.lcm", ref = dir + "/ref", log = dir + "/run.lcm",
+                    out = dir + "/csv";
+  WriteGrowingTeamLog(whole);
+  ASSERT_EQ(RunTool(whole, ref, dir, " --npy " + Quote(ref + "/.npy")).code, 0);
+  const std::string bytes = ReadFile(whole);
+  { std::ofstream touch(log, std::ios::binary); }  // the logger makes it empty at first
+  Follower f = StartFollowing(log, out, dir);
+  Feed(bytes, log, 0, bytes.size());
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the tool at the file's end
+  EXPECT_EQ(Finish(&f, "go"), 0) << ReadFile(dir + "/tool.stderr");
+  const std::string said = ReadFile(dir + "/tool.stdout");
+  EXPECT_NE(said.find("while it is written (--follow)"), std::string::npos) << said;
+  EXPECT_EQ(said.find("two passes"), std::string::npos) << said;  // no second conversion
+  EXPECT_NE(said.find("UVMS1_CMD: uvms.actuator_cmd_t, 41 row(s) (21 with empty cells"),
+            std::string::npos) << said;
+  // 4 CSVs, and SIM_TICK's .npy and .json (the other CSVs have empty cells or a newline in
+  // a string: no copy).
+  ExpectSameTree(ref, out, 6);
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
+}
+
+TEST(Log2Csv, FollowStoppedRemovesWhatItWrote) {
+  const std::string dir = ScratchDir("follow_stop");
+  const std::string whole = dir + "/whole.lcm", log = dir + "/run.lcm", out = dir + "/csv";
+  WriteGrowingTeamLog(whole);
+  const std::string bytes = ReadFile(whole);
+  { std::ofstream touch(log, std::ios::binary); }
+  Follower f = StartFollowing(log, out, dir);
+  Feed(bytes, log, 0, bytes.size() / 2);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(Finish(&f, "stop"), 0) << ReadFile(dir + "/tool.stderr");
+  size_t csvs = 0;
+  for (const auto& e : fs::recursive_directory_iterator(out)) csvs += e.path().extension() == ".csv";
+  EXPECT_EQ(csvs, 0u) << "a stopped --follow leaves no CSV";
+  EXPECT_NE(ReadFile(dir + "/tool.stdout").find("nothing written"), std::string::npos);
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
+}
+
+TEST(Log2Csv, FollowReportsACutLastEventAsTheTwoPassesDo) {
+  const std::string dir = ScratchDir("follow_cut");
+  const std::string whole = dir + "/whole.lcm", cut = dir + "/cut.lcm", ref = dir + "/ref",
+                    log = dir + "/run.lcm", out = dir + "/csv";
+  WriteGrowingTeamLog(whole);
+  std::string bytes = ReadFile(whole);
+  bytes.resize(bytes.size() - 7);  // a logger killed while writing its last event
+  { std::ofstream(cut, std::ios::binary) << bytes; }
+  const RunResult two = RunTool(cut, ref, dir, " --npy " + Quote(ref + "/.npy"));
+  ASSERT_EQ(two.code, 2);
+  { std::ofstream touch(log, std::ios::binary); }
+  Follower f = StartFollowing(log, out, dir);
+  Feed(bytes, log, 0, bytes.size());
+  EXPECT_EQ(Finish(&f, "go"), 2);
+  const std::string err = ReadFile(dir + "/tool.stderr");
+  EXPECT_NE(err.find("truncated"), std::string::npos) << err;
+  EXPECT_NE(ReadFile(dir + "/tool.stdout").find("needs the two passes"), std::string::npos);
+  ExpectSameTree(ref, out, 5);  // the cut SIM_EVENT is not written
+  if (!HasFailure()) fs::remove_all(dir);  // kept on failure, to look at
 }
 
 }  // namespace

@@ -19,7 +19,7 @@ uint64_t BigEndian(const unsigned char* p, int n) {
 
 }  // namespace
 
-LogReader::LogReader(const std::string& path) : path_(path) {
+LogReader::LogReader(const std::string& path, bool follow) : path_(path), follow_(follow) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(path, ec)) {
@@ -37,7 +37,32 @@ LogReader::LogReader(const std::string& path) : path_(path) {
     return;
   }
   size_ = static_cast<int64_t>(fs::file_size(path, ec));
-  if (size_ == 0) Fail("is empty (0 bytes): no events; was the logger ever started?");
+  if (size_ == 0 && !follow_) Fail("is empty (0 bytes): no events; was the logger ever started?");
+}
+
+void LogReader::SeekTo(int64_t offset) {
+  offset_ = offset;
+  last_eventnum_ = -1;
+  in_.clear();
+  in_.seekg(offset_);
+}
+
+bool LogReader::Refresh() {
+  if (!error_.empty()) return false;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto size = fs::file_size(path_, ec);
+  if (ec) return Fail("cannot be read any more (" + ec.message() + ")");
+  if (static_cast<int64_t>(size) < size_) {
+    return Fail("shrank from " + std::to_string(size_) + " to " + std::to_string(size) +
+                " bytes while being read; was it replaced by another run?");
+  }
+  size_ = static_cast<int64_t>(size);
+  in_.clear();
+  in_.seekg(offset_);  // also drops what the stream buffered of the old end
+  if (!in_) return Fail("read error at byte " + std::to_string(offset_));
+  if (size_ == 0 && !follow_) return Fail("is empty (0 bytes): no events; was the logger ever started?");
+  return true;
 }
 
 bool LogReader::Fail(const std::string& what) {
@@ -54,6 +79,7 @@ const LogEvent* LogReader::Next() {
   unsigned char h[kHeaderBytes];
   const std::string not_a_log = "not an LCM log: it does not start with an event header (magic "
                                 "0xEDA1DA01); give a file written by lcm-logger";
+  if (follow_ && left < kHeaderBytes) return nullptr;  // the logger is writing the next header
   if (events_ == 0 && left < 4) {
     Fail(not_a_log);
     return nullptr;
@@ -96,6 +122,10 @@ const LogEvent* LogReader::Next() {
     return nullptr;
   }
   const int64_t body = static_cast<int64_t>(channel_len) + data_len;
+  if (follow_ && body > left - kHeaderBytes) {
+    in_.seekg(offset_);  // the event is not whole yet: read its header again next time
+    return nullptr;
+  }
   if (body > left - kHeaderBytes) {
     Fail("truncated or corrupted: the event declares " + std::to_string(body) + " bytes, " +
          std::to_string(left - kHeaderBytes) + " remain" + after +
