@@ -254,6 +254,7 @@ struct Channel {
   // written for (a later, longer message makes the CSV be written again: Rewrite()).
   int64_t first_offset = -1;
   std::vector<int64_t> header_dims;
+  int rewrites = 0;
 };
 
 std::string JsonString(const std::string& s) {  // printable ASCII only (Numbers::Add)
@@ -349,6 +350,7 @@ class Converter {
   // kRedo and writes nothing more: the caller runs Run() on a new Converter, which reports.
   static constexpr int kStopped = -1, kRedo = -2;
   static constexpr uint64_t kFollowReserve = uint64_t{256} << 20;
+  static constexpr int kMaxRewrites = 8;  // per channel
   int RunFollowing(int fifo_fd) {
     uvms::replay::LogReader log(log_path_, /*follow=*/true);
     if (!log.error().empty()) return kRedo;  // Run() says what is wrong
@@ -371,6 +373,13 @@ class Converter {
         Measure(*ev);
         if (auto it = channels_.find(ev->channel);
             it != channels_.end() && it->second.out && it->second.header_dims != it->second.layout->dims) {
+          // Each rewrite reads the log again from the channel's first event: a channel that
+          // keeps widening (a payload that grows message by message) is left to the two
+          // passes after the go instead.
+          if (++it->second.rewrites > kMaxRewrites) {
+            redo = true;
+            break;
+          }
           if (!Rewrite(&it->second, ev->channel, at, &row) && errors_ == 0) return 2;
         }
         if (!Convert(*ev, &row, at)) return 2;
