@@ -75,6 +75,9 @@ const char kUsage[] =
     "  --idle-timeout S    with --live: wall-clock seconds without SIM_TRUTH before stopping\n"
     "                      (default 10; counts from the start until the first message)\n"
     "  --snapshot FILE     also save the first frame rendered as an image (PNG, JPEG)\n"
+    "  --raw-frames FILE   also write every frame as given to the encoder, raw I420 (Y, U, V\n"
+    "                      planes of each frame, no header), to compare pictures before\n"
+    "                      encoding (e.g. ffmpeg -f rawvideo -pix_fmt yuv420p -s WxH)\n"
     "  --x264-preset P     libx264 speed/size trade-off, ultrafast .. veryslow, at CRF 23\n"
     "                      (default veryfast, with subme 1 and no inter partitions; x264's\n"
     "                      own default, medium, costs ~6x the CPU)\n"
@@ -83,7 +86,8 @@ const char kUsage[] =
     "  --jobs N            render the frames in N segments, each in a process of its own, and\n"
     "                      join them without re-encoding (each starts with a keyframe; the\n"
     "                      frames are those of one pass), at least 60 frames each. Default\n"
-    "                      1: one process (always with --benchmark, --snapshot); 0: per core\n"
+    "                      1: one process (always with --benchmark, --snapshot,\n"
+    "                      --raw-frames); 0: per core\n"
     "  --quiet             no progress lines (--progress none)\n"
     "  --progress MODE     auto (default: terminal if stderr is one, else lines), terminal\n"
     "                      (one line rewritten), lines (a line per tenth), none\n"
@@ -174,6 +178,9 @@ Options ParseArgs(int argc, char** argv) {
       if (!(o.idle_timeout_s > 0.0)) throw UsageError("--idle-timeout must be > 0 [s]");
     } else if (a == "--snapshot") {
       o.snapshot = value();
+    } else if (a == "--raw-frames") {
+      o.raw_frames = value();
+      if (o.raw_frames.empty()) throw UsageError("--raw-frames needs a file name");
     } else if (a == "--x264-preset") {
       o.x264_preset = value();
       static const std::vector<std::string> kPresets = {

@@ -33,6 +33,7 @@ struct Options {
   std::string channel = bus::kTruthChannel;
   std::string lcm_url;
   std::string snapshot;
+  std::string raw_frames;  ///< --raw-frames FILE: the frames as given to the encoder (I420)
   std::string x264_preset = "veryfast";
   bool benchmark = false;
   int width = 1280;

@@ -618,6 +618,9 @@ void VideoSink::Work() {
       // video; several times faster than libswscale's generic RGBA path), then into the frame.
       Encoder& e = *enc_;
       cv::cvtColor(rgba, yuv, cv::COLOR_RGBA2YUV_I420);
+      if (raw_ != nullptr && std::fwrite(yuv.data, 1, yuv.total(), raw_) != yuv.total()) {
+        error = "writing the raw frames failed";
+      }
       const bool ok = av_frame_make_writable(e.frame) >= 0;
       if (ok) {
         const uint8_t* plane = yuv.data;
@@ -632,7 +635,7 @@ void VideoSink::Work() {
       }
       const auto w2 = std::chrono::steady_clock::now();
       const double c2 = ThreadSeconds();
-      if (!ok) error = "out of memory for the encoder's frame (av_frame_make_writable)";
+      if (!ok && error.empty()) error = "out of memory for the encoder's frame (av_frame_make_writable)";
       e.frame->pts = e.next_pts++;
       if (ok) e.Send(e.frame, &error);
       t.convert_s = std::chrono::duration<double>(w2 - w1).count();
@@ -677,7 +680,18 @@ void VideoSink::Close() {
     if (err < 0 && error.empty()) error = "finalising the MP4 failed: " + AvError(err);
   }
   enc_.reset();
+  if (raw_ != nullptr) {
+    if (std::fclose(raw_) != 0 && error.empty()) error = "writing the raw frames failed";
+    raw_ = nullptr;
+  }
   if (!error.empty()) throw std::runtime_error(error);
+}
+
+void VideoSink::SetRawFrames(const std::string& path) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (raw_ != nullptr) std::fclose(raw_);
+  raw_ = std::fopen(path.c_str(), "wb");
+  if (raw_ == nullptr) throw OutputError("cannot create " + path);
 }
 
 SinkTiming VideoSink::timing() const {

@@ -7,6 +7,7 @@
 /// acceleration choice), and x264's default preset cost more CPU per frame than the GL scene.
 #include <condition_variable>
 #include <cstdint>
+#include <cstdio>
 #include <deque>
 #include <map>
 #include <memory>
@@ -118,6 +119,10 @@ class VideoSink {
   const std::string& codec() const { return codec_; }  ///< e.g. "H.264 (libx264, veryfast, subme=1:partitions=none)"
   long frames() const { return frames_; }               ///< frames written (queued)
   SinkTiming timing() const;
+  /// Also appends every frame, exactly as given to the encoder (I420: Y, U, V planes, no
+  /// padding), to `path` (uvms_render --raw-frames: compare pictures before encoding). Call
+  /// before the first Write(). @throws OutputError when the file cannot be created.
+  void SetRawFrames(const std::string& path);
 
  private:
   struct Encoder;
@@ -136,6 +141,7 @@ class VideoSink {
   bool closing_ = false;                            // guarded by mu_
   bool closed_ = false;                             // guarded by mu_
   std::string error_;                               // guarded by mu_: first failure
+  std::FILE* raw_ = nullptr;                        // SetRawFrames (before the first Write)
   SinkTiming timing_;                               // guarded by mu_
   std::thread worker_;
 };

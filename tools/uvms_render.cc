@@ -265,6 +265,7 @@ class FrameMaker {
     sink_ = std::make_unique<render::VideoSink>(opt.out, opt.fps, opt.width, opt.height,
                                                 opt.x264_preset, opt.snapshot,
                                                 opt.aa == Options::Aa::kFxaa);
+    if (!opt.raw_frames.empty()) sink_->SetRawFrames(opt.raw_frames);
     std::cerr << kProcess << ": " << renderer_->gl_renderer() << ", " << opt.width << "x"
               << opt.height << ", " << AaName() << ", camera "
               << render::CameraModeName(opt.camera) << ", " << sink_->codec() << " -> " << opt.out
@@ -660,7 +661,7 @@ int RunLog(const Options& opt) {
   const long total = static_cast<long>(std::floor((t1 - t0) * opt.fps + 1e-6)) + 1;
   // --jobs: the frames in segments, each by a process of its own, joined without re-encoding.
   const long jobs = std::min<long>(opt.jobs > 0 ? opt.jobs : Cores(), total / kMinSegmentFrames);
-  if (!opt.segment && jobs > 1 && opt.snapshot.empty() && !opt.benchmark) {
+  if (!opt.segment && jobs > 1 && opt.snapshot.empty() && opt.raw_frames.empty() && !opt.benchmark) {
     return RunSegments(opt, total, static_cast<int>(jobs));
   }
   long first = 0, end = total;  // the frames this process writes

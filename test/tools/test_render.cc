@@ -530,6 +530,42 @@ TEST(RenderBinary, SameInputSameBytesAndMsaa) {
   fs::remove_all(dir);
 }
 
+// --raw-frames: every frame as given to the encoder, I420 without padding (frames x W x H x
+// 3/2 bytes), the same bytes for the same input, and the picture the MP4 decodes to (up to the
+// encoder's loss: luma PSNR well above what another picture would give).
+TEST(RenderBinary, RawFramesAreTheEncodersInput) {
+  const std::string dir = Scratch("raw");
+  const std::string log = dir + "/run.lcm";
+  WriteTruthLog(log, 12);
+  const std::string args = " --width 320 --height 180 --fps 10 --quiet";
+  std::vector<std::string> raws;
+  for (const char* name : {"a", "b"}) {
+    raws.push_back(dir + "/" + name + ".yuv");
+    const RunResult r = RunRender(Quote(log) + " --out " + Quote(dir + "/" + name + ".mp4") + args +
+                                      " --raw-frames " + Quote(raws.back()),
+                                  dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  const std::string a = ReadFile(raws[0]);
+  constexpr size_t kFrame = 320 * 180 * 3 / 2;
+  ASSERT_EQ(a.size(), 4 * kFrame);  // 0 .. 0.367 s at 10 frames/s: 4 frames
+  EXPECT_TRUE(a == ReadFile(raws[1])) << "two renders of the same log differ";
+  cv::VideoCapture cap(dir + "/a.mp4", cv::CAP_FFMPEG);
+  ASSERT_TRUE(cap.isOpened());
+  cv::Mat decoded;
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_TRUE(cap.read(decoded)) << "frame " << i;
+    cv::Mat grey;
+    cv::cvtColor(decoded, grey, cv::COLOR_BGR2GRAY);  // BT.601 luma, full range
+    // The raw frame's Y plane (limited range, 16 .. 235) back to full range.
+    const cv::Mat y(180, 320, CV_8UC1, const_cast<char*>(a.data() + i * kFrame));
+    cv::Mat y_full;
+    y.convertTo(y_full, CV_8U, 255.0 / 219.0, -16.0 * 255.0 / 219.0);
+    EXPECT_GT(cv::PSNR(y_full, grey), 30.0) << "frame " << i;
+  }
+  fs::remove_all(dir);
+}
+
 // --jobs 2: two segment processes joined without re-encoding: every frame there, in order,
 // the same picture as one pass up to the encoder's rounding (the second segment's encoder
 // starts afresh), the parts removed, and the same bytes for the same input.
