@@ -536,7 +536,7 @@ SceneRenderer::SceneRenderer(const SceneSpec& scene, const VoxelWorld* voxels,
   glNewList(m.list_cone, GL_COMPILE);
   CompileUnitCone(16);
   glEndList();
-  m.grid_program = MakeGridProgram();
+  m.grid_program = MakeGridProgram(m.grid.is_seabed);
   if (m.grid_program == 0) m.grid_texture = MakeGridTexture();
   m.list_disc = glGenLists(1);
   glNewList(m.list_disc, GL_COMPILE);

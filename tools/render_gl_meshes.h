@@ -30,8 +30,9 @@ void CompileUnitDisc(int slices);
 
 // The grid texture (one repeat kGridRepeat_m square, mipmapped); its id.
 GLuint MakeGridTexture();
-// The same grid as a fragment shader; 0 (draw the texture instead) if the driver refuses it.
-GLuint MakeGridProgram();
+// The same grid as a fragment shader (opaque: for the seabed, alpha 1 instead of the lines'
+// coverage); 0 (draw the texture instead) if the driver refuses it.
+GLuint MakeGridProgram(bool opaque);
 
 // A frame whose z axis runs from a to b, scaled by (r, r, |b - a|).
 Eigen::Matrix4d SegmentFrame(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r);
