@@ -77,6 +77,7 @@ struct SceneRenderer::Impl {
   void DrawShadow(const Eigen::Vector3d& p, double radius) const;
   void DrawObstacles(const CameraPose& cam, bool in_the_way_pass) const;
   void DrawBackground() const;
+  void WriteFarDepth(int row_lo, int row_hi) const;
   bool SeabedCoveredRows(int* lo, int* hi) const;
   void DrawBox(const Eigen::Vector3d& p, const Eigen::Matrix3d& R, const Eigen::Vector3d& size,
                const Rgb& colour, bool edges) const;
@@ -361,6 +362,39 @@ void SceneRenderer::Impl::DrawBackground() const {
   glLoadMatrixd(proj.data());
   glMatrixMode(GL_MODELVIEW);
   glLoadMatrixd(view.data());
+}
+
+// The far plane's depth (1) into the window rows [row_lo, row_hi) (0 = bottom), colour left
+// alone: what a depth clear would leave there. Then the camera's matrices again.
+void SceneRenderer::Impl::WriteFarDepth(int row_lo, int row_hi) const {
+  if (row_hi <= row_lo) return;
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(0, row_lo, width, row_hi - row_lo);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  glDepthFunc(GL_ALWAYS);
+  glDepthRange(1.0, 1.0);
+  glDisable(GL_LIGHTING);
+  glDisable(GL_FOG);
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  glBegin(GL_QUADS);
+  glVertex2d(-1, -1);
+  glVertex2d(1, -1);
+  glVertex2d(1, 1);
+  glVertex2d(-1, 1);
+  glEnd();
+  glMatrixMode(GL_PROJECTION);
+  glLoadMatrixd(proj.data());
+  glMatrixMode(GL_MODELVIEW);
+  glLoadMatrixd(view.data());
+  glEnable(GL_FOG);
+  glEnable(GL_LIGHTING);
+  glDepthRange(0.0, 1.0);
+  glDepthFunc(GL_LEQUAL);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDisable(GL_SCISSOR_TEST);
 }
 
 void SceneRenderer::Impl::DrawBox(const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
@@ -690,23 +724,35 @@ void SceneRenderer::Draw(const TruthSample& s, const std::vector<Eigen::Vector3d
     throw std::runtime_error("OSMesaMakeCurrent failed for the frame's buffer");
   }
   if (m.fbo != 0) glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
-  // Depth and stencil cleared together: llvmpipe then fills the Z24S8 buffer with plain
-  // stores (a depth-only clear is a read-modify-write of every pixel that keeps the stencil
-  // bits: ~1 ms per 720p frame). The colour needs no clear over an opaque seabed: every pixel
-  // is then the seabed's or, where the depth buffer is still clear, the background's (drawn
-  // after the opaque bodies), and nothing blends before the seabed is down (bit-identical
-  // frames; -0.7 ms). The reference grid is blended over the clear colour, MSAA is left as it
-  // was.
-  const bool colour_covered = m.grid.enabled && m.grid.is_seabed && m.list_grid != 0 && m.fbo == 0;
-  glClearColor(kFogColour.r, kFogColour.g, kFogColour.b, 1.0f);
-  glClear((colour_covered ? 0 : GL_COLOR_BUFFER_BIT) | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
   m.SetUpCamera(camera);
+  // No colour clear over an opaque seabed: every pixel is then the seabed's or, where the
+  // depth buffer still holds the far plane, the background's (drawn after the opaque bodies;
+  // what blends before it there is overwritten). The reference grid is blended over the clear
+  // colour; MSAA is left as it was.
+  const bool opaque_seabed = m.grid.enabled && m.grid.is_seabed && m.list_grid != 0 && m.fbo == 0;
+  // No depth clear either when the seabed covers whole rows: the far plane's depth is written
+  // only in the other rows (a depth-only quad), and the seabed, the first thing drawn, writes
+  // its own depth without the test (which a cleared buffer would pass everywhere). The depth
+  // buffer is then what a clear and the seabed would leave, at a fraction of the 3.7 MB fill.
+  int covered_lo = 0, covered_hi = 0;
+  const bool seabed_first = opaque_seabed && m.SeabedCoveredRows(&covered_lo, &covered_hi);
+  if (seabed_first) {
+    m.WriteFarDepth(0, covered_lo);
+    m.WriteFarDepth(covered_hi, m.height);
+    glDepthFunc(GL_ALWAYS);
+  } else {
+    // Depth and stencil together: llvmpipe then fills the Z24S8 buffer with plain stores (a
+    // depth-only clear is a read-modify-write of every pixel keeping the stencil bits).
+    glClearColor(kFogColour.r, kFogColour.g, kFogColour.b, 1.0f);
+    glClear((opaque_seabed ? 0 : GL_COLOR_BUFFER_BIT) | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  }
 
   if (m.list_grid != 0) {
     if (m.grid_program != 0) glUseProgram(m.grid_program);
     glCallList(m.list_grid);
     if (m.grid_program != 0) glUseProgram(0);
   }
+  if (seabed_first) glDepthFunc(GL_LEQUAL);
   glCallList(m.list_world);
   m.DrawObstacles(camera, false);
   m.DrawShadows(s);
