@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -690,8 +691,13 @@ void VideoSink::Close() {
 void VideoSink::SetRawFrames(const std::string& path) {
   std::lock_guard<std::mutex> lock(mu_);
   if (raw_ != nullptr) std::fclose(raw_);
+  errno = 0;
   raw_ = std::fopen(path.c_str(), "wb");
-  if (raw_ == nullptr) throw OutputError("cannot create " + path);
+  if (raw_ == nullptr) {
+    // Not an OutputError (uvms_render names those as --out's).
+    throw std::runtime_error("--raw-frames " + path + ": cannot create it (" +
+                             std::strerror(errno) + "); give a writable file path");
+  }
 }
 
 SinkTiming VideoSink::timing() const {

@@ -121,7 +121,8 @@ class VideoSink {
   SinkTiming timing() const;
   /// Also appends every frame, exactly as given to the encoder (I420: Y, U, V planes, no
   /// padding), to `path` (uvms_render --raw-frames: compare pictures before encoding). Call
-  /// before the first Write(). @throws OutputError when the file cannot be created.
+  /// before the first Write(). @throws std::runtime_error (naming --raw-frames) when the file
+  /// cannot be created.
   void SetRawFrames(const std::string& path);
 
  private:
