@@ -25,6 +25,7 @@ Debian's python3-matplotlib (Agg backend, no display needed).
 """
 import argparse
 import glob
+import io
 import json
 import os
 import sys
@@ -183,17 +184,53 @@ def prepare(run_dir):
 
 
 FIGURES = 6          # the figures main() writes (for the progress lines)
+_RAW = io.BytesIO()  # savefig: the picture drawn, before png_bytes
 _progress = {"done": 0, "start": time.monotonic()}
+
+
+def png_bytes(rgba, dpi):
+    """A PNG of the (h, w, 4) uint8 picture `rgba`: colour type 2 (RGB) when every pixel is
+    opaque (a figure on its white face), else 6 (RGBA); no row filter, zlib level 1; the
+    tEXt Software and pHYs (dpi) chunks of matplotlib's own PNGs. The same pixels as
+    matplotlib's writer (Pillow, which tries the five row filters on every row and takes the
+    best), in ~half its CPU (Pillow's was ~15% of a figure's), files ~20% larger."""
+    import struct
+    import zlib
+    h, w, _ = rgba.shape
+    opaque = bool(rgba[:, :, 3].min() == 255)
+    pixels = rgba[:, :, :3] if opaque else rgba
+    rows = np.empty((h, 1 + w * pixels.shape[2]), np.uint8)
+    rows[:, 0] = 0  # filter type None
+    rows[:, 1:] = pixels.reshape(h, -1)
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data +
+                struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+    ppm = int(round(dpi / 0.0254))
+    return b"".join([
+        b"\x89PNG\r\n\x1a\n",
+        chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2 if opaque else 6, 0, 0, 0)),
+        chunk(b"tEXt", b"Software\x00Matplotlib version" + matplotlib.__version__.encode() +
+              b", https://matplotlib.org/"),
+        chunk(b"pHYs", struct.pack(">IIB", ppm, ppm, 1)),
+        chunk(b"IDAT", zlib.compress(rows.tobytes(), 1)),
+        chunk(b"IEND", b"")])
 
 
 def savefig(fig, out_dir, name):
     path = os.path.join(out_dir, name)
-    # zlib level 1: the same pixels as the default level 6 (compared), files 12% larger, the
-    # six figures of the paper run 8% faster (2.05-2.21 s against 2.22-2.30 s wall); with the
-    # run-length strategy (compress_type 3, Z_RLE) the same pixels again, 10% less time in the
-    # encoder and 8% smaller files than level 1 alone.
-    fig.savefig(path, dpi=DPI, pil_kwargs={"compress_level": 1, "compress_type": 3})
+    # matplotlib draws (Agg, at DPI: the pixels of fig.savefig(path.png)); png_bytes writes
+    # them. Written to a temporary file renamed into place: a PNG is whole or absent.
+    fig.savefig(_RAW, format="rgba", dpi=DPI)
+    r = fig.canvas.renderer  # the one savefig drew with (at DPI)
+    rgba = np.frombuffer(_RAW.getbuffer(), np.uint8).reshape(int(r.height), int(r.width), 4)
+    data = png_bytes(rgba, DPI)
+    del rgba
+    _RAW.seek(0)
+    _RAW.truncate()
     plt.close(fig)
+    with open(path + ".tmp", "wb") as f:
+        f.write(data)
+    os.replace(path + ".tmp", path)
     if _progress.get("child"):
         return  # a figure of run_parallel: the parent says when it is done
     progress_line(path)
@@ -453,7 +490,6 @@ def warm_up():
     """What every figure's first drawing in a fresh process pays once, paid ahead (--wait-for;
     the forked figures inherit it): the fonts, the math text of the labels and titles, the Agg
     canvas and the PNG writer, on a small figure written nowhere."""
-    import io
     fig, ax = plt.subplots(figsize=(3, 2))
     ax.plot([0.0, 1.0], [0.0, 1.0], lw=1.0, label="x")
     ax.plot([0.0, 1.0], [1.0, 0.0], lw=1.0, ls="--")
@@ -466,7 +502,10 @@ def warm_up():
     ax.legend(fontsize=8)
     ax.legend(fontsize=7)
     fig.suptitle("Trajectories")
-    fig.savefig(io.BytesIO(), format="png", dpi=DPI, pil_kwargs={"compress_level": 1, "compress_type": 3})
+    raw = io.BytesIO()
+    fig.savefig(raw, format="rgba", dpi=DPI)
+    r = fig.canvas.renderer
+    png_bytes(np.frombuffer(raw.getbuffer(), np.uint8).reshape(int(r.height), int(r.width), 4), DPI)
     plt.close(fig)
 
 
@@ -552,8 +591,21 @@ def self_test():
                   f"unused: {sorted(_READY)}): exit code {code}, PNGs that differ: {differ}",
                   file=sys.stderr)
             return 1
+        # png_bytes: what Pillow (matplotlib's own PNG reader and writer) reads back is the
+        # picture, opaque (RGB) and with transparency (RGBA).
+        from PIL import Image
+        rng = np.random.default_rng(7)
+        for opaque in (True, False):
+            pic = rng.integers(0, 256, size=(37, 53, 4), dtype=np.uint8)
+            if opaque:
+                pic[:, :, 3] = 255
+            back = np.asarray(Image.open(io.BytesIO(png_bytes(pic, DPI))).convert("RGBA"))
+            if back.shape != pic.shape or not (back == pic).all():
+                print(f"uvms_plots self-test: FAILED: png_bytes ({'RGB' if opaque else 'RGBA'}) "
+                      "does not read back as the picture", file=sys.stderr)
+                return 1
         print(f"uvms_plots self-test: ok: {len(PLOTS)} plots made, the same with the figures "
-              "made ahead")
+              "made ahead; png_bytes reads back")
     return 0
 
 
@@ -622,4 +674,10 @@ def run(run_dir, config, plant=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    code = main()
+    # The exit without the interpreter's teardown: pyplot's atexit handler closing every figure
+    # (those made ahead that forked children drew instead) and the freeing of the run's arrays
+    # took 0.3 s after the last PNG was written. Everything is written and flushed by now.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code or 0)
