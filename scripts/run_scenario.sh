@@ -346,7 +346,7 @@ case "$url" in udpm://*\?*) logger_url="$url&recv_buf_size=4194304" ;;
 # 4 MiB), so it runs at the normal priority: at nice -10 it took the cores from the controllers
 # right after each tick, and the lockstep round trip doubled (docs/PERFORMANCE.md).
 mapfile -t pre < <(via logger)
-"${logger_cpu[@]}" "${pre[@]}" "$logger" --lcm-url "$logger_url" --on-write-error "$on_log_error" "$out/run.lcm" > "$out/logs/logger.log" 2>&1 &
+"${logger_cpu[@]}" "${pre[@]}" "$logger" --lcm-url "$logger_url" --on-write-error "$on_log_error" --stop-with-parent "$out/run.lcm" > "$out/logs/logger.log" 2>&1 &
 logger_pid=$!
 echo "$logger_pid uvms_logger" >> "$out/pids.txt"
 # Wait until it has subscribed (it says so), at most 15 s (on a loaded machine 5 s was not

@@ -15,7 +15,11 @@
 // then, by --on-write-error: `stop` (default) the logger exits 6 (run_scenario.sh then ends the
 // run); `continue` it records nothing more but keeps running until it is stopped, then exits 6.
 //
-// Usage: uvms_logger [--lcm-url URL] [--channel REGEX] [--on-write-error stop|continue] FILE
+// Usage: uvms_logger [--lcm-url URL] [--channel REGEX] [--on-write-error stop|continue]
+//                    [--stop-with-parent] FILE
+// --stop-with-parent (scripts/run_scenario.sh): the end of the process that started it stops
+// it as SIGINT does (PR_SET_PDEATHSIG), so that a launcher killed with SIGKILL does not leave
+// a logger recording for ever.
 // The start-up self-test channels of the processes (LCM_SELF_TEST, UVMS_SELFTEST_*:
 // uvms::bus::IsSelfTestChannel) are never recorded, whatever REGEX says: they are no data.
 // Stops on SIGINT or SIGTERM, and then first drains the bus: it records until LCM's receive
@@ -30,6 +34,7 @@
 // datagrams meant for the logger (its receive buffer overflowed: /proc/net/udp's drop count of
 // its socket), so the log misses messages; it says how many.
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -162,23 +167,31 @@ struct Recorder {
 
 void Usage(std::FILE* out) {
   std::fprintf(out,
-               "usage: %s [--lcm-url URL] [--channel REGEX] [--on-write-error stop|continue] FILE\n"
+               "usage: %s [--lcm-url URL] [--channel REGEX] [--on-write-error stop|continue]\n"
+               "       [--stop-with-parent] FILE\n"
                "Records every message of the bus (or those whose channel matches REGEX) into the\n"
                "LCM log FILE (lcm-logplayer plays it). Stops on SIGINT or SIGTERM.\n"
                "Not recorded: the start-up self-test channels LCM_SELF_TEST and UVMS_SELFTEST_*\n"
                "(every process sends one when it opens the bus; they are no data).\n"
                "A failed write (disk full): FILE keeps every whole event written before, a SIM_EVENT\n"
                "LOG_WRITE_FAILED says so; `stop` (default) exits 6 at once, `continue` records\n"
-               "nothing more and exits 6 when stopped.\n",
+               "nothing more and exits 6 when stopped.\n"
+               "--stop-with-parent: stop (as on SIGINT) when the process that started it ends.\n",
                kProcess);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  const pid_t parent = ::getppid();  // before anything else: --stop-with-parent
   std::string url = uvms::bus::DefaultLcmUrl(), channel = ".*", file, on_error = "stop";
+  bool stop_with_parent = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--stop-with-parent") {
+      stop_with_parent = true;
+      continue;
+    }
     if ((a == "--lcm-url" || a == "--channel" || a == "--on-write-error") && i + 1 < argc) {
       (a == "--lcm-url" ? url : a == "--channel" ? channel : on_error) = argv[++i];
     } else if (a.rfind("--lcm-url=", 0) == 0) {
@@ -212,6 +225,15 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
+  if (stop_with_parent) {
+    // The parent may have ended before the request: then stop at once (the same as its signal).
+    if (::prctl(PR_SET_PDEATHSIG, SIGINT) != 0) {
+      std::fprintf(stderr, "%s: warning: --stop-with-parent: prctl: %s; not stopped with its parent\n",
+                   kProcess, std::strerror(errno));
+    } else if (::getppid() != parent) {
+      std::raise(SIGINT);
+    }
+  }
   std::unique_ptr<lcm::LCM> lcm = uvms::bus::OpenLcmOrExit(url, kProcess);
   Recorder rec;
   rec.file = file;

@@ -31,7 +31,9 @@ import os
 import sys
 import time
 
-import matplotlib
+STARTED_BY = os.getppid()  # before matplotlib's import (--wait-for: uvms_summary.wait_for_go)
+
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.ticker  # noqa: E402
@@ -630,7 +632,7 @@ def main():
     if a.wait_for:
         warm_up()
         prepare(a.run)
-        if uvms_summary.wait_for_go(a.wait_for, "uvms_plots") is None:
+        if uvms_summary.wait_for_go(a.wait_for, "uvms_plots", STARTED_BY) is None:
             return 0
         _progress["start"] = time.monotonic()
     try:

@@ -53,6 +53,10 @@ import re
 import subprocess
 import sys
 
+# The process that started this one, taken before the slow imports (numpy): --wait-for ends when
+# it is gone, also if it died while this one was still loading.
+STARTED_BY = os.getppid()
+
 import numpy as np
 
 POSITION_TOLERANCE_M = 0.05
@@ -903,15 +907,16 @@ def to_json(s):
 INPUT_PROBLEMS = (SummaryError, KeyError, IndexError, ValueError)
 
 
-def wait_for_go(path, tool):
+def wait_for_go(path, tool, parent=None):
     """--wait-for FIFO (scripts/run_scenario.sh starts the exports while the run goes on, so
     that Python, numpy and matplotlib are loaded and the config merged by the time the CSVs are
     there): blocks until a line comes through the FIFO `path` and returns its words after "go"
     (["4.310"]: the run's wall time for the summary), or None on "stop", on the FIFO's end
     (every writer gone) or when the process that started this one is gone (checked twice a
-    second)."""
+    second; `parent`: its pid, default STARTED_BY; orphaned, this one has init's pid 1 as its
+    parent)."""
     import select
-    parent = os.getppid()
+    parent = STARTED_BY if parent is None else parent
     try:
         fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
     except OSError as e:
@@ -922,7 +927,7 @@ def wait_for_go(path, tool):
         while b"\n" not in data:
             ready, _, _ = select.select([fd], [], [], 0.5)
             if not ready:
-                if os.getppid() != parent:
+                if os.getppid() != parent or os.getppid() == 1:
                     return None
                 continue
             try:
@@ -931,7 +936,7 @@ def wait_for_go(path, tool):
                 continue
             if not chunk:
                 # No writer yet (or no more): a FIFO opened before its writer reads as ended.
-                if os.getppid() != parent:
+                if os.getppid() != parent or os.getppid() == 1:
                     return None
                 import time
                 time.sleep(0.05)

@@ -4,6 +4,8 @@
 uvms_process_test(faults follower_sigkill_lockstep_abort follower_killed.sh abort)
 uvms_process_test(faults follower_sigkill_lockstep_failsafe_then_rejoin follower_killed.sh failsafe)
 uvms_process_test(faults plant_sigkill_every_controller_exits_4_nothing_left plant_killed.sh)
+# run_scenario.sh itself SIGKILLed mid-run: every process it started ends, no partial CSV.
+uvms_process_test(faults script_sigkill_every_process_ends_no_partial_csv script_killed.sh)
 # A lossy bus (UVMS_BUS_DROP, UVMS_BUS_DELAY_MS: common/bus/link_faults.h) in every process but
 # the logger. Lockstep at 5% loss: SIM_TRUTH identical to the lossless run, byte for byte.
 uvms_process_test(faults lockstep_5pct_loss_gives_identical_truth ../scenario/determinism.sh
