@@ -33,7 +33,7 @@ add_executable(uvms_batch uvms_batch.cc)
 add_executable(uvms_logger uvms_logger.cc)
 target_link_libraries(uvms_logger PRIVATE uvms_bus PkgConfig::LCM)
 
-add_executable(uvms_log2csv uvms_log2csv.cc ${UVMS_CSV_WRITERS_H})
+add_executable(uvms_log2csv uvms_log2csv.cc csv_numbers.cc ${UVMS_CSV_WRITERS_H})
 target_include_directories(uvms_log2csv PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(uvms_log2csv PRIVATE uvms_replay uvms_lcmtypes PkgConfig::LCM)
 

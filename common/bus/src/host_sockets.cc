@@ -53,7 +53,6 @@ bool HostUdpSocketByInode(int port, unsigned long inode, HostUdpSocket* out) {
   return false;
 }
 
-
 ReceiverBacklog::ReceiverBacklog(int port, std::vector<unsigned long> own, long threshold_bytes, int check_every,
                                  double give_up_s)
     : port_(port), own_(std::move(own)), threshold_(threshold_bytes), check_every_(std::max(1, check_every)),
