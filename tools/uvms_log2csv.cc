@@ -26,8 +26,8 @@
 //   - a channel name is used as the file name with every character outside [A-Za-z0-9_.-]
 //     replaced by '_'.
 //
-// --npy DIR (scripts/run_scenario.sh gives RUN/csv/.npy; csv_numbers.h): the numbers of every CSV once more,
-// binary, for the Python tools (uvms_summary.read_csv), which otherwise spend most of their
+// --npy DIR (scripts/run_scenario.sh gives RUN/csv/.npy; csv_numbers.h): the numbers of every
+// CSV once more, binary, for the Python tools (uvms_summary.read_csv), which otherwise spend most of their
 // time parsing the text: DIR/<file>.npy, the CSV's cells parsed back from the very text
 // written (std::from_chars: the same doubles as any correct reader of the CSV), float64,
 // column-major (one contiguous array per column; a string column's cells NaN), and
