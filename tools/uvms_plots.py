@@ -186,7 +186,6 @@ def prepare(run_dir):
 
 
 FIGURES = 6          # the figures main() writes (for the progress lines)
-_RAW = io.BytesIO()  # savefig: the picture drawn, before png_bytes
 _progress = {"done": 0, "start": time.monotonic()}
 
 
@@ -218,17 +217,19 @@ def png_bytes(rgba, dpi):
         chunk(b"IEND", b"")])
 
 
+def drawn_pixels(fig):
+    """The figure drawn by Agg at DPI as an (h, w, 4) uint8 array: the pixels that
+    fig.savefig(PATH.png, dpi=DPI) writes."""
+    raw = io.BytesIO()
+    fig.savefig(raw, format="rgba", dpi=DPI)
+    r = fig.canvas.renderer  # the one savefig drew with (at DPI)
+    return np.frombuffer(raw.getbuffer(), np.uint8).reshape(int(r.height), int(r.width), 4)
+
+
 def savefig(fig, out_dir, name):
     path = os.path.join(out_dir, name)
-    # matplotlib draws (Agg, at DPI: the pixels of fig.savefig(path.png)); png_bytes writes
-    # them. Written to a temporary file renamed into place: a PNG is whole or absent.
-    fig.savefig(_RAW, format="rgba", dpi=DPI)
-    r = fig.canvas.renderer  # the one savefig drew with (at DPI)
-    rgba = np.frombuffer(_RAW.getbuffer(), np.uint8).reshape(int(r.height), int(r.width), 4)
-    data = png_bytes(rgba, DPI)
-    del rgba
-    _RAW.seek(0)
-    _RAW.truncate()
+    # Written to a temporary file renamed into place: a PNG is whole or absent.
+    data = png_bytes(drawn_pixels(fig), DPI)
     plt.close(fig)
     with open(path + ".tmp", "wb") as f:
         f.write(data)
@@ -504,10 +505,7 @@ def warm_up():
     ax.legend(fontsize=8)
     ax.legend(fontsize=7)
     fig.suptitle("Trajectories")
-    raw = io.BytesIO()
-    fig.savefig(raw, format="rgba", dpi=DPI)
-    r = fig.canvas.renderer
-    png_bytes(np.frombuffer(raw.getbuffer(), np.uint8).reshape(int(r.height), int(r.width), 4), DPI)
+    png_bytes(drawn_pixels(fig), DPI)
     plt.close(fig)
 
 

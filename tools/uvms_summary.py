@@ -917,6 +917,10 @@ def wait_for_go(path, tool, parent=None):
     parent)."""
     import select
     parent = STARTED_BY if parent is None else parent
+
+    def orphaned():
+        return os.getppid() != parent or os.getppid() == 1
+
     try:
         fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
     except OSError as e:
@@ -927,7 +931,7 @@ def wait_for_go(path, tool, parent=None):
         while b"\n" not in data:
             ready, _, _ = select.select([fd], [], [], 0.5)
             if not ready:
-                if os.getppid() != parent or os.getppid() == 1:
+                if orphaned():
                     return None
                 continue
             try:
@@ -936,7 +940,7 @@ def wait_for_go(path, tool, parent=None):
                 continue
             if not chunk:
                 # No writer yet (or no more): a FIFO opened before its writer reads as ended.
-                if os.getppid() != parent or os.getppid() == 1:
+                if orphaned():
                     return None
                 import time
                 time.sleep(0.05)

@@ -57,16 +57,26 @@ wait_for_text() {
   echo "FAIL: '$2' never appeared in $1"; return 1
 }
 
-# all_dead OUT: every process in OUT/pids.txt is gone (no live process with that pid on the
-# run's LCM URL).
+# all_dead OUT [SECONDS]: every process in OUT/pids.txt is gone (no live process with that pid
+# whose command line names the run's LCM URL or OUT: the bus processes and the exports), waiting
+# up to SECONDS (default 0) for the last ones to end.
 all_dead() {
-  local ok=0 pid name url
+  local pid name url cmd left waits
   url=$(cat "$1/lcm_url.txt")
-  while read -r pid name; do
-    if [ -e "/proc/$pid" ] && tr '\0' ' ' < "/proc/$pid/cmdline" 2>/dev/null | grep -qF "$url"; then
-      echo "FAIL: $name (pid $pid) is still alive after run_scenario.sh returned"; ok=1
-    fi
-  done < "$1/pids.txt"
-  [ "$ok" -eq 0 ] && echo "all $(grep -c . "$1/pids.txt") processes of the run are gone"
-  return "$ok"
+  waits=$(( ${2:-0} * 10 ))
+  while :; do
+    left=()
+    while read -r pid name; do
+      [ -e "/proc/$pid" ] || continue
+      [ "$(awk '{ print $3 }' "/proc/$pid/stat" 2>/dev/null)" = Z ] && continue
+      cmd=$(tr '\0' ' ' < "/proc/$pid/cmdline" 2>/dev/null)
+      case "$cmd" in *"$url"*|*"$1"*) left+=("$name (pid $pid)") ;; esac
+    done < "$1/pids.txt"
+    [ ${#left[@]} -eq 0 ] || [ "$waits" -le 0 ] && break
+    waits=$(( waits - 1 ))
+    sleep 0.1
+  done
+  for name in "${left[@]}"; do echo "FAIL: $name is still alive after run_scenario.sh ended"; done
+  [ ${#left[@]} -eq 0 ] && echo "all $(grep -c . "$1/pids.txt") processes of the run are gone"
+  [ ${#left[@]} -eq 0 ]
 }

@@ -18,28 +18,7 @@ echo "killed run_scenario.sh (pid $run_pid) with SIGKILL"
 wait "$run_pid" 2>/dev/null
 fail=0
 # Every process of pids.txt gone within 30 s (the plant's 120 s run takes ~3 s in lockstep).
-url=$(cat "$run/lcm_url.txt")
-left=""
-for _ in $(seq 1 300); do
-  left=""
-  while read -r pid name; do
-    [ -e "/proc/$pid" ] || continue
-    state=$(awk '{ print $3 }' "/proc/$pid/stat" 2>/dev/null)
-    [ "$state" = Z ] && continue
-    cmd=$(tr '\0' ' ' < "/proc/$pid/cmdline" 2>/dev/null)
-    case "$cmd" in *"$run"*|*"$url"*) ;; *) continue ;; esac  # the pid was not reused
-    left="$left $name($pid)"
-  done < "$run/pids.txt"
-  [ -z "$left" ] && break
-  sleep 0.1
-done
-if [ -n "$left" ]; then
-  echo "FAIL: still running 30 s after run_scenario.sh was killed:$left"
-  while read -r pid name; do kill -KILL "$pid" 2>/dev/null; done < "$run/pids.txt"
-  fail=1
-else
-  echo "all $(grep -c . "$run/pids.txt") processes of the run ended after run_scenario.sh was killed"
-fi
+all_dead "$run" 30 || { fail=1; while read -r pid _; do kill -KILL "$pid" 2>/dev/null; done < "$run/pids.txt"; }
 grep -h "stopped (the process that started it is gone)" "$run/logs/log2csv.log" | sed 's/^/  log2csv: /'
 grep -q "stopped (the process that started it is gone)" "$run/logs/log2csv.log" ||
   { echo "FAIL: uvms_log2csv --follow does not say that its parent is gone:"; cat "$run/logs/log2csv.log"; fail=1; }
